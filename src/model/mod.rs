@@ -244,3 +244,49 @@ pub fn align_z(axis: &nalgebra::Unit<nalgebra::Vector3<f64>>) -> Rotation3<f64> 
         Rotation3::from_axis_angle(&nalgebra::Vector3::x_axis(), std::f64::consts::PI)
     })
 }
+
+impl Model {
+    /// A model of `tree` with no closures, no platform and no tolerances:
+    /// every moving joint passive. The loader starts from this.
+    pub fn from_tree(tree: Tree) -> Model {
+        let nj = tree.joints.len();
+        let nl = tree.links.len();
+        let roles = tree
+            .joints
+            .iter()
+            .map(|j| {
+                if j.kind.is_moving() {
+                    JointRole::Passive
+                } else {
+                    JointRole::Fixed
+                }
+            })
+            .collect();
+        Model {
+            tree,
+            base: 0,
+            platform: None,
+            closures: Vec::new(),
+            roles,
+            clearance: vec![None; nj],
+            joint_stiffness: vec![None; nj],
+            geometric_error: vec![None; nj],
+            beams: vec![None; nl],
+            workspace: Workspace::default(),
+            gaps: Gaps::default(),
+            requirements: Requirements::default(),
+            seed: None,
+            sources: Sources::default(),
+            warnings: Vec::new(),
+        }
+    }
+
+    /// The frame of a link, identity offset.
+    pub fn link_frame(&self, link: usize) -> Frame {
+        Frame {
+            name: self.tree.links[link].name.clone(),
+            link,
+            offset: Isometry3::identity(),
+        }
+    }
+}

@@ -1,0 +1,197 @@
+//! The assembly solve: damped least squares (Levenberg–Marquardt through an
+//! SVD, so rank-deficient closure Jacobians converge) on all joint variables,
+//! with the closures plus the prescribed platform coordinates or actuators.
+
+use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, UnitQuaternion, Vector3};
+
+use super::jacobian::{closure_jacobian, closure_residual, platform_jacobian, residual_norms};
+use super::{forward_kinematics, Data};
+use crate::model::{Model, PlatformCoord};
+
+/// One prescribed value of the assembly solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Prescribed {
+    /// A platform coordinate in the base frame (m, or rad for roll/pitch/yaw, ZYX).
+    Platform(PlatformCoord, f64),
+    /// A joint value (joint index), m or rad.
+    Joint(usize, f64),
+}
+
+/// Settings of the solve.
+#[derive(Debug, Clone, Copy)]
+pub struct AssemblyOptions {
+    pub max_iterations: usize,
+    /// Convergence: every closure and target residual below this (m and rad).
+    pub tolerance: f64,
+    /// Largest change of any joint variable in one step (rad or m): keeps the
+    /// solve in the assembly mode it starts in.
+    pub max_step: f64,
+}
+
+impl Default for AssemblyOptions {
+    fn default() -> Self {
+        AssemblyOptions {
+            max_iterations: 200,
+            tolerance: 1e-11,
+            max_step: 0.3,
+        }
+    }
+}
+
+/// Outcome of the solve. Not converging is an outcome (an unreachable pose).
+#[derive(Debug, Clone)]
+pub struct Assembly {
+    pub q: DVector<f64>,
+    pub converged: bool,
+    pub iterations: usize,
+    /// Largest closure translation residual (m) and rotation residual (rad).
+    pub residual_m: f64,
+    pub residual_rad: f64,
+    /// Largest residual of the prescribed values.
+    pub target_residual: f64,
+}
+
+/// Roll, pitch, yaw (URDF convention: R = Rz(yaw) Ry(pitch) Rx(roll)).
+pub fn rpy(r: &UnitQuaternion<f64>) -> Vector3<f64> {
+    let (roll, pitch, yaw) = r.euler_angles();
+    Vector3::new(roll, pitch, yaw)
+}
+
+fn wrap(a: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    (a + std::f64::consts::PI).rem_euclid(tau) - std::f64::consts::PI
+}
+
+/// d rpy / dω (3 × 3) for an angular velocity ω in base axes, by central differences
+/// of the exact map (exact enough for a Newton step; singular at pitch = ±90°).
+fn rpy_rate(r: &UnitQuaternion<f64>) -> Matrix3<f64> {
+    let h = 1e-7;
+    let mut e = Matrix3::zeros();
+    for i in 0..3 {
+        let mut w = Vector3::zeros();
+        w[i] = h;
+        let plus = rpy(&(UnitQuaternion::from_scaled_axis(w) * r));
+        let minus = rpy(&(UnitQuaternion::from_scaled_axis(-w) * r));
+        for k in 0..3 {
+            e[(k, i)] = wrap(plus[k] - minus[k]) / (2.0 * h);
+        }
+    }
+    e
+}
+
+/// Residual and Jacobian of the prescribed values, appended below the closures.
+fn targets(model: &Model, data: &Data, q: &DVector<f64>, prescribed: &[Prescribed]) -> (DVector<f64>, DMatrix<f64>) {
+    let n = model.tree.n_q;
+    let mut r = DVector::zeros(prescribed.len());
+    let mut jac = DMatrix::zeros(prescribed.len(), n);
+    let platform = model.platform.as_ref().map(|p| (data.frame(p), platform_jacobian(model, data, p)));
+    for (k, t) in prescribed.iter().enumerate() {
+        match *t {
+            Prescribed::Joint(j, v) => {
+                let i = model.tree.joints[j].q_index.expect("prescribed joints move");
+                r[k] = q[i] - v;
+                jac[(k, i)] = 1.0;
+            }
+            Prescribed::Platform(c, v) => {
+                let (t_0_p, jp) = platform.as_ref().expect("prescribed platform needs a platform frame");
+                let idx = PlatformCoord::ALL.iter().position(|&x| x == c).expect("known coordinate");
+                if idx < 3 {
+                    r[k] = t_0_p.translation.vector[idx] - v;
+                    jac.row_mut(k).copy_from(&jp.row(3 + idx));
+                } else {
+                    let e = rpy_rate(&t_0_p.rotation);
+                    r[k] = wrap(rpy(&t_0_p.rotation)[idx - 3] - v);
+                    let rows = e * jp.rows(0, 3);
+                    jac.row_mut(k).copy_from(&rows.row(idx - 3));
+                }
+            }
+        }
+    }
+    (r, jac)
+}
+
+/// Full residual and Jacobian: closures then targets.
+fn system(model: &Model, data: &mut Data, q: &DVector<f64>, prescribed: &[Prescribed]) -> (DVector<f64>, DMatrix<f64>) {
+    forward_kinematics(model, data, q);
+    let rc = closure_residual(model, data);
+    let jc = closure_jacobian(model, data);
+    let (rt, jt) = targets(model, data, q, prescribed);
+    let m = rc.len() + rt.len();
+    let mut r = DVector::zeros(m);
+    r.rows_mut(0, rc.len()).copy_from(&rc);
+    r.rows_mut(rc.len(), rt.len()).copy_from(&rt);
+    let mut jac = DMatrix::zeros(m, model.tree.n_q);
+    jac.rows_mut(0, rc.len()).copy_from(&jc);
+    jac.rows_mut(rc.len(), rt.len()).copy_from(&jt);
+    (r, jac)
+}
+
+/// Solve the closures and prescribed values from `q0` (warm start).
+/// `data` holds the final pose's placements on return.
+pub fn assemble(
+    model: &Model,
+    data: &mut Data,
+    q0: &DVector<f64>,
+    prescribed: &[Prescribed],
+    options: &AssemblyOptions,
+) -> Assembly {
+    let mut q = q0.clone();
+    let (mut r, mut jac) = system(model, data, &q, prescribed);
+    let mut cost = r.norm_squared();
+    let mut mu = 1e-8;
+    let mut iterations = 0;
+    while iterations < options.max_iterations && r.amax() > options.tolerance {
+        iterations += 1;
+        let svd = jac.clone().svd(true, true);
+        let (u, vt) = (svd.u.as_ref().expect("u"), svd.v_t.as_ref().expect("v_t"));
+        let s_max = svd.singular_values.max().max(1e-300);
+        let ur = u.transpose() * &r;
+        let mut accepted = false;
+        for _ in 0..40 {
+            let damp = mu * s_max * s_max;
+            let mut step = DVector::zeros(q.len());
+            for (i, &s) in svd.singular_values.iter().enumerate() {
+                if s > 1e-12 * s_max {
+                    step -= vt.row(i).transpose() * (s / (s * s + damp) * ur[i]);
+                }
+            }
+            let big = step.amax();
+            if big > options.max_step {
+                step *= options.max_step / big;
+            }
+            let trial = &q + &step;
+            let (rt, jt) = system(model, data, &trial, prescribed);
+            let c = rt.norm_squared();
+            if c.is_finite() && c < cost {
+                q = trial;
+                r = rt;
+                jac = jt;
+                cost = c;
+                mu = (mu / 10.0).max(1e-12);
+                accepted = true;
+                break;
+            }
+            mu *= 10.0;
+        }
+        if !accepted {
+            break;
+        }
+    }
+    forward_kinematics(model, data, &q);
+    let rc = closure_residual(model, data);
+    let (residual_m, residual_rad) = residual_norms(model, &rc);
+    let target_residual = r.rows(rc.len(), prescribed.len()).amax();
+    Assembly {
+        converged: r.amax() <= options.tolerance,
+        q,
+        iterations,
+        residual_m,
+        residual_rad,
+        target_residual,
+    }
+}
+
+/// Rotation matrix of roll, pitch, yaw (for tests and reports).
+pub fn rotation_rpy(v: &Vector3<f64>) -> Rotation3<f64> {
+    Rotation3::from_euler_angles(v.x, v.y, v.z)
+}

@@ -1,0 +1,83 @@
+//! Jacobians of the closure residuals and of the platform pose with respect to
+//! the joint variables q, built from the same transported twists as the
+//! linear error model.
+
+use nalgebra::{DMatrix, DVector, Vector3};
+
+use super::{screw, Data};
+use crate::linear::{Source, SourceKind};
+use crate::model::{ClosureKind, Frame, Model};
+
+/// 6 × n_q twist Jacobian of a frame on `link`: column i is the twist of joint
+/// q_joint[i], base axes at `o_f` (zero when the joint does not move the link).
+pub fn frame_jacobian(model: &Model, data: &Data, link: usize, o_f: &Vector3<f64>) -> DMatrix<f64> {
+    let tree = &model.tree;
+    let mut jac = DMatrix::zeros(6, tree.n_q);
+    for (i, &j) in tree.q_joint.iter().enumerate() {
+        if tree.is_ancestor_joint(j, link) {
+            let s = Source {
+                kind: SourceKind::Passive,
+                at: j,
+            };
+            jac.column_mut(i).copy_from(&s.block(model, data, o_f).column(0));
+        }
+    }
+    jac
+}
+
+/// Platform twist Jacobian, 6 × n_q, base axes at the frame origin.
+pub fn platform_jacobian(model: &Model, data: &Data, frame: &Frame) -> DMatrix<f64> {
+    let o = data.frame(frame).translation.vector;
+    frame_jacobian(model, data, frame.link, &o)
+}
+
+/// Closure residual, m_c: per closure `pose_difference(T_0b, T_0a)` — rotation
+/// vector and o_a − o_b for a weld, the translation alone for a point closure.
+pub fn closure_residual(model: &Model, data: &Data) -> DVector<f64> {
+    let rows: usize = model.closures.iter().map(|c| c.kind.rows()).sum();
+    let mut r = DVector::zeros(rows);
+    let mut k = 0;
+    for c in &model.closures {
+        let d = screw::pose_difference(&data.frame(&c.b), &data.frame(&c.a));
+        let first = if c.kind == ClosureKind::Point { 3 } else { 0 };
+        r.rows_mut(k, c.kind.rows())
+            .copy_from(&d.rows(first, c.kind.rows()));
+        k += c.kind.rows();
+    }
+    r
+}
+
+/// Closure Jacobian, m_c × n_q: d(residual)/dq = J_a − J_b, rows as in
+/// [`closure_residual`]; exact where the two frames coincide.
+pub fn closure_jacobian(model: &Model, data: &Data) -> DMatrix<f64> {
+    let rows: usize = model.closures.iter().map(|c| c.kind.rows()).sum();
+    let mut jac = DMatrix::zeros(rows, model.tree.n_q);
+    let mut k = 0;
+    for c in &model.closures {
+        let o_a = data.frame(&c.a).translation.vector;
+        let o_b = data.frame(&c.b).translation.vector;
+        let diff = frame_jacobian(model, data, c.a.link, &o_a)
+            - frame_jacobian(model, data, c.b.link, &o_b);
+        let first = if c.kind == ClosureKind::Point { 3 } else { 0 };
+        jac.rows_mut(k, c.kind.rows())
+            .copy_from(&diff.rows(first, c.kind.rows()));
+        k += c.kind.rows();
+    }
+    jac
+}
+
+/// Split a residual into its largest translation (m) and rotation (rad) parts.
+pub fn residual_norms(model: &Model, r: &DVector<f64>) -> (f64, f64) {
+    let (mut lin, mut ang) = (0.0f64, 0.0f64);
+    let mut k = 0;
+    for c in &model.closures {
+        if c.kind == ClosureKind::Weld {
+            ang = ang.max(r.rows(k, 3).norm());
+            lin = lin.max(r.rows(k + 3, 3).norm());
+        } else {
+            lin = lin.max(r.rows(k, 3).norm());
+        }
+        k += c.kind.rows();
+    }
+    (lin, ang)
+}

@@ -1,0 +1,170 @@
+//! The linear error model at one assembled pose (DESIGN §3): closure rows and
+//! platform rows over the variables of the error sources, with the geometric
+//! errors as constant terms.
+
+pub mod fd;
+pub mod sources;
+
+use nalgebra::{DMatrix, DVector, Vector3, Vector6};
+
+pub use sources::{sources, Source, SourceKind};
+
+use crate::kin::Data;
+use crate::model::{ClosureKind, Model};
+
+/// Where each variable source sits in the variable vector x. Depends only on the model.
+#[derive(Debug, Clone)]
+pub struct Layout {
+    /// Variable sources, in layout order (clearance, passive, flexibility, elasticity).
+    pub vars: Vec<Source>,
+    /// First column of each variable source.
+    pub offsets: Vec<usize>,
+    /// Total number of variables.
+    pub n: usize,
+    /// Geometric-error sources (data, not variables).
+    pub geometric: Vec<Source>,
+}
+
+impl Layout {
+    pub fn new(model: &Model) -> Layout {
+        let (geometric, vars): (Vec<Source>, Vec<Source>) = sources(model)
+            .into_iter()
+            .partition(|s| s.kind == SourceKind::Geometric);
+        let mut offsets = Vec::with_capacity(vars.len());
+        let mut n = 0;
+        for s in &vars {
+            offsets.push(n);
+            n += s.width();
+        }
+        Layout {
+            vars,
+            offsets,
+            n,
+            geometric,
+        }
+    }
+
+    /// Indices (into `vars`) of the sources of one kind.
+    pub fn of_kind(&self, kind: SourceKind) -> impl Iterator<Item = usize> + '_ {
+        (0..self.vars.len()).filter(move |&i| self.vars[i].kind == kind)
+    }
+
+    /// One name per column: `clearance:leg1_inner_e1:RX`, `passive:leg1_q2`.
+    pub fn variable_names(&self, model: &Model) -> Vec<String> {
+        const COMP: [&str; 6] = ["RX", "RY", "RZ", "TX", "TY", "TZ"];
+        let mut names = Vec::with_capacity(self.n);
+        for s in &self.vars {
+            if s.width() == 1 {
+                names.push(s.label(model));
+            } else {
+                names.extend(COMP.iter().map(|c| format!("{}:{c}", s.label(model))));
+            }
+        }
+        names
+    }
+}
+
+/// The linear model at one pose. Closure k holds when
+/// `closure[rows_k] · x + closure_geometric[rows_k] = 0`; the platform moves by
+/// `platform · x + platform_geometric` (rotation first, base axes at the platform origin).
+#[derive(Debug, Clone)]
+pub struct LinearModel {
+    /// m_c × n, rows of all closures stacked (weld 6 rows [rot; trans], point 3 rows [trans]),
+    /// base axes at the closure point.
+    pub closure: DMatrix<f64>,
+    /// m_c: the geometric errors' contribution to the closure rows.
+    pub closure_geometric: DVector<f64>,
+    /// First row of each closure in `closure`.
+    pub closure_offsets: Vec<usize>,
+    /// Closure points o_a (base frame), where each closure's rows are expressed.
+    pub closure_points: Vec<Vector3<f64>>,
+    /// 6 × n, platform displacement per variable, base axes at the platform origin.
+    pub platform: DMatrix<f64>,
+    /// The geometric errors' contribution to the platform displacement.
+    pub platform_geometric: Vector6<f64>,
+    /// Platform origin (base frame).
+    pub platform_point: Vector3<f64>,
+}
+
+/// Sum over the sources moving `link` of M_{F←s}, written into `rows` (6 × n) with `sign`.
+fn add_blocks(
+    model: &Model,
+    data: &Data,
+    layout: &Layout,
+    link: usize,
+    o_f: &Vector3<f64>,
+    skip: &dyn Fn(&Source) -> bool,
+    sign: f64,
+    rows: &mut DMatrix<f64>,
+    constant: &mut Vector6<f64>,
+) {
+    for (s, &col) in layout.vars.iter().zip(&layout.offsets) {
+        if s.moves(model, link) && !skip(s) {
+            let block = s.block(model, data, o_f);
+            let mut view = rows.view_mut((0, col), (6, s.width()));
+            view += block * sign;
+        }
+    }
+    for s in &layout.geometric {
+        if s.moves(model, link) && !skip(s) {
+            let l = model.geometric_error[s.at].expect("geometric source has a screw");
+            *constant += s.block(model, data, o_f) * l * sign;
+        }
+    }
+}
+
+/// Builds the linear model at the pose held in `data` (forward kinematics done).
+/// `platform`: the model's platform frame, when there is one.
+pub fn linear_model(model: &Model, data: &Data, layout: &Layout) -> LinearModel {
+    let n = layout.n;
+    let m_c: usize = model.closures.iter().map(|c| c.kind.rows()).sum();
+    let mut closure = DMatrix::zeros(m_c, n);
+    let mut closure_geometric = DVector::zeros(m_c);
+    let mut closure_offsets = Vec::new();
+    let mut closure_points = Vec::new();
+    let mut row = 0;
+    for c in &model.closures {
+        let o_a = data.frame(&c.a).translation.vector;
+        let o_b = data.frame(&c.b).translation.vector;
+        let shared = |s: &Source| s.moves(model, c.a.link) && s.moves(model, c.b.link);
+        let mut rows = DMatrix::zeros(6, n);
+        let mut g = Vector6::zeros();
+        add_blocks(model, data, layout, c.a.link, &o_a, &shared, 1.0, &mut rows, &mut g);
+        add_blocks(model, data, layout, c.b.link, &o_b, &shared, -1.0, &mut rows, &mut g);
+        let first = if c.kind == ClosureKind::Point { 3 } else { 0 };
+        let k = c.kind.rows();
+        closure.rows_mut(row, k).copy_from(&rows.rows(first, k));
+        closure_geometric.rows_mut(row, k).copy_from(&g.rows(first, k));
+        closure_offsets.push(row);
+        closure_points.push(o_a);
+        row += k;
+    }
+    let mut platform = DMatrix::zeros(6, n);
+    let mut platform_geometric = Vector6::zeros();
+    let mut platform_point = Vector3::zeros();
+    if let Some(p) = &model.platform {
+        platform_point = data.frame(p).translation.vector;
+        add_blocks(
+            model,
+            data,
+            layout,
+            p.link,
+            &platform_point,
+            &|_| false,
+            1.0,
+            &mut platform,
+            &mut platform_geometric,
+        );
+    }
+    LinearModel {
+        closure,
+        closure_geometric,
+        closure_offsets,
+        closure_points,
+        platform,
+        platform_geometric,
+        platform_point,
+    }
+}
+#[cfg(test)]
+mod tests;
