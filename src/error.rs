@@ -47,6 +47,13 @@ pub enum Error {
     /// The closure frames do not meet after the assembly solve.
     #[error("{}: {message}", path.display())]
     Assembly { path: PathBuf, message: String },
+    /// A conic problem (built, or re-read from exported JSON) that is malformed:
+    /// `field` names the part (`A.colptr`, `cones`, `scale[3]`, …).
+    #[error("conic problem: {field}: {message}")]
+    Problem { field: String, message: String },
+    /// A picture could not be drawn or written (bad panel data, backend failure).
+    #[error("{}: {message}", path.display())]
+    Plot { path: PathBuf, message: String },
 }
 
 pub type Result<T> = std::result::Result<T, Error>;

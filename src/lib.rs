@@ -1,11 +1,13 @@
 #![doc = include_str!("../README.md")]
 
 pub mod error;
+pub mod graph;
 pub mod kin;
 pub mod linear;
 pub mod model;
 pub mod problem;
 pub mod report;
 pub mod solve;
+pub mod sweep;
 
 pub use error::{Error, Result};

@@ -140,7 +140,7 @@ pub fn assemble(
     let mut cost = r.norm_squared();
     let mut mu = 1e-8;
     let mut iterations = 0;
-    while iterations < options.max_iterations && r.amax() > options.tolerance {
+    while q.len() > 0 && iterations < options.max_iterations && r.amax() > options.tolerance {
         iterations += 1;
         let svd = jac.clone().svd(true, true);
         let (u, vt) = (svd.u.as_ref().expect("u"), svd.v_t.as_ref().expect("v_t"));

@@ -3,12 +3,25 @@
 //! Built once by [`load`] and never changed; configuration-dependent
 //! quantities live in [`crate::kin::Data`].
 
+pub mod beam;
+pub mod load;
+mod load_closures;
+mod load_joints;
+mod load_links;
+mod load_match;
+mod load_workspace;
+pub mod rng;
+pub mod sidecar;
+mod sidecar_specs;
+pub mod sidecar_values;
 pub mod tree;
+pub mod units;
 
 use std::path::PathBuf;
 
 use nalgebra::{Isometry3, Matrix6, Rotation3, Vector6};
 
+pub use load::{load, load_from_str};
 pub use tree::{Joint, JointKind, Link, Tree};
 
 /// A frame rigidly attached to a link: `T_0_frame = T_0_link · offset`.

@@ -139,8 +139,35 @@ impl Tree {
 }
 
 /// First line holding xacro syntax, with the offending text.
+/// XML comments are skipped: generated files often quote the xacro source there.
 fn find_xacro(text: &str) -> Option<(usize, String)> {
-    text.lines().enumerate().find_map(|(i, line)| {
+    let mut in_comment = false;
+    text.lines().enumerate().find_map(|(i, raw)| {
+        let mut line = String::new();
+        let mut rest = raw;
+        loop {
+            if in_comment {
+                match rest.find("-->") {
+                    Some(k) => {
+                        rest = &rest[k + 3..];
+                        in_comment = false;
+                    }
+                    None => break,
+                }
+            } else {
+                match rest.find("<!--") {
+                    Some(k) => {
+                        line.push_str(&rest[..k]);
+                        rest = &rest[k + 4..];
+                        in_comment = true;
+                    }
+                    None => {
+                        line.push_str(rest);
+                        break;
+                    }
+                }
+            }
+        }
         let hit = ["${", "xacro:", "$(arg", "$(find"]
             .iter()
             .find(|pat| line.contains(*pat))?;
@@ -367,5 +394,8 @@ mod tests {
         assert!(e.contains("`l3`") && e.contains("did you mean"), "{e}");
         let e = load(&CHAIN.replace("1 0 0", "${len} 0 0")).unwrap_err();
         assert!(e.contains("xacro") && e.contains("line 4"), "{e}");
+        // Generated files quote their xacro source in comments: those are fine.
+        let commented = CHAIN.replace("<link name=\"b\"/>", "<!-- from ${file} \n xacro:macro --><link name=\"b\"/>");
+        assert!(load(&commented).is_ok());
     }
 }

@@ -1,6 +1,15 @@
 //! The analyses as plain conic-problem values (Clarabel's convention), built
 //! from the linear model and never solved here.
 
+pub mod assembly;
+mod build;
 pub mod conic;
+pub mod energy;
+pub mod max_error;
+pub mod select;
 
+pub use assembly::{assembly, AssemblyProblem};
 pub use conic::{Cone, ConicProblem, Csc, NormProblem};
+pub use energy::{energy, EnergyProblem};
+pub use max_error::{max_error, ErrorPart, Held, MaxErrorProblem};
+pub use select::SourceSet;

@@ -1,0 +1,159 @@
+//! `paratol analyze`: the sweep (or one pose with --at), results.csv,
+//! summary.json and the pictures.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+use anyhow::bail;
+
+use paratol::kin::Data;
+use paratol::model::Model;
+use paratol::problem::SourceSet;
+use paratol::report::{results, write_atomic};
+use paratol::sweep::{analyse_pose, assemble_at, sweep, PoseRecord, PoseSettings, SweepResult};
+
+use super::{coords::parse_at, Outcome, Sources};
+
+pub struct Args {
+    pub sidecar: PathBuf,
+    pub robot: Option<PathBuf>,
+    pub out: Option<PathBuf>,
+    pub sources: Sources,
+    pub at: Option<String>,
+    pub threads: Option<usize>,
+    pub plots: bool,
+    pub quiet: bool,
+}
+
+fn source_sets(s: Sources) -> Vec<SourceSet> {
+    match s {
+        Sources::All => vec![SourceSet::All],
+        Sources::Clearances => vec![SourceSet::Clearances],
+        Sources::Both => vec![SourceSet::All, SourceSet::Clearances],
+    }
+}
+
+/// Where one source set's files go: DIR, or DIR/clearances for the second study of `both`.
+fn folder(out: &Path, sources: Sources, set: SourceSet) -> PathBuf {
+    if sources == Sources::Both && set == SourceSet::Clearances {
+        out.join("clearances")
+    } else {
+        out.to_path_buf()
+    }
+}
+
+fn write_outputs(model: &Model, result: &SweepResult, set: SourceSet, dir: &Path) -> anyhow::Result<bool> {
+    write_atomic(&dir.join("results.csv"), results::results_csv(model, result)?.as_bytes())?;
+    let summary = results::summary(model, result, set.name());
+    let ok = summary.requirements.iter().all(|r| r.met);
+    write_atomic(&dir.join("summary.json"), (serde_json::to_string_pretty(&summary)? + "\n").as_bytes())?;
+    Ok(ok)
+}
+
+pub fn run(args: Args) -> Outcome {
+    let model = super::load(&args.sidecar, args.robot.as_deref())?;
+    if model.platform.is_none() {
+        bail!("{}: no `platform:` in the tolerance file; add the frame whose pose error is reported", args.sidecar.display());
+    }
+    let stem = args.sidecar.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "robot".into());
+    let out = args.out.clone().unwrap_or_else(|| Path::new("out").join(&stem));
+    if let Some(at) = &args.at {
+        return run_at(&model, &args, at, &out);
+    }
+    let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let mut ok = true;
+    let mut studies = Vec::new();
+    for set in source_sets(args.sources) {
+        let settings = PoseSettings { sources: set, solve: Default::default() };
+        let total = paratol::sweep::Grid::new(&model).poses.len() as u64;
+        let bar = progress_bar(total, args.quiet, set);
+        let tick = || bar.as_ref().map_or((), |b| b.inc(1));
+        let result = sweep(&model, &settings, threads, &tick)?;
+        if let Some(b) = bar {
+            b.finish_and_clear();
+        }
+        let dir = folder(&out, args.sources, set);
+        ok &= write_outputs(&model, &result, set, &dir)?;
+        let s = results::summary(&model, &result, set.name());
+        if !args.quiet {
+            print_summary(&s, &dir);
+        }
+        studies.push((set, result));
+    }
+    if args.plots {
+        let written = super::plots::write_study(&model, &studies, &out, &stem)?;
+        if !args.quiet {
+            for p in written {
+                println!("wrote {}", p.display());
+            }
+        }
+    }
+    Ok(ok)
+}
+
+fn progress_bar(total: u64, quiet: bool, set: SourceSet) -> Option<indicatif::ProgressBar> {
+    if quiet || !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let bar = indicatif::ProgressBar::new(total);
+    let style = indicatif::ProgressStyle::with_template(
+        "{msg} [{bar:30}] {pos}/{len} poses, {per_sec}, {eta} left",
+    )
+    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+    bar.set_style(style.progress_chars("=> "));
+    bar.set_message(format!("sources: {}", set.name()));
+    Some(bar)
+}
+
+fn print_summary(s: &results::Summary, dir: &Path) {
+    println!(
+        "sources {}: {} poses, {} reachable, {:.1}% assemble; max energy {:.4e} J; max orientation error ≤ {:.4e} rad; \
+         max position error ≤ {:.4e} m; {} SOCPs in {:.2} s → {}",
+        s.sources,
+        s.poses,
+        s.reachable,
+        100.0 * s.assemble_fraction,
+        s.max_energy_j,
+        s.max_orientation_error_ub_rad,
+        s.max_position_error_ub_m,
+        s.socp_solves,
+        s.elapsed_s,
+        dir.display()
+    );
+    for r in &s.requirements {
+        println!("  requirement {}: {} (limit {:.4e}, value {:.4e})", r.name, if r.met { "met" } else { "NOT met" }, r.limit, r.value);
+    }
+}
+
+/// One pose: a readable report of every figure; the one-row files with --out.
+fn run_at(model: &Model, args: &Args, at: &str, out: &Path) -> Outcome {
+    let (coords, prescribed) = parse_at(model, at)?;
+    let graph = paratol::graph::build(model);
+    let layout = paratol::linear::Layout::new(model);
+    let mut data = Data::new(model);
+    let assembly = assemble_at(model, &mut data, &prescribed);
+    let grid = paratol::sweep::Grid::new(model);
+    let columns = grid.column_names(model);
+    let mut ok = true;
+    for set in source_sets(args.sources) {
+        let settings = PoseSettings { sources: set, solve: Default::default() };
+        let clock = std::time::Instant::now();
+        let analysis = if assembly.converged {
+            Some(analyse_pose(model, &graph, &layout, &data, &settings)?)
+        } else {
+            None
+        };
+        let record = PoseRecord { coords: coords.clone(), reachable: assembly.converged, assembly: Some(assembly.clone()), analysis };
+        let result = SweepResult {
+            columns: columns.clone(),
+            socps: record.analysis.as_ref().map_or(0, |a| a.socps),
+            records: vec![record],
+            elapsed_s: clock.elapsed().as_secs_f64(),
+        };
+        super::report::print_pose(model, &result.records[0], set, at);
+        if args.out.is_some() {
+            ok &= write_outputs(model, &result, set, &folder(out, args.sources, set))?;
+        }
+    }
+    Ok(ok)
+}

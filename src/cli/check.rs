@@ -1,0 +1,154 @@
+//! `paratol check`: structure, assembled initial pose, mobility (DESIGN §7).
+
+use std::path::Path;
+
+use anyhow::bail;
+use serde_json::json;
+
+use paratol::graph;
+use paratol::kin::{mobility, Data};
+use paratol::linear::{Layout, SourceKind};
+use paratol::model::{JointRole, Model};
+use paratol::sweep::assemble_initial;
+
+use super::graph::{describe, path_text};
+use super::Outcome;
+
+fn names(model: &Model, joints: &[usize]) -> Vec<String> {
+    joints.iter().map(|&j| model.tree.joints[j].name.clone()).collect()
+}
+
+pub fn run(sidecar: &Path, robot: Option<&Path>, as_json: bool) -> Outcome {
+    let started = std::time::Instant::now();
+    let model = super::load(sidecar, robot)?;
+    let g = graph::build(&model);
+    let mut data = Data::new(&model);
+    let init = assemble_initial(&model, &mut data);
+    if !init.converged {
+        bail!(
+            "{}: the closures do not meet at the initial configuration: residual {:.3e} m, {:.3e} rad \
+             after {} iterations; check the closure frames and offsets, or give `workspace: initial:` \
+             joint values near an assembled pose",
+            sidecar.display(),
+            init.residual_m,
+            init.residual_rad,
+            init.iterations
+        );
+    }
+    let mob = mobility(&model, &data);
+    let layout = Layout::new(&model);
+    let count = |k: SourceKind| layout.vars.iter().chain(&layout.geometric).filter(|s| s.kind == k).count();
+    let mut warnings = model.warnings.clone();
+    if mob.locked_mobility.is_some_and(|m| m > 0) {
+        warnings.push(format!(
+            "with the actuators locked the platform can still move ({} directions): the robot is not controllable here",
+            mob.locked_mobility.unwrap_or(0)
+        ));
+    }
+    if model.platform.is_none() {
+        warnings.push("no `platform:` in the tolerance file: `analyze` and `export` need one".into());
+    }
+    let ok = mob.locked_mobility.is_none_or(|m| m == 0);
+    if as_json {
+        let closures: Vec<_> = model
+            .closures
+            .iter()
+            .zip(&g.closures)
+            .map(|(c, p)| {
+                json!({
+                    "name": c.name, "a": c.a.name, "b": c.b.name,
+                    "type": format!("{:?}", c.kind).to_lowercase(),
+                    "role": p.role.describe(&g),
+                    "path_a": names(&model, &p.path_a), "path_b": names(&model, &p.path_b),
+                })
+            })
+            .collect();
+        let q: serde_json::Map<String, serde_json::Value> = model
+            .tree
+            .q_joint
+            .iter()
+            .enumerate()
+            .map(|(i, &j)| (model.tree.joints[j].name.clone(), json!(init.q[i])))
+            .collect();
+        let out = json!({
+            "robot": model.tree.name,
+            "urdf": model.sources.urdf.display().to_string(),
+            "sidecar": model.sources.sidecar.display().to_string(),
+            "links": model.tree.links.iter().map(|l| l.name.clone()).collect::<Vec<_>>(),
+            "joints": model.tree.joints.iter().map(|j| j.name.clone()).collect::<Vec<_>>(),
+            "actuated": names(&model, &model.joints_with(JointRole::Actuated)),
+            "passive": names(&model, &model.joints_with(JointRole::Passive)),
+            "compliant": names(&model, &model.joints_with(JointRole::Compliant)),
+            "fixed": names(&model, &model.joints_with(JointRole::Fixed)),
+            "legs": g.legs.iter().map(|l| json!({"name": l.name, "roots": names(&model, &l.roots)})).collect::<Vec<_>>(),
+            "closures": closures,
+            "platform": model.platform.as_ref().map(|p| p.name.clone()),
+            "platform_path": names(&model, &g.platform_path),
+            "error_sources": {
+                "geometric": count(SourceKind::Geometric),
+                "clearance": count(SourceKind::Clearance),
+                "flexibility": count(SourceKind::Flexibility),
+                "elasticity": count(SourceKind::Elasticity),
+                "passive": count(SourceKind::Passive),
+            },
+            "initial_pose": {
+                "closure_residual_m": init.residual_m,
+                "closure_residual_rad": init.residual_rad,
+                "iterations": init.iterations,
+                "dof": mob.dof,
+                "mobility": mob.mobility,
+                "locked_mobility": mob.locked_mobility,
+                "redundant_rows": mob.redundant_rows,
+                "idle_dof": mob.idle_dof,
+                "idle_joints": names(&model, &mob.idle_joints),
+                "q": q,
+            },
+            "warnings": warnings,
+            "elapsed_s": started.elapsed().as_secs_f64(),
+        });
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        return Ok(ok);
+    }
+    let t = &model.tree;
+    println!("robot `{}` from {}", t.name, model.sources.urdf.display());
+    println!("  {} links, {} joints ({} moving), base `{}`", t.links.len(), t.joints.len(), t.n_q, t.links[model.base].name);
+    println!("{}", describe(&model, &g).trim_end().lines().map(|l| format!("  {l}")).collect::<Vec<_>>().join("\n"));
+    for (label, role) in [
+        ("actuated", JointRole::Actuated),
+        ("passive", JointRole::Passive),
+        ("compliant", JointRole::Compliant),
+        ("fixed", JointRole::Fixed),
+    ] {
+        let js = model.joints_with(role);
+        println!("  {label:<9} ({:>2}): {}", js.len(), path_text(&model, &js).replace(" → ", ", "));
+    }
+    println!(
+        "  error sources: {} geometric, {} clearance, {} flexibility (beams), {} elasticity, {} passive motions",
+        count(SourceKind::Geometric),
+        count(SourceKind::Clearance),
+        count(SourceKind::Flexibility),
+        count(SourceKind::Elasticity),
+        count(SourceKind::Passive)
+    );
+    println!(
+        "initial pose: assembled in {} iterations, closure residual {:.2e} m, {:.2e} rad",
+        init.iterations, init.residual_m, init.residual_rad
+    );
+    let opt = |v: Option<usize>| v.map_or("n/a".to_string(), |v| v.to_string());
+    println!(
+        "  dof {}, mobility {} (actuators free), {} (locked), redundant closure rows {}, idle motions {}",
+        mob.dof,
+        opt(mob.mobility),
+        opt(mob.locked_mobility),
+        mob.redundant_rows,
+        opt(mob.idle_dof)
+    );
+    if !mob.idle_joints.is_empty() {
+        println!("  idle joints (move without moving the platform): {}", names(&model, &mob.idle_joints).join(", "));
+    }
+    for w in &warnings {
+        println!("warning: {w}");
+    }
+    println!("checked in {:.3} s", started.elapsed().as_secs_f64());
+    Ok(ok)
+}

@@ -1,0 +1,129 @@
+//! Command-line definitions (clap) and the commands. Raw arguments are turned
+//! into validated values before any work starts; the library does the work.
+
+pub mod analyze;
+pub mod check;
+pub mod coords;
+pub mod export;
+pub mod graph;
+pub mod plots;
+pub mod report;
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+/// Tolerance analysis of parallel robots: will it assemble, how hard must it be
+/// forced together, and how far can the platform end up from where it should be.
+#[derive(Debug, Parser)]
+#[command(name = "paratol", version, about)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Sources of error an analysis takes into account.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Sources {
+    /// Geometric errors, clearances, link flexibility and joint elasticity.
+    All,
+    /// Clearances only (geometric errors and elastic deformations zero).
+    Clearances,
+    /// Both studies, the clearance-only one in the `clearances/` subfolder.
+    Both,
+}
+
+/// The problem `export` prints.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ProblemKind {
+    Assembly,
+    Energy,
+    Orientation,
+    Position,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Structure, assembled initial pose and mobility of a robot.
+    Check {
+        sidecar: PathBuf,
+        /// URDF to use instead of the tolerance file's `robot:`.
+        #[arg(long)]
+        robot: Option<PathBuf>,
+        /// Print the JSON object of DESIGN §7 instead of the summary.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The kinematic tree, its legs and closures.
+    Graph {
+        sidecar: PathBuf,
+        #[arg(long)]
+        robot: Option<PathBuf>,
+        /// Graphviz text, closures as dashed edges.
+        #[arg(long)]
+        dot: bool,
+    },
+    /// The three analyses over the workspace grid (or at one pose with --at).
+    Analyze {
+        sidecar: PathBuf,
+        #[arg(long)]
+        robot: Option<PathBuf>,
+        /// Output folder (default out/<sidecar stem>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[arg(long, value_enum, default_value = "all")]
+        sources: Sources,
+        /// One pose, e.g. `x=-100mm,z=-500mm`: print a full report.
+        #[arg(long)]
+        at: Option<String>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Do not draw the pictures.
+        #[arg(long)]
+        no_plots: bool,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// One pose's conic problem as JSON (Clarabel's convention) on stdout.
+    Export {
+        sidecar: PathBuf,
+        #[arg(long)]
+        robot: Option<PathBuf>,
+        #[arg(long)]
+        at: String,
+        #[arg(long, value_enum)]
+        problem: ProblemKind,
+        #[arg(long, value_enum, default_value = "all")]
+        sources: Sources,
+    },
+}
+
+/// Exit status of a command that ran: 0 success, 1 a check or requirement failed.
+pub type Outcome = anyhow::Result<bool>;
+
+pub fn run(cli: Cli) -> Outcome {
+    match cli.command {
+        Command::Check { sidecar, robot, json } => check::run(&sidecar, robot.as_deref(), json),
+        Command::Graph { sidecar, robot, dot } => graph::run(&sidecar, robot.as_deref(), dot),
+        Command::Analyze { sidecar, robot, out, sources, at, threads, no_plots, quiet } => analyze::run(analyze::Args {
+            sidecar,
+            robot,
+            out,
+            sources,
+            at,
+            threads,
+            plots: !no_plots,
+            quiet,
+        }),
+        Command::Export { sidecar, robot, at, problem, sources } => {
+            export::run(&sidecar, robot.as_deref(), &at, problem, sources)
+        }
+    }
+}
+
+/// Load the model, with the path in the error chain.
+pub fn load(sidecar: &std::path::Path, robot: Option<&std::path::Path>) -> anyhow::Result<paratol::model::Model> {
+    Ok(paratol::model::load(sidecar, robot)?)
+}

@@ -1,0 +1,266 @@
+//! Load a tolerance file and its robot into a [`Model`]: find the URDF, parse
+//! the YAML (the parser gives line and column of a malformed or mistyped
+//! value), then resolve every name against the tree (the line of a wrong name
+//! is found by searching the text).
+
+use std::path::{Path, PathBuf};
+
+use super::load_joints::JointData;
+use super::sidecar::SidecarFile;
+use super::{load_closures, load_joints, load_links, load_workspace};
+use super::{Model, Sources, Tree};
+use crate::error::{suggestion, Error, Location, Result};
+
+/// Load a tolerance file and its robot. `robot` overrides the file's `robot:` key.
+///
+/// Robot lookup: `robot`, else the file's `robot:` (relative to the file's
+/// folder), else `<stem>.urdf` beside the file, else `robot.urdf` beside it.
+pub fn load(sidecar: &Path, robot: Option<&Path>) -> Result<Model> {
+    let text = std::fs::read_to_string(sidecar).map_err(|source| Error::Io {
+        path: sidecar.to_path_buf(),
+        source,
+    })?;
+    let file = parse(&text, sidecar)?;
+    let urdf = find_robot(&text, sidecar, robot, file.robot.as_deref())?;
+    let tree = Tree::from_file(&urdf)?;
+    resolve(file, &text, sidecar, tree, urdf)
+}
+
+/// Same as [`load`], from texts (for tests). `sidecar_path` is used in
+/// messages and for the robot lookup when `urdf` (text, path) is `None`.
+pub fn load_from_str(
+    sidecar_text: &str,
+    sidecar_path: &Path,
+    urdf: Option<(&str, &Path)>,
+) -> Result<Model> {
+    let file = parse(sidecar_text, sidecar_path)?;
+    let (tree, urdf_path) = match urdf {
+        Some((text, path)) => (Tree::from_urdf_str(text, path)?, path.to_path_buf()),
+        None => {
+            let path = find_robot(sidecar_text, sidecar_path, None, file.robot.as_deref())?;
+            (Tree::from_file(&path)?, path)
+        }
+    };
+    resolve(file, sidecar_text, sidecar_path, tree, urdf_path)
+}
+
+/// Parse the YAML; an empty file (or only comments) is an empty tolerance file.
+fn parse(text: &str, path: &Path) -> Result<SidecarFile> {
+    let blank = text
+        .lines()
+        .all(|l| l.trim().is_empty() || l.trim_start().starts_with('#') || l.trim() == "---");
+    if blank {
+        return Ok(SidecarFile::default());
+    }
+    serde_yaml::from_str(text).map_err(|e| {
+        let at = e.location().map(|l| Location {
+            line: l.line(),
+            column: l.column(),
+        });
+        let mut message = e.to_string();
+        if let Some(cut) = message.rfind(" at line ").filter(|_| at.is_some()) {
+            if message[cut..].split_whitespace().count() == 5 {
+                message.truncate(cut);
+            }
+        }
+        message.push_str(&unknown_name_hint(&message));
+        Error::Sidecar {
+            path: path.to_path_buf(),
+            at,
+            message,
+        }
+    })
+}
+
+/// "; did you mean `x`?" for serde's "unknown field/variant `y`, expected one of `x`, …".
+fn unknown_name_hint(message: &str) -> String {
+    let Some(start) = ["unknown field `", "unknown variant `"]
+        .iter()
+        .find_map(|p| message.find(p).map(|i| i + p.len()))
+    else {
+        return String::new();
+    };
+    let rest = &message[start..];
+    let Some(end) = rest.find('`') else {
+        return String::new();
+    };
+    let name = &rest[..end];
+    let expected: Vec<&str> = rest[end + 1..].split('`').skip(1).step_by(2).collect();
+    suggestion(name, expected)
+}
+
+/// The URDF path, or an error naming every path tried.
+fn find_robot(
+    text: &str,
+    sidecar: &Path,
+    robot: Option<&Path>,
+    key: Option<&str>,
+) -> Result<PathBuf> {
+    let dir = sidecar.parent().unwrap_or(Path::new(""));
+    let tried: Vec<PathBuf> = match (robot, key) {
+        (Some(r), _) => vec![r.to_path_buf()],
+        (None, Some(k)) => vec![dir.join(k)],
+        (None, None) => {
+            let stem = sidecar
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned());
+            let mut v: Vec<PathBuf> = stem
+                .map(|s| dir.join(format!("{s}.urdf")))
+                .into_iter()
+                .collect();
+            v.push(dir.join("robot.urdf"));
+            v.dedup();
+            v
+        }
+    };
+    if let Some(found) = tried.iter().find(|p| p.is_file()) {
+        return Ok(found.clone());
+    }
+    let list: Vec<String> = tried.iter().map(|p| format!("`{}`", p.display())).collect();
+    let how = if robot.is_some() {
+        "the path given with --robot"
+    } else if key.is_some() {
+        "the `robot:` key, relative to the tolerance file's folder"
+    } else {
+        "beside the tolerance file; add `robot: PATH` or pass --robot"
+    };
+    Err(Error::Sidecar {
+        path: sidecar.to_path_buf(),
+        at: key.and_then(|_| locate(text, &["robot"])),
+        message: format!("robot file not found; tried {} ({how})", list.join(", ")),
+    })
+}
+
+/// Resolution context: the file's text and path (for messages) and the tree.
+pub(super) struct Ctx<'a> {
+    pub text: &'a str,
+    pub path: &'a Path,
+    pub tree: &'a Tree,
+}
+
+impl Ctx<'_> {
+    /// An error located at the last of `keys` found in order in the text.
+    pub fn err(&self, keys: &[&str], message: impl Into<String>) -> Error {
+        Error::Sidecar {
+            path: self.path.to_path_buf(),
+            at: locate(self.text, keys),
+            message: message.into(),
+        }
+    }
+
+    /// The first of `names` used as a key in the file (for aliases such as `name_mot`).
+    pub fn key_used<'k>(&self, names: &[&'k str]) -> &'k str {
+        names
+            .iter()
+            .find(|n| find_token(self.text, 0, n).is_some())
+            .copied()
+            .unwrap_or(names[0])
+    }
+}
+
+fn resolve(file: SidecarFile, text: &str, path: &Path, tree: Tree, urdf: PathBuf) -> Result<Model> {
+    let cx = Ctx {
+        text,
+        path,
+        tree: &tree,
+    };
+    let base = load_closures::base(&cx, file.base.as_deref())?;
+    let platform = match file.platform.as_deref() {
+        Some(name) => Some(load_closures::frame(&cx, name, &["platform", name], None)?),
+        None => None,
+    };
+    let closures = load_closures::closures(&cx, &file)?;
+    let mut warnings = Vec::new();
+    let JointData {
+        roles,
+        clearance,
+        stiffness,
+        geometric_error,
+        seed,
+    } = load_joints::joints(&cx, &file, &mut warnings)?;
+    let beams = load_links::beams(&cx, &file.links)?;
+    let workspace = load_workspace::workspace(&cx, file.workspace.as_ref(), &roles, &mut warnings)?;
+    let gaps = load_workspace::gaps(file.branch_and_bound.as_ref());
+    let requirements = load_workspace::requirements(file.requirements.as_ref());
+    Ok(Model {
+        base,
+        platform,
+        closures,
+        roles,
+        clearance,
+        joint_stiffness: stiffness,
+        geometric_error,
+        beams,
+        workspace,
+        gaps,
+        requirements,
+        seed,
+        sources: Sources {
+            sidecar: path.to_path_buf(),
+            urdf,
+        },
+        warnings,
+        tree,
+    })
+}
+
+/// Where `keys` occur one after the other in `text` (each as a whole name,
+/// outside comments): the position of the last one found, 1-based.
+pub fn locate(text: &str, keys: &[&str]) -> Option<Location> {
+    let mut from = 0;
+    let mut found = None;
+    for key in keys.iter().filter(|k| !k.is_empty()) {
+        match find_token(text, from, key) {
+            Some(pos) => {
+                from = pos + key.len();
+                found = Some(pos);
+            }
+            None => break,
+        }
+    }
+    let pos = found?;
+    let line_start = text[..pos].rfind('\n').map_or(0, |i| i + 1);
+    Some(Location {
+        line: text[..pos].matches('\n').count() + 1,
+        column: text[line_start..pos].chars().count() + 1,
+    })
+}
+
+/// Byte offset of the first whole-name occurrence of `key` at or after `from`.
+fn find_token(text: &str, from: usize, key: &str) -> Option<usize> {
+    let is_name = |c: char| c.is_alphanumeric() || matches!(c, '_' | '-' | '.');
+    let mut start = from;
+    while let Some(rel) = text.get(start..)?.find(key) {
+        let pos = start + rel;
+        let end = pos + key.len();
+        let before = text[..pos].chars().next_back();
+        let after = text[end..].chars().next();
+        let line = &text[text[..pos].rfind('\n').map_or(0, |i| i + 1)..pos];
+        let in_comment = line.trim_start().starts_with('#') || line.contains(" #");
+        if !before.is_some_and(is_name) && !after.is_some_and(is_name) && !in_comment {
+            return Some(pos);
+        }
+        start = end;
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn locate_follows_keys_in_order_and_skips_comments() {
+        let text = "# joints: j1\njoints:\n  j10: {}\n  \"j1\": {clearance: [1, 2]}\n";
+        let at = locate(text, &["joints", "j1"]).unwrap();
+        assert_eq!((at.line, at.column), (4, 4));
+        assert_eq!(locate(text, &["nope"]), None);
+    }
+
+    #[test]
+    fn unknown_field_gets_a_suggestion() {
+        let m =
+            "unknown field `radial_rotaton`, expected one of `radial_rotation`, `axial_rotation`";
+        assert!(unknown_name_hint(m).contains("`radial_rotation`"));
+    }
+}

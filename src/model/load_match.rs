@@ -1,0 +1,130 @@
+//! Keys of the `joints:` and `links:` maps: exact names or glob patterns
+//! (`*` any run of characters, `?` one character). Per property, an exact
+//! name beats a pattern; two patterns giving the same property to one item
+//! are an error naming both; a pattern that matches nothing is an error.
+
+use super::load::Ctx;
+use crate::error::{suggestion, Result};
+
+/// Does `name` match the glob `pattern` (`*`, `?`)?
+pub fn glob_match(pattern: &str, name: &str) -> bool {
+    let p: Vec<char> = pattern.chars().collect();
+    let n: Vec<char> = name.chars().collect();
+    // reach[j]: the pattern prefix read so far matches name[..j].
+    let mut reach = vec![false; n.len() + 1];
+    reach[0] = true;
+    for &pc in &p {
+        let mut next = vec![false; n.len() + 1];
+        for j in 0..=n.len() {
+            match pc {
+                '*' => next[j] = reach[j] || (j > 0 && next[j - 1]),
+                '?' => next[j] = j > 0 && reach[j - 1],
+                c => next[j] = j > 0 && reach[j - 1] && n[j - 1] == c,
+            }
+        }
+        reach = next;
+    }
+    reach[n.len()]
+}
+
+pub fn is_pattern(key: &str) -> bool {
+    key.contains(['*', '?'])
+}
+
+/// The items each key selects: itself for an exact name, every match for a pattern.
+pub(super) struct Keys<'k> {
+    pub section: &'static str,
+    pub what: &'static str,
+    pub keys: Vec<&'k str>,
+    pub items: Vec<Vec<usize>>,
+}
+
+impl<'k> Keys<'k> {
+    /// Match `keys` against `names` (the tree's joints or links, by index).
+    /// `other` names the other section's items, to say "this is a link".
+    pub fn new(
+        cx: &Ctx,
+        (section, what): (&'static str, &'static str),
+        keys: Vec<&'k str>,
+        names: &[&str],
+        other: (&str, &[&str]),
+    ) -> Result<Keys<'k>> {
+        let mut items = Vec::with_capacity(keys.len());
+        for key in &keys {
+            let hits: Vec<usize> = if is_pattern(key) {
+                (0..names.len())
+                    .filter(|&i| glob_match(key, names[i]))
+                    .collect()
+            } else {
+                names.iter().position(|n| n == key).into_iter().collect()
+            };
+            if hits.is_empty() {
+                let message = if is_pattern(key) {
+                    format!("{section}: pattern `{key}` matches no {what}")
+                } else if other.1.contains(key) {
+                    format!(
+                        "{section}: `{key}` is a {}, not a {what}; put it under `{}s:`",
+                        other.0, other.0
+                    )
+                } else {
+                    let hint = suggestion(key, names.iter().copied());
+                    format!("{section}: no {what} named `{key}`{hint}")
+                };
+                return Err(cx.err(&[section, key], message));
+            }
+            items.push(hits);
+        }
+        Ok(Keys {
+            section,
+            what,
+            keys,
+            items,
+        })
+    }
+
+    /// The entry (index into the keys) that gives `property` to `item`, if any:
+    /// the exact key if it has the property, else the only pattern that has it.
+    pub fn pick(
+        &self,
+        cx: &Ctx,
+        item: usize,
+        item_name: &str,
+        property: &str,
+        has: impl Fn(usize) -> bool,
+    ) -> Result<Option<usize>> {
+        let givers: Vec<usize> = (0..self.keys.len())
+            .filter(|&e| self.items[e].contains(&item) && has(e))
+            .collect();
+        if let Some(&exact) = givers.iter().find(|&&e| !is_pattern(self.keys[e])) {
+            return Ok(Some(exact));
+        }
+        match givers.as_slice() {
+            [] => Ok(None),
+            [one] => Ok(Some(*one)),
+            [first, second, ..] => Err(cx.err(
+                &[self.section, self.keys[*second]],
+                format!(
+                    "{}: {} `{item_name}` gets `{property}` from both `{}` and `{}`; give it once \
+                     (an exact name beats a pattern)",
+                    self.section, self.what, self.keys[*first], self.keys[*second]
+                ),
+            )),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::glob_match;
+
+    #[test]
+    fn globs_match_like_a_shell() {
+        assert!(glob_match("leg?_inner_*", "leg1_inner_a"));
+        assert!(glob_match("leg?_inner_*", "leg2_inner_"));
+        assert!(!glob_match("leg?_inner_*", "leg10_inner_a"));
+        assert!(glob_match("*", ""));
+        assert!(glob_match("a*b*c", "axxbyyc"));
+        assert!(!glob_match("a*b*c", "axxbyy"));
+        assert!(!glob_match("j?", "j"));
+    }
+}

@@ -1,0 +1,193 @@
+//! `workspace:`, `branch_and_bound:` and `requirements:`. Grid axes keep the
+//! file order: the first key is the outermost axis.
+
+use super::load::Ctx;
+use super::sidecar::{CoordKey, GapsSpec, GridSpec, RequirementsSpec, WorkspaceSpec};
+use super::units::{Kind, Quantity};
+use super::{Gaps, GridAxis, JointRole, PlatformCoord, Requirements, Workspace};
+use crate::error::Result;
+
+/// More grid values than this on one axis is a mistake (a step in the wrong unit).
+const MAX_AXIS_VALUES: f64 = 1e6;
+
+pub(super) fn workspace(
+    cx: &Ctx,
+    spec: Option<&WorkspaceSpec>,
+    roles: &[JointRole],
+    warnings: &mut Vec<String>,
+) -> Result<Workspace> {
+    let Some(spec) = spec else {
+        return Ok(Workspace::default());
+    };
+    let tree = cx.tree;
+    let mut axes = Vec::new();
+    match (&spec.prescribe, &spec.actuators) {
+        (Some(_), Some(_)) => {
+            return Err(cx.err(
+                &["workspace", "actuators"],
+                "workspace: give either `prescribe` (platform coordinates) or `actuators` \
+                 (a joint-space grid), not both",
+            ))
+        }
+        (Some(p), None) => {
+            for (key, g) in &p.0 {
+                let coord = coord(*key);
+                let kind = if coord.is_angle() {
+                    Kind::Angle
+                } else {
+                    Kind::Length
+                };
+                let keys = ["workspace", "prescribe", coord.name()];
+                axes.push(GridAxis::Platform(coord, grid(cx, &keys, g, kind)?));
+            }
+        }
+        (None, Some(a)) => {
+            for (name, g) in &a.0 {
+                let keys = ["workspace", "actuators", name.as_str()];
+                let j = joint(cx, &keys, name)?;
+                if roles[j] != JointRole::Actuated {
+                    return Err(cx.err(
+                        &keys,
+                        format!("workspace.actuators: joint `{name}` is not actuated; list it in `actuated`"),
+                    ));
+                }
+                axes.push(GridAxis::Actuator(
+                    j,
+                    grid(cx, &keys, g, joint_kind(cx, j))?,
+                ));
+            }
+            for j in (0..roles.len()).filter(|&j| roles[j] == JointRole::Actuated) {
+                let name = &tree.joints[j].name;
+                if !a.0.iter().any(|(n, _)| n == name)
+                    && !spec.initial.0.iter().any(|(n, _)| n == name)
+                {
+                    warnings.push(format!(
+                        "actuated joint `{name}` is neither in workspace.actuators nor in \
+                         workspace.initial: it stays at 0"
+                    ));
+                }
+            }
+        }
+        (None, None) => {}
+    }
+    let mut initial = Vec::new();
+    for (name, q) in &spec.initial.0 {
+        let keys = ["workspace", "initial", name.as_str()];
+        let j = joint(cx, &keys, name)?;
+        let v = value(cx, &keys, q, joint_kind(cx, j))?;
+        if let Some((lo, hi)) = tree.joints[j].limits {
+            if !(lo..=hi).contains(&v) {
+                warnings.push(format!(
+                    "workspace.initial: `{name}` = {v} is outside its URDF limits [{lo}, {hi}]"
+                ));
+            }
+        }
+        initial.push((j, v));
+    }
+    Ok(Workspace { axes, initial })
+}
+
+fn coord(k: CoordKey) -> PlatformCoord {
+    match k {
+        CoordKey::X => PlatformCoord::X,
+        CoordKey::Y => PlatformCoord::Y,
+        CoordKey::Z => PlatformCoord::Z,
+        CoordKey::Roll => PlatformCoord::Roll,
+        CoordKey::Pitch => PlatformCoord::Pitch,
+        CoordKey::Yaw => PlatformCoord::Yaw,
+    }
+}
+
+/// A moving joint by name.
+fn joint(cx: &Ctx, keys: &[&str], name: &str) -> Result<usize> {
+    let tree = cx.tree;
+    match tree.joint_index(name) {
+        Some(j) if tree.joints[j].kind.is_moving() => Ok(j),
+        Some(_) => Err(cx.err(
+            keys,
+            format!("workspace: joint `{name}` is fixed; it has no value"),
+        )),
+        None => Err(cx.err(
+            keys,
+            format!(
+                "workspace: no joint named `{name}`{}",
+                tree.suggest_joint(name)
+            ),
+        )),
+    }
+}
+
+/// Angle for revolute and continuous joints, length for prismatic ones.
+fn joint_kind(cx: &Ctx, j: usize) -> Kind {
+    if cx.tree.joints[j].kind.is_rotational() {
+        Kind::Angle
+    } else {
+        Kind::Length
+    }
+}
+
+fn value(cx: &Ctx, keys: &[&str], q: &Quantity, kind: Kind) -> Result<f64> {
+    q.si(kind).map_err(|m| {
+        let mut at: Vec<&str> = keys.to_vec();
+        at.push(&q.text);
+        cx.err(&at, format!("{}: {m}", keys.join(".")))
+    })
+}
+
+/// The values of one axis: a single value, or from, from + step, … up to `to`
+/// (included when within 1e-9 step).
+fn grid(cx: &Ctx, keys: &[&str], g: &GridSpec, kind: Kind) -> Result<Vec<f64>> {
+    let (from, to, step) = match g {
+        GridSpec::Value(q) => return Ok(vec![value(cx, keys, q, kind)?]),
+        GridSpec::Range { from, to, step } => (
+            value(cx, keys, from, kind)?,
+            value(cx, keys, to, kind)?,
+            value(cx, keys, step, kind)?,
+        ),
+    };
+    let what = keys.join(".");
+    if step <= 0.0 {
+        return Err(cx.err(keys, format!("{what}: step must be > 0, found {step}")));
+    }
+    if from > to {
+        return Err(cx.err(
+            keys,
+            format!("{what}: `from` ({from}) is above `to` ({to})"),
+        ));
+    }
+    let count = ((to - from) / step + 1e-9).floor() + 1.0;
+    if count > MAX_AXIS_VALUES {
+        return Err(cx.err(
+            keys,
+            format!("{what}: {count} grid values on one axis; is the step in the right unit?"),
+        ));
+    }
+    let mut values: Vec<f64> = (0..count as usize)
+        .map(|k| from + k as f64 * step)
+        .collect();
+    if let Some(last) = values.last_mut() {
+        if (*last - to).abs() <= 1e-9 * step {
+            *last = to;
+        }
+    }
+    Ok(values)
+}
+
+pub(super) fn gaps(spec: Option<&GapsSpec>) -> Gaps {
+    let d = Gaps::default();
+    let s = spec.copied().unwrap_or_default();
+    Gaps {
+        orientation: s.orientation_gap.unwrap_or(d.orientation),
+        position: s.position_gap.unwrap_or(d.position),
+    }
+}
+
+pub(super) fn requirements(spec: Option<&RequirementsSpec>) -> Requirements {
+    let s = spec.cloned().unwrap_or_default();
+    Requirements {
+        assemble_fraction: s.assemble,
+        max_position_error: s.max_position_error,
+        max_orientation_error: s.max_orientation_error,
+        max_energy: s.max_energy,
+    }
+}

@@ -1,0 +1,169 @@
+//! The tolerance file ("sidecar") as written: serde types for DESIGN.md §1.1,
+//! values already in SI (units are checked while parsing), names not yet
+//! resolved against the robot. [`super::load`] turns it into a [`super::Model`].
+//!
+//! Keys of the Extended-URDF sidecars are aliases: `closed_loop` + `type`
+//! (`3d` = point, `6d` = weld) for `closures`, `name_mot` for `actuated`.
+
+use serde::Deserialize;
+
+use super::sidecar_values::{self as v, Ordered};
+use super::units::Quantity;
+
+pub use super::sidecar_specs::{
+    check_spd, AxiClearance, AxiStiffness, ClearanceSpec, GeomErrorSpec, GridSpec, StiffnessSpec,
+};
+
+/// The whole file. Every key is optional.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SidecarFile {
+    /// URDF path, relative to the sidecar's folder.
+    pub robot: Option<String>,
+    pub base: Option<String>,
+    pub platform: Option<String>,
+    #[serde(default)]
+    pub closures: Vec<ClosureSpec>,
+    /// Extended-URDF form: pairs of frame names.
+    #[serde(default)]
+    pub closed_loop: Vec<(String, String)>,
+    /// Extended-URDF form: one type per `closed_loop` pair.
+    #[serde(default, rename = "type")]
+    pub closed_loop_type: Vec<ClosureType>,
+    #[serde(default, alias = "name_mot")]
+    pub actuated: Vec<String>,
+    #[serde(default)]
+    pub joints: Ordered<String, JointSpec>,
+    #[serde(default)]
+    pub links: Ordered<String, LinkSpec>,
+    pub geometric_errors: Option<GeomSettings>,
+    pub workspace: Option<WorkspaceSpec>,
+    pub branch_and_bound: Option<GapsSpec>,
+    pub requirements: Option<RequirementsSpec>,
+}
+
+/// `weld` (alias `6d`) or `point` (alias `3d`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ClosureType {
+    #[default]
+    #[serde(alias = "6d", alias = "6D")]
+    Weld,
+    #[serde(alias = "3d", alias = "3D")]
+    Point,
+}
+
+/// One entry of `closures`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClosureSpec {
+    pub a: String,
+    pub b: String,
+    #[serde(default, rename = "type")]
+    pub kind: ClosureType,
+    pub offset_a: Option<OffsetSpec>,
+    pub offset_b: Option<OffsetSpec>,
+    pub name: Option<String>,
+}
+
+/// A placement offset: translation then roll-pitch-yaw (URDF convention).
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OffsetSpec {
+    #[serde(default, deserialize_with = "v::lengths3")]
+    pub xyz: [f64; 3],
+    #[serde(default, deserialize_with = "v::angles3")]
+    pub rpy: [f64; 3],
+}
+
+/// What `joints:` says about one joint or pattern.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointSpec {
+    pub clearance: Option<ClearanceSpec>,
+    pub compliant: Option<bool>,
+    pub stiffness: Option<StiffnessSpec>,
+    pub geometric_error: Option<GeomErrorSpec>,
+}
+
+/// What `links:` says about one link or pattern: a beam or an explicit stiffness.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinkSpec {
+    pub beam: Option<BeamSpec>,
+    /// 6 × 6 in the tip frame, rotation first.
+    pub stiffness: Option<StiffnessSpec>,
+    /// The child joint whose origin is the segment's tip.
+    pub to: Option<String>,
+}
+
+/// A circular Euler–Bernoulli beam (SI after parsing).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BeamSpec {
+    #[serde(deserialize_with = "v::pos_length")]
+    pub radius: f64,
+    #[serde(deserialize_with = "v::pos_pressure")]
+    pub young: f64,
+    #[serde(deserialize_with = "v::nonneg_number")]
+    pub poisson: f64,
+    #[serde(default, deserialize_with = "v::opt_pos_length")]
+    pub length: Option<f64>,
+    /// Also accepted here; same meaning as the link-level `to`.
+    pub to: Option<String>,
+}
+
+/// `geometric_errors: {seed: N}`.
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GeomSettings {
+    #[serde(default)]
+    pub seed: u64,
+}
+
+/// A platform coordinate key of `workspace.prescribe`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CoordKey {
+    X,
+    Y,
+    Z,
+    Roll,
+    Pitch,
+    Yaw,
+}
+
+/// `workspace:`; values keep their units until the kind is known.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WorkspaceSpec {
+    pub prescribe: Option<Ordered<CoordKey, GridSpec>>,
+    pub actuators: Option<Ordered<String, GridSpec>>,
+    #[serde(default)]
+    pub initial: Ordered<String, Quantity>,
+}
+
+/// `branch_and_bound:`.
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GapsSpec {
+    #[serde(default, deserialize_with = "v::opt_pos_angle")]
+    pub orientation_gap: Option<f64>,
+    #[serde(default, deserialize_with = "v::opt_pos_length")]
+    pub position_gap: Option<f64>,
+}
+
+/// `requirements:`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RequirementsSpec {
+    /// `everywhere` (= 1) or a fraction in (0, 1].
+    #[serde(default, deserialize_with = "super::sidecar_specs::assemble")]
+    pub assemble: Option<f64>,
+    #[serde(default, deserialize_with = "v::opt_nonneg_length")]
+    pub max_position_error: Option<f64>,
+    #[serde(default, deserialize_with = "v::opt_nonneg_angle")]
+    pub max_orientation_error: Option<f64>,
+    #[serde(default, deserialize_with = "v::opt_nonneg_energy")]
+    pub max_energy: Option<f64>,
+}

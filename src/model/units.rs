@@ -1,0 +1,254 @@
+//! Values with units, as a user writes them in a tolerance file or on the
+//! command line: a bare number (SI) or `"<number> <unit>"` (the space is
+//! optional: `29um`). Every use site states the [`Kind`] of quantity it
+//! expects, and a unit of another kind is an error (`29 um` is not an angle).
+
+use std::f64::consts::PI;
+
+/// The physical quantity a value stands for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// m
+    Length,
+    /// rad
+    Angle,
+    /// N/m
+    LinearStiffness,
+    /// N·m/rad
+    AngularStiffness,
+    /// N (also N·m/m and N/rad, the off-diagonal blocks of a 6 × 6 stiffness)
+    Force,
+    /// Pa
+    Pressure,
+    /// J
+    Energy,
+    /// a pure number
+    Dimensionless,
+}
+
+impl Kind {
+    /// "a length", "an angle", … for messages.
+    pub fn noun(self) -> &'static str {
+        match self {
+            Kind::Length => "a length",
+            Kind::Angle => "an angle",
+            Kind::LinearStiffness => "a linear stiffness",
+            Kind::AngularStiffness => "an angular stiffness",
+            Kind::Force => "a force",
+            Kind::Pressure => "a pressure",
+            Kind::Energy => "an energy",
+            Kind::Dimensionless => "a pure number",
+        }
+    }
+
+    /// The unit names accepted for this kind, for messages.
+    pub fn unit_names(self) -> Vec<&'static str> {
+        UNITS
+            .iter()
+            .filter(|u| u.kind == self)
+            .map(|u| u.name)
+            .collect()
+    }
+}
+
+/// One accepted unit: its spelling, its kind and its size in SI.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Unit {
+    pub name: &'static str,
+    pub kind: Kind,
+    pub factor: f64,
+}
+
+const fn u(name: &'static str, kind: Kind, factor: f64) -> Unit {
+    Unit { name, kind, factor }
+}
+
+const DEG: f64 = PI / 180.0;
+
+/// Every accepted spelling. `u` and `µ` (and the Greek `μ`) both mean micro.
+const UNITS: &[Unit] = &[
+    u("m", Kind::Length, 1.0),
+    u("cm", Kind::Length, 1e-2),
+    u("mm", Kind::Length, 1e-3),
+    u("um", Kind::Length, 1e-6),
+    u("µm", Kind::Length, 1e-6),
+    u("μm", Kind::Length, 1e-6),
+    u("nm", Kind::Length, 1e-9),
+    u("rad", Kind::Angle, 1.0),
+    u("mrad", Kind::Angle, 1e-3),
+    u("urad", Kind::Angle, 1e-6),
+    u("µrad", Kind::Angle, 1e-6),
+    u("μrad", Kind::Angle, 1e-6),
+    u("deg", Kind::Angle, DEG),
+    u("°", Kind::Angle, DEG),
+    u("arcmin", Kind::Angle, DEG / 60.0),
+    u("arcsec", Kind::Angle, DEG / 3600.0),
+    u("N/m", Kind::LinearStiffness, 1.0),
+    u("kN/m", Kind::LinearStiffness, 1e3),
+    u("N/mm", Kind::LinearStiffness, 1e3),
+    u("kN/mm", Kind::LinearStiffness, 1e6),
+    u("N/um", Kind::LinearStiffness, 1e6),
+    u("N/µm", Kind::LinearStiffness, 1e6),
+    u("N*m/rad", Kind::AngularStiffness, 1.0),
+    u("Nm/rad", Kind::AngularStiffness, 1.0),
+    u("N.m/rad", Kind::AngularStiffness, 1.0),
+    u("N·m/rad", Kind::AngularStiffness, 1.0),
+    u("kN*m/rad", Kind::AngularStiffness, 1e3),
+    u("N*mm/rad", Kind::AngularStiffness, 1e-3),
+    u("N*m/deg", Kind::AngularStiffness, 1.0 / DEG),
+    u("Nm/deg", Kind::AngularStiffness, 1.0 / DEG),
+    u("N*m/mrad", Kind::AngularStiffness, 1e3),
+    u("N", Kind::Force, 1.0),
+    u("kN", Kind::Force, 1e3),
+    u("mN", Kind::Force, 1e-3),
+    u("N/rad", Kind::Force, 1.0),
+    u("Pa", Kind::Pressure, 1.0),
+    u("kPa", Kind::Pressure, 1e3),
+    u("MPa", Kind::Pressure, 1e6),
+    u("GPa", Kind::Pressure, 1e9),
+    u("N/mm^2", Kind::Pressure, 1e6),
+    u("J", Kind::Energy, 1.0),
+    u("kJ", Kind::Energy, 1e3),
+    u("mJ", Kind::Energy, 1e-3),
+    u("uJ", Kind::Energy, 1e-6),
+    u("µJ", Kind::Energy, 1e-6),
+    u("%", Kind::Dimensionless, 1e-2),
+];
+
+/// A value as written, checked for a finite number and a known unit but not
+/// yet against a kind (for values whose kind depends on a joint's type).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Quantity {
+    /// The number as written, before the unit's factor.
+    pub number: f64,
+    pub unit: Option<Unit>,
+    /// The text as written, for messages and for finding it in the file.
+    pub text: String,
+}
+
+impl Quantity {
+    /// A bare number (SI); NaN and infinities are rejected.
+    pub fn bare(number: f64) -> Result<Quantity, String> {
+        if !number.is_finite() {
+            return Err(format!("`{number}` is not a finite number"));
+        }
+        Ok(Quantity {
+            number,
+            unit: None,
+            text: number.to_string(),
+        })
+    }
+
+    /// Parse `"<number> <unit>"`, `"<number><unit>"` or a bare number.
+    pub fn parse(text: &str) -> Result<Quantity, String> {
+        let t = text.trim();
+        let split = (1..=t.len())
+            .rev()
+            .filter(|&i| t.is_char_boundary(i))
+            .find(|&i| t[..i].trim_end().parse::<f64>().is_ok());
+        let Some(split) = split else {
+            return Err(format!(
+                "`{t}` is not a value: expected a number, optionally followed by a unit \
+                 (e.g. `29 um`, `1 deg`, `60 GPa`)"
+            ));
+        };
+        let number: f64 = t[..split].trim_end().parse().unwrap_or(f64::NAN);
+        if !number.is_finite() {
+            return Err(format!("`{t}` is not a finite number"));
+        }
+        let name = t[split..].trim();
+        if name.is_empty() {
+            return Ok(Quantity {
+                number,
+                unit: None,
+                text: t.to_string(),
+            });
+        }
+        let unit = UNITS
+            .iter()
+            .find(|u| u.name == name)
+            .copied()
+            .ok_or_else(|| {
+                let hint = crate::error::suggestion(name, UNITS.iter().map(|u| u.name));
+                format!("unknown unit `{name}` in `{t}`{hint}")
+            })?;
+        Ok(Quantity {
+            number,
+            unit: Some(unit),
+            text: t.to_string(),
+        })
+    }
+
+    /// The value in SI units, if the unit is of the `expected` kind (bare numbers always are).
+    pub fn si(&self, expected: Kind) -> Result<f64, String> {
+        match self.unit {
+            None => Ok(self.number),
+            Some(u) if u.kind == expected => Ok(self.number * u.factor),
+            Some(u) => Err(format!(
+                "`{}` is {}, expected {} (units: {})",
+                self.text,
+                u.kind.noun(),
+                expected.noun(),
+                expected.unit_names().join(", ")
+            )),
+        }
+    }
+}
+
+/// Parse a value of the given kind to SI: `parse_si("29 um", Kind::Length) = 2.9e-5`.
+pub fn parse_si(text: &str, kind: Kind) -> Result<f64, String> {
+    Quantity::parse(text)?.si(kind)
+}
+
+/// A sign constraint checked together with the unit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Sign {
+    Any,
+    NonNegative,
+    Positive,
+}
+
+impl Sign {
+    /// `Ok(v)` when `v` satisfies the constraint, else a message quoting `text`.
+    pub fn check(self, v: f64, text: &str) -> Result<f64, String> {
+        match self {
+            Sign::NonNegative if v < 0.0 => Err(format!("`{text}` is negative, expected ≥ 0")),
+            Sign::Positive if v <= 0.0 => Err(format!("`{text}` is not positive, expected > 0")),
+            _ => Ok(v),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spellings_convert_to_si() {
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-15 * b.abs().max(1.0);
+        assert!(close(parse_si("29 um", Kind::Length).unwrap(), 2.9e-5));
+        assert!(close(parse_si("29um", Kind::Length).unwrap(), 2.9e-5));
+        assert!(close(parse_si("-400 mm", Kind::Length).unwrap(), -0.4));
+        assert!(close(
+            parse_si("1e8 N*m/rad", Kind::AngularStiffness).unwrap(),
+            1e8
+        ));
+        assert!(close(parse_si("3e-3m", Kind::Length).unwrap(), 3e-3));
+        assert!(close(parse_si("180 deg", Kind::Angle).unwrap(), PI));
+        assert!(close(parse_si("0.5", Kind::Angle).unwrap(), 0.5));
+    }
+
+    #[test]
+    fn wrong_kind_unknown_unit_and_nan_are_named() {
+        let e = parse_si("29 um", Kind::Angle).unwrap_err();
+        assert!(e.contains("is a length, expected an angle"), "{e}");
+        let e = parse_si("29 umm", Kind::Length).unwrap_err();
+        assert!(
+            e.contains("unknown unit `umm`") && e.contains("did you mean"),
+            "{e}"
+        );
+        assert!(parse_si("nan", Kind::Length).is_err());
+        assert!(parse_si("inf mm", Kind::Length).is_err());
+        assert!(parse_si("mm", Kind::Length).is_err());
+    }
+}

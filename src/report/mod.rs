@@ -1,0 +1,6 @@
+//! Outputs: CSV rows, JSON summaries, pictures.
+pub mod atomic;
+pub mod plot;
+pub mod results;
+
+pub use atomic::write_atomic;

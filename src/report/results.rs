@@ -1,0 +1,223 @@
+//! `results.csv` (DESIGN §7: contract columns first, extras after) and
+//! `summary.json`, from a sweep's records.
+
+use serde::Serialize;
+
+use crate::model::Model;
+use crate::sweep::{PoseRecord, SweepResult};
+
+/// The contract columns after the coordinates, in order (DESIGN §7).
+pub const CONTRACT: [&str; 15] = [
+    "reachable",
+    "assembly_margin",
+    "assembles",
+    "energy_J",
+    "wrench_mx_Nm",
+    "wrench_my_Nm",
+    "wrench_mz_Nm",
+    "wrench_fx_N",
+    "wrench_fy_N",
+    "wrench_fz_N",
+    "orientation_error_lb_rad",
+    "orientation_error_ub_rad",
+    "position_error_lb_m",
+    "position_error_ub_m",
+    "status",
+];
+
+const WRENCH: [&str; 6] = ["mx_Nm", "my_Nm", "mz_Nm", "fx_N", "fy_N", "fz_N"];
+
+/// Shortest round-trip text of a number; `inf`, `-inf`, `nan` spelled out.
+pub fn num(v: f64) -> String {
+    if v.is_nan() {
+        "nan".into()
+    } else if v.is_infinite() {
+        if v > 0.0 { "inf".into() } else { "-inf".into() }
+    } else {
+        format!("{v}")
+    }
+}
+
+fn safe(name: &str) -> String {
+    name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect()
+}
+
+/// The header: coordinates, contract columns, then the extras.
+pub fn header(model: &Model, result: &SweepResult) -> Vec<String> {
+    let mut h: Vec<String> = result.columns.clone();
+    h.extend(CONTRACT.iter().map(|s| s.to_string()));
+    h.extend(WRENCH.iter().map(|w| format!("paper_wp_{w}")));
+    h.push("max_von_mises_Pa".into());
+    h.extend(["assembly_status", "energy_status", "orientation_status", "position_status"].map(String::from));
+    h.extend(["orientation_socps", "position_socps", "socps"].map(String::from));
+    h.extend(["closure_residual_m", "closure_residual_rad"].map(String::from));
+    for c in &model.closures {
+        h.extend(WRENCH.iter().map(|w| format!("closure_{}_{w}", safe(&c.name))));
+    }
+    h
+}
+
+/// Overall status of a row: `unreachable`, `certified`, `singular`, or the first
+/// problem that did not end as it should.
+pub fn row_status(r: &PoseRecord) -> String {
+    let Some(a) = &r.analysis else { return "unreachable".into() };
+    for s in [&a.orientation.status, &a.position.status] {
+        if s == "singular" {
+            return "singular".into();
+        }
+    }
+    for s in [&a.orientation.status, &a.position.status] {
+        if s != "certified" {
+            return s.split(':').next().unwrap_or("").to_string();
+        }
+    }
+    "certified".into()
+}
+
+/// One CSV row (same length as [`header`]).
+pub fn row(model: &Model, r: &PoseRecord) -> Vec<String> {
+    let mut out: Vec<String> = r.coords.iter().map(|&v| num(v)).collect();
+    let n_extra = header_extras(model);
+    let Some(a) = &r.analysis else {
+        out.push("false".into());
+        out.extend(std::iter::repeat_n(String::new(), CONTRACT.len() - 2));
+        out.push("unreachable".into());
+        out.extend(std::iter::repeat_n(String::new(), n_extra));
+        return out;
+    };
+    out.push("true".into());
+    out.push(num(a.assembly_margin));
+    out.push(a.assembles.to_string());
+    out.push(num(a.energy));
+    out.extend(a.platform_wrench.iter().map(|&v| num(v)));
+    out.extend([a.orientation.lb, a.orientation.ub, a.position.lb, a.position.ub].map(num));
+    out.push(row_status(r));
+    out.extend(a.paper_wrench.iter().map(|&v| num(v)));
+    out.push(num(a.beam_stress.iter().map(|s| s.1).fold(0.0, f64::max)));
+    out.extend([&a.assembly_status, &a.energy_status, &a.orientation.status, &a.position.status].map(|s| s.clone()));
+    out.extend([a.orientation.socps, a.position.socps, a.socps].map(|n| n.to_string()));
+    let asm = r.assembly.as_ref();
+    out.push(asm.map_or(String::new(), |a| num(a.residual_m)));
+    out.push(asm.map_or(String::new(), |a| num(a.residual_rad)));
+    for w in &a.closure_wrenches {
+        out.extend(w.iter().map(|&v| num(v)));
+    }
+    out
+}
+
+fn header_extras(model: &Model) -> usize {
+    6 + 1 + 4 + 3 + 2 + 6 * model.closures.len()
+}
+
+/// results.csv as text.
+pub fn results_csv(model: &Model, result: &SweepResult) -> crate::Result<String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let to_err = |e: csv::Error| crate::Error::Usage(format!("cannot format results.csv: {e}"));
+    w.write_record(header(model, result)).map_err(to_err)?;
+    for r in &result.records {
+        w.write_record(row(model, r)).map_err(to_err)?;
+    }
+    let bytes = w.into_inner().map_err(|e| crate::Error::Usage(format!("cannot format results.csv: {e}")))?;
+    Ok(String::from_utf8_lossy(&bytes).into_owned())
+}
+
+/// Where a maximum occurs.
+#[derive(Debug, Clone, Serialize)]
+pub struct Argmax {
+    pub value: f64,
+    /// Grid coordinates (SI), named like the CSV columns.
+    pub at: serde_json::Map<String, serde_json::Value>,
+}
+
+/// summary.json (DESIGN §7 keys first).
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    pub poses: usize,
+    pub reachable: usize,
+    pub assemble_fraction: f64,
+    #[serde(rename = "max_energy_J")]
+    pub max_energy_j: f64,
+    pub max_orientation_error_ub_rad: f64,
+    pub max_position_error_ub_m: f64,
+    pub elapsed_s: f64,
+    pub socp_solves: usize,
+    pub sources: String,
+    pub certified: usize,
+    pub singular: usize,
+    pub max_energy_at: Option<Argmax>,
+    pub max_orientation_error_at: Option<Argmax>,
+    pub max_position_error_at: Option<Argmax>,
+    pub orientation_gap_rad: f64,
+    pub position_gap_m: f64,
+    pub geometric_error_seed: Option<u64>,
+    pub requirements: Vec<RequirementCheck>,
+}
+
+/// One requirement of the sidecar and whether the sweep meets it.
+#[derive(Debug, Clone, Serialize)]
+pub struct RequirementCheck {
+    pub name: String,
+    pub limit: f64,
+    pub value: f64,
+    pub met: bool,
+}
+
+fn argmax(result: &SweepResult, field: impl Fn(&crate::sweep::PoseAnalysis) -> f64) -> (f64, Option<Argmax>) {
+    let mut best: Option<(f64, &PoseRecord)> = None;
+    for r in &result.records {
+        if let Some(a) = &r.analysis {
+            let v = field(a);
+            if !v.is_nan() && best.is_none_or(|(b, _)| v > b) {
+                best = Some((v, r));
+            }
+        }
+    }
+    match best {
+        None => (f64::NAN, None),
+        Some((v, r)) => {
+            let at = result.columns.iter().zip(&r.coords).map(|(c, &x)| (c.clone(), serde_json::json!(x))).collect();
+            (v, Some(Argmax { value: v, at }))
+        }
+    }
+}
+
+pub fn summary(model: &Model, result: &SweepResult, sources: &str) -> Summary {
+    let reachable = result.records.iter().filter(|r| r.analysis.is_some()).count();
+    let assembling = result.records.iter().filter(|r| r.analysis.as_ref().is_some_and(|a| a.assembles)).count();
+    let (max_e, e_at) = argmax(result, |a| a.energy);
+    let (max_o, o_at) = argmax(result, |a| a.orientation.ub);
+    let (max_p, p_at) = argmax(result, |a| a.position.ub);
+    let fraction = if reachable > 0 { assembling as f64 / reachable as f64 } else { 0.0 };
+    let req = &model.requirements;
+    let mut checks = Vec::new();
+    let mut check = |name: &str, limit: Option<f64>, value: f64, at_least: bool| {
+        if let Some(limit) = limit {
+            let met = if at_least { value >= limit } else { value <= limit };
+            checks.push(RequirementCheck { name: name.into(), limit, value, met: met && !value.is_nan() });
+        }
+    };
+    check("assemble", req.assemble_fraction, fraction, true);
+    check("max_position_error", req.max_position_error, max_p, false);
+    check("max_orientation_error", req.max_orientation_error, max_o, false);
+    check("max_energy", req.max_energy, max_e, false);
+    Summary {
+        poses: result.records.len(),
+        reachable,
+        assemble_fraction: fraction,
+        max_energy_j: max_e,
+        max_orientation_error_ub_rad: max_o,
+        max_position_error_ub_m: max_p,
+        elapsed_s: result.elapsed_s,
+        socp_solves: result.socps,
+        sources: sources.into(),
+        certified: result.records.iter().filter(|r| row_status(r) == "certified").count(),
+        singular: result.records.iter().filter(|r| row_status(r) == "singular").count(),
+        max_energy_at: e_at,
+        max_orientation_error_at: o_at,
+        max_position_error_at: p_at,
+        orientation_gap_rad: model.gaps.orientation,
+        position_gap_m: model.gaps.position,
+        geometric_error_seed: model.seed,
+        requirements: checks,
+    }
+}

@@ -1,0 +1,270 @@
+//! A certified branch and bound for V* = max ‖G x + g‖ over x ∈ F (DESIGN.md §4).
+//!
+//! V* = max over unit u of h(u), h the support function of the set {Gx + g : x ∈ F}.
+//! The sphere of directions is covered by spherical triangles (an icosahedron's faces,
+//! only one of each antipodal pair when the set is symmetric). A triangle's bound is
+//! [`cell_bound`]: the largest ‖v‖ with v in the triangle's cone and aₖ·v ≤ h(aₖ) at
+//! its three vertices aₖ — every point of the set whose direction is in the triangle
+//! obeys both, so the bound is valid given valid upper bounds of h (see
+//! [`support`](super::support)). It is never looser than h(u₀)/cos θ at a centre u₀.
+//! Vertices are shared between neighbouring triangles, so a split costs at most three
+//! SOCPs. LB is the largest ‖Gx* + g‖ at the SOCP solutions x* (feasible to the solver's
+//! tolerance). The triangle with the largest bound is split into four until
+//! UB − LB ≤ gap, UB = the largest bound of any live or discarded triangle.
+
+use super::sphere::{cell_bound, Mesh};
+use super::{SolveSettings, SupportOracle};
+use crate::error::{Error, Result};
+use crate::problem::NormProblem;
+use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+use serde::Serialize;
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+/// How a [`max_norm`] call ended.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BoundStatus {
+    /// LB ≤ V* ≤ UB with UB − LB ≤ gap.
+    Certified,
+    /// The support function is unbounded along some direction (the pose is singular for
+    /// the passive joints): UB = +∞.
+    Singular,
+    /// The feasible set is empty: LB = UB = −∞.
+    Infeasible,
+    /// Stopped early (SOCP cap, a failed SOCP, a cell too small to split); LB and UB
+    /// are still valid bounds.
+    NotConverged(String),
+}
+
+/// Certified bounds on max ‖G x + g‖ over the feasible set.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct NormBound {
+    pub status: BoundStatus,
+    /// ‖G x_at_lb + g‖, the best norm at a feasible point found.
+    pub lb: f64,
+    /// An upper bound of the maximum.
+    pub ub: f64,
+    /// The maximiser found (SI, length n; empty when none).
+    pub x_at_lb: Vec<f64>,
+    /// G x_at_lb + g.
+    pub v_at_lb: [f64; 3],
+    /// Support SOCPs solved.
+    pub socps: usize,
+    /// Spherical triangles bounded.
+    pub cells: usize,
+}
+
+/// A triangle on the heap, ordered by its bound.
+struct Cell {
+    bound: f64,
+    tri: [usize; 3],
+}
+
+impl PartialEq for Cell {
+    fn eq(&self, o: &Self) -> bool {
+        self.bound.total_cmp(&o.bound) == Ordering::Equal
+    }
+}
+impl Eq for Cell {}
+impl PartialOrd for Cell {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Cell {
+    fn cmp(&self, o: &Self) -> Ordering {
+        self.bound.total_cmp(&o.bound)
+    }
+}
+
+/// Why the search stopped before certifying.
+enum Stop {
+    Singular,
+    Infeasible,
+    NotConverged(String),
+}
+
+/// The search state: mesh, support bounds per vertex, incumbent.
+struct Search {
+    oracle: SupportOracle,
+    mesh: Mesh,
+    h: Vec<Option<f64>>,
+    max_socps: usize,
+    lb: f64,
+    x_at_lb: Vec<f64>,
+    v_at_lb: [f64; 3],
+    cells: usize,
+}
+
+impl Search {
+    /// The upper bound of h at vertex i, solving its SOCP on first use.
+    fn vertex(&mut self, i: usize) -> std::result::Result<f64, Stop> {
+        if let Some(Some(h)) = self.h.get(i) {
+            return Ok(*h);
+        }
+        if self.oracle.socps >= self.max_socps {
+            return Err(Stop::NotConverged(format!(
+                "reached the cap of {} support SOCPs",
+                self.max_socps
+            )));
+        }
+        let u = self.mesh.dirs[i];
+        let s = self.oracle.eval(u).map_err(|e| Stop::NotConverged(e.to_string()))?;
+        if s.status.is_primal_infeasible() {
+            return Err(Stop::Infeasible);
+        }
+        if s.status.is_dual_infeasible() {
+            return Err(Stop::Singular);
+        }
+        if !s.ub.is_finite() {
+            return Err(Stop::NotConverged(format!(
+                "the support SOCP along {u:?} gave no bound ({})",
+                s.status
+            )));
+        }
+        let norm = (s.v[0].powi(2) + s.v[1].powi(2) + s.v[2].powi(2)).sqrt();
+        if norm > self.lb {
+            self.lb = norm;
+            self.v_at_lb = s.v;
+            self.x_at_lb.clear();
+            self.x_at_lb.extend_from_slice(self.oracle.last_x());
+        }
+        if self.h.len() <= i {
+            self.h.resize(self.mesh.dirs.len(), None);
+        }
+        self.h[i] = Some(s.ub);
+        Ok(s.ub)
+    }
+
+    fn bound(&mut self, tri: [usize; 3]) -> std::result::Result<f64, Stop> {
+        let h = [self.vertex(tri[0])?, self.vertex(tri[1])?, self.vertex(tri[2])?];
+        self.cells += 1;
+        Ok(cell_bound(tri.map(|i| self.mesh.dirs[i]), h))
+    }
+}
+
+/// The dominant direction of G D² Gᵀ + g gᵀ (D = diag(scale)): where the set is
+/// likely to be longest, so the first vertex looks there.
+fn first_direction(p: &NormProblem) -> [f64; 3] {
+    let mut m = Matrix3::zeros();
+    for (j, d) in p.feasible.scale.iter().enumerate() {
+        let c = Vector3::new(p.norm_rows[0][j], p.norm_rows[1][j], p.norm_rows[2][j]) * *d;
+        m += c * c.transpose();
+    }
+    let g = Vector3::new(p.norm_offset[0], p.norm_offset[1], p.norm_offset[2]);
+    m += g * g.transpose();
+    let e = SymmetricEigen::new(m);
+    let v = e.eigenvectors.column(e.eigenvalues.imax());
+    [v[0], v[1], v[2]]
+}
+
+/// Certified bounds on max ‖G x + g‖ over F (see the module doc), to an absolute `gap`
+/// (SI). `symmetric`: the caller guarantees F = −F and g = 0, so half the directions
+/// suffice. `Err` for a malformed problem, a gap that is not > 0, or `symmetric` with
+/// g ≠ 0; everything else is a [`BoundStatus`].
+pub fn max_norm(
+    problem: &NormProblem,
+    gap: f64,
+    symmetric: bool,
+    settings: &SolveSettings,
+) -> Result<NormBound> {
+    if !(gap.is_finite() && gap > 0.0) {
+        return Err(Error::Usage(format!("max_norm: the gap must be > 0, found {gap}")));
+    }
+    let oracle = SupportOracle::new(problem, settings)?;
+    if symmetric && problem.norm_offset.iter().any(|&g| g != 0.0) {
+        return Err(Error::Usage(
+            "max_norm: a symmetric set needs a zero norm_offset".into(),
+        ));
+    }
+    let (mesh, faces) = Mesh::icosahedron(first_direction(problem));
+    let start = if symmetric { mesh.hemisphere(&faces) } else { faces };
+    let mut search = Search {
+        oracle,
+        h: vec![None; mesh.dirs.len()],
+        mesh,
+        max_socps: settings.max_socps,
+        lb: f64::NEG_INFINITY,
+        x_at_lb: Vec::new(),
+        v_at_lb: [f64::NAN; 3],
+        cells: 0,
+    };
+    let mut heap = BinaryHeap::new();
+    let mut ub_dropped = f64::NEG_INFINITY;
+    let outcome = run(&mut search, start, gap, &mut heap, &mut ub_dropped);
+    let ub_live = heap.peek().map_or(f64::NEG_INFINITY, |c| c.bound);
+    let (status, lb, ub) = match outcome {
+        Ok(()) => (BoundStatus::Certified, search.lb, search.lb.max(ub_dropped).max(ub_live)),
+        Err(Stop::Singular) => (BoundStatus::Singular, search.lb, f64::INFINITY),
+        Err(Stop::Infeasible) => (BoundStatus::Infeasible, f64::NEG_INFINITY, f64::NEG_INFINITY),
+        Err(Stop::NotConverged(why)) => {
+            (BoundStatus::NotConverged(why), search.lb, search.lb.max(ub_dropped).max(ub_live))
+        }
+    };
+    Ok(NormBound {
+        status,
+        lb,
+        ub,
+        x_at_lb: search.x_at_lb,
+        v_at_lb: search.v_at_lb,
+        socps: search.oracle.socps,
+        cells: search.cells,
+    })
+}
+
+/// The loop: bound the start cells, then split the worst until UB − LB ≤ gap.
+fn run(
+    s: &mut Search,
+    start: Vec<[usize; 3]>,
+    gap: f64,
+    heap: &mut BinaryHeap<Cell>,
+    ub_dropped: &mut f64,
+) -> std::result::Result<(), Stop> {
+    for tri in start {
+        match s.bound(tri) {
+            Ok(bound) => heap.push(Cell { bound, tri }),
+            Err(stop) => {
+                // Directions not yet bounded: nothing is known there.
+                *ub_dropped = f64::INFINITY;
+                return Err(stop);
+            }
+        }
+    }
+    while let Some(top) = heap.peek() {
+        if top.bound.max(*ub_dropped) - s.lb <= gap {
+            return Ok(());
+        }
+        let Some(cell) = heap.pop() else { break };
+        if s.mesh.angular_radius(cell.tri) < 1e-9 {
+            let why = format!(
+                "a cell of angular radius < 1e-9 rad still bounds {:e} against {:e}: \
+                 the SOCP accuracy limits the bound",
+                cell.bound, s.lb
+            );
+            heap.push(cell);
+            return Err(Stop::NotConverged(why));
+        }
+        let children = s.mesh.split(cell.tri);
+        let mut bounds = [0.0; 4];
+        for (b, child) in bounds.iter_mut().zip(children) {
+            match s.bound(child) {
+                Ok(v) => *b = v,
+                Err(stop) => {
+                    // The parent's bound still covers its unbounded children.
+                    heap.push(cell);
+                    return Err(stop);
+                }
+            }
+        }
+        for (bound, tri) in bounds.into_iter().zip(children) {
+            if bound > s.lb + gap {
+                heap.push(Cell { bound, tri });
+            } else {
+                *ub_dropped = ub_dropped.max(bound);
+            }
+        }
+    }
+    // Every cell discarded: each bound ≤ LB + gap at the time, LB only grows.
+    Ok(())
+}

@@ -1,0 +1,135 @@
+//! Solver settings: one struct with defaults, deserialisable from YAML/JSON, checked by
+//! [`SolveSettings::validate`] before any solve.
+
+use crate::error::{Error, Result};
+use serde::{Deserialize, Serialize};
+
+/// Tolerances and limits for Clarabel and for the branch and bound of
+/// [`max_norm`](super::max_norm).
+///
+/// The tolerances apply to the *scaled* problem (variables divided by
+/// `ConicProblem::scale`, objective and constraints of unit magnitude, see
+/// [`scaling`](super::scaling)), so they are relative to the problem's own magnitudes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SolveSettings {
+    /// Absolute duality gap tolerance (Clarabel `tol_gap_abs`), scaled units.
+    pub tol_gap_abs: f64,
+    /// Relative duality gap tolerance (Clarabel `tol_gap_rel`).
+    pub tol_gap_rel: f64,
+    /// Primal and dual feasibility tolerance (Clarabel `tol_feas`), scaled units.
+    pub tol_feas: f64,
+    /// Interior-point iteration limit per solve.
+    pub max_iter: u32,
+    /// Wall-time limit per solve in seconds; `None` for no limit.
+    pub time_limit_s: Option<f64>,
+    /// Print Clarabel's iteration log.
+    pub verbose: bool,
+    /// Branch and bound: the most support SOCPs one `max_norm` call may solve.
+    pub max_socps: usize,
+    /// Branch and bound: the assumed bound R on every feasible point, |xⱼ| ≤ R·scaleⱼ
+    /// (or R·|x*ⱼ| where the solution x* is larger). It converts the dual residual of
+    /// each support SOCP into a rigorous slack on its upper bound (see
+    /// [`support`](super::support)).
+    pub variable_bound: f64,
+}
+
+impl Default for SolveSettings {
+    fn default() -> Self {
+        SolveSettings {
+            tol_gap_abs: 1e-10,
+            tol_gap_rel: 1e-10,
+            tol_feas: 1e-10,
+            max_iter: 200,
+            time_limit_s: None,
+            verbose: false,
+            max_socps: 20_000,
+            variable_bound: 1e3,
+        }
+    }
+}
+
+impl SolveSettings {
+    /// The defaults with the given gap and feasibility tolerances, checked.
+    pub fn with_tolerances(tol_gap: f64, tol_feas: f64) -> Result<SolveSettings> {
+        let s = SolveSettings {
+            tol_gap_abs: tol_gap,
+            tol_gap_rel: tol_gap,
+            tol_feas,
+            ..SolveSettings::default()
+        };
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Every tolerance finite and > 0, limits ≥ 1, `variable_bound` ≥ 1.
+    pub fn validate(&self) -> Result<()> {
+        let positive = [
+            ("tol_gap_abs", self.tol_gap_abs),
+            ("tol_gap_rel", self.tol_gap_rel),
+            ("tol_feas", self.tol_feas),
+        ];
+        for (key, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(bad(key, "a finite number > 0", v));
+            }
+        }
+        if self.max_iter == 0 {
+            return Err(bad("max_iter", "an integer ≥ 1", 0.0));
+        }
+        if let Some(t) = self.time_limit_s {
+            if !(t.is_finite() && t > 0.0) {
+                return Err(bad("time_limit_s", "a finite number of seconds > 0", t));
+            }
+        }
+        if self.max_socps == 0 {
+            return Err(bad("max_socps", "an integer ≥ 1", 0.0));
+        }
+        if !(self.variable_bound.is_finite() && self.variable_bound >= 1.0) {
+            return Err(bad("variable_bound", "a finite number ≥ 1", self.variable_bound));
+        }
+        Ok(())
+    }
+
+    /// Clarabel's settings: ours, presolve and zero dropping off (so that `update_q`
+    /// is always allowed), everything else Clarabel's default.
+    pub(crate) fn to_clarabel(&self) -> clarabel::solver::DefaultSettings<f64> {
+        clarabel::solver::DefaultSettings {
+            tol_gap_abs: self.tol_gap_abs,
+            tol_gap_rel: self.tol_gap_rel,
+            tol_feas: self.tol_feas,
+            max_iter: self.max_iter,
+            time_limit: self.time_limit_s.unwrap_or(f64::INFINITY),
+            verbose: self.verbose,
+            presolve_enable: false,
+            input_sparse_dropzeros: false,
+            ..clarabel::solver::DefaultSettings::default()
+        }
+    }
+}
+
+fn bad(key: &str, expected: &str, found: f64) -> Error {
+    Error::Usage(format!(
+        "solve settings: `{key}` must be {expected}, found {found}"
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_validate_and_bad_values_name_the_key() {
+        SolveSettings::default().validate().unwrap();
+        let s = SolveSettings {
+            tol_feas: -1.0,
+            ..SolveSettings::default()
+        };
+        let msg = s.validate().unwrap_err().to_string();
+        assert!(msg.contains("tol_feas"), "{msg}");
+        let s: SolveSettings = serde_json::from_str(r#"{"max_socps": 7}"#).unwrap();
+        assert_eq!(s.max_socps, 7);
+        assert_eq!(s.tol_feas, SolveSettings::default().tol_feas);
+        assert!(serde_json::from_str::<SolveSettings>(r#"{"max_sopcs": 7}"#).is_err());
+    }
+}

@@ -1,0 +1,206 @@
+//! Spherical triangles for the branch and bound over directions: an icosahedron's 20
+//! faces projected on the unit sphere, split 4-to-1 at normalised edge midpoints
+//! (shared between neighbours), and the bound of ‖v‖ over one cell from the support
+//! values at its vertices.
+
+use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+use std::collections::HashMap;
+
+/// A unit direction in the output space of G.
+pub type Dir = [f64; 3];
+
+/// The vertices of a subdivided icosahedron; a triangle is three vertex indices.
+#[derive(Debug, Clone)]
+pub struct Mesh {
+    /// Unit directions; an index into this is a vertex.
+    pub dirs: Vec<Dir>,
+    midpoints: HashMap<(usize, usize), usize>,
+}
+
+fn normalise(v: Vector3<f64>) -> Dir {
+    let n = v.norm();
+    [v.x / n, v.y / n, v.z / n]
+}
+
+fn vec3(d: &Dir) -> Vector3<f64> {
+    Vector3::new(d[0], d[1], d[2])
+}
+
+impl Mesh {
+    /// The icosahedron rotated so that its first vertex points along `first` (any
+    /// non-zero vector; the z axis when zero), with its 20 faces.
+    pub fn icosahedron(first: Dir) -> (Mesh, Vec<[usize; 3]>) {
+        let phi = 0.5 * (1.0 + 5f64.sqrt());
+        let mut raw = Vec::new();
+        for s1 in [1.0, -1.0] {
+            for s2 in [1.0, -1.0] {
+                raw.push(Vector3::new(0.0, s1, s2 * phi));
+                raw.push(Vector3::new(s1, s2 * phi, 0.0));
+                raw.push(Vector3::new(s2 * phi, 0.0, s1));
+            }
+        }
+        let target = vec3(&first);
+        let rot = if target.norm() > 0.0 {
+            Rotation3::rotation_between(&raw[0], &target)
+                .unwrap_or_else(|| Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI))
+        } else {
+            Rotation3::rotation_between(&raw[0], &Vector3::z()).unwrap_or_else(Rotation3::identity)
+        };
+        let mut faces = Vec::with_capacity(20);
+        for i in 0..12 {
+            for j in i + 1..12 {
+                for k in j + 1..12 {
+                    let edge = |a: usize, b: usize| ((raw[a] - raw[b]).norm_squared() - 4.0).abs() < 1e-9;
+                    if edge(i, j) && edge(j, k) && edge(i, k) {
+                        faces.push([i, j, k]);
+                    }
+                }
+            }
+        }
+        let dirs = raw.iter().map(|v| normalise(rot * v)).collect();
+        let mesh = Mesh {
+            dirs,
+            midpoints: HashMap::new(),
+        };
+        (mesh, faces)
+    }
+
+    /// The vertex at the normalised midpoint of a and b (made once, then shared).
+    pub fn midpoint(&mut self, a: usize, b: usize) -> usize {
+        let key = (a.min(b), a.max(b));
+        if let Some(&m) = self.midpoints.get(&key) {
+            return m;
+        }
+        let d = normalise(vec3(&self.dirs[key.0]) + vec3(&self.dirs[key.1]));
+        self.dirs.push(d);
+        let id = self.dirs.len() - 1;
+        self.midpoints.insert(key, id);
+        id
+    }
+
+    /// The four children of a triangle: three corners and the middle one.
+    pub fn split(&mut self, [a, b, c]: [usize; 3]) -> [[usize; 3]; 4] {
+        let (ab, bc, ca) = (self.midpoint(a, b), self.midpoint(b, c), self.midpoint(c, a));
+        [[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]]
+    }
+
+    /// The faces whose centre has a positive component along a direction `e`: one of
+    /// each antipodal pair of icosahedron faces.
+    ///
+    /// `e` is a fixed combination of the first three vertices, so it turns with the
+    /// mesh and no face centre is orthogonal to it (checked in the tests).
+    pub fn hemisphere(&self, faces: &[[usize; 3]]) -> Vec<[usize; 3]> {
+        let e = 0.7 * vec3(&self.dirs[0]) + 0.2 * vec3(&self.dirs[1]) + 0.1 * vec3(&self.dirs[2]);
+        faces
+            .iter()
+            .copied()
+            .filter(|t| t.iter().map(|&i| vec3(&self.dirs[i])).sum::<Vector3<f64>>().dot(&e) > 0.0)
+            .collect()
+    }
+
+    /// The triangle's largest angle between its centre direction and a vertex (rad).
+    pub fn angular_radius(&self, t: [usize; 3]) -> f64 {
+        let c = Unit::new_normalize(t.iter().map(|&i| vec3(&self.dirs[i])).sum::<Vector3<f64>>());
+        t.iter()
+            .map(|&i| c.dot(&vec3(&self.dirs[i])).clamp(-1.0, 1.0).acos())
+            .fold(0.0, f64::max)
+    }
+}
+
+/// An upper bound of ‖v‖ over the v whose direction lies in the spherical triangle
+/// with vertices `a` and for which `a[k]·v ≤ h[k]` (k = 0..2): the maximum of ‖v‖ over
+/// the polytope {v = Σ μᵢ aᵢ, μ ≥ 0, aₖ·v ≤ hₖ}, attained at one of its vertices,
+/// which are enumerated (every triple of the six planes). −∞ when the polytope is
+/// empty (no such v). Candidate vertices violating a plane by up to 1e-9 of the
+/// largest |hₖ| are accepted, which can only raise the bound. The triangle must span
+/// less than 90° so that the polytope is bounded.
+pub fn cell_bound(a: [Dir; 3], h: [f64; 3]) -> f64 {
+    if h.iter().any(|&x| x < 0.0) {
+        // aₖ·v ≥ 0 for every v in the cone (the triangle spans < 90°): empty.
+        return f64::NEG_INFINITY;
+    }
+    if h.iter().any(|x| !x.is_finite()) {
+        return f64::INFINITY;
+    }
+    let am = Matrix3::from_columns(&[vec3(&a[0]), vec3(&a[1]), vec3(&a[2])]);
+    let gram = am.transpose() * am;
+    let h_max = h.iter().fold(0.0, |m: f64, x| m.max(x.abs()));
+    let tol = 1e-9 * h_max;
+    // Plane p: for p < 3, μ_p = 0; for p ≥ 3, row (p − 3) of the Gram matrix · μ = h.
+    let row = |p: usize| -> ([f64; 3], f64) {
+        if p < 3 {
+            let mut r = [0.0; 3];
+            r[p] = 1.0;
+            (r, 0.0)
+        } else {
+            let g = gram.row(p - 3);
+            ([g[0], g[1], g[2]], h[p - 3])
+        }
+    };
+    let mut best = f64::NEG_INFINITY;
+    for p in 0..6 {
+        for q in p + 1..6 {
+            for r in q + 1..6 {
+                let planes = [p, q, r].map(row);
+                let m = Matrix3::from_fn(|i, j| planes[i].0[j]);
+                let Some(inv) = m.try_inverse() else { continue };
+                let mu = inv * Vector3::new(planes[0].1, planes[1].1, planes[2].1);
+                if !mu.iter().all(|x| x.is_finite()) {
+                    continue;
+                }
+                let mu_tol = 1e-9 * mu.amax().max(f64::MIN_POSITIVE);
+                let in_cone = mu.iter().all(|&x| x >= -mu_tol);
+                let under = (0..3).all(|k| gram.row(k).dot(&mu.transpose()) <= h[k] + tol);
+                if in_cone && under {
+                    best = best.max((am * mu).norm());
+                }
+            }
+        }
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn icosahedron_has_20_faces_and_a_hemisphere_takes_one_of_each_antipodal_pair() {
+        let (mesh, faces) = Mesh::icosahedron([0.3, -0.2, 0.9]);
+        assert_eq!(faces.len(), 20);
+        assert!((vec3(&mesh.dirs[0]) - Vector3::new(0.3, -0.2, 0.9).normalize()).norm() < 1e-12);
+        let half = mesh.hemisphere(&faces);
+        assert_eq!(half.len(), 10);
+        // Every face or its antipode is in the half: the half and its mirror cover all.
+        let centre = |t: &[usize; 3]| t.iter().map(|&i| vec3(&mesh.dirs[i])).sum::<Vector3<f64>>();
+        for f in &faces {
+            let c = centre(f);
+            let covered = half.iter().any(|h| (centre(h) - c).norm() < 1e-9 || (centre(h) + c).norm() < 1e-9);
+            assert!(covered);
+        }
+        for f in &faces {
+            let r = mesh.angular_radius(*f);
+            assert!((r - 0.6523581397843682).abs() < 1e-9, "{r}"); // circumradius of a face
+        }
+    }
+
+    #[test]
+    fn cell_bound_of_a_sphere_is_its_circumscribed_value() {
+        // Support values r at three vertices of a small equilateral cell: the polytope's
+        // farthest point is where the three tangent planes meet, at r / cos(circumradius).
+        let (mut mesh, faces) = Mesh::icosahedron([0.0, 0.0, 1.0]);
+        let mut t = faces[0];
+        for _ in 0..3 {
+            t = mesh.split(t)[3];
+        }
+        let a = t.map(|i| mesh.dirs[i]);
+        let centre = (vec3(&a[0]) + vec3(&a[1]) + vec3(&a[2])).normalize();
+        let cos_max = a.iter().map(|d| centre.dot(&vec3(d))).fold(1.0, f64::min);
+        let b = cell_bound(a, [2.0, 2.0, 2.0]);
+        assert!((b - 2.0 / cos_max).abs() < 1e-12, "{b} vs {}", 2.0 / cos_max);
+        assert_eq!(cell_bound(a, [2.0, -1e-30, 2.0]), f64::NEG_INFINITY);
+        // A set that touches only the first vertex direction: bound = h₀ there.
+        let b = cell_bound(a, [1.0, vec3(&a[0]).dot(&vec3(&a[1])), vec3(&a[0]).dot(&vec3(&a[2]))]);
+        assert!((b - 1.0).abs() < 1e-9, "{b}");
+    }
+}

@@ -1,0 +1,190 @@
+//! The support function h(u) = max_{x ∈ F} u·(Gx + g) of a [`NormProblem`], one SOCP
+//! per direction (minimise cᵀx with c = −Gᵀu, P = 0), with a rigorous upper bound.
+//!
+//! # Why the upper bound is honest
+//!
+//! Let z be any vector in K* (Clarabel's dual iterate, projected onto K* to remove
+//! rounding) and r = c + Aᵀz its dual residual. For every feasible x (Ax + s = b, s ∈ K):
+//!
+//! ```text
+//! cᵀx = (r − Aᵀz)ᵀx = rᵀx − bᵀz + sᵀz ≥ −bᵀz − Σⱼ |rⱼ| Xⱼ      (sᵀz ≥ 0)
+//! ```
+//!
+//! whenever |xⱼ| ≤ Xⱼ on F, hence h(u) = u·g − min cᵀx ≤ u·g + bᵀz + Σⱼ |rⱼ| Xⱼ. This
+//! holds whatever Clarabel's status or gap (weak duality evaluated directly, so no gap
+//! tolerance needs adding); a loose z only makes the bound loose. Xⱼ =
+//! R · max(scaleⱼ, |x*ⱼ|) with R = [`SolveSettings::variable_bound`] is the one
+//! assumption: the feasible set lies within R typical magnitudes of the origin. With
+//! the default tolerances the residual term is ≈ R · 1e-12 relative (measured), ≪ any
+//! useful gap. The bound is computed in the scaled units, where every term is O(1),
+//! and a floating-point margin of 4ε times the sum of the absolute terms is added.
+
+use super::check::check_norm_problem;
+use super::scaling::Scaling;
+use super::{Session, Solution, SolveSettings, Status};
+use crate::error::Result;
+use crate::problem::{Cone, NormProblem};
+
+/// One support-function value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SupportValue {
+    /// The SOCP's status.
+    pub status: Status,
+    /// A rigorous upper bound on h(u): +∞ if unbounded (or the bound failed), −∞ if F
+    /// is empty.
+    pub ub: f64,
+    /// v = G x* + g at the SOCP's primal solution (NaN unless `status.is_solved()`).
+    pub v: [f64; 3],
+}
+
+/// [`SupportValue`] with the maximiser x* (SI, length n).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Support {
+    pub value: SupportValue,
+    pub x: Vec<f64>,
+}
+
+/// Repeated support evaluations on one Clarabel solver (only q changes).
+pub struct SupportOracle {
+    session: Session,
+    /// G, 3 × n, SI.
+    g: [Vec<f64>; 3],
+    /// g, SI.
+    offset: [f64; 3],
+    variable_bound: f64,
+    sol: Solution,
+    q: Vec<f64>,
+    z: Vec<f64>,
+    /// Support SOCPs solved so far.
+    pub socps: usize,
+}
+
+impl SupportOracle {
+    /// Checks the problem and builds its solver.
+    pub fn new(problem: &NormProblem, settings: &SolveSettings) -> Result<SupportOracle> {
+        check_norm_problem(problem)?;
+        let f = &problem.feasible;
+        let g = [0, 1, 2].map(|i| problem.norm_rows[i].clone());
+        let q_magnitude = (0..f.n())
+            .map(|j| f.scale[j] * (g[0][j].powi(2) + g[1][j].powi(2) + g[2][j].powi(2)).sqrt())
+            .fold(0.0, f64::max);
+        let scaling = Scaling::with_q_magnitude(f, q_magnitude);
+        Ok(SupportOracle {
+            session: Session::new(f, scaling, settings)?,
+            g,
+            offset: [0, 1, 2].map(|i| problem.norm_offset[i]),
+            variable_bound: settings.variable_bound,
+            sol: Solution::empty(f.n(), f.m()),
+            q: vec![0.0; f.n()],
+            z: vec![0.0; f.m()],
+            socps: 0,
+        })
+    }
+
+    /// h(u) for a unit vector u (any non-zero u works: h is positively homogeneous).
+    pub fn eval(&mut self, u: [f64; 3]) -> Result<SupportValue> {
+        for (j, q) in self.q.iter_mut().enumerate() {
+            *q = -(u[0] * self.g[0][j] + u[1] * self.g[1][j] + u[2] * self.g[2][j]);
+        }
+        self.session.set_q(&self.q)?;
+        self.session.solve_into(&mut self.sol);
+        self.socps += 1;
+        let status = self.sol.status;
+        let ug = dot(&u, &self.offset);
+        let ub = if status.is_primal_infeasible() {
+            f64::NEG_INFINITY
+        } else if status.is_dual_infeasible() {
+            f64::INFINITY
+        } else {
+            let b = ug + self.dual_bound_scaled() / self.session.scaling().alpha;
+            if b.is_finite() {
+                b
+            } else {
+                f64::INFINITY
+            }
+        };
+        let v = if status.is_solved() {
+            let x = &self.sol.x;
+            [0, 1, 2].map(|i| dot(&self.g[i], x) + self.offset[i])
+        } else {
+            [f64::NAN; 3]
+        };
+        Ok(SupportValue { status, ub, v })
+    }
+
+    /// The last SOCP's primal solution x* (SI, length n).
+    pub fn last_x(&self) -> &[f64] {
+        &self.sol.x
+    }
+
+    /// b'ᵀz + Σ|r'ⱼ|X'ⱼ + rounding margin, in scaled units (see the module doc).
+    fn dual_bound_scaled(&mut self) -> f64 {
+        let (a, b, cones) = self.session.scaled_constraints();
+        let raw = self.session.scaled_solution();
+        self.z.copy_from_slice(&raw.z);
+        project_dual(cones, &mut self.z);
+        let q = self.session.scaled_q();
+        let (mut bound, mut abs_sum) = (0.0, 0.0);
+        for (bi, zi) in b.iter().zip(&self.z) {
+            bound += bi * zi;
+            abs_sum += (bi * zi).abs();
+        }
+        for j in 0..a.n {
+            let (mut r, mut r_abs) = (q[j], q[j].abs());
+            for k in a.colptr[j]..a.colptr[j + 1] {
+                let t = a.nzval[k] * self.z[a.rowval[k]];
+                r += t;
+                r_abs += t.abs();
+            }
+            let y = raw.x[j].abs();
+            let x_bound = self.variable_bound * if y.is_finite() { y.max(1.0) } else { 1.0 };
+            bound += r.abs() * x_bound;
+            abs_sum += r_abs * x_bound;
+        }
+        bound + 4.0 * f64::EPSILON * abs_sum
+    }
+}
+
+/// h(u) at one direction, with its maximiser: builds a solver for one SOCP.
+pub fn support(problem: &NormProblem, u: [f64; 3], settings: &SolveSettings) -> Result<Support> {
+    let mut oracle = SupportOracle::new(problem, settings)?;
+    let value = oracle.eval(u)?;
+    Ok(Support {
+        value,
+        x: oracle.last_x().to_vec(),
+    })
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// Projects z onto K* block by block: free on zero cones, z ≥ 0 on non-negative
+/// cones, the (self-dual) second-order cone on SOC blocks.
+pub fn project_dual(cones: &[Cone], z: &mut [f64]) {
+    let mut at = 0;
+    for cone in cones {
+        let block = &mut z[at..at + cone.dim()];
+        at += cone.dim();
+        match cone {
+            Cone::Zero(_) => {}
+            Cone::Nonneg(_) => block.iter_mut().for_each(|v| *v = v.max(0.0)),
+            Cone::Soc(_) => {
+                let (t, w) = block.split_at_mut(1);
+                let nw = w.iter().map(|v| v * v).sum::<f64>().sqrt();
+                if nw <= t[0] {
+                    continue;
+                }
+                if nw <= -t[0] {
+                    t[0] = 0.0;
+                    w.iter_mut().for_each(|v| *v = 0.0);
+                    continue;
+                }
+                // The factor keeps the rounded result inside the cone.
+                let a = 0.5 * (t[0] + nw);
+                t[0] = a * (1.0 + 4.0 * f64::EPSILON);
+                w.iter_mut().for_each(|v| *v *= a / nw);
+            }
+        }
+    }
+}

@@ -1,0 +1,136 @@
+//! The workspace grid: the Cartesian product of the sidecar's axes (first axis
+//! outermost), its column names, and the order in which poses are assembled so
+//! that each starts from an assembled neighbour.
+
+use std::collections::VecDeque;
+
+use crate::kin::Prescribed;
+use crate::model::{GridAxis, Model};
+
+/// One pose of the grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GridPose {
+    /// Position in grid order (row of results.csv).
+    pub index: usize,
+    /// Index along each axis.
+    pub cell: Vec<usize>,
+    /// The prescribed value along each axis (SI).
+    pub coords: Vec<f64>,
+}
+
+/// The grid of a model's workspace; a workspace without axes is one pose.
+#[derive(Debug, Clone)]
+pub struct Grid {
+    pub axes: Vec<GridAxis>,
+    pub poses: Vec<GridPose>,
+}
+
+fn values(axis: &GridAxis) -> &[f64] {
+    match axis {
+        GridAxis::Platform(_, v) | GridAxis::Actuator(_, v) => v,
+    }
+}
+
+impl Grid {
+    pub fn new(model: &Model) -> Grid {
+        let axes = model.workspace.axes.clone();
+        let dims: Vec<usize> = axes.iter().map(|a| values(a).len()).collect();
+        let total: usize = dims.iter().product();
+        let mut poses = Vec::with_capacity(total);
+        for index in 0..total {
+            let mut rest = index;
+            let mut cell = vec![0; dims.len()];
+            for k in (0..dims.len()).rev() {
+                cell[k] = rest % dims[k];
+                rest /= dims[k];
+            }
+            let coords = cell.iter().zip(&axes).map(|(&i, a)| values(a)[i]).collect();
+            poses.push(GridPose { index, cell, coords });
+        }
+        Grid { axes, poses }
+    }
+
+    /// results.csv coordinate columns: `x_m`, `yaw_rad`, `<joint>_rad`, `<joint>_m`.
+    pub fn column_names(&self, model: &Model) -> Vec<String> {
+        self.axes
+            .iter()
+            .map(|a| match a {
+                GridAxis::Platform(c, _) => format!("{}_{}", c.name(), if c.is_angle() { "rad" } else { "m" }),
+                GridAxis::Actuator(j, _) => {
+                    let joint = &model.tree.joints[*j];
+                    format!("{}_{}", joint.name, if joint.kind.is_rotational() { "rad" } else { "m" })
+                }
+            })
+            .collect()
+    }
+
+    /// The prescribed values of one pose, for the assembly solve.
+    pub fn prescribed(&self, pose: &GridPose) -> Vec<Prescribed> {
+        self.axes
+            .iter()
+            .zip(&pose.coords)
+            .map(|(a, &v)| match a {
+                GridAxis::Platform(c, _) => Prescribed::Platform(*c, v),
+                GridAxis::Actuator(j, _) => Prescribed::Joint(*j, v),
+            })
+            .collect()
+    }
+
+    /// Grid neighbours (one step along one axis), in a fixed order.
+    pub fn neighbours(&self, pose: &GridPose) -> Vec<usize> {
+        let dims: Vec<usize> = self.axes.iter().map(|a| values(a).len()).collect();
+        let mut out = Vec::new();
+        for k in 0..dims.len() {
+            for delta in [-1i64, 1] {
+                let v = pose.cell[k] as i64 + delta;
+                if v < 0 || v >= dims[k] as i64 {
+                    continue;
+                }
+                let mut cell = pose.cell.clone();
+                cell[k] = v as usize;
+                out.push(cell.iter().zip(&dims).fold(0, |acc, (&c, &d)| acc * d + c));
+            }
+        }
+        out
+    }
+
+    /// The pose nearest to `coords`, distances measured in grid steps.
+    pub fn nearest(&self, coords: &[f64]) -> usize {
+        let steps: Vec<f64> = self
+            .axes
+            .iter()
+            .map(|a| {
+                let v = values(a);
+                if v.len() > 1 { (v[1] - v[0]).abs() } else { 1.0 }
+            })
+            .collect();
+        let dist = |p: &GridPose| -> f64 {
+            p.coords.iter().zip(coords).zip(&steps).map(|((a, b), s)| ((a - b) / s).powi(2)).sum()
+        };
+        (0..self.poses.len())
+            .min_by(|&a, &b| dist(&self.poses[a]).total_cmp(&dist(&self.poses[b])))
+            .unwrap_or(0)
+    }
+
+    /// Breadth-first order from `start`: each pose with the neighbour it is first
+    /// reached from (None for the start). Deterministic.
+    pub fn bfs(&self, start: usize) -> Vec<(usize, Option<usize>)> {
+        let mut seen = vec![false; self.poses.len()];
+        let mut order = Vec::with_capacity(self.poses.len());
+        let mut queue = VecDeque::from([(start, None)]);
+        if self.poses.is_empty() {
+            return order;
+        }
+        seen[start] = true;
+        while let Some((i, from)) = queue.pop_front() {
+            order.push((i, from));
+            for n in self.neighbours(&self.poses[i]) {
+                if !seen[n] {
+                    seen[n] = true;
+                    queue.push_back((n, Some(i)));
+                }
+            }
+        }
+        order
+    }
+}

@@ -1,0 +1,416 @@
+//! The three analyses at one assembled pose: assembly margin, minimum assembly
+//! energy with the closure wrenches and link stress, certified maximum pose error.
+
+use std::time::Instant;
+
+use nalgebra::{DMatrix, DVector, Vector3, Vector6};
+
+use crate::graph::{Graph, LoopRole};
+use crate::kin::Data;
+use crate::linear::{linear_model, Layout, LinearModel, SourceKind};
+use crate::model::{beam::peak_von_mises, Model};
+use crate::problem::{self, ErrorPart, SourceSet};
+use crate::solve::{self, max_norm, BoundStatus, SolveSettings};
+use crate::Result;
+
+/// What the pose analysis needs besides the model.
+#[derive(Debug, Clone)]
+pub struct PoseSettings {
+    pub sources: SourceSet,
+    pub solve: SolveSettings,
+}
+
+/// t* at or below 1 + this counts as assembling (the solver's relative accuracy).
+pub const ASSEMBLY_TOLERANCE: f64 = 1e-7;
+
+/// Solver gap and feasibility tolerance of the energy problem.
+pub const ENERGY_TOLERANCE: f64 = 1e-13;
+
+/// A certified bound on a maximum platform error, with its worst case.
+#[derive(Debug, Clone)]
+pub struct ErrorBound {
+    pub lb: f64,
+    pub ub: f64,
+    /// `certified`, `singular`, `infeasible` or `not_converged: …`.
+    pub status: String,
+    pub socps: usize,
+    /// The worst-case configuration (problem variables, SI) and their names.
+    pub worst: Vec<f64>,
+    pub names: Vec<String>,
+    /// The platform error vector there (base axes), rad or m.
+    pub vector: [f64; 3],
+}
+
+/// Seconds spent in each stage of one pose.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Timings {
+    pub assembly_solve: f64,
+    pub model: f64,
+    pub assembly: f64,
+    pub energy: f64,
+    pub orientation: f64,
+    pub position: f64,
+}
+
+/// Every figure of one pose.
+#[derive(Debug, Clone)]
+pub struct PoseAnalysis {
+    /// t*, the clearance scale needed to assemble rigidly (∞ when none helps).
+    pub assembly_margin: f64,
+    pub assembles: bool,
+    pub assembly_status: String,
+    /// E*, J (∞ when no deformation can close the loops).
+    pub energy: f64,
+    pub energy_status: String,
+    /// Wrench [moment; force] that side a exerts on side b of each closure, base axes at
+    /// the closure point (N·m, N).
+    pub closure_wrenches: Vec<Vector6<f64>>,
+    /// Wrench the platform-incident closures exert on the platform, base axes at its origin.
+    pub platform_wrench: Vector6<f64>,
+    /// The paper's Eqs. (23)–(26) figure w_p (sum over legs of the serial-chain formula).
+    pub paper_wrench: Vector6<f64>,
+    /// Peak von Mises stress of each beam (link index, Pa).
+    pub beam_stress: Vec<(usize, f64)>,
+    pub orientation: ErrorBound,
+    pub position: ErrorBound,
+    /// SOCPs solved for this pose (all problems).
+    pub socps: usize,
+    pub timings: Timings,
+}
+
+fn bound_of(b: solve::NormBound, names: &[String]) -> ErrorBound {
+    let status = match &b.status {
+        BoundStatus::Certified => "certified".to_string(),
+        BoundStatus::Singular => "singular".to_string(),
+        BoundStatus::Infeasible => "infeasible".to_string(),
+        BoundStatus::NotConverged(why) => format!("not_converged: {why}"),
+    };
+    let (lb, ub) = match b.status {
+        BoundStatus::Singular => (b.lb, f64::INFINITY),
+        BoundStatus::Infeasible => (f64::NAN, f64::NAN),
+        _ => (b.lb, b.ub),
+    };
+    ErrorBound {
+        lb,
+        ub,
+        status,
+        socps: b.socps,
+        worst: b.x_at_lb,
+        names: names.to_vec(),
+        vector: b.v_at_lb,
+    }
+}
+
+/// Moves a wrench [m; f] given at point `from` to point `to` (base axes).
+pub fn wrench_at(w: &Vector6<f64>, from: &Vector3<f64>, to: &Vector3<f64>) -> Vector6<f64> {
+    let f = w.fixed_rows::<3>(3).into_owned();
+    let m = w.fixed_rows::<3>(0).into_owned() + (from - to).cross(&f);
+    Vector6::new(m.x, m.y, m.z, f.x, f.y, f.z)
+}
+
+/// Analyse the pose whose forward kinematics `data` holds.
+pub fn analyse_pose(
+    model: &Model,
+    graph: &Graph,
+    layout: &Layout,
+    data: &Data,
+    settings: &PoseSettings,
+) -> Result<PoseAnalysis> {
+    let mut timings = Timings::default();
+    let clock = Instant::now();
+    let lin = linear_model(model, data, layout);
+    timings.model = clock.elapsed().as_secs_f64();
+    let mut socps = 0;
+
+    // Assembly margin.
+    let clock = Instant::now();
+    let margin = assembly_margin(model, layout, &lin, settings)?;
+    socps += margin.socps;
+    let assembles = margin.assembles();
+    timings.assembly = clock.elapsed().as_secs_f64();
+
+    // Minimum assembly energy and what follows from it.
+    let clock = Instant::now();
+    let state = if assembles {
+        ElasticState::rigid(layout, lin.closure.nrows())
+    } else {
+        elastic_state(model, layout, &lin, settings)?
+    };
+    socps += state.socps;
+    let (assembly_margin, assembly_status) = (margin.value, margin.status);
+    let (energy, energy_status) = (state.energy, state.status.clone());
+    let (closure_duals, elastic) = (&state.closure_duals, &state.elastic);
+    let closure_wrenches = closure_wrenches(model, &lin, closure_duals);
+    let platform_wrench = platform_wrench(model, graph, &lin, &closure_wrenches);
+    let paper_wrench = paper_wrench(model, graph, data, layout, elastic);
+    let beam_stress = beam_stress(model, layout, elastic);
+    timings.energy = clock.elapsed().as_secs_f64();
+
+    // Maximum orientation and position error.
+    let held = (!assembles && energy.is_finite()).then_some(problem::Held { elastic, solution: &state.solution });
+    let mut bounds = Vec::new();
+    for (part, gap) in [
+        (ErrorPart::Orientation, model.gaps.orientation),
+        (ErrorPart::Position, model.gaps.position),
+    ] {
+        let clock = Instant::now();
+        let me = problem::max_error(model, layout, &lin, settings.sources, part, held);
+        let b = if me.columns.layout_col.is_empty() && me.consistent {
+            // No clearance and no passive motion: the platform error is the fixed offset.
+            let v: Vec<f64> = me.problem.norm_offset.clone();
+            let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            ErrorBound {
+                lb: norm,
+                ub: norm,
+                status: "certified".into(),
+                socps: 0,
+                worst: Vec::new(),
+                names: Vec::new(),
+                vector: [v[0], v[1], v[2]],
+            }
+        } else if !me.consistent {
+            ErrorBound {
+                lb: f64::NAN,
+                ub: f64::NAN,
+                status: "infeasible".into(),
+                socps: 0,
+                worst: Vec::new(),
+                names: me.columns.names.clone(),
+                vector: [f64::NAN; 3],
+            }
+        } else {
+            bound_of(max_norm(&me.problem, gap, me.symmetric, &settings.solve)?, &me.columns.names)
+        };
+        socps += b.socps;
+        let t = clock.elapsed().as_secs_f64();
+        match part {
+            ErrorPart::Orientation => timings.orientation = t,
+            ErrorPart::Position => timings.position = t,
+        }
+        bounds.push(b);
+    }
+    let position = bounds.pop().expect("two bounds");
+    let orientation = bounds.pop().expect("two bounds");
+    Ok(PoseAnalysis {
+        assembly_margin,
+        assembles,
+        assembly_status,
+        energy,
+        energy_status,
+        closure_wrenches,
+        platform_wrench,
+        paper_wrench,
+        beam_stress,
+        orientation,
+        position,
+        socps,
+        timings,
+    })
+}
+
+/// The assembly margin t* of one pose.
+#[derive(Debug, Clone)]
+pub struct Margin {
+    /// t* (∞ when no clearance scale closes the loops; NaN when the solver failed).
+    pub value: f64,
+    pub status: String,
+    pub socps: usize,
+}
+
+impl Margin {
+    pub fn assembles(&self) -> bool {
+        self.value <= 1.0 + ASSEMBLY_TOLERANCE
+    }
+}
+
+/// Solve the assembly problem.
+pub fn assembly_margin(model: &Model, layout: &Layout, lin: &LinearModel, settings: &PoseSettings) -> Result<Margin> {
+    let asm = problem::assembly(model, layout, lin, settings.sources);
+    if !asm.consistent {
+        return Ok(Margin { value: f64::INFINITY, status: "closures_unreachable".into(), socps: 0 });
+    }
+    let sol = solve::solve(&asm.problem, &settings.solve)?;
+    let value = if sol.status.is_solved() {
+        sol.x[sol.x.len() - 1].max(0.0)
+    } else if sol.status.is_primal_infeasible() {
+        f64::INFINITY
+    } else {
+        f64::NAN
+    };
+    Ok(Margin { value, status: sol.status.to_string(), socps: 1 })
+}
+
+/// The minimum-energy elastic state of one pose.
+#[derive(Debug, Clone)]
+pub struct ElasticState {
+    /// E*, J.
+    pub energy: f64,
+    pub status: String,
+    /// Duals of the closure rows (m_c), the closure wrenches stacked.
+    pub closure_duals: DVector<f64>,
+    /// Every linear-model column: δe and δb of the solution, zero elsewhere.
+    pub elastic: DVector<f64>,
+    /// Every linear-model column of the solution (δc, δq, δe, δb).
+    pub solution: DVector<f64>,
+    pub socps: usize,
+}
+
+impl ElasticState {
+    /// The state of a pose that assembles with rigid links: E* = 0 exactly.
+    pub fn rigid(layout: &Layout, closure_rows: usize) -> ElasticState {
+        ElasticState {
+            energy: 0.0,
+            status: "assembles_rigidly".into(),
+            closure_duals: DVector::zeros(closure_rows),
+            elastic: DVector::zeros(layout.n),
+            solution: DVector::zeros(layout.n),
+            socps: 0,
+        }
+    }
+}
+
+/// Solve the energy problem (for a pose that does not assemble rigidly).
+pub fn elastic_state(model: &Model, layout: &Layout, lin: &LinearModel, settings: &PoseSettings) -> Result<ElasticState> {
+    let mut state = ElasticState::rigid(layout, lin.closure.nrows());
+    let en = problem::energy(model, layout, lin, settings.sources);
+    if !en.consistent {
+        state.energy = f64::INFINITY;
+        state.status = "closures_unreachable".into();
+        return Ok(state);
+    }
+    // The multipliers (the wrenches) and the deformations converge more slowly than the
+    // objective when stiffnesses span many decades (IRSbot-2: 1 to 1e8 N·m/rad), so this
+    // solve runs to tighter gaps than the others.
+    let mut tight = settings.solve.clone();
+    tight.tol_gap_abs = tight.tol_gap_abs.min(ENERGY_TOLERANCE);
+    tight.tol_gap_rel = tight.tol_gap_rel.min(ENERGY_TOLERANCE);
+    tight.tol_feas = tight.tol_feas.min(ENERGY_TOLERANCE);
+    let sol = solve::solve(&en.problem, &tight)?;
+    state.socps = 1;
+    state.status = sol.status.to_string();
+    if sol.status.is_solved() {
+        state.energy = sol.primal_objective.max(0.0);
+        let r = en.equalities.a.nrows();
+        state.closure_duals = &en.equalities.map * DVector::from_column_slice(&sol.z[..r]);
+        for (k, &col) in en.columns.layout_col.iter().enumerate() {
+            state.solution[col] = sol.x[k];
+            if matches!(layout_source_kind(layout, col), SourceKind::Flexibility | SourceKind::Elasticity) {
+                state.elastic[col] = sol.x[k];
+            }
+        }
+    } else if sol.status.is_primal_infeasible() {
+        state.energy = f64::INFINITY;
+    } else {
+        state.energy = f64::NAN;
+    }
+    Ok(state)
+}
+
+fn layout_source_kind(layout: &Layout, col: usize) -> SourceKind {
+    let k = layout.offsets.partition_point(|&o| o <= col) - 1;
+    layout.vars[k].kind
+}
+
+/// Per-closure wrenches from the duals of the closure rows (Clarabel: Px + q + Aᵀz = 0,
+/// so the dual of `δx_a − δx_b = …` is the wrench side a exerts on side b).
+fn closure_wrenches(model: &Model, lin: &LinearModel, duals: &DVector<f64>) -> Vec<Vector6<f64>> {
+    model
+        .closures
+        .iter()
+        .zip(&lin.closure_offsets)
+        .map(|(c, &row)| match c.kind {
+            crate::model::ClosureKind::Weld => Vector6::from_iterator(duals.rows(row, 6).iter().copied()),
+            crate::model::ClosureKind::Point => {
+                let f = duals.rows(row, 3);
+                Vector6::new(0.0, 0.0, 0.0, f[0], f[1], f[2])
+            }
+        })
+        .collect()
+}
+
+/// Sum of the wrenches that the closures with one end on the platform body exert
+/// on the platform, at the platform origin.
+fn platform_wrench(model: &Model, graph: &Graph, lin: &LinearModel, w: &[Vector6<f64>]) -> Vector6<f64> {
+    let Some(p) = &model.platform else { return Vector6::zeros() };
+    let body = crate::graph::rigid_body(model, p.link);
+    let mut total = Vector6::zeros();
+    for (k, c) in model.closures.iter().enumerate() {
+        if !matches!(graph.closures[k].role, LoopRole::LegToPlatform(_)) {
+            continue;
+        }
+        let sign = match (body[c.a.link], body[c.b.link]) {
+            (false, true) => 1.0,
+            (true, false) => -1.0,
+            _ => continue,
+        };
+        total += wrench_at(&(w[k] * sign), &lin.closure_points[k], &lin.platform_point);
+    }
+    total
+}
+
+/// The paper's Eqs. (23)–(26): for each leg's end-effector path,
+/// w = (M K⁻¹ Mᵀ)⁻¹ M δ for the link flexibilities and the joint elasticities on it,
+/// summed over the legs at the platform origin. Pseudo-inverse where M K⁻¹ Mᵀ is singular.
+fn paper_wrench(model: &Model, graph: &Graph, data: &Data, layout: &Layout, elastic: &DVector<f64>) -> Vector6<f64> {
+    let Some(p) = &model.platform else { return Vector6::zeros() };
+    if elastic.amax() == 0.0 {
+        return Vector6::zeros();
+    }
+    let o_p = data.frame(p).translation.vector;
+    let body = crate::graph::rigid_body(model, p.link);
+    // One end-effector frame (its link) per leg.
+    let mut ends: Vec<usize> = Vec::new();
+    if graph.leg_of_link[p.link].is_some() {
+        ends.push(p.link);
+    }
+    for (k, c) in model.closures.iter().enumerate() {
+        if let LoopRole::LegToPlatform(leg) = graph.closures[k].role {
+            let link = if body[c.a.link] { c.b.link } else { c.a.link };
+            if graph.leg_of_link[p.link] != Some(leg) && !ends.iter().any(|&l| graph.leg_of_link[l] == Some(leg)) {
+                ends.push(link);
+            }
+        }
+    }
+    let mut total = Vector6::zeros();
+    for link in ends {
+        for kind in [SourceKind::Flexibility, SourceKind::Elasticity] {
+            let on_path: Vec<usize> = layout.of_kind(kind).filter(|&i| layout.vars[i].moves(model, link)).collect();
+            if on_path.is_empty() {
+                continue;
+            }
+            let mut m = DMatrix::zeros(6, 6 * on_path.len());
+            let mut kinv = DMatrix::zeros(6 * on_path.len(), 6 * on_path.len());
+            let mut d = DVector::zeros(6 * on_path.len());
+            for (k, &i) in on_path.iter().enumerate() {
+                let s = layout.vars[i];
+                m.view_mut((0, 6 * k), (6, 6)).copy_from(&s.block(model, data, &o_p));
+                let stiff = match kind {
+                    SourceKind::Flexibility => model.beams[s.at].as_ref().map(|b| b.stiffness),
+                    _ => model.joint_stiffness[s.at],
+                }
+                .expect("elastic source has a stiffness");
+                let inv = stiff.try_inverse().unwrap_or_else(nalgebra::Matrix6::zeros);
+                kinv.view_mut((6 * k, 6 * k), (6, 6)).copy_from(&inv);
+                d.rows_mut(6 * k, 6).copy_from(&elastic.rows(layout.offsets[i], 6));
+            }
+            let c = &m * &kinv * m.transpose();
+            let cinv = c.clone().pseudo_inverse(1e-12 * c.norm()).unwrap_or_else(|_| DMatrix::zeros(6, 6));
+            let w = cinv * (&m * d);
+            total += Vector6::from_iterator(w.iter().copied());
+        }
+    }
+    total
+}
+
+fn beam_stress(model: &Model, layout: &Layout, elastic: &DVector<f64>) -> Vec<(usize, f64)> {
+    layout
+        .of_kind(SourceKind::Flexibility)
+        .filter_map(|i| {
+            let s = layout.vars[i];
+            let beam = model.beams[s.at].as_ref()?;
+            beam.section?;
+            let d = Vector6::from_iterator(elastic.rows(layout.offsets[i], 6).iter().copied());
+            Some((s.at, peak_von_mises(beam, &d)))
+        })
+        .collect()
+}
