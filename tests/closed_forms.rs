@@ -8,7 +8,9 @@ use paratol::problem::SourceSet;
 use paratol::sweep::{sweep, PoseSettings, SweepResult};
 
 fn fixture(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures")
+        .join(name)
 }
 
 fn case_data(name: &str) -> (Model, SweepResult) {
@@ -23,9 +25,19 @@ fn case_data(name: &str) -> (Model, SweepResult) {
 
 /// LB ≤ expected ≤ UB and UB − LB ≤ gap.
 fn assert_certified(what: &str, lb: f64, ub: f64, expected: f64, gap: f64) {
-    assert!(lb <= expected * (1.0 + 1e-9) + 1e-15, "{what}: LB {lb} above the closed form {expected}");
-    assert!(ub >= expected * (1.0 - 1e-9) - 1e-15, "{what}: UB {ub} below the closed form {expected}");
-    assert!(ub - lb <= gap * (1.0 + 1e-9), "{what}: gap {} above {gap}", ub - lb);
+    assert!(
+        lb <= expected * (1.0 + 1e-9) + 1e-15,
+        "{what}: LB {lb} above the closed form {expected}"
+    );
+    assert!(
+        ub >= expected * (1.0 - 1e-9) - 1e-15,
+        "{what}: UB {ub} below the closed form {expected}"
+    );
+    assert!(
+        ub - lb <= gap * (1.0 + 1e-9),
+        "{what}: gap {} above {gap}",
+        ub - lb
+    );
 }
 
 #[test]
@@ -34,8 +46,18 @@ fn two_radial_translation_clearances_give_twice_the_clearance() {
     assert_eq!(result.records.len(), 3);
     for r in &result.records {
         let a = r.analysis.as_ref().expect("reachable");
-        assert_certified("position", a.position.lb, a.position.ub, 20e-6, model.gaps.position);
-        assert!(a.orientation.ub <= model.gaps.orientation, "no rotation clearance: {}", a.orientation.ub);
+        assert_certified(
+            "position",
+            a.position.lb,
+            a.position.ub,
+            20e-6,
+            model.gaps.position,
+        );
+        assert!(
+            a.orientation.ub <= model.gaps.orientation,
+            "no rotation clearance: {}",
+            a.orientation.ub
+        );
         assert!(a.assembly_margin < 1e-9, "t* = {}", a.assembly_margin);
         assert!(a.assembles && a.energy == 0.0);
     }
@@ -46,8 +68,20 @@ fn a_rotation_clearance_at_a_distance_gives_clearance_times_lever() {
     let (model, result) = case_data("serial_lever.yaml");
     for r in &result.records {
         let a = r.analysis.as_ref().expect("reachable");
-        assert_certified("position", a.position.lb, a.position.ub, 1e-3 * 0.2, model.gaps.position);
-        assert_certified("orientation", a.orientation.lb, a.orientation.ub, 1e-3, model.gaps.orientation);
+        assert_certified(
+            "position",
+            a.position.lb,
+            a.position.ub,
+            1e-3 * 0.2,
+            model.gaps.position,
+        );
+        assert_certified(
+            "orientation",
+            a.orientation.lb,
+            a.orientation.ub,
+            1e-3,
+            model.gaps.orientation,
+        );
     }
 }
 
@@ -55,7 +89,11 @@ fn a_rotation_clearance_at_a_distance_gives_clearance_times_lever() {
 fn a_symmetric_assembly_that_just_fits_has_margin_one() {
     let (_, result) = case_data("two_pins_just_fit.yaml");
     let a = result.records[0].analysis.as_ref().expect("one pose");
-    assert!((a.assembly_margin - 1.0).abs() < 1e-7, "t* = {}", a.assembly_margin);
+    assert!(
+        (a.assembly_margin - 1.0).abs() < 1e-7,
+        "t* = {}",
+        a.assembly_margin
+    );
     assert!(a.assembles);
     assert_eq!(a.energy, 0.0);
 }
@@ -66,18 +104,33 @@ fn two_springs_share_the_gap_as_hookes_law_says() {
     let a = result.records[0].analysis.as_ref().expect("one pose");
     let (g, ka, kb) = (1e-4, 1e6, 3e6);
     let k = ka * kb / (ka + kb);
-    assert_eq!(a.assembly_margin, f64::INFINITY, "no clearance can close a geometric gap");
+    assert_eq!(
+        a.assembly_margin,
+        f64::INFINITY,
+        "no clearance can close a geometric gap"
+    );
     assert!(!a.assembles);
     let e = 0.5 * k * g * g;
-    assert!((a.energy - e).abs() <= 1e-6 * e, "E* = {} expected {e}", a.energy);
+    assert!(
+        (a.energy - e).abs() <= 1e-6 * e,
+        "E* = {} expected {e}",
+        a.energy
+    );
     // Force through the closure along x: k g; side a (slider_a, pushed back by -g k_b/(k_a+k_b))
     // pulls side b back toward it, i.e. the wrench on b points to -x... the sign is what we test.
     let w = a.closure_wrenches[0];
-    assert!((w[3].abs() - k * g).abs() <= 1e-6 * k * g, "closure force {w}");
+    assert!(
+        (w[3].abs() - k * g).abs() <= 1e-6 * k * g,
+        "closure force {w}"
+    );
     assert!(w[4].abs() < 1e-6 && w[5].abs() < 1e-6 && w.fixed_rows::<3>(0).norm() == 0.0);
     // Geometric error +g on a's joint pushes a's end to +x; the closure pulls b to +x
     // (x_b = g k_a/(k_a+k_b) > 0), so the force on b is +x.
     assert!(w[3] > 0.0, "force on side b must be +x, got {}", w[3]);
     // Platform = slider_a: the closure acts on it with the opposite force.
-    assert!((a.platform_wrench[3] + k * g).abs() <= 1e-6 * k * g, "platform wrench {}", a.platform_wrench);
+    assert!(
+        (a.platform_wrench[3] + k * g).abs() <= 1e-6 * k * g,
+        "platform wrench {}",
+        a.platform_wrench
+    );
 }

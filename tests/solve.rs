@@ -90,7 +90,14 @@ fn boxed(c: &[f64]) -> Rows {
 /// ‖x‖ ≤ radius in R³.
 fn ball(radius: f64) -> Rows {
     let mut r = Rows::new(3);
-    r.soc(radius, &[(unit(3, 0, 1.0), 0.0), (unit(3, 1, 1.0), 0.0), (unit(3, 2, 1.0), 0.0)]);
+    r.soc(
+        radius,
+        &[
+            (unit(3, 0, 1.0), 0.0),
+            (unit(3, 1, 1.0), 0.0),
+            (unit(3, 2, 1.0), 0.0),
+        ],
+    );
     r
 }
 
@@ -103,7 +110,8 @@ fn settings() -> SolveSettings {
 /// LB ≤ truth ≤ UB, UB − LB ≤ gap, and LB is the norm at the returned point.
 fn assert_certified(b: &NormBound, truth: f64, gap: f64, g: &[Vec<f64>], offset: &[f64]) {
     assert_eq!(b.status, BoundStatus::Certified, "{b:?}");
-    let slack = 1e-12 * truth; // the LB point is feasible to solver tolerance only
+    // The LB point is feasible to the solver's tolerance (tol_feas = 1e-10) only.
+    let slack = 1e-10 * truth;
     assert!(b.lb <= truth + slack, "lb {} > truth {truth}", b.lb);
     assert!(truth <= b.ub, "truth {truth} > ub {}", b.ub);
     assert!(b.ub - b.lb <= gap, "ub − lb = {} > gap {gap}", b.ub - b.lb);
@@ -111,7 +119,11 @@ fn assert_certified(b: &NormBound, truth: f64, gap: f64, g: &[Vec<f64>], offset:
         .map(|i| g[i].iter().zip(&b.x_at_lb).map(|(a, x)| a * x).sum::<f64>() + offset[i])
         .collect();
     let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
-    assert!((norm - b.lb).abs() <= 1e-12 * truth, "‖Gx+g‖ {norm} vs lb {}", b.lb);
+    assert!(
+        (norm - b.lb).abs() <= 1e-12 * truth,
+        "‖Gx+g‖ {norm} vs lb {}",
+        b.lb
+    );
 }
 
 fn certify(p: &NormProblem, truth: f64, symmetric: bool, gaps: &[f64]) -> Vec<NormBound> {
@@ -159,18 +171,29 @@ fn qp_optimum_and_multipliers_round_trip_the_scaling() {
     }
     let obj: f64 = 0.5 * 2e8 * x_ref.iter().map(|v| v * v).sum::<f64>()
         + prob.q.iter().zip(&x_ref).map(|(q, x)| q * x).sum::<f64>();
-    assert!(rel(sol.primal_objective, obj, obj.abs()) < 1e-8, "{} vs {obj}", sol.primal_objective);
-    assert!(rel(sol.dual_objective, obj, obj.abs()) < 1e-8, "{} vs {obj}", sol.dual_objective);
+    assert!(
+        rel(sol.primal_objective, obj, obj.abs()) < 1e-8,
+        "{} vs {obj}",
+        sol.primal_objective
+    );
+    assert!(
+        rel(sol.dual_objective, obj, obj.abs()) < 1e-8,
+        "{} vs {obj}",
+        sol.dual_objective
+    );
     // s = b − Ax and the stationarity Px + q + Aᵀz = 0, in SI.
     let ax = prob.a.mul_vec(&sol.x);
-    for i in 0..prob.m() {
-        assert!(rel(sol.s[i], prob.b[i] - ax[i], 1e-5) < 1e-9);
+    for ((s, b), ax) in sol.s.iter().zip(&prob.b).zip(&ax) {
+        assert!(rel(*s, b - ax, 1e-5) < 1e-9);
     }
     let at = Csc::from_dense(&prob.a.to_dense().transpose());
     let atz = at.mul_vec(&sol.z);
     let px = prob.p.mul_vec(&sol.x);
     for j in 0..4 {
-        assert!(rel(px[j] + prob.q[j] + atz[j], 0.0, 2e8 * 1e-5) < 1e-8, "stationarity row {j}");
+        assert!(
+            rel(px[j] + prob.q[j] + atz[j], 0.0, 2e8 * 1e-5) < 1e-8,
+            "stationarity row {j}"
+        );
     }
 }
 
@@ -180,8 +203,17 @@ fn json_round_trip_gives_the_same_optimum() {
     let text = serde_json::to_string(&prob).unwrap();
     let back: ConicProblem = serde_json::from_str(&text).unwrap();
     assert_eq!(back, prob);
-    let (a, b) = (solve(&prob, &settings()).unwrap(), solve(&back, &settings()).unwrap());
-    assert!(rel(a.primal_objective, b.primal_objective, a.primal_objective.abs()) < 1e-9);
+    let (a, b) = (
+        solve(&prob, &settings()).unwrap(),
+        solve(&back, &settings()).unwrap(),
+    );
+    assert!(
+        rel(
+            a.primal_objective,
+            b.primal_objective,
+            a.primal_objective.abs()
+        ) < 1e-9
+    );
 
     let np = boxed(&[2e-5, 1e-5, 3e-5]).norm(I3, [1e-6, 0.0, -2e-6], 1e-5);
     let back: NormProblem = serde_json::from_str(&serde_json::to_string(&np).unwrap()).unwrap();
@@ -206,7 +238,11 @@ fn support_bound_is_above_and_close_to_the_closed_form() {
     assert!(s.value.ub - h < 1e-8 * h, "slack {:e}", s.value.ub - h);
     let r = 2.9e-5;
     let s = support(&ball(r).norm(I3, [0.0; 3], r), [0.0, 0.6, 0.8], &settings()).unwrap();
-    assert!(s.value.ub >= r && s.value.ub - r < 1e-8 * r, "{:e}", s.value.ub - r);
+    assert!(
+        s.value.ub >= r && s.value.ub - r < 1e-8 * r,
+        "{:e}",
+        s.value.ub - r
+    );
 }
 
 // ---------------------------------------------------------------- closed-form maxima
@@ -252,7 +288,11 @@ fn shifted_box_reaches_the_corner_away_from_the_offset() {
     let truth = corner.iter().map(|v| v * v).sum::<f64>().sqrt();
     for b in certify(&np, truth, false, &GAPS) {
         for i in 0..3 {
-            assert!((b.v_at_lb[i] - corner[i]).abs() < 1e-3 * truth, "{:?} vs {corner:?}", b.v_at_lb);
+            assert!(
+                (b.v_at_lb[i] - corner[i]).abs() < 1e-3 * truth,
+                "{:?} vs {corner:?}",
+                b.v_at_lb
+            );
         }
     }
 }
@@ -285,6 +325,149 @@ fn rank_two_image_has_a_flat_direction() {
     let g = [[a[0], b[0], 0.0], [a[1], b[1], 0.0], [a[2], b[2], 0.0]];
     let np = boxed(&[c, c, c]).norm(g, [0.0; 3], 1e-5);
     certify(&np, c * 2f64.sqrt(), true, &GAPS);
+}
+
+// ---------------------------------------------------------------- random sampling
+
+/// xorshift64*: reproducible without a dependency.
+struct Rng(u64);
+
+impl Rng {
+    fn uniform(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn normal(&mut self) -> f64 {
+        let (a, b) = (self.uniform().max(1e-300), self.uniform());
+        (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos()
+    }
+}
+
+/// A random polytope ∩ ball in R⁴ around the origin: aᵢ·x ≤ bᵢ and ‖x − x₀‖ ≤ R.
+struct RandomSet {
+    halfspaces: Vec<(Vec<f64>, f64)>,
+    centre: Vec<f64>,
+    radius: f64,
+}
+
+impl RandomSet {
+    fn new(rng: &mut Rng) -> RandomSet {
+        let n = 4;
+        let halfspaces = (0..8)
+            .map(|_| {
+                let a: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
+                let na = a.iter().map(|v| v * v).sum::<f64>().sqrt();
+                (a, (0.5 + rng.uniform()) * 1e-5 * na)
+            })
+            .collect();
+        let centre = (0..n).map(|_| 4e-6 * (rng.uniform() - 0.5)).collect();
+        RandomSet {
+            halfspaces,
+            centre,
+            radius: 2e-5,
+        }
+    }
+    fn rows(&self) -> Rows {
+        let mut r = Rows::new(4);
+        for (a, b) in &self.halfspaces {
+            r.le(a, *b);
+        }
+        let soc: Vec<(Vec<f64>, f64)> =
+            (0..4).map(|i| (unit(4, i, 1.0), -self.centre[i])).collect();
+        r.soc(self.radius, &soc);
+        r
+    }
+    /// The largest violation of any constraint at x (m).
+    fn violation(&self, x: &[f64]) -> f64 {
+        let lin = self
+            .halfspaces
+            .iter()
+            .map(|(a, b)| a.iter().zip(x).map(|(a, x)| a * x).sum::<f64>() - b);
+        let d = x
+            .iter()
+            .zip(&self.centre)
+            .map(|(x, c)| (x - c).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        lin.fold(d - self.radius, f64::max)
+    }
+    /// The chord {x + t d} ∩ set as [t_lo, t_hi].
+    fn chord(&self, x: &[f64], d: &[f64]) -> (f64, f64) {
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(a, b)| a * b).sum::<f64>();
+        let y: Vec<f64> = x.iter().zip(&self.centre).map(|(x, c)| x - c).collect();
+        let (qa, qb, qc) = (
+            dot(d, d),
+            2.0 * dot(&y, d),
+            dot(&y, &y) - self.radius.powi(2),
+        );
+        let root = (qb * qb - 4.0 * qa * qc).max(0.0).sqrt();
+        let (mut lo, mut hi) = ((-qb - root) / (2.0 * qa), (-qb + root) / (2.0 * qa));
+        for (a, b) in &self.halfspaces {
+            let (ad, room) = (dot(a, d), b - dot(a, x));
+            if ad > 0.0 {
+                hi = hi.min(room / ad);
+            } else if ad < 0.0 {
+                lo = lo.max(room / ad);
+            }
+        }
+        (lo, hi)
+    }
+}
+
+#[test]
+fn hit_and_run_samples_never_exceed_the_upper_bound() {
+    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    for _ in 0..3 {
+        let set = RandomSet::new(&mut rng);
+        let g: Vec<Vec<f64>> = (0..3)
+            .map(|_| (0..4).map(|_| rng.normal()).collect())
+            .collect();
+        let offset: Vec<f64> = (0..3).map(|_| 3e-6 * rng.normal()).collect();
+        let np = NormProblem {
+            feasible: set.rows().problem(Csc::zeros(4, 4), vec![0.0; 4], 1e-5),
+            norm_rows: g.clone(),
+            norm_offset: offset.clone(),
+        };
+        let gap = 1e-9;
+        let b = max_norm(&np, gap, false, &settings()).unwrap();
+        assert_eq!(b.status, BoundStatus::Certified, "{b:?}");
+        assert!(b.ub - b.lb <= gap);
+        assert!(
+            set.violation(&b.x_at_lb) < 1e-14,
+            "x_at_lb infeasible by {:e}",
+            set.violation(&b.x_at_lb)
+        );
+        let norm = |x: &[f64]| {
+            (0..3)
+                .map(|i| (g[i].iter().zip(x).map(|(a, x)| a * x).sum::<f64>() + offset[i]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        };
+        let (mut x, mut best) = (vec![0.0; 4], 0.0f64);
+        for _ in 0..10_000 {
+            let d: Vec<f64> = (0..4).map(|_| rng.normal()).collect();
+            let (lo, hi) = set.chord(&x, &d);
+            // Both chord ends (on the boundary, where the maxima are) and a uniform point.
+            for t in [lo, hi] {
+                let end: Vec<f64> = x.iter().zip(&d).map(|(x, d)| x + t * d).collect();
+                best = best.max(norm(&end));
+            }
+            let t = lo + (hi - lo) * rng.uniform();
+            x.iter_mut().zip(&d).for_each(|(x, d)| *x += t * d);
+            assert!(set.violation(&x) < 1e-15);
+            best = best.max(norm(&x));
+        }
+        assert!(best <= b.ub, "sample {best:e} above ub {:e}", b.ub);
+        // The sampler reaches the boundary (else the check above would be idle).
+        assert!(
+            best >= 0.9 * b.lb,
+            "samples only reach {best:e} of lb {:e}",
+            b.lb
+        );
+        println!("best sample / lb = {}", best / b.lb);
+    }
 }
 
 // ---------------------------------------------------------------- outcomes
@@ -324,7 +507,11 @@ fn socp_cap_stops_with_valid_bounds() {
         ..settings()
     };
     let b = max_norm(&np, 1e-15, true, &s).unwrap();
-    assert!(matches!(b.status, BoundStatus::NotConverged(_)), "{:?}", b.status);
+    assert!(
+        matches!(b.status, BoundStatus::NotConverged(_)),
+        "{:?}",
+        b.status
+    );
     assert!(b.socps <= 40);
     assert!(b.lb <= r * (1.0 + 1e-12) && r <= b.ub, "{} {}", b.lb, b.ub);
 }
@@ -335,14 +522,41 @@ fn socp_cap_stops_with_valid_bounds() {
 fn malformed_problems_name_the_field() {
     let (prob, _, _) = qp_case();
     let cases: Vec<(ConicProblem, &str)> = vec![
-        (ConicProblem { cones: vec![Cone::Zero(1)], ..prob.clone() }, "cones"),
-        (ConicProblem { scale: vec![1e-5, 0.0, 1e-5, 1e-5], ..prob.clone() }, "scale[1]"),
         (
-            ConicProblem { p: Csc::from_triplets(4, 4, vec![(1, 0, 1.0)]), ..prob.clone() },
+            ConicProblem {
+                cones: vec![Cone::Zero(1)],
+                ..prob.clone()
+            },
+            "cones",
+        ),
+        (
+            ConicProblem {
+                scale: vec![1e-5, 0.0, 1e-5, 1e-5],
+                ..prob.clone()
+            },
+            "scale[1]",
+        ),
+        (
+            ConicProblem {
+                p: Csc::from_triplets(4, 4, vec![(1, 0, 1.0)]),
+                ..prob.clone()
+            },
             "P.rowval",
         ),
-        (ConicProblem { b: vec![0.0; 3], ..prob.clone() }, "b"),
-        (ConicProblem { q: vec![f64::NAN, 0.0, 0.0, 0.0], ..prob.clone() }, "q[0]"),
+        (
+            ConicProblem {
+                b: vec![0.0; 3],
+                ..prob.clone()
+            },
+            "b",
+        ),
+        (
+            ConicProblem {
+                q: vec![f64::NAN, 0.0, 0.0, 0.0],
+                ..prob.clone()
+            },
+            "q[0]",
+        ),
         (
             {
                 let mut p = prob.clone();
@@ -365,6 +579,59 @@ fn malformed_problems_name_the_field() {
         assert!(msg.contains(field), "`{msg}` does not name `{field}`");
     }
     let np = boxed(&[1e-5; 3]).norm(I3, [1e-6, 0.0, 0.0], 1e-5);
-    assert!(max_norm(&np, 1e-9, true, &settings()).is_err(), "symmetric with g ≠ 0");
+    assert!(
+        max_norm(&np, 1e-9, true, &settings()).is_err(),
+        "symmetric with g ≠ 0"
+    );
     assert!(max_norm(&np, 0.0, false, &settings()).is_err(), "zero gap");
+}
+
+// ---------------------------------------------------------------- figures
+
+/// Prints SOCP counts and times (no assertion on time): `cargo test --release --test
+/// solve figures -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn figures() {
+    let c = 2e-5;
+    let r = 2.9e-5;
+    let mut disc = ball(r);
+    disc.eq(&[0.36, 0.48, 0.8], 0.0);
+    let cases = [
+        (
+            "box",
+            boxed(&[c, c, c]).norm(I3, [0.0; 3], 1e-5),
+            c * 3f64.sqrt(),
+        ),
+        ("ball", ball(r).norm(I3, [0.0; 3], r), r),
+        ("disc", disc.norm(I3, [0.0; 3], r), r),
+    ];
+    let u: [f64; 3] = [0.48, -0.6, 0.64];
+    let h = [u[0].abs() * c + u[1].abs() * c + u[2].abs() * c, r];
+    for ((name, np, _), h) in cases.iter().zip(h) {
+        let s = support(np, u, &settings()).unwrap();
+        println!(
+            "{name:5} support slack (ub − h)/h = {:.1e}",
+            (s.value.ub - h) / h
+        );
+    }
+    for (name, np, truth) in &cases {
+        for symmetric in [true, false] {
+            for gap in [1e-6, 1e-9, 1e-10, 1e-11] {
+                let t = std::time::Instant::now();
+                let b = max_norm(np, gap, symmetric, &settings()).unwrap();
+                let dt = t.elapsed().as_secs_f64();
+                println!(
+                    "{name:5} sym={symmetric:5} gap={gap:e} ({:.0e} rel): {:?} socps={} cells={} \
+                     {:.1} µs/socp, ub-truth={:.2e}",
+                    gap / truth,
+                    b.status,
+                    b.socps,
+                    b.cells,
+                    1e6 * dt / b.socps as f64,
+                    b.ub - truth
+                );
+            }
+        }
+    }
 }

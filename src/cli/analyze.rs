@@ -42,29 +42,55 @@ fn folder(out: &Path, sources: Sources, set: SourceSet) -> PathBuf {
     }
 }
 
-fn write_outputs(model: &Model, result: &SweepResult, set: SourceSet, dir: &Path) -> anyhow::Result<bool> {
-    write_atomic(&dir.join("results.csv"), results::results_csv(model, result)?.as_bytes())?;
+fn write_outputs(
+    model: &Model,
+    result: &SweepResult,
+    set: SourceSet,
+    dir: &Path,
+) -> anyhow::Result<bool> {
+    write_atomic(
+        &dir.join("results.csv"),
+        results::results_csv(model, result)?.as_bytes(),
+    )?;
     let summary = results::summary(model, result, set.name());
     let ok = summary.requirements.iter().all(|r| r.met);
-    write_atomic(&dir.join("summary.json"), (serde_json::to_string_pretty(&summary)? + "\n").as_bytes())?;
+    write_atomic(
+        &dir.join("summary.json"),
+        (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),
+    )?;
     Ok(ok)
 }
 
 pub fn run(args: Args) -> Outcome {
     let model = super::load(&args.sidecar, args.robot.as_deref())?;
     if model.platform.is_none() {
-        bail!("{}: no `platform:` in the tolerance file; add the frame whose pose error is reported", args.sidecar.display());
+        bail!(
+            "{}: no `platform:` in the tolerance file; add the frame whose pose error is reported",
+            args.sidecar.display()
+        );
     }
-    let stem = args.sidecar.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "robot".into());
-    let out = args.out.clone().unwrap_or_else(|| Path::new("out").join(&stem));
+    let stem = args
+        .sidecar
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "robot".into());
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("out").join(&stem));
     if let Some(at) = &args.at {
         return run_at(&model, &args, at, &out);
     }
-    let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let threads = args
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let mut ok = true;
     let mut studies = Vec::new();
     for set in source_sets(args.sources) {
-        let settings = PoseSettings { sources: set, solve: Default::default() };
+        let settings = PoseSettings {
+            sources: set,
+            solve: Default::default(),
+        };
         let total = paratol::sweep::Grid::new(&model).poses.len() as u64;
         let bar = progress_bar(total, args.quiet, set);
         let tick = || bar.as_ref().map_or((), |b| b.inc(1));
@@ -121,7 +147,13 @@ fn print_summary(s: &results::Summary, dir: &Path) {
         dir.display()
     );
     for r in &s.requirements {
-        println!("  requirement {}: {} (limit {:.4e}, value {:.4e})", r.name, if r.met { "met" } else { "NOT met" }, r.limit, r.value);
+        println!(
+            "  requirement {}: {} (limit {:.4e}, value {:.4e})",
+            r.name,
+            if r.met { "met" } else { "NOT met" },
+            r.limit,
+            r.value
+        );
     }
 }
 
@@ -136,14 +168,22 @@ fn run_at(model: &Model, args: &Args, at: &str, out: &Path) -> Outcome {
     let columns = grid.column_names(model);
     let mut ok = true;
     for set in source_sets(args.sources) {
-        let settings = PoseSettings { sources: set, solve: Default::default() };
+        let settings = PoseSettings {
+            sources: set,
+            solve: Default::default(),
+        };
         let clock = std::time::Instant::now();
         let analysis = if assembly.converged {
             Some(analyse_pose(model, &graph, &layout, &data, &settings)?)
         } else {
             None
         };
-        let record = PoseRecord { coords: coords.clone(), reachable: assembly.converged, assembly: Some(assembly.clone()), analysis };
+        let record = PoseRecord {
+            coords: coords.clone(),
+            reachable: assembly.converged,
+            assembly: Some(assembly.clone()),
+            analysis,
+        };
         let result = SweepResult {
             columns: columns.clone(),
             socps: record.analysis.as_ref().map_or(0, |a| a.socps),

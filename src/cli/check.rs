@@ -15,7 +15,10 @@ use super::graph::{describe, path_text};
 use super::Outcome;
 
 fn names(model: &Model, joints: &[usize]) -> Vec<String> {
-    joints.iter().map(|&j| model.tree.joints[j].name.clone()).collect()
+    joints
+        .iter()
+        .map(|&j| model.tree.joints[j].name.clone())
+        .collect()
 }
 
 pub fn run(sidecar: &Path, robot: Option<&Path>, as_json: bool) -> Outcome {
@@ -37,7 +40,14 @@ pub fn run(sidecar: &Path, robot: Option<&Path>, as_json: bool) -> Outcome {
     }
     let mob = mobility(&model, &data);
     let layout = Layout::new(&model);
-    let count = |k: SourceKind| layout.vars.iter().chain(&layout.geometric).filter(|s| s.kind == k).count();
+    let count = |k: SourceKind| {
+        layout
+            .vars
+            .iter()
+            .chain(&layout.geometric)
+            .filter(|s| s.kind == k)
+            .count()
+    };
     let mut warnings = model.warnings.clone();
     if mob.locked_mobility.is_some_and(|m| m > 0) {
         warnings.push(format!(
@@ -46,7 +56,8 @@ pub fn run(sidecar: &Path, robot: Option<&Path>, as_json: bool) -> Outcome {
         ));
     }
     if model.platform.is_none() {
-        warnings.push("no `platform:` in the tolerance file: `analyze` and `export` need one".into());
+        warnings
+            .push("no `platform:` in the tolerance file: `analyze` and `export` need one".into());
     }
     let ok = mob.locked_mobility.is_none_or(|m| m == 0);
     if as_json {
@@ -111,8 +122,22 @@ pub fn run(sidecar: &Path, robot: Option<&Path>, as_json: bool) -> Outcome {
     }
     let t = &model.tree;
     println!("robot `{}` from {}", t.name, model.sources.urdf.display());
-    println!("  {} links, {} joints ({} moving), base `{}`", t.links.len(), t.joints.len(), t.n_q, t.links[model.base].name);
-    println!("{}", describe(&model, &g).trim_end().lines().map(|l| format!("  {l}")).collect::<Vec<_>>().join("\n"));
+    println!(
+        "  {} links, {} joints ({} moving), base `{}`",
+        t.links.len(),
+        t.joints.len(),
+        t.n_q,
+        t.links[model.base].name
+    );
+    println!(
+        "{}",
+        describe(&model, &g)
+            .trim_end()
+            .lines()
+            .map(|l| format!("  {l}"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
     for (label, role) in [
         ("actuated", JointRole::Actuated),
         ("passive", JointRole::Passive),
@@ -120,7 +145,11 @@ pub fn run(sidecar: &Path, robot: Option<&Path>, as_json: bool) -> Outcome {
         ("fixed", JointRole::Fixed),
     ] {
         let js = model.joints_with(role);
-        println!("  {label:<9} ({:>2}): {}", js.len(), path_text(&model, &js).replace(" → ", ", "));
+        println!(
+            "  {label:<9} ({:>2}): {}",
+            js.len(),
+            path_text(&model, &js).replace(" → ", ", ")
+        );
     }
     println!(
         "  error sources: {} geometric, {} clearance, {} flexibility (beams), {} elasticity, {} passive motions",
@@ -144,7 +173,10 @@ pub fn run(sidecar: &Path, robot: Option<&Path>, as_json: bool) -> Outcome {
         opt(mob.idle_dof)
     );
     if !mob.idle_joints.is_empty() {
-        println!("  idle joints (move without moving the platform): {}", names(&model, &mob.idle_joints).join(", "));
+        println!(
+            "  idle joints (move without moving the platform): {}",
+            names(&model, &mob.idle_joints).join(", ")
+        );
     }
     for w in &warnings {
         println!("warning: {w}");

@@ -25,7 +25,10 @@ pub fn parse_at(model: &Model, text: &str) -> anyhow::Result<(Vec<f64>, Vec<Pres
         let key = key.trim();
         let Some(k) = names.iter().position(|n| n == key) else {
             let hint = paratol::error::suggestion(key, names.iter().map(String::as_str));
-            bail!("--at: `{key}` is not a workspace coordinate (expected one of {}){hint}", names.join(", "));
+            bail!(
+                "--at: `{key}` is not a workspace coordinate (expected one of {}){hint}",
+                names.join(", ")
+            );
         };
         let kind = match &axes[k] {
             GridAxis::Platform(c, _) if c.is_angle() => Kind::Angle,
@@ -38,9 +41,18 @@ pub fn parse_at(model: &Model, text: &str) -> anyhow::Result<(Vec<f64>, Vec<Pres
             bail!("--at: `{key}` is given twice");
         }
     }
-    let missing: Vec<&str> = names.iter().zip(&values).filter(|(_, v)| v.is_none()).map(|(n, _)| n.as_str()).collect();
+    let missing: Vec<&str> = names
+        .iter()
+        .zip(&values)
+        .filter(|(_, v)| v.is_none())
+        .map(|(n, _)| n.as_str())
+        .collect();
     if !missing.is_empty() {
-        bail!("--at {text}: missing {} (the workspace prescribes {})", missing.join(", "), names.join(", "));
+        bail!(
+            "--at {text}: missing {} (the workspace prescribes {})",
+            missing.join(", "),
+            names.join(", ")
+        );
     }
     let coords: Vec<f64> = values.into_iter().map(|v| v.unwrap_or_default()).collect();
     let prescribed = axes

@@ -12,44 +12,75 @@ use paratol::sweep::{assemble_at, assembly_margin, elastic_state, ElasticState, 
 
 use super::{coords::parse_at, Outcome, ProblemKind, Sources};
 
-pub fn run(sidecar: &Path, robot: Option<&Path>, at: &str, kind: ProblemKind, sources: Sources) -> Outcome {
+pub fn run(
+    sidecar: &Path,
+    robot: Option<&Path>,
+    at: &str,
+    kind: ProblemKind,
+    sources: Sources,
+) -> Outcome {
     let model = super::load(sidecar, robot)?;
-    if model.platform.is_none() && matches!(kind, ProblemKind::Orientation | ProblemKind::Position) {
-        bail!("{}: no `platform:` in the tolerance file; add the frame whose pose error is reported", sidecar.display());
+    if model.platform.is_none() && matches!(kind, ProblemKind::Orientation | ProblemKind::Position)
+    {
+        bail!(
+            "{}: no `platform:` in the tolerance file; add the frame whose pose error is reported",
+            sidecar.display()
+        );
     }
     let sources = match sources {
         Sources::All => SourceSet::All,
         Sources::Clearances => SourceSet::Clearances,
-        Sources::Both => bail!("export prints one problem: use --sources all or --sources clearances"),
+        Sources::Both => {
+            bail!("export prints one problem: use --sources all or --sources clearances")
+        }
     };
     let (_, prescribed) = parse_at(&model, at)?;
     let mut data = Data::new(&model);
     let a = assemble_at(&model, &mut data, &prescribed);
     if !a.converged {
-        bail!("--at {at}: the pose is unreachable (closure residual {:.3e} m, {:.3e} rad)", a.residual_m, a.residual_rad);
+        bail!(
+            "--at {at}: the pose is unreachable (closure residual {:.3e} m, {:.3e} rad)",
+            a.residual_m,
+            a.residual_rad
+        );
     }
     let layout = Layout::new(&model);
     let lin = linear_model(&model, &data, &layout);
     let json = match kind {
-        ProblemKind::Assembly => serde_json::to_value(problem::assembly(&model, &layout, &lin, sources).problem)?,
-        ProblemKind::Energy => serde_json::to_value(problem::energy(&model, &layout, &lin, sources).problem)?,
+        ProblemKind::Assembly => {
+            serde_json::to_value(problem::assembly(&model, &layout, &lin, sources).problem)?
+        }
+        ProblemKind::Energy => {
+            serde_json::to_value(problem::energy(&model, &layout, &lin, sources).problem)?
+        }
         ProblemKind::Orientation | ProblemKind::Position => {
-            let settings = PoseSettings { sources, solve: Default::default() };
+            let settings = PoseSettings {
+                sources,
+                solve: Default::default(),
+            };
             let margin = assembly_margin(&model, &layout, &lin, &settings)?;
             let state = if margin.assembles() {
                 ElasticState::rigid(&layout, lin.closure.nrows())
             } else {
                 elastic_state(&model, &layout, &lin, &settings)?
             };
-            let part = if kind == ProblemKind::Orientation { ErrorPart::Orientation } else { ErrorPart::Position };
-            let held = (!margin.assembles() && state.energy.is_finite())
-                .then_some(problem::Held { elastic: &state.elastic, solution: &state.solution });
+            let part = if kind == ProblemKind::Orientation {
+                ErrorPart::Orientation
+            } else {
+                ErrorPart::Position
+            };
+            let held = (!margin.assembles() && state.energy.is_finite()).then_some(problem::Held {
+                energy: state.energy,
+            });
             let me = problem::max_error(&model, &layout, &lin, sources, part, held);
             let mut v = serde_json::to_value(&me.problem)?;
             v["symmetric"] = serde_json::json!(me.symmetric);
             v
         }
     };
-    println!("{}", serde_json::to_string(&json).context("cannot print the problem")?);
+    println!(
+        "{}",
+        serde_json::to_string(&json).context("cannot print the problem")?
+    );
     Ok(true)
 }

@@ -13,14 +13,21 @@ pub fn path_text(model: &Model, path: &[usize]) -> String {
     if path.is_empty() {
         return "(none)".into();
     }
-    path.iter().map(|&j| model.tree.joints[j].name.as_str()).collect::<Vec<_>>().join(" → ")
+    path.iter()
+        .map(|&j| model.tree.joints[j].name.as_str())
+        .collect::<Vec<_>>()
+        .join(" → ")
 }
 
 /// The readable description of the legs and loops.
 pub fn describe(model: &Model, g: &Graph) -> String {
     let mut out = String::new();
     for leg in &g.legs {
-        out += &format!("{}: starts with {}\n", leg.name, path_text(model, &leg.roots).replace(" → ", ", "));
+        out += &format!(
+            "{}: starts with {}\n",
+            leg.name,
+            path_text(model, &leg.roots).replace(" → ", ", ")
+        );
     }
     for (k, (c, p)) in model.closures.iter().zip(&g.closures).enumerate() {
         let kind = format!("{:?}", c.kind).to_lowercase();
@@ -39,7 +46,11 @@ pub fn describe(model: &Model, g: &Graph) -> String {
         }
     }
     if let Some(p) = &model.platform {
-        out += &format!("platform `{}`: {}\n", p.name, path_text(model, &g.platform_path));
+        out += &format!(
+            "platform `{}`: {}\n",
+            p.name,
+            path_text(model, &g.platform_path)
+        );
     }
     out
 }

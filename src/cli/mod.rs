@@ -105,9 +105,26 @@ pub type Outcome = anyhow::Result<bool>;
 
 pub fn run(cli: Cli) -> Outcome {
     match cli.command {
-        Command::Check { sidecar, robot, json } => check::run(&sidecar, robot.as_deref(), json),
-        Command::Graph { sidecar, robot, dot } => graph::run(&sidecar, robot.as_deref(), dot),
-        Command::Analyze { sidecar, robot, out, sources, at, threads, no_plots, quiet } => analyze::run(analyze::Args {
+        Command::Check {
+            sidecar,
+            robot,
+            json,
+        } => check::run(&sidecar, robot.as_deref(), json),
+        Command::Graph {
+            sidecar,
+            robot,
+            dot,
+        } => graph::run(&sidecar, robot.as_deref(), dot),
+        Command::Analyze {
+            sidecar,
+            robot,
+            out,
+            sources,
+            at,
+            threads,
+            no_plots,
+            quiet,
+        } => analyze::run(analyze::Args {
             sidecar,
             robot,
             out,
@@ -117,13 +134,20 @@ pub fn run(cli: Cli) -> Outcome {
             plots: !no_plots,
             quiet,
         }),
-        Command::Export { sidecar, robot, at, problem, sources } => {
-            export::run(&sidecar, robot.as_deref(), &at, problem, sources)
-        }
+        Command::Export {
+            sidecar,
+            robot,
+            at,
+            problem,
+            sources,
+        } => export::run(&sidecar, robot.as_deref(), &at, problem, sources),
     }
 }
 
 /// Load the model, with the path in the error chain.
-pub fn load(sidecar: &std::path::Path, robot: Option<&std::path::Path>) -> anyhow::Result<paratol::model::Model> {
+pub fn load(
+    sidecar: &std::path::Path,
+    robot: Option<&std::path::Path>,
+) -> anyhow::Result<paratol::model::Model> {
     Ok(paratol::model::load(sidecar, robot)?)
 }

@@ -9,14 +9,30 @@ use paratol::sweep::{PoseAnalysis, SweepResult};
 
 fn axis_values(model: &Model, a: &GridAxis) -> (Vec<f64>, String, f64) {
     match a {
-        GridAxis::Platform(c, v) if c.is_angle() => (v.iter().map(|x| x.to_degrees()).collect(), format!("{} [deg]", c.name()), 1.0),
-        GridAxis::Platform(c, v) => (v.iter().map(|x| x * 1e3).collect(), format!("{} [mm]", c.name()), 1.0),
+        GridAxis::Platform(c, v) if c.is_angle() => (
+            v.iter().map(|x| x.to_degrees()).collect(),
+            format!("{} [deg]", c.name()),
+            1.0,
+        ),
+        GridAxis::Platform(c, v) => (
+            v.iter().map(|x| x * 1e3).collect(),
+            format!("{} [mm]", c.name()),
+            1.0,
+        ),
         GridAxis::Actuator(j, v) => {
             let joint = &model.tree.joints[*j];
             if joint.kind.is_rotational() {
-                (v.iter().map(|x| x.to_degrees()).collect(), format!("{} [deg]", joint.name), 1.0)
+                (
+                    v.iter().map(|x| x.to_degrees()).collect(),
+                    format!("{} [deg]", joint.name),
+                    1.0,
+                )
             } else {
-                (v.iter().map(|x| x * 1e3).collect(), format!("{} [mm]", joint.name), 1.0)
+                (
+                    v.iter().map(|x| x * 1e3).collect(),
+                    format!("{} [mm]", joint.name),
+                    1.0,
+                )
             }
         }
     }
@@ -33,7 +49,12 @@ struct Field<'a> {
 
 /// Write the panels of the studies (one figure + one file per panel). Only for
 /// grids with exactly two axes of more than one value; otherwise nothing.
-pub fn write_study(model: &Model, studies: &[(SourceSet, SweepResult)], out: &Path, stem: &str) -> anyhow::Result<Vec<PathBuf>> {
+pub fn write_study(
+    model: &Model,
+    studies: &[(SourceSet, SweepResult)],
+    out: &Path,
+    stem: &str,
+) -> anyhow::Result<Vec<PathBuf>> {
     let axes: Vec<&GridAxis> = model.workspace.axes.iter().collect();
     let long: Vec<usize> = (0..axes.len())
         .filter(|&k| match axes[k] {
@@ -48,17 +69,57 @@ pub fn write_study(model: &Model, studies: &[(SourceSet, SweepResult)], out: &Pa
     let (ys, y_label, _) = axis_values(model, axes[1]);
     let mut panels = Vec::new();
     for (set, result) in studies {
-        let tag = if *set == SourceSet::All { "all sources" } else { "clearances only" };
+        let tag = if *set == SourceSet::All {
+            "all sources"
+        } else {
+            "clearances only"
+        };
         let mut fields = Vec::new();
         if *set == SourceSet::All {
-            fields.push(Field { title: "Assembly margin t*".into(), label: "t* [-] (≤ 1 assembles)", factor: 1.0, log: false, contour: Some(1.0), get: |a| a.assembly_margin });
-            fields.push(Field { title: "Minimum assembly energy".into(), label: "E* [J]", factor: 1.0, log: true, contour: None, get: |a| a.energy });
+            fields.push(Field {
+                title: "Assembly margin t*".into(),
+                label: "t* [-] (≤ 1 assembles)",
+                factor: 1.0,
+                log: false,
+                contour: Some(1.0),
+                get: |a| a.assembly_margin,
+            });
+            fields.push(Field {
+                title: "Minimum assembly energy".into(),
+                label: "E* [J]",
+                factor: 1.0,
+                log: true,
+                contour: None,
+                get: |a| a.energy,
+            });
         }
-        fields.push(Field { title: format!("Max orientation error UB ({tag})"), label: "UB [µrad]", factor: 1e6, log: false, contour: None, get: |a| a.orientation.ub });
-        fields.push(Field { title: format!("Max position error UB ({tag})"), label: "UB [µm]", factor: 1e6, log: false, contour: None, get: |a| a.position.ub });
+        fields.push(Field {
+            title: format!("Max orientation error UB ({tag})"),
+            label: "UB [µrad]",
+            factor: 1e6,
+            log: false,
+            contour: None,
+            get: |a| a.orientation.ub,
+        });
+        fields.push(Field {
+            title: format!("Max position error UB ({tag})"),
+            label: "UB [µm]",
+            factor: 1e6,
+            log: false,
+            contour: None,
+            get: |a| a.position.ub,
+        });
         for f in fields {
-            let values = result.records.iter().map(|r| r.analysis.as_ref().map(|a| (f.get)(a) * f.factor)).collect();
-            let marked = result.records.iter().map(|r| r.analysis.as_ref().is_some_and(|a| !a.assembles)).collect();
+            let values = result
+                .records
+                .iter()
+                .map(|r| r.analysis.as_ref().map(|a| (f.get)(a) * f.factor))
+                .collect();
+            let marked = result
+                .records
+                .iter()
+                .map(|r| r.analysis.as_ref().is_some_and(|a| !a.assembles))
+                .collect();
             panels.push(Panel {
                 title: f.title,
                 colour_label: f.label.to_string(),
@@ -67,7 +128,11 @@ pub fn write_study(model: &Model, studies: &[(SourceSet, SweepResult)], out: &Pa
                 xs: xs.clone(),
                 ys: ys.clone(),
                 values,
-                marked: if *set == SourceSet::All { marked } else { Vec::new() },
+                marked: if *set == SourceSet::All {
+                    marked
+                } else {
+                    Vec::new()
+                },
                 log_scale: f.log,
                 contour: f.contour,
                 infinite_colour: true,
@@ -75,12 +140,28 @@ pub fn write_study(model: &Model, studies: &[(SourceSet, SweepResult)], out: &Pa
         }
     }
     let mut written = Vec::new();
-    let names = ["assembly_margin", "energy", "orientation_all", "position_all", "orientation_clearances", "position_clearances"];
+    let names = [
+        "assembly_margin",
+        "energy",
+        "orientation_all",
+        "position_all",
+        "orientation_clearances",
+        "position_clearances",
+    ];
     let only_clearances = studies.len() == 1 && studies[0].0 == SourceSet::Clearances;
     for (k, p) in panels.iter().enumerate() {
-        let name = if only_clearances { names[k + 4] } else { names[k] };
+        let name = if only_clearances {
+            names[k + 4]
+        } else {
+            names[k]
+        };
         written.extend(write_panel(p, &out.join("panels").join(name))?);
     }
-    written.extend(write_figure(&panels, 2, &format!("{stem}: tolerance study"), &out.join(format!("{stem}_fig5")))?);
+    written.extend(write_figure(
+        &panels,
+        2,
+        &format!("{stem}: tolerance study"),
+        &out.join(format!("{stem}_fig5")),
+    )?);
     Ok(written)
 }

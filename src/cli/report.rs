@@ -22,12 +22,21 @@ fn wrench(w: &nalgebra::Vector6<f64>) -> String {
 /// The worst-case configuration: the variables that are not zero, largest first,
 /// in µm / µrad.
 fn worst_case(b: &ErrorBound) -> String {
-    let mut v: Vec<(&String, f64)> = b.names.iter().zip(&b.worst).map(|(n, &x)| (n, x)).filter(|(_, x)| x.abs() > 1e-12).collect();
+    let mut v: Vec<(&String, f64)> = b
+        .names
+        .iter()
+        .zip(&b.worst)
+        .map(|(n, &x)| (n, x))
+        .filter(|(_, x)| x.abs() > 1e-12)
+        .collect();
     v.sort_by(|a, b| b.1.abs().total_cmp(&a.1.abs()));
     v.iter()
         .take(16)
         .map(|(n, x)| {
-            let angle = n.ends_with(":RX") || n.ends_with(":RY") || n.ends_with(":RZ") || n.starts_with("passive:");
+            let angle = n.ends_with(":RX")
+                || n.ends_with(":RY")
+                || n.ends_with(":RZ")
+                || n.starts_with("passive:");
             format!("      {n:<44} {}", if angle { urad(*x) } else { um(*x) })
         })
         .collect::<Vec<_>>()
@@ -37,7 +46,12 @@ fn worst_case(b: &ErrorBound) -> String {
 pub fn print_pose(model: &Model, r: &PoseRecord, set: SourceSet, at: &str) {
     println!("pose {at} (sources: {})", set.name());
     let Some(a) = &r.analysis else {
-        let res = r.assembly.as_ref().map_or(String::new(), |a| format!(": residual {:.3e} m, {:.3e} rad", a.residual_m, a.residual_rad));
+        let res = r.assembly.as_ref().map_or(String::new(), |a| {
+            format!(
+                ": residual {:.3e} m, {:.3e} rad",
+                a.residual_m, a.residual_rad
+            )
+        });
         println!("  unreachable: the nominal closures cannot be solved here{res}");
         return;
     };
@@ -45,26 +59,52 @@ pub fn print_pose(model: &Model, r: &PoseRecord, set: SourceSet, at: &str) {
         let q: Vec<String> = model
             .actuated()
             .iter()
-            .filter_map(|&j| model.tree.joints[j].q_index.map(|i| format!("{} = {:.6} rad", model.tree.joints[j].name, asm.q[i])))
+            .filter_map(|&j| {
+                model.tree.joints[j]
+                    .q_index
+                    .map(|i| format!("{} = {:.6} rad", model.tree.joints[j].name, asm.q[i]))
+            })
             .collect();
-        println!("  nominal assembly: residual {:.2e} m, {:.2e} rad; {}", asm.residual_m, asm.residual_rad, q.join(", "));
+        println!(
+            "  nominal assembly: residual {:.2e} m, {:.2e} rad; {}",
+            asm.residual_m,
+            asm.residual_rad,
+            q.join(", ")
+        );
     }
     println!(
         "  assembly margin t* = {} ({}) — {}",
         a.assembly_margin,
         a.assembly_status,
-        if a.assembles { "assembles with rigid links" } else { "does NOT assemble with rigid links" }
+        if a.assembles {
+            "assembles with rigid links"
+        } else {
+            "does NOT assemble with rigid links"
+        }
     );
-    println!("  minimum assembly energy E* = {:.6e} J ({})", a.energy, a.energy_status);
-    println!("  platform wrench (closures on the platform): {}", wrench(&a.platform_wrench));
-    println!("  paper's Eq. (26) w_p:                        {}", wrench(&a.paper_wrench));
+    println!(
+        "  minimum assembly energy E* = {:.6e} J ({})",
+        a.energy, a.energy_status
+    );
+    println!(
+        "  platform wrench (closures on the platform): {}",
+        wrench(&a.platform_wrench)
+    );
+    println!(
+        "  paper's Eq. (26) w_p:                        {}",
+        wrench(&a.paper_wrench)
+    );
     for (c, w) in model.closures.iter().zip(&a.closure_wrenches) {
         if w.amax() > 0.0 {
             println!("    closure {:<28} {}", c.name, wrench(w));
         }
     }
     for (link, s) in &a.beam_stress {
-        println!("  beam {:<30} peak von Mises {:.4} MPa", model.tree.links[*link].name, s * 1e-6);
+        println!(
+            "  beam {:<30} peak von Mises {:.4} MPa",
+            model.tree.links[*link].name,
+            s * 1e-6
+        );
     }
     println!(
         "  max orientation error: {} ≤ max ≤ {} ({}, {} SOCPs)",
@@ -74,7 +114,10 @@ pub fn print_pose(model: &Model, r: &PoseRecord, set: SourceSet, at: &str) {
         a.orientation.socps
     );
     if !a.orientation.worst.is_empty() {
-        println!("    worst case, largest variables:\n{}", worst_case(&a.orientation));
+        println!(
+            "    worst case, largest variables:\n{}",
+            worst_case(&a.orientation)
+        );
     }
     println!(
         "  max position error:    {} ≤ max ≤ {} ({}, {} SOCPs)",
@@ -84,7 +127,10 @@ pub fn print_pose(model: &Model, r: &PoseRecord, set: SourceSet, at: &str) {
         a.position.socps
     );
     if !a.position.worst.is_empty() {
-        println!("    worst case, largest variables:\n{}", worst_case(&a.position));
+        println!(
+            "    worst case, largest variables:\n{}",
+            worst_case(&a.position)
+        );
     }
     let t = &a.timings;
     println!(

@@ -11,7 +11,10 @@ fn quote(s: &str) -> String {
 /// closures are dashed, undirected-looking edges labelled with their type.
 pub fn dot(model: &Model, graph: &Graph) -> String {
     let tree = &model.tree;
-    let mut out = format!("digraph {} {{\n  rankdir=TB;\n  node [shape=box, fontsize=10];\n", quote(&tree.name));
+    let mut out = format!(
+        "digraph {} {{\n  rankdir=TB;\n  node [shape=box, fontsize=10];\n",
+        quote(&tree.name)
+    );
     let platform = model.platform.as_ref().map(|p| p.link);
     for (i, l) in tree.links.iter().enumerate() {
         let mut attrs = Vec::new();
@@ -33,7 +36,11 @@ pub fn dot(model: &Model, graph: &Graph) -> String {
             JointRole::Compliant => "compliant",
             JointRole::Fixed => "fixed",
         };
-        let style = if model.roles[j] == JointRole::Actuated { ", penwidth=2" } else { "" };
+        let style = if model.roles[j] == JointRole::Actuated {
+            ", penwidth=2"
+        } else {
+            ""
+        };
         out += &format!(
             "  {} -> {} [label={}{style}];\n",
             quote(&tree.links[joint.parent].name),
@@ -50,7 +57,11 @@ pub fn dot(model: &Model, graph: &Graph) -> String {
             "  {} -> {} [style=dashed, dir=none, color=red, constraint=false, label={}];\n",
             quote(&tree.links[c.a.link].name),
             quote(&tree.links[c.b.link].name),
-            quote(&format!("{} {kind}: {}", c.name, paths.role.describe(graph))),
+            quote(&format!(
+                "{} {kind}: {}",
+                c.name,
+                paths.role.describe(graph)
+            )),
         );
     }
     out + "}\n"

@@ -80,21 +80,36 @@ fn rpy_rate(r: &UnitQuaternion<f64>) -> Matrix3<f64> {
 }
 
 /// Residual and Jacobian of the prescribed values, appended below the closures.
-fn targets(model: &Model, data: &Data, q: &DVector<f64>, prescribed: &[Prescribed]) -> (DVector<f64>, DMatrix<f64>) {
+fn targets(
+    model: &Model,
+    data: &Data,
+    q: &DVector<f64>,
+    prescribed: &[Prescribed],
+) -> (DVector<f64>, DMatrix<f64>) {
     let n = model.tree.n_q;
     let mut r = DVector::zeros(prescribed.len());
     let mut jac = DMatrix::zeros(prescribed.len(), n);
-    let platform = model.platform.as_ref().map(|p| (data.frame(p), platform_jacobian(model, data, p)));
+    let platform = model
+        .platform
+        .as_ref()
+        .map(|p| (data.frame(p), platform_jacobian(model, data, p)));
     for (k, t) in prescribed.iter().enumerate() {
         match *t {
             Prescribed::Joint(j, v) => {
-                let i = model.tree.joints[j].q_index.expect("prescribed joints move");
+                let i = model.tree.joints[j]
+                    .q_index
+                    .expect("prescribed joints move");
                 r[k] = q[i] - v;
                 jac[(k, i)] = 1.0;
             }
             Prescribed::Platform(c, v) => {
-                let (t_0_p, jp) = platform.as_ref().expect("prescribed platform needs a platform frame");
-                let idx = PlatformCoord::ALL.iter().position(|&x| x == c).expect("known coordinate");
+                let (t_0_p, jp) = platform
+                    .as_ref()
+                    .expect("prescribed platform needs a platform frame");
+                let idx = PlatformCoord::ALL
+                    .iter()
+                    .position(|&x| x == c)
+                    .expect("known coordinate");
                 if idx < 3 {
                     r[k] = t_0_p.translation.vector[idx] - v;
                     jac.row_mut(k).copy_from(&jp.row(3 + idx));
@@ -111,7 +126,12 @@ fn targets(model: &Model, data: &Data, q: &DVector<f64>, prescribed: &[Prescribe
 }
 
 /// Full residual and Jacobian: closures then targets.
-fn system(model: &Model, data: &mut Data, q: &DVector<f64>, prescribed: &[Prescribed]) -> (DVector<f64>, DMatrix<f64>) {
+fn system(
+    model: &Model,
+    data: &mut Data,
+    q: &DVector<f64>,
+    prescribed: &[Prescribed],
+) -> (DVector<f64>, DMatrix<f64>) {
     forward_kinematics(model, data, q);
     let rc = closure_residual(model, data);
     let jc = closure_jacobian(model, data);
@@ -140,7 +160,7 @@ pub fn assemble(
     let mut cost = r.norm_squared();
     let mut mu = 1e-8;
     let mut iterations = 0;
-    while q.len() > 0 && iterations < options.max_iterations && r.amax() > options.tolerance {
+    while !q.is_empty() && iterations < options.max_iterations && r.amax() > options.tolerance {
         iterations += 1;
         let svd = jac.clone().svd(true, true);
         let (u, vt) = (svd.u.as_ref().expect("u"), svd.v_t.as_ref().expect("v_t"));

@@ -19,7 +19,8 @@ pub fn frame_jacobian(model: &Model, data: &Data, link: usize, o_f: &Vector3<f64
                 kind: SourceKind::Passive,
                 at: j,
             };
-            jac.column_mut(i).copy_from(&s.block(model, data, o_f).column(0));
+            jac.column_mut(i)
+                .copy_from(&s.block(model, data, o_f).column(0));
         }
     }
     jac

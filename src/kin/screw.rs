@@ -38,7 +38,10 @@ pub fn exp(sigma: &Vector6<f64>) -> Isometry3<f64> {
     let (b, c) = if th < 1e-6 {
         (0.5 - th * th / 24.0, 1.0 / 6.0 - th * th / 120.0)
     } else {
-        ((1.0 - th.cos()) / (th * th), (th - th.sin()) / (th * th * th))
+        (
+            (1.0 - th.cos()) / (th * th),
+            (th - th.sin()) / (th * th * th),
+        )
     };
     let vmat = Matrix3::identity() + b * k + c * k * k;
     Isometry3::from_parts(
@@ -77,14 +80,16 @@ mod tests {
     use proptest::prelude::*;
 
     fn iso() -> impl Strategy<Value = Isometry3<f64>> {
-        (prop::array::uniform3(-2.0..2.0f64), prop::array::uniform3(-1.5..1.5f64)).prop_map(
-            |(t, w)| {
+        (
+            prop::array::uniform3(-2.0..2.0f64),
+            prop::array::uniform3(-1.5..1.5f64),
+        )
+            .prop_map(|(t, w)| {
                 Isometry3::from_parts(
                     Translation3::new(t[0], t[1], t[2]),
                     UnitQuaternion::from_scaled_axis(Vector3::from(w)),
                 )
-            },
-        )
+            })
     }
 
     fn screw6() -> impl Strategy<Value = Vector6<f64>> {

@@ -21,11 +21,19 @@ pub fn perturbation_of(model: &Model, s: &Source, value: &Vector6<f64>) -> (Pert
     (p, dq)
 }
 
-fn placed(model: &Model, q: &DVector<f64>, s: &Source, value: &Vector6<f64>, frame: &Frame) -> Isometry3<f64> {
+fn placed(
+    model: &Model,
+    q: &DVector<f64>,
+    s: &Source,
+    value: &Vector6<f64>,
+    frame: &Frame,
+) -> Isometry3<f64> {
     let (p, dq) = perturbation_of(model, s, value);
     let mut q = q.clone();
     if s.kind == SourceKind::Passive {
-        let i = model.tree.joints[s.at].q_index.expect("passive joints move");
+        let i = model.tree.joints[s.at]
+            .q_index
+            .expect("passive joints move");
         q[i] += dq;
     }
     let mut data = Data::new(model);
@@ -35,7 +43,13 @@ fn placed(model: &Model, q: &DVector<f64>, s: &Source, value: &Vector6<f64>, fra
 
 /// Central-difference M_{F←S}, 6 × width: column i is the displacement of `frame`
 /// (base axes at its origin) per unit of component i of the source.
-pub fn fd_block(model: &Model, q: &DVector<f64>, s: &Source, frame: &Frame, h: f64) -> Matrix6xX<f64> {
+pub fn fd_block(
+    model: &Model,
+    q: &DVector<f64>,
+    s: &Source,
+    frame: &Frame,
+    h: f64,
+) -> Matrix6xX<f64> {
     let mut m = Matrix6xX::zeros(s.width());
     for i in 0..s.width() {
         let mut e = Vector6::zeros();

@@ -86,31 +86,32 @@ pub struct LinearModel {
     pub platform_point: Vector3<f64>,
 }
 
-/// Sum over the sources moving `link` of M_{F←s}, written into `rows` (6 × n) with `sign`.
-fn add_blocks(
+/// Σ over the sources moving `link` of M_{F←s}: the 6 × n rows over the variables and
+/// the 6-vector of the geometric errors, base axes at `o_f`; sources for which `skip`
+/// holds are left out.
+fn frame_rows(
     model: &Model,
     data: &Data,
     layout: &Layout,
     link: usize,
     o_f: &Vector3<f64>,
     skip: &dyn Fn(&Source) -> bool,
-    sign: f64,
-    rows: &mut DMatrix<f64>,
-    constant: &mut Vector6<f64>,
-) {
+) -> (DMatrix<f64>, Vector6<f64>) {
+    let mut rows = DMatrix::zeros(6, layout.n);
+    let mut constant = Vector6::zeros();
     for (s, &col) in layout.vars.iter().zip(&layout.offsets) {
         if s.moves(model, link) && !skip(s) {
-            let block = s.block(model, data, o_f);
             let mut view = rows.view_mut((0, col), (6, s.width()));
-            view += block * sign;
+            view += s.block(model, data, o_f);
         }
     }
     for s in &layout.geometric {
         if s.moves(model, link) && !skip(s) {
             let l = model.geometric_error[s.at].expect("geometric source has a screw");
-            *constant += s.block(model, data, o_f) * l * sign;
+            constant += s.block(model, data, o_f) * l;
         }
     }
+    (rows, constant)
 }
 
 /// Builds the linear model at the pose held in `data` (forward kinematics done).
@@ -127,34 +128,26 @@ pub fn linear_model(model: &Model, data: &Data, layout: &Layout) -> LinearModel 
         let o_a = data.frame(&c.a).translation.vector;
         let o_b = data.frame(&c.b).translation.vector;
         let shared = |s: &Source| s.moves(model, c.a.link) && s.moves(model, c.b.link);
-        let mut rows = DMatrix::zeros(6, n);
-        let mut g = Vector6::zeros();
-        add_blocks(model, data, layout, c.a.link, &o_a, &shared, 1.0, &mut rows, &mut g);
-        add_blocks(model, data, layout, c.b.link, &o_b, &shared, -1.0, &mut rows, &mut g);
+        let (rows_a, g_a) = frame_rows(model, data, layout, c.a.link, &o_a, &shared);
+        let (rows_b, g_b) = frame_rows(model, data, layout, c.b.link, &o_b, &shared);
+        let rows = rows_a - rows_b;
+        let g = g_a - g_b;
         let first = if c.kind == ClosureKind::Point { 3 } else { 0 };
         let k = c.kind.rows();
         closure.rows_mut(row, k).copy_from(&rows.rows(first, k));
-        closure_geometric.rows_mut(row, k).copy_from(&g.rows(first, k));
+        closure_geometric
+            .rows_mut(row, k)
+            .copy_from(&g.rows(first, k));
         closure_offsets.push(row);
         closure_points.push(o_a);
         row += k;
     }
-    let mut platform = DMatrix::zeros(6, n);
-    let mut platform_geometric = Vector6::zeros();
+    let (mut platform, mut platform_geometric) = (DMatrix::zeros(6, n), Vector6::zeros());
     let mut platform_point = Vector3::zeros();
     if let Some(p) = &model.platform {
         platform_point = data.frame(p).translation.vector;
-        add_blocks(
-            model,
-            data,
-            layout,
-            p.link,
-            &platform_point,
-            &|_| false,
-            1.0,
-            &mut platform,
-            &mut platform_geometric,
-        );
+        (platform, platform_geometric) =
+            frame_rows(model, data, layout, p.link, &platform_point, &|_| false);
     }
     LinearModel {
         closure,

@@ -83,7 +83,9 @@ impl Source {
                 data.t_0_link[child] * Isometry3::from_parts(Translation3::identity(), align)
             }
             SourceKind::Flexibility => {
-                let beam = model.beams[self.at].as_ref().expect("flexibility source has a beam");
+                let beam = model.beams[self.at]
+                    .as_ref()
+                    .expect("flexibility source has a beam");
                 data.t_0_link[self.at] * beam.tip
             }
         }
@@ -91,7 +93,12 @@ impl Source {
 
     /// M_{F←S} for frame origin `o_f` (base axes at o_F): 6 × width.
     /// For a passive joint, the joint twist ξ transported to o_F.
-    pub fn block(&self, model: &Model, data: &Data, o_f: &nalgebra::Vector3<f64>) -> Matrix6xX<f64> {
+    pub fn block(
+        &self,
+        model: &Model,
+        data: &Data,
+        o_f: &nalgebra::Vector3<f64>,
+    ) -> Matrix6xX<f64> {
         let m = screw::transport(&self.frame(model, data), o_f);
         if self.kind != SourceKind::Passive {
             return Matrix6xX::from_column_slice(m.as_slice());
@@ -115,14 +122,33 @@ pub fn sources(model: &Model) -> Vec<Source> {
     let joint_sources = |kind, keep: &dyn Fn(usize) -> bool, out: &mut Vec<Source>| {
         out.extend((0..nj).filter(|&j| keep(j)).map(|at| Source { kind, at }));
     };
-    joint_sources(SourceKind::Clearance, &|j| model.clearance[j].is_some(), &mut out);
-    joint_sources(SourceKind::Passive, &|j| model.roles[j] == JointRole::Passive, &mut out);
+    joint_sources(
+        SourceKind::Clearance,
+        &|j| model.clearance[j].is_some(),
+        &mut out,
+    );
+    joint_sources(
+        SourceKind::Passive,
+        &|j| model.roles[j] == JointRole::Passive,
+        &mut out,
+    );
     out.extend(
         (0..model.tree.links.len())
             .filter(|&l| model.beams[l].is_some())
-            .map(|at| Source { kind: SourceKind::Flexibility, at }),
+            .map(|at| Source {
+                kind: SourceKind::Flexibility,
+                at,
+            }),
     );
-    joint_sources(SourceKind::Elasticity, &|j| model.joint_stiffness[j].is_some(), &mut out);
-    joint_sources(SourceKind::Geometric, &|j| model.geometric_error[j].is_some(), &mut out);
+    joint_sources(
+        SourceKind::Elasticity,
+        &|j| model.joint_stiffness[j].is_some(),
+        &mut out,
+    );
+    joint_sources(
+        SourceKind::Geometric,
+        &|j| model.geometric_error[j].is_some(),
+        &mut out,
+    );
     out
 }

@@ -34,7 +34,10 @@ fn beam_to(model: &Model, joint: &str) -> Beam {
     Beam {
         to: j,
         length: d.norm(),
-        tip: Isometry3::from_parts(Translation3::from(d), UnitQuaternion::from_rotation_matrix(&r)),
+        tip: Isometry3::from_parts(
+            Translation3::from(d),
+            UnitQuaternion::from_rotation_matrix(&r),
+        ),
         stiffness: Matrix6::identity(),
         section: None,
     }
@@ -50,7 +53,10 @@ fn case_model() -> Model {
         m.joint_stiffness[j] = Some(Matrix6::identity());
         m.geometric_error[j] = Some(nalgebra::Vector6::new(1e-3, -2e-3, 3e-3, 1e-4, 2e-4, -3e-4));
     }
-    let (l2, m1) = (m.tree.link_index("l2").unwrap(), m.tree.link_index("m1").unwrap());
+    let (l2, m1) = (
+        m.tree.link_index("l2").unwrap(),
+        m.tree.link_index("m1").unwrap(),
+    );
     m.beams[l2] = Some(beam_to(&m, "j3"));
     m.beams[m1] = Some(beam_to(&m, "k2"));
     let tip = m.tree.link_index("tip").unwrap();
@@ -73,7 +79,10 @@ fn case_model() -> Model {
 fn weld_at(m: &mut Model, q: &DVector<f64>) {
     let mut data = Data::new(m);
     forward_kinematics(m, &mut data, q);
-    let (l3, m2) = (m.tree.link_index("l3").unwrap(), m.tree.link_index("m2").unwrap());
+    let (l3, m2) = (
+        m.tree.link_index("l3").unwrap(),
+        m.tree.link_index("m2").unwrap(),
+    );
     let offset = data.t_0_link[m2].inverse() * data.t_0_link[l3];
     m.closures.push(Closure {
         name: "l3~m2".into(),
@@ -102,7 +111,11 @@ fn every_block_matches_finite_differences() {
     ] {
         let mut data = Data::new(&m);
         forward_kinematics(&m, &mut data, &q);
-        let frames = [m.platform.clone().unwrap(), m.closures[0].a.clone(), m.closures[0].b.clone()];
+        let frames = [
+            m.platform.clone().unwrap(),
+            m.closures[0].a.clone(),
+            m.closures[0].b.clone(),
+        ];
         for s in layout.vars.iter().chain(&layout.geometric) {
             for f in &frames {
                 let o = data.frame(f).translation.vector;
@@ -112,10 +125,18 @@ fn every_block_matches_finite_differences() {
                     nalgebra::Matrix6xX::zeros(s.width())
                 };
                 let fd = fd_block(&m, &q, s, f, 1e-6);
-                let (e, d) = (exact.resize(6, s.width(), 0.0), fd.resize(6, s.width(), 0.0));
+                let (e, d) = (
+                    exact.resize(6, s.width(), 0.0),
+                    fd.resize(6, s.width(), 0.0),
+                );
                 let e = nalgebra::DMatrix::from_column_slice(6, s.width(), e.as_slice());
                 let d = nalgebra::DMatrix::from_column_slice(6, s.width(), d.as_slice());
-                assert!(rel(&e, &d) <= 1e-6, "{} on {}: {e} vs {d}", s.label(&m), f.name);
+                assert!(
+                    rel(&e, &d) <= 1e-6,
+                    "{} on {}: {e} vs {d}",
+                    s.label(&m),
+                    f.name
+                );
             }
         }
     }
@@ -127,7 +148,13 @@ fn closure_and_platform_rows_match_finite_differences_at_an_assembled_pose() {
     // Close the point closure from a start pose (5 joints, 3 equations, 1 prescribed).
     let q0 = DVector::from_vec(vec![0.4, -0.7, 0.05, 1.1, -0.3]);
     let mut data = Data::new(&m);
-    let out = assemble(&m, &mut data, &q0, &[Prescribed::Joint(0, 0.5)], &Default::default());
+    let out = assemble(
+        &m,
+        &mut data,
+        &q0,
+        &[Prescribed::Joint(0, 0.5)],
+        &Default::default(),
+    );
     assert!(out.converged, "{out:?}");
     assert!(out.residual_m < 1e-11 && (out.q[0] - 0.5).abs() < 1e-11);
     weld_at(&mut m, &out.q);

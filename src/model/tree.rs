@@ -308,9 +308,7 @@ fn build(robot: urdf_rs::Robot, text: &str) -> std::result::Result<Tree, String>
             Vector3::z_axis()
         };
         let limits = match kind {
-            JointKind::Revolute | JointKind::Prismatic
-                if j.limit.upper > j.limit.lower =>
-            {
+            JointKind::Revolute | JointKind::Prismatic if j.limit.upper > j.limit.lower => {
                 Some((j.limit.lower, j.limit.upper))
             }
             _ => None,
@@ -380,10 +378,16 @@ mod tests {
 
     #[test]
     fn two_parents_and_two_roots_are_rejected() {
-        let two_parents = CHAIN.replace(r#"<parent link="l1"/><child link="l2"/>"#, r#"<parent link="b"/><child link="l1"/>"#);
+        let two_parents = CHAIN.replace(
+            r#"<parent link="l1"/><child link="l2"/>"#,
+            r#"<parent link="b"/><child link="l1"/>"#,
+        );
         let e = load(&two_parents).unwrap_err();
         assert!(e.contains("two parent joints") && e.contains("l1"), "{e}");
-        let two_roots = CHAIN.replace(r#"<link name="l2"/>"#, r#"<link name="l2"/><link name="stray"/>"#);
+        let two_roots = CHAIN.replace(
+            r#"<link name="l2"/>"#,
+            r#"<link name="l2"/><link name="stray"/>"#,
+        );
         let e = load(&two_roots).unwrap_err();
         assert!(e.contains("2 root links") && e.contains("stray"), "{e}");
     }
@@ -395,7 +399,10 @@ mod tests {
         let e = load(&CHAIN.replace("1 0 0", "${len} 0 0")).unwrap_err();
         assert!(e.contains("xacro") && e.contains("line 4"), "{e}");
         // Generated files quote their xacro source in comments: those are fine.
-        let commented = CHAIN.replace("<link name=\"b\"/>", "<!-- from ${file} \n xacro:macro --><link name=\"b\"/>");
+        let commented = CHAIN.replace(
+            "<link name=\"b\"/>",
+            "<!-- from ${file} \n xacro:macro --><link name=\"b\"/>",
+        );
         assert!(load(&commented).is_ok());
     }
 }

@@ -20,7 +20,12 @@ pub struct AssemblyProblem {
     pub consistent: bool,
 }
 
-pub fn assembly(model: &Model, layout: &Layout, lin: &LinearModel, sources: SourceSet) -> AssemblyProblem {
+pub fn assembly(
+    model: &Model,
+    layout: &Layout,
+    lin: &LinearModel,
+    sources: SourceSet,
+) -> AssemblyProblem {
     let (mut columns, bounds) = select(model, layout, false);
     let (c, rhs) = closure_system(lin, &columns, sources);
     let eq = reduce(&c, &rhs);
@@ -38,7 +43,12 @@ pub fn assembly(model: &Model, layout: &Layout, lin: &LinearModel, sources: Sour
     columns.scale.push(1.0);
     let mut q = vec![0.0; n];
     q[t] = 1.0;
-    let problem = rows.finish(Csc::zeros(n, n), q, columns.names.clone(), columns.scale.clone());
+    let problem = rows.finish(
+        Csc::zeros(n, n),
+        q,
+        columns.names.clone(),
+        columns.scale.clone(),
+    );
     AssemblyProblem {
         problem,
         columns,

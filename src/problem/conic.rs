@@ -102,9 +102,9 @@ impl Csc {
     /// y = self · x.
     pub fn mul_vec(&self, x: &[f64]) -> Vec<f64> {
         let mut y = vec![0.0; self.m];
-        for c in 0..self.n {
+        for (c, &xc) in x.iter().enumerate().take(self.n) {
             for k in self.colptr[c]..self.colptr[c + 1] {
-                y[self.rowval[k]] += self.nzval[k] * x[c];
+                y[self.rowval[k]] += self.nzval[k] * xc;
             }
         }
         y
@@ -175,7 +175,11 @@ mod tests {
 
     #[test]
     fn triplets_sum_duplicates_and_round_trip_dense() {
-        let c = Csc::from_triplets(2, 3, vec![(1, 2, 1.0), (0, 0, 2.0), (1, 2, 3.0), (0, 1, 0.0)]);
+        let c = Csc::from_triplets(
+            2,
+            3,
+            vec![(1, 2, 1.0), (0, 0, 2.0), (1, 2, 3.0), (0, 1, 0.0)],
+        );
         assert_eq!(c.colptr, vec![0, 1, 1, 2]);
         assert_eq!(c.nzval, vec![2.0, 4.0]);
         let d = c.to_dense();

@@ -1,7 +1,7 @@
 //! The minimum assembly energy (paper Eq. 22): minimise Σ ½δeᵀK_Eδe + ½δbᵀK_Bδb
 //! over (δc, δq, δe, δb) subject to the closures and the clearance sets.
 
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, Matrix6};
 
 use super::build::Rows;
 use super::select::{closure_system, reduce, select, Columns, Equalities, SourceSet, INCONSISTENT};
@@ -30,24 +30,46 @@ pub fn column_index(columns: &Columns, n_layout: usize) -> Vec<Option<usize>> {
     idx
 }
 
-pub fn energy(model: &Model, layout: &Layout, lin: &LinearModel, sources: SourceSet) -> EnergyProblem {
+/// The elastic variables' stiffness blocks: (first problem variable, 6 × 6 K) for every
+/// link flexibility and joint elasticity that is a variable of `columns`.
+pub fn elastic_blocks(
+    model: &Model,
+    layout: &Layout,
+    columns: &Columns,
+) -> Vec<(usize, Matrix6<f64>)> {
+    let idx = column_index(columns, layout.n);
+    layout
+        .vars
+        .iter()
+        .zip(&layout.offsets)
+        .filter_map(|(s, &off)| {
+            let k = match s.kind {
+                SourceKind::Flexibility => model.beams[s.at].as_ref().map(|b| b.stiffness),
+                SourceKind::Elasticity => model.joint_stiffness[s.at],
+                _ => None,
+            }?;
+            // K is symmetric by construction; average away rounding.
+            Some((idx[off]?, 0.5 * (k + k.transpose())))
+        })
+        .collect()
+}
+
+pub fn energy(
+    model: &Model,
+    layout: &Layout,
+    lin: &LinearModel,
+    sources: SourceSet,
+) -> EnergyProblem {
     let (columns, bounds) = select(model, layout, sources == SourceSet::All);
     let (c, rhs) = closure_system(lin, &columns, sources);
     let eq = reduce(&c, &rhs);
     let n = columns.layout_col.len();
-    let idx = column_index(&columns, layout.n);
     let mut p = DMatrix::zeros(n, n);
-    for (s, &off) in layout.vars.iter().zip(&layout.offsets) {
-        let k = match s.kind {
-            SourceKind::Flexibility => model.beams[s.at].as_ref().map(|b| b.stiffness),
-            SourceKind::Elasticity => model.joint_stiffness[s.at],
-            _ => None,
-        };
-        let (Some(k), Some(first)) = (k, idx[off]) else { continue };
+    for (first, k) in elastic_blocks(model, layout, &columns) {
         for i in 0..6 {
             for j in i..6 {
-                // Upper triangle only (Clarabel's convention); K is symmetric.
-                p[(first + i, first + j)] = 0.5 * (k[(i, j)] + k[(j, i)]);
+                // Upper triangle only (Clarabel's convention).
+                p[(first + i, first + j)] = k[(i, j)];
             }
         }
     }
@@ -56,7 +78,12 @@ pub fn energy(model: &Model, layout: &Layout, lin: &LinearModel, sources: Source
     for b in &bounds {
         rows.clearance(b, None);
     }
-    let problem = rows.finish(Csc::from_dense(&p), vec![0.0; n], columns.names.clone(), columns.scale.clone());
+    let problem = rows.finish(
+        Csc::from_dense(&p),
+        vec![0.0; n],
+        columns.names.clone(),
+        columns.scale.clone(),
+    );
     EnergyProblem {
         problem,
         columns,

@@ -2,7 +2,7 @@
 //! platform over (δc, δq) subject to the closures and clearance sets, with the
 //! elastic deformations of the energy solution held fixed.
 
-use nalgebra::{DVector, Vector6};
+use nalgebra::Vector6;
 
 use super::build::Rows;
 use super::select::{closure_system, reduce, select, Columns, SourceSet, INCONSISTENT};
@@ -38,41 +38,50 @@ pub struct MaxErrorProblem {
     pub consistent: bool,
 }
 
-/// The elastic state held fixed while the clearances move: the energy solution.
-#[derive(Debug, Clone, Copy)]
-pub struct Held<'a> {
-    /// Every linear-model column: δe and δb of the energy solution, zero elsewhere.
-    pub elastic: &'a DVector<f64>,
-    /// Every linear-model column of the energy solution (δc, δq, δe, δb).
-    pub solution: &'a DVector<f64>,
+/// Outside the assembly zone the paper holds the elastic deformations at the energy
+/// solution δe*, δb*. Since K is positive definite that is the same set as every
+/// assembled state whose energy is at most E* — which is the form used here, with a
+/// relative slack [`ENERGY_SLACK`]: the clearance set that exactly meets a fixed δe* only
+/// touches the closure constraints (it has no interior), and an interior-point solver can
+/// neither find it reliably nor certify a bound over it. The upper bound is therefore
+/// certified for a set that contains the paper's; the lower bound is attained by a state
+/// of energy ≤ E*(1 + ENERGY_SLACK).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Held {
+    /// E*, J.
+    pub energy: f64,
 }
 
-/// `held`: the elastic deformations held fixed, or None for none.
-///
-/// With deformations held, the closures' right-hand side is taken as the one the energy
-/// solution's own clearances and passive motions meet, `C_sel · x*_sel`. It differs from
-/// `−geometric − C_el δe*` only by the energy solve's residual, and it keeps the
-/// feasible set non-empty even when the energy solution pins every clearance at its
-/// limit (a single point, which a solver tolerance would otherwise make empty).
+/// Relative energy slack of [`Held`].
+pub const ENERGY_SLACK: f64 = 1e-3;
+
+/// `held`: the minimum energy of a pose that does not assemble rigidly, or None.
 pub fn max_error(
     model: &Model,
     layout: &Layout,
     lin: &LinearModel,
     sources: SourceSet,
     part: ErrorPart,
-    held: Option<Held<'_>>,
+    held: Option<Held>,
 ) -> MaxErrorProblem {
-    let (columns, bounds) = select(model, layout, false);
-    let (c, mut rhs) = closure_system(lin, &columns, sources);
-    let mut g6: Vector6<f64> = match sources {
+    let held = held.filter(|_| sources == SourceSet::All);
+    let (mut columns, bounds) = select(model, layout, held.is_some());
+    let blocks = super::energy::elastic_blocks(model, layout, &columns);
+    if let Some(h) = held {
+        // An elastic deformation of energy E in one direction has magnitude √(2E/K).
+        for (first, k) in &blocks {
+            for i in 0..6 {
+                columns.scale[first + i] = (2.0 * h.energy * (1.0 + ENERGY_SLACK) / k[(i, i)])
+                    .sqrt()
+                    .max(1e-15);
+            }
+        }
+    }
+    let (c, rhs) = closure_system(lin, &columns, sources);
+    let g6: Vector6<f64> = match sources {
         SourceSet::All => lin.platform_geometric,
         SourceSet::Clearances => Vector6::zeros(),
     };
-    if let Some(h) = held.filter(|_| sources == SourceSet::All) {
-        let point = DVector::from_iterator(columns.layout_col.len(), columns.layout_col.iter().map(|&k| h.solution[k]));
-        rhs = &c * point;
-        g6 += &lin.platform * h.elastic;
-    }
     let eq = reduce(&c, &rhs);
     let n = columns.layout_col.len();
     let mut rows = Rows::new(n);
@@ -80,7 +89,16 @@ pub fn max_error(
     for b in &bounds {
         rows.clearance(b, None);
     }
-    let feasible = rows.finish(Csc::zeros(n, n), vec![0.0; n], columns.names.clone(), columns.scale.clone());
+    if let Some(h) = held {
+        let limit = h.energy * (1.0 + ENERGY_SLACK);
+        rows.energy_bound(limit, &blocks);
+    }
+    let feasible = rows.finish(
+        Csc::zeros(n, n),
+        vec![0.0; n],
+        columns.names.clone(),
+        columns.scale.clone(),
+    );
     let r0 = part.first_row();
     let g_full = lin.platform.select_columns(columns.layout_col.iter());
     let norm_rows = (0..3)
@@ -89,7 +107,11 @@ pub fn max_error(
     let norm_offset: Vec<f64> = (0..3).map(|i| g6[r0 + i]).collect();
     let symmetric = eq.b.amax() == 0.0 && norm_offset.iter().all(|&v| v == 0.0);
     MaxErrorProblem {
-        problem: NormProblem { feasible, norm_rows, norm_offset },
+        problem: NormProblem {
+            feasible,
+            norm_rows,
+            norm_offset,
+        },
         columns,
         symmetric,
         consistent: eq.inconsistency <= INCONSISTENT,

@@ -51,9 +51,19 @@ fn typical(model: &Model) -> (f64, f64) {
     let (mut ang, mut lin) = (Vec::new(), Vec::new());
     for c in model.clearance.iter().flatten() {
         let v = match *c {
-            Clearance::Axisymmetric { radial_rotation, axial_rotation, radial_translation, axial_translation } => {
-                [radial_rotation, radial_rotation, axial_rotation, radial_translation, radial_translation, axial_translation]
-            }
+            Clearance::Axisymmetric {
+                radial_rotation,
+                axial_rotation,
+                radial_translation,
+                axial_translation,
+            } => [
+                radial_rotation,
+                radial_rotation,
+                axial_rotation,
+                radial_translation,
+                radial_translation,
+                axial_translation,
+            ],
             Clearance::Box(b) => b,
         };
         ang.extend(v[..3].iter().copied().filter(|&x| x > 0.0));
@@ -72,9 +82,12 @@ fn typical(model: &Model) -> (f64, f64) {
 /// The bound of each clearance component (0 = no variable), aligned frame.
 pub fn component_bounds(c: &Clearance) -> [f64; 6] {
     match *c {
-        Clearance::Axisymmetric { radial_rotation: rr, axial_rotation: ra, radial_translation: tr, axial_translation: ta } => {
-            [rr, rr, ra, tr, tr, ta]
-        }
+        Clearance::Axisymmetric {
+            radial_rotation: rr,
+            axial_rotation: ra,
+            radial_translation: tr,
+            axial_translation: ta,
+        } => [rr, rr, ra, tr, tr, ta],
         Clearance::Box(b) => b,
     }
 }
@@ -106,8 +119,13 @@ pub fn select(model: &Model, layout: &Layout, elastic: bool) -> (Columns, Vec<Bo
                     let width = if pair { 2 } else { 1 };
                     if b[k] > 0.0 {
                         let scale = b[k].min(10.0 * typ);
-                        let idx: Vec<usize> = (k..k + width).map(|i| push(&mut cols, off + i, scale)).collect();
-                        bounds.push(Bound { cols: idx, bound: b[k] });
+                        let idx: Vec<usize> = (k..k + width)
+                            .map(|i| push(&mut cols, off + i, scale))
+                            .collect();
+                        bounds.push(Bound {
+                            cols: idx,
+                            bound: b[k],
+                        });
                     }
                     k += width;
                 }
@@ -150,7 +168,12 @@ pub const INCONSISTENT: f64 = 1e-8;
 pub fn reduce(c: &DMatrix<f64>, rhs: &DVector<f64>) -> Equalities {
     let (m, n) = c.shape();
     if m == 0 {
-        return Equalities { a: DMatrix::zeros(0, n), b: DVector::zeros(0), map: DMatrix::zeros(0, 0), inconsistency: 0.0 };
+        return Equalities {
+            a: DMatrix::zeros(0, n),
+            b: DVector::zeros(0),
+            map: DMatrix::zeros(0, 0),
+            inconsistency: 0.0,
+        };
     }
     // Column-scaled copy so that the rank decision does not depend on units.
     let mut padded = DMatrix::zeros(m, n.max(m));
@@ -159,7 +182,9 @@ pub fn reduce(c: &DMatrix<f64>, rhs: &DVector<f64>) -> Equalities {
     let u = svd.u.expect("u requested");
     let s_max = svd.singular_values.max();
     let tol = 1e-10 * s_max.max(1e-300);
-    let keep: Vec<usize> = (0..svd.singular_values.len()).filter(|&i| svd.singular_values[i] > tol).collect();
+    let keep: Vec<usize> = (0..svd.singular_values.len())
+        .filter(|&i| svd.singular_values[i] > tol)
+        .collect();
     let mut map = DMatrix::zeros(m, keep.len());
     for (k, &i) in keep.iter().enumerate() {
         map.column_mut(k).copy_from(&u.column(i));
@@ -167,13 +192,26 @@ pub fn reduce(c: &DMatrix<f64>, rhs: &DVector<f64>) -> Equalities {
     let a = map.transpose() * c;
     let b = map.transpose() * rhs;
     let residual = rhs - &map * &b;
-    let inconsistency = if rhs.norm() > 0.0 { residual.norm() / rhs.norm() } else { 0.0 };
-    Equalities { a, b, map, inconsistency }
+    let inconsistency = if rhs.norm() > 0.0 {
+        residual.norm() / rhs.norm()
+    } else {
+        0.0
+    };
+    Equalities {
+        a,
+        b,
+        map,
+        inconsistency,
+    }
 }
 
 /// The closure rows restricted to the selected columns, and their right-hand side
 /// `−(geometric part)` when geometric errors count.
-pub fn closure_system(lin: &LinearModel, cols: &Columns, sources: SourceSet) -> (DMatrix<f64>, DVector<f64>) {
+pub fn closure_system(
+    lin: &LinearModel,
+    cols: &Columns,
+    sources: SourceSet,
+) -> (DMatrix<f64>, DVector<f64>) {
     let c = lin.closure.select_columns(cols.layout_col.iter());
     let rhs = match sources {
         SourceSet::All => -&lin.closure_geometric,

@@ -189,8 +189,10 @@ fn write_both(stem: &Path, size: (u32, u32), content: &Content) -> Result<Vec<Pa
             .map_err(|e| plot_error(&svg_path, e.to_string()))?;
     }
     let tmp = temporary(&svg_path, "svg");
-    std::fs::write(&tmp, text.as_bytes())
-        .map_err(|e| plot_error(&tmp, format!("cannot write: {e}")))?;
+    std::fs::write(&tmp, text.as_bytes()).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        plot_error(&svg_path, format!("cannot write: {e}"))
+    })?;
     rename(&tmp, &svg_path)?;
 
     let tmp = temporary(&png_path, "png");

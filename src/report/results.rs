@@ -32,14 +32,26 @@ pub fn num(v: f64) -> String {
     if v.is_nan() {
         "nan".into()
     } else if v.is_infinite() {
-        if v > 0.0 { "inf".into() } else { "-inf".into() }
+        if v > 0.0 {
+            "inf".into()
+        } else {
+            "-inf".into()
+        }
     } else {
         format!("{v}")
     }
 }
 
 fn safe(name: &str) -> String {
-    name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect()
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
 }
 
 /// The header: coordinates, contract columns, then the extras.
@@ -48,11 +60,23 @@ pub fn header(model: &Model, result: &SweepResult) -> Vec<String> {
     h.extend(CONTRACT.iter().map(|s| s.to_string()));
     h.extend(WRENCH.iter().map(|w| format!("paper_wp_{w}")));
     h.push("max_von_mises_Pa".into());
-    h.extend(["assembly_status", "energy_status", "orientation_status", "position_status"].map(String::from));
+    h.extend(
+        [
+            "assembly_status",
+            "energy_status",
+            "orientation_status",
+            "position_status",
+        ]
+        .map(String::from),
+    );
     h.extend(["orientation_socps", "position_socps", "socps"].map(String::from));
     h.extend(["closure_residual_m", "closure_residual_rad"].map(String::from));
     for c in &model.closures {
-        h.extend(WRENCH.iter().map(|w| format!("closure_{}_{w}", safe(&c.name))));
+        h.extend(
+            WRENCH
+                .iter()
+                .map(|w| format!("closure_{}_{w}", safe(&c.name))),
+        );
     }
     h
 }
@@ -60,7 +84,9 @@ pub fn header(model: &Model, result: &SweepResult) -> Vec<String> {
 /// Overall status of a row: `unreachable`, `certified`, `singular`, or the first
 /// problem that did not end as it should.
 pub fn row_status(r: &PoseRecord) -> String {
-    let Some(a) = &r.analysis else { return "unreachable".into() };
+    let Some(a) = &r.analysis else {
+        return "unreachable".into();
+    };
     for s in [&a.orientation.status, &a.position.status] {
         if s == "singular" {
             return "singular".into();
@@ -90,11 +116,27 @@ pub fn row(model: &Model, r: &PoseRecord) -> Vec<String> {
     out.push(a.assembles.to_string());
     out.push(num(a.energy));
     out.extend(a.platform_wrench.iter().map(|&v| num(v)));
-    out.extend([a.orientation.lb, a.orientation.ub, a.position.lb, a.position.ub].map(num));
+    out.extend(
+        [
+            a.orientation.lb,
+            a.orientation.ub,
+            a.position.lb,
+            a.position.ub,
+        ]
+        .map(num),
+    );
     out.push(row_status(r));
     out.extend(a.paper_wrench.iter().map(|&v| num(v)));
     out.push(num(a.beam_stress.iter().map(|s| s.1).fold(0.0, f64::max)));
-    out.extend([&a.assembly_status, &a.energy_status, &a.orientation.status, &a.position.status].map(|s| s.clone()));
+    out.extend(
+        [
+            &a.assembly_status,
+            &a.energy_status,
+            &a.orientation.status,
+            &a.position.status,
+        ]
+        .map(|s| s.clone()),
+    );
     out.extend([a.orientation.socps, a.position.socps, a.socps].map(|n| n.to_string()));
     let asm = r.assembly.as_ref();
     out.push(asm.map_or(String::new(), |a| num(a.residual_m)));
@@ -117,7 +159,9 @@ pub fn results_csv(model: &Model, result: &SweepResult) -> crate::Result<String>
     for r in &result.records {
         w.write_record(row(model, r)).map_err(to_err)?;
     }
-    let bytes = w.into_inner().map_err(|e| crate::Error::Usage(format!("cannot format results.csv: {e}")))?;
+    let bytes = w
+        .into_inner()
+        .map_err(|e| crate::Error::Usage(format!("cannot format results.csv: {e}")))?;
     Ok(String::from_utf8_lossy(&bytes).into_owned())
 }
 
@@ -162,7 +206,10 @@ pub struct RequirementCheck {
     pub met: bool,
 }
 
-fn argmax(result: &SweepResult, field: impl Fn(&crate::sweep::PoseAnalysis) -> f64) -> (f64, Option<Argmax>) {
+fn argmax(
+    result: &SweepResult,
+    field: impl Fn(&crate::sweep::PoseAnalysis) -> f64,
+) -> (f64, Option<Argmax>) {
     let mut best: Option<(f64, &PoseRecord)> = None;
     for r in &result.records {
         if let Some(a) = &r.analysis {
@@ -175,30 +222,61 @@ fn argmax(result: &SweepResult, field: impl Fn(&crate::sweep::PoseAnalysis) -> f
     match best {
         None => (f64::NAN, None),
         Some((v, r)) => {
-            let at = result.columns.iter().zip(&r.coords).map(|(c, &x)| (c.clone(), serde_json::json!(x))).collect();
+            let at = result
+                .columns
+                .iter()
+                .zip(&r.coords)
+                .map(|(c, &x)| (c.clone(), serde_json::json!(x)))
+                .collect();
             (v, Some(Argmax { value: v, at }))
         }
     }
 }
 
 pub fn summary(model: &Model, result: &SweepResult, sources: &str) -> Summary {
-    let reachable = result.records.iter().filter(|r| r.analysis.is_some()).count();
-    let assembling = result.records.iter().filter(|r| r.analysis.as_ref().is_some_and(|a| a.assembles)).count();
+    let reachable = result
+        .records
+        .iter()
+        .filter(|r| r.analysis.is_some())
+        .count();
+    let assembling = result
+        .records
+        .iter()
+        .filter(|r| r.analysis.as_ref().is_some_and(|a| a.assembles))
+        .count();
     let (max_e, e_at) = argmax(result, |a| a.energy);
     let (max_o, o_at) = argmax(result, |a| a.orientation.ub);
     let (max_p, p_at) = argmax(result, |a| a.position.ub);
-    let fraction = if reachable > 0 { assembling as f64 / reachable as f64 } else { 0.0 };
+    let fraction = if reachable > 0 {
+        assembling as f64 / reachable as f64
+    } else {
+        0.0
+    };
     let req = &model.requirements;
     let mut checks = Vec::new();
     let mut check = |name: &str, limit: Option<f64>, value: f64, at_least: bool| {
         if let Some(limit) = limit {
-            let met = if at_least { value >= limit } else { value <= limit };
-            checks.push(RequirementCheck { name: name.into(), limit, value, met: met && !value.is_nan() });
+            let met = if at_least {
+                value >= limit
+            } else {
+                value <= limit
+            };
+            checks.push(RequirementCheck {
+                name: name.into(),
+                limit,
+                value,
+                met: met && !value.is_nan(),
+            });
         }
     };
     check("assemble", req.assemble_fraction, fraction, true);
     check("max_position_error", req.max_position_error, max_p, false);
-    check("max_orientation_error", req.max_orientation_error, max_o, false);
+    check(
+        "max_orientation_error",
+        req.max_orientation_error,
+        max_o,
+        false,
+    );
     check("max_energy", req.max_energy, max_e, false);
     Summary {
         poses: result.records.len(),
@@ -210,8 +288,16 @@ pub fn summary(model: &Model, result: &SweepResult, sources: &str) -> Summary {
         elapsed_s: result.elapsed_s,
         socp_solves: result.socps,
         sources: sources.into(),
-        certified: result.records.iter().filter(|r| row_status(r) == "certified").count(),
-        singular: result.records.iter().filter(|r| row_status(r) == "singular").count(),
+        certified: result
+            .records
+            .iter()
+            .filter(|r| row_status(r) == "certified")
+            .count(),
+        singular: result
+            .records
+            .iter()
+            .filter(|r| row_status(r) == "singular")
+            .count(),
         max_energy_at: e_at,
         max_orientation_error_at: o_at,
         max_position_error_at: p_at,

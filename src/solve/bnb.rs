@@ -110,7 +110,10 @@ impl Search {
             )));
         }
         let u = self.mesh.dirs[i];
-        let s = self.oracle.eval(u).map_err(|e| Stop::NotConverged(e.to_string()))?;
+        let s = self
+            .oracle
+            .eval(u)
+            .map_err(|e| Stop::NotConverged(e.to_string()))?;
         if s.status.is_primal_infeasible() {
             return Err(Stop::Infeasible);
         }
@@ -138,7 +141,11 @@ impl Search {
     }
 
     fn bound(&mut self, tri: [usize; 3]) -> std::result::Result<f64, Stop> {
-        let h = [self.vertex(tri[0])?, self.vertex(tri[1])?, self.vertex(tri[2])?];
+        let h = [
+            self.vertex(tri[0])?,
+            self.vertex(tri[1])?,
+            self.vertex(tri[2])?,
+        ];
         self.cells += 1;
         Ok(cell_bound(tri.map(|i| self.mesh.dirs[i]), h))
     }
@@ -170,7 +177,9 @@ pub fn max_norm(
     settings: &SolveSettings,
 ) -> Result<NormBound> {
     if !(gap.is_finite() && gap > 0.0) {
-        return Err(Error::Usage(format!("max_norm: the gap must be > 0, found {gap}")));
+        return Err(Error::Usage(format!(
+            "max_norm: the gap must be > 0, found {gap}"
+        )));
     }
     let oracle = SupportOracle::new(problem, settings)?;
     if symmetric && problem.norm_offset.iter().any(|&g| g != 0.0) {
@@ -179,7 +188,11 @@ pub fn max_norm(
         ));
     }
     let (mesh, faces) = Mesh::icosahedron(first_direction(problem));
-    let start = if symmetric { mesh.hemisphere(&faces) } else { faces };
+    let start = if symmetric {
+        mesh.hemisphere(&faces)
+    } else {
+        faces
+    };
     let mut search = Search {
         oracle,
         h: vec![None; mesh.dirs.len()],
@@ -195,12 +208,22 @@ pub fn max_norm(
     let outcome = run(&mut search, start, gap, &mut heap, &mut ub_dropped);
     let ub_live = heap.peek().map_or(f64::NEG_INFINITY, |c| c.bound);
     let (status, lb, ub) = match outcome {
-        Ok(()) => (BoundStatus::Certified, search.lb, search.lb.max(ub_dropped).max(ub_live)),
+        Ok(()) => (
+            BoundStatus::Certified,
+            search.lb,
+            search.lb.max(ub_dropped).max(ub_live),
+        ),
         Err(Stop::Singular) => (BoundStatus::Singular, search.lb, f64::INFINITY),
-        Err(Stop::Infeasible) => (BoundStatus::Infeasible, f64::NEG_INFINITY, f64::NEG_INFINITY),
-        Err(Stop::NotConverged(why)) => {
-            (BoundStatus::NotConverged(why), search.lb, search.lb.max(ub_dropped).max(ub_live))
-        }
+        Err(Stop::Infeasible) => (
+            BoundStatus::Infeasible,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ),
+        Err(Stop::NotConverged(why)) => (
+            BoundStatus::NotConverged(why),
+            search.lb,
+            search.lb.max(ub_dropped).max(ub_live),
+        ),
     };
     Ok(NormBound {
         status,

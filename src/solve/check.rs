@@ -24,7 +24,11 @@ pub fn check_csc(name: &str, c: &Csc, m: usize, n: usize) -> Result<()> {
     if c.colptr.len() != n + 1 {
         return Err(err(
             format!("{name}.colptr"),
-            format!("expected length n + 1 = {}, found {}", n + 1, c.colptr.len()),
+            format!(
+                "expected length n + 1 = {}, found {}",
+                n + 1,
+                c.colptr.len()
+            ),
         ));
     }
     if c.colptr[0] != 0 || c.colptr[n] != nnz || c.nzval.len() != nnz {
@@ -108,7 +112,11 @@ pub fn check_problem(p: &ConicProblem) -> Result<()> {
             format!("dimensions sum to {rows}, but A and b have {m} rows"),
         ));
     }
-    if let Some(i) = p.cones.iter().position(|c| matches!(c, Cone::Soc(d) if *d < 2)) {
+    if let Some(i) = p
+        .cones
+        .iter()
+        .position(|c| matches!(c, Cone::Soc(d) if *d < 2))
+    {
         return Err(err(
             format!("cones[{i}]"),
             "a second-order cone needs dimension ≥ 2",

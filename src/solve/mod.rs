@@ -75,7 +75,10 @@ impl Status {
 
     /// The feasible set is empty (to full or reduced tolerance).
     pub fn is_primal_infeasible(self) -> bool {
-        matches!(self, Status::PrimalInfeasible | Status::AlmostPrimalInfeasible)
+        matches!(
+            self,
+            Status::PrimalInfeasible | Status::AlmostPrimalInfeasible
+        )
     }
 
     /// The objective is unbounded below (to full or reduced tolerance).

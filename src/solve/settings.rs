@@ -86,7 +86,11 @@ impl SolveSettings {
             return Err(bad("max_socps", "an integer ≥ 1", 0.0));
         }
         if !(self.variable_bound.is_finite() && self.variable_bound >= 1.0) {
-            return Err(bad("variable_bound", "a finite number ≥ 1", self.variable_bound));
+            return Err(bad(
+                "variable_bound",
+                "a finite number ≥ 1",
+                self.variable_bound,
+            ));
         }
         Ok(())
     }

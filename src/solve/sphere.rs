@@ -41,8 +41,9 @@ impl Mesh {
         }
         let target = vec3(&first);
         let rot = if target.norm() > 0.0 {
-            Rotation3::rotation_between(&raw[0], &target)
-                .unwrap_or_else(|| Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI))
+            Rotation3::rotation_between(&raw[0], &target).unwrap_or_else(|| {
+                Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
+            })
         } else {
             Rotation3::rotation_between(&raw[0], &Vector3::z()).unwrap_or_else(Rotation3::identity)
         };
@@ -50,7 +51,8 @@ impl Mesh {
         for i in 0..12 {
             for j in i + 1..12 {
                 for k in j + 1..12 {
-                    let edge = |a: usize, b: usize| ((raw[a] - raw[b]).norm_squared() - 4.0).abs() < 1e-9;
+                    let edge =
+                        |a: usize, b: usize| ((raw[a] - raw[b]).norm_squared() - 4.0).abs() < 1e-9;
                     if edge(i, j) && edge(j, k) && edge(i, k) {
                         faces.push([i, j, k]);
                     }
@@ -80,7 +82,11 @@ impl Mesh {
 
     /// The four children of a triangle: three corners and the middle one.
     pub fn split(&mut self, [a, b, c]: [usize; 3]) -> [[usize; 3]; 4] {
-        let (ab, bc, ca) = (self.midpoint(a, b), self.midpoint(b, c), self.midpoint(c, a));
+        let (ab, bc, ca) = (
+            self.midpoint(a, b),
+            self.midpoint(b, c),
+            self.midpoint(c, a),
+        );
         [[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]]
     }
 
@@ -94,7 +100,13 @@ impl Mesh {
         faces
             .iter()
             .copied()
-            .filter(|t| t.iter().map(|&i| vec3(&self.dirs[i])).sum::<Vector3<f64>>().dot(&e) > 0.0)
+            .filter(|t| {
+                t.iter()
+                    .map(|&i| vec3(&self.dirs[i]))
+                    .sum::<Vector3<f64>>()
+                    .dot(&e)
+                    > 0.0
+            })
             .collect()
     }
 
@@ -175,12 +187,64 @@ mod tests {
         let centre = |t: &[usize; 3]| t.iter().map(|&i| vec3(&mesh.dirs[i])).sum::<Vector3<f64>>();
         for f in &faces {
             let c = centre(f);
-            let covered = half.iter().any(|h| (centre(h) - c).norm() < 1e-9 || (centre(h) + c).norm() < 1e-9);
+            let covered = half
+                .iter()
+                .any(|h| (centre(h) - c).norm() < 1e-9 || (centre(h) + c).norm() < 1e-9);
             assert!(covered);
         }
         for f in &faces {
             let r = mesh.angular_radius(*f);
             assert!((r - 0.6523581397843682).abs() < 1e-9, "{r}"); // circumradius of a face
+        }
+    }
+
+    #[test]
+    fn hemisphere_is_half_for_any_orientation() {
+        for first in [
+            [1.0, 0.0, 0.0],
+            [0.0, 0.0, -1.0],
+            [0.2, 0.9, -0.4],
+            [0.0; 3],
+        ] {
+            let (mesh, faces) = Mesh::icosahedron(first);
+            assert_eq!(mesh.hemisphere(&faces).len(), 10, "{first:?}");
+        }
+    }
+
+    #[test]
+    fn cell_bound_is_above_every_admissible_point_and_nearly_reached() {
+        // Points v = Σ μᵢ aᵢ (μ ≥ 0) scaled onto the polytope's boundary: never above
+        // the bound, and the best of many comes close to it.
+        let (mut mesh, faces) = Mesh::icosahedron([0.1, 0.7, 0.3]);
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for level in 0..4 {
+            let mut t = faces[level * 3];
+            for _ in 0..level {
+                t = mesh.split(t)[(level + 1) % 4];
+            }
+            let a = t.map(|i| mesh.dirs[i]);
+            let h = [0, 1, 2].map(|_| 0.5 + uniform());
+            let bound = cell_bound(a, h);
+            let mut best: f64 = 0.0;
+            for _ in 0..20_000 {
+                let mu = [uniform(), uniform(), uniform()];
+                let v: Vector3<f64> = (0..3).map(|i| mu[i] * vec3(&a[i])).sum();
+                let s = (0..3)
+                    .map(|k| h[k] / vec3(&a[k]).dot(&v))
+                    .fold(f64::INFINITY, f64::min);
+                best = best.max(s * v.norm());
+            }
+            assert!(best <= bound * (1.0 + 1e-12), "{best} > {bound}");
+            assert!(
+                best >= 0.98 * bound,
+                "level {level}: {best} far below {bound}"
+            );
         }
     }
 
@@ -197,10 +261,21 @@ mod tests {
         let centre = (vec3(&a[0]) + vec3(&a[1]) + vec3(&a[2])).normalize();
         let cos_max = a.iter().map(|d| centre.dot(&vec3(d))).fold(1.0, f64::min);
         let b = cell_bound(a, [2.0, 2.0, 2.0]);
-        assert!((b - 2.0 / cos_max).abs() < 1e-12, "{b} vs {}", 2.0 / cos_max);
+        assert!(
+            (b - 2.0 / cos_max).abs() < 1e-12,
+            "{b} vs {}",
+            2.0 / cos_max
+        );
         assert_eq!(cell_bound(a, [2.0, -1e-30, 2.0]), f64::NEG_INFINITY);
         // A set that touches only the first vertex direction: bound = h₀ there.
-        let b = cell_bound(a, [1.0, vec3(&a[0]).dot(&vec3(&a[1])), vec3(&a[0]).dot(&vec3(&a[2]))]);
+        let b = cell_bound(
+            a,
+            [
+                1.0,
+                vec3(&a[0]).dot(&vec3(&a[1])),
+                vec3(&a[0]).dot(&vec3(&a[2])),
+            ],
+        );
         assert!((b - 1.0).abs() < 1e-9, "{b}");
     }
 }

@@ -15,8 +15,8 @@
 //! tolerance needs adding); a loose z only makes the bound loose. Xⱼ =
 //! R · max(scaleⱼ, |x*ⱼ|) with R = [`SolveSettings::variable_bound`] is the one
 //! assumption: the feasible set lies within R typical magnitudes of the origin. With
-//! the default tolerances the residual term is ≈ R · 1e-12 relative (measured), ≪ any
-//! useful gap. The bound is computed in the scaled units, where every term is O(1),
+//! the default tolerances the whole slack ub − h(u) measures 4e-12 (box) and 2e-11
+//! (ball) of h with R = 1e3 (tests/solve.rs `figures`), ≪ any useful gap. The bound is computed in the scaled units, where every term is O(1),
 //! and a floating-point margin of 4ε times the sum of the absolute terms is added.
 
 use super::check::check_norm_problem;
@@ -129,14 +129,14 @@ impl SupportOracle {
             bound += bi * zi;
             abs_sum += (bi * zi).abs();
         }
-        for j in 0..a.n {
-            let (mut r, mut r_abs) = (q[j], q[j].abs());
+        for (j, (&qj, yj)) in q.iter().zip(&raw.x).enumerate() {
+            let (mut r, mut r_abs) = (qj, qj.abs());
             for k in a.colptr[j]..a.colptr[j + 1] {
                 let t = a.nzval[k] * self.z[a.rowval[k]];
                 r += t;
                 r_abs += t.abs();
             }
-            let y = raw.x[j].abs();
+            let y = yj.abs();
             let x_bound = self.variable_bound * if y.is_finite() { y.max(1.0) } else { 1.0 };
             bound += r.abs() * x_bound;
             abs_sum += r_abs * x_bound;

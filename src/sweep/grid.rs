@@ -45,7 +45,11 @@ impl Grid {
                 rest /= dims[k];
             }
             let coords = cell.iter().zip(&axes).map(|(&i, a)| values(a)[i]).collect();
-            poses.push(GridPose { index, cell, coords });
+            poses.push(GridPose {
+                index,
+                cell,
+                coords,
+            });
         }
         Grid { axes, poses }
     }
@@ -55,10 +59,20 @@ impl Grid {
         self.axes
             .iter()
             .map(|a| match a {
-                GridAxis::Platform(c, _) => format!("{}_{}", c.name(), if c.is_angle() { "rad" } else { "m" }),
+                GridAxis::Platform(c, _) => {
+                    format!("{}_{}", c.name(), if c.is_angle() { "rad" } else { "m" })
+                }
                 GridAxis::Actuator(j, _) => {
                     let joint = &model.tree.joints[*j];
-                    format!("{}_{}", joint.name, if joint.kind.is_rotational() { "rad" } else { "m" })
+                    format!(
+                        "{}_{}",
+                        joint.name,
+                        if joint.kind.is_rotational() {
+                            "rad"
+                        } else {
+                            "m"
+                        }
+                    )
                 }
             })
             .collect()
@@ -101,11 +115,20 @@ impl Grid {
             .iter()
             .map(|a| {
                 let v = values(a);
-                if v.len() > 1 { (v[1] - v[0]).abs() } else { 1.0 }
+                if v.len() > 1 {
+                    (v[1] - v[0]).abs()
+                } else {
+                    1.0
+                }
             })
             .collect();
         let dist = |p: &GridPose| -> f64 {
-            p.coords.iter().zip(coords).zip(&steps).map(|((a, b), s)| ((a - b) / s).powi(2)).sum()
+            p.coords
+                .iter()
+                .zip(coords)
+                .zip(&steps)
+                .map(|((a, b), s)| ((a - b) / s).powi(2))
+                .sum()
         };
         (0..self.poses.len())
             .min_by(|&a, &b| dist(&self.poses[a]).total_cmp(&dist(&self.poses[b])))

@@ -5,5 +5,10 @@ pub mod pose;
 pub mod run;
 
 pub use grid::{Grid, GridPose};
-pub use pose::{analyse_pose, assembly_margin, elastic_state, ElasticState, ErrorBound, Margin, PoseAnalysis, PoseSettings, Timings};
-pub use run::{assemble_at, assemble_grid, assemble_initial, initial_q, sweep, PoseRecord, SweepResult};
+pub use pose::{
+    analyse_pose, assembly_margin, elastic_state, ElasticState, ErrorBound, Margin, PoseAnalysis,
+    PoseSettings, Timings,
+};
+pub use run::{
+    assemble_at, assemble_grid, assemble_initial, initial_q, sweep, PoseRecord, SweepResult,
+};

@@ -147,7 +147,7 @@ pub fn analyse_pose(
     timings.energy = clock.elapsed().as_secs_f64();
 
     // Maximum orientation and position error.
-    let held = (!assembles && energy.is_finite()).then_some(problem::Held { elastic, solution: &state.solution });
+    let held = (!assembles && energy.is_finite()).then_some(problem::Held { energy });
     let mut bounds = Vec::new();
     for (part, gap) in [
         (ErrorPart::Orientation, model.gaps.orientation),
@@ -179,7 +179,10 @@ pub fn analyse_pose(
                 vector: [f64::NAN; 3],
             }
         } else {
-            bound_of(max_norm(&me.problem, gap, me.symmetric, &settings.solve)?, &me.columns.names)
+            bound_of(
+                max_norm(&me.problem, gap, me.symmetric, &settings.solve)?,
+                &me.columns.names,
+            )
         };
         socps += b.socps;
         let t = clock.elapsed().as_secs_f64();
@@ -224,10 +227,19 @@ impl Margin {
 }
 
 /// Solve the assembly problem.
-pub fn assembly_margin(model: &Model, layout: &Layout, lin: &LinearModel, settings: &PoseSettings) -> Result<Margin> {
+pub fn assembly_margin(
+    model: &Model,
+    layout: &Layout,
+    lin: &LinearModel,
+    settings: &PoseSettings,
+) -> Result<Margin> {
     let asm = problem::assembly(model, layout, lin, settings.sources);
     if !asm.consistent {
-        return Ok(Margin { value: f64::INFINITY, status: "closures_unreachable".into(), socps: 0 });
+        return Ok(Margin {
+            value: f64::INFINITY,
+            status: "closures_unreachable".into(),
+            socps: 0,
+        });
     }
     let sol = solve::solve(&asm.problem, &settings.solve)?;
     let value = if sol.status.is_solved() {
@@ -237,7 +249,11 @@ pub fn assembly_margin(model: &Model, layout: &Layout, lin: &LinearModel, settin
     } else {
         f64::NAN
     };
-    Ok(Margin { value, status: sol.status.to_string(), socps: 1 })
+    Ok(Margin {
+        value,
+        status: sol.status.to_string(),
+        socps: 1,
+    })
 }
 
 /// The minimum-energy elastic state of one pose.
@@ -270,7 +286,12 @@ impl ElasticState {
 }
 
 /// Solve the energy problem (for a pose that does not assemble rigidly).
-pub fn elastic_state(model: &Model, layout: &Layout, lin: &LinearModel, settings: &PoseSettings) -> Result<ElasticState> {
+pub fn elastic_state(
+    model: &Model,
+    layout: &Layout,
+    lin: &LinearModel,
+    settings: &PoseSettings,
+) -> Result<ElasticState> {
     let mut state = ElasticState::rigid(layout, lin.closure.nrows());
     let en = problem::energy(model, layout, lin, settings.sources);
     if !en.consistent {
@@ -294,7 +315,10 @@ pub fn elastic_state(model: &Model, layout: &Layout, lin: &LinearModel, settings
         state.closure_duals = &en.equalities.map * DVector::from_column_slice(&sol.z[..r]);
         for (k, &col) in en.columns.layout_col.iter().enumerate() {
             state.solution[col] = sol.x[k];
-            if matches!(layout_source_kind(layout, col), SourceKind::Flexibility | SourceKind::Elasticity) {
+            if matches!(
+                layout_source_kind(layout, col),
+                SourceKind::Flexibility | SourceKind::Elasticity
+            ) {
                 state.elastic[col] = sol.x[k];
             }
         }
@@ -319,7 +343,9 @@ fn closure_wrenches(model: &Model, lin: &LinearModel, duals: &DVector<f64>) -> V
         .iter()
         .zip(&lin.closure_offsets)
         .map(|(c, &row)| match c.kind {
-            crate::model::ClosureKind::Weld => Vector6::from_iterator(duals.rows(row, 6).iter().copied()),
+            crate::model::ClosureKind::Weld => {
+                Vector6::from_iterator(duals.rows(row, 6).iter().copied())
+            }
             crate::model::ClosureKind::Point => {
                 let f = duals.rows(row, 3);
                 Vector6::new(0.0, 0.0, 0.0, f[0], f[1], f[2])
@@ -330,8 +356,15 @@ fn closure_wrenches(model: &Model, lin: &LinearModel, duals: &DVector<f64>) -> V
 
 /// Sum of the wrenches that the closures with one end on the platform body exert
 /// on the platform, at the platform origin.
-fn platform_wrench(model: &Model, graph: &Graph, lin: &LinearModel, w: &[Vector6<f64>]) -> Vector6<f64> {
-    let Some(p) = &model.platform else { return Vector6::zeros() };
+fn platform_wrench(
+    model: &Model,
+    graph: &Graph,
+    lin: &LinearModel,
+    w: &[Vector6<f64>],
+) -> Vector6<f64> {
+    let Some(p) = &model.platform else {
+        return Vector6::zeros();
+    };
     let body = crate::graph::rigid_body(model, p.link);
     let mut total = Vector6::zeros();
     for (k, c) in model.closures.iter().enumerate() {
@@ -351,8 +384,16 @@ fn platform_wrench(model: &Model, graph: &Graph, lin: &LinearModel, w: &[Vector6
 /// The paper's Eqs. (23)–(26): for each leg's end-effector path,
 /// w = (M K⁻¹ Mᵀ)⁻¹ M δ for the link flexibilities and the joint elasticities on it,
 /// summed over the legs at the platform origin. Pseudo-inverse where M K⁻¹ Mᵀ is singular.
-fn paper_wrench(model: &Model, graph: &Graph, data: &Data, layout: &Layout, elastic: &DVector<f64>) -> Vector6<f64> {
-    let Some(p) = &model.platform else { return Vector6::zeros() };
+fn paper_wrench(
+    model: &Model,
+    graph: &Graph,
+    data: &Data,
+    layout: &Layout,
+    elastic: &DVector<f64>,
+) -> Vector6<f64> {
+    let Some(p) = &model.platform else {
+        return Vector6::zeros();
+    };
     if elastic.amax() == 0.0 {
         return Vector6::zeros();
     }
@@ -366,7 +407,9 @@ fn paper_wrench(model: &Model, graph: &Graph, data: &Data, layout: &Layout, elas
     for (k, c) in model.closures.iter().enumerate() {
         if let LoopRole::LegToPlatform(leg) = graph.closures[k].role {
             let link = if body[c.a.link] { c.b.link } else { c.a.link };
-            if graph.leg_of_link[p.link] != Some(leg) && !ends.iter().any(|&l| graph.leg_of_link[l] == Some(leg)) {
+            if graph.leg_of_link[p.link] != Some(leg)
+                && !ends.iter().any(|&l| graph.leg_of_link[l] == Some(leg))
+            {
                 ends.push(link);
             }
         }
@@ -374,7 +417,10 @@ fn paper_wrench(model: &Model, graph: &Graph, data: &Data, layout: &Layout, elas
     let mut total = Vector6::zeros();
     for link in ends {
         for kind in [SourceKind::Flexibility, SourceKind::Elasticity] {
-            let on_path: Vec<usize> = layout.of_kind(kind).filter(|&i| layout.vars[i].moves(model, link)).collect();
+            let on_path: Vec<usize> = layout
+                .of_kind(kind)
+                .filter(|&i| layout.vars[i].moves(model, link))
+                .collect();
             if on_path.is_empty() {
                 continue;
             }
@@ -383,7 +429,8 @@ fn paper_wrench(model: &Model, graph: &Graph, data: &Data, layout: &Layout, elas
             let mut d = DVector::zeros(6 * on_path.len());
             for (k, &i) in on_path.iter().enumerate() {
                 let s = layout.vars[i];
-                m.view_mut((0, 6 * k), (6, 6)).copy_from(&s.block(model, data, &o_p));
+                m.view_mut((0, 6 * k), (6, 6))
+                    .copy_from(&s.block(model, data, &o_p));
                 let stiff = match kind {
                     SourceKind::Flexibility => model.beams[s.at].as_ref().map(|b| b.stiffness),
                     _ => model.joint_stiffness[s.at],
@@ -391,10 +438,14 @@ fn paper_wrench(model: &Model, graph: &Graph, data: &Data, layout: &Layout, elas
                 .expect("elastic source has a stiffness");
                 let inv = stiff.try_inverse().unwrap_or_else(nalgebra::Matrix6::zeros);
                 kinv.view_mut((6 * k, 6 * k), (6, 6)).copy_from(&inv);
-                d.rows_mut(6 * k, 6).copy_from(&elastic.rows(layout.offsets[i], 6));
+                d.rows_mut(6 * k, 6)
+                    .copy_from(&elastic.rows(layout.offsets[i], 6));
             }
             let c = &m * &kinv * m.transpose();
-            let cinv = c.clone().pseudo_inverse(1e-12 * c.norm()).unwrap_or_else(|_| DMatrix::zeros(6, 6));
+            let cinv = c
+                .clone()
+                .pseudo_inverse(1e-12 * c.norm())
+                .unwrap_or_else(|_| DMatrix::zeros(6, 6));
             let w = cinv * (&m * d);
             total += Vector6::from_iterator(w.iter().copied());
         }

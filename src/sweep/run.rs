@@ -47,7 +47,13 @@ pub fn initial_q(model: &Model) -> DVector<f64> {
 
 /// Close the loops at the initial configuration (no prescribed values).
 pub fn assemble_initial(model: &Model, data: &mut Data) -> Assembly {
-    assemble(model, data, &initial_q(model), &[], &AssemblyOptions::default())
+    assemble(
+        model,
+        data,
+        &initial_q(model),
+        &[],
+        &AssemblyOptions::default(),
+    )
 }
 
 /// Solve toward `target` from `q0`, splitting the way into more and more
@@ -68,8 +74,12 @@ fn assemble_toward(
         from.iter()
             .zip(target)
             .map(|(a, b)| match (*a, *b) {
-                (Prescribed::Platform(c, x), Prescribed::Platform(_, y)) => Prescribed::Platform(c, x + t * (y - x)),
-                (Prescribed::Joint(j, x), Prescribed::Joint(_, y)) => Prescribed::Joint(j, x + t * (y - x)),
+                (Prescribed::Platform(c, x), Prescribed::Platform(_, y)) => {
+                    Prescribed::Platform(c, x + t * (y - x))
+                }
+                (Prescribed::Joint(j, x), Prescribed::Joint(_, y)) => {
+                    Prescribed::Joint(j, x + t * (y - x))
+                }
                 (_, b) => b,
             })
             .collect()
@@ -98,11 +108,20 @@ fn assemble_toward(
 fn current(model: &Model, data: &Data, q: &DVector<f64>, like: &[Prescribed]) -> Vec<Prescribed> {
     like.iter()
         .map(|p| match *p {
-            Prescribed::Joint(j, _) => Prescribed::Joint(j, model.tree.joints[j].q_index.map_or(0.0, |i| q[i])),
+            Prescribed::Joint(j, _) => {
+                Prescribed::Joint(j, model.tree.joints[j].q_index.map_or(0.0, |i| q[i]))
+            }
             Prescribed::Platform(c, _) => {
                 let t = data.frame(model.platform.as_ref().expect("platform prescribed"));
-                let idx = crate::model::PlatformCoord::ALL.iter().position(|&x| x == c).expect("known");
-                let v = if idx < 3 { t.translation.vector[idx] } else { crate::kin::assemble::rpy(&t.rotation)[idx - 3] };
+                let idx = crate::model::PlatformCoord::ALL
+                    .iter()
+                    .position(|&x| x == c)
+                    .expect("known");
+                let v = if idx < 3 {
+                    t.translation.vector[idx]
+                } else {
+                    crate::kin::assemble::rpy(&t.rotation)[idx - 3]
+                };
                 Prescribed::Platform(c, v)
             }
         })
@@ -128,9 +147,17 @@ pub fn assemble_grid(model: &Model, grid: &Grid) -> Vec<Option<Assembly>> {
     for (i, from) in grid.bfs(start) {
         let target = grid.prescribed(&grid.poses[i]);
         let mut starts: Vec<usize> = from.into_iter().collect();
-        starts.extend(grid.neighbours(&grid.poses[i]).into_iter().filter(|&n| Some(n) != from));
+        starts.extend(
+            grid.neighbours(&grid.poses[i])
+                .into_iter()
+                .filter(|&n| Some(n) != from),
+        );
         let mut result = None;
-        for n in starts.into_iter().filter(|&n| out[n].as_ref().is_some_and(|a| a.converged)).take(2) {
+        for n in starts
+            .into_iter()
+            .filter(|&n| out[n].as_ref().is_some_and(|a| a.converged))
+            .take(2)
+        {
             let q0 = out[n].as_ref().expect("converged neighbour").q.clone();
             forward_kinematics(model, &mut data, &q0);
             let prev = current(model, &data, &q0, &target);
