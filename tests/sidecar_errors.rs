@@ -447,3 +447,19 @@ fn extended_urdf_sidecars_load_unchanged() {
         }
     }
 }
+
+#[test]
+fn prescribed_platform_coordinates_need_a_platform() {
+    let urdf = r#"<robot name="r"><link name="b"/><link name="l"/>
+      <joint name="j" type="prismatic"><parent link="b"/><child link="l"/><axis xyz="1 0 0"/>
+      <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#;
+    let text = "workspace:\n  prescribe: {x: 1 mm}\n";
+    let e = paratol::model::load_from_str(
+        text,
+        std::path::Path::new("w.yaml"),
+        Some((urdf, std::path::Path::new("w.urdf"))),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("w.yaml:") && e.contains("platform"), "{e}");
+}

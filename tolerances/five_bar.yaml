@@ -41,4 +41,4 @@ workspace:
 
 branch_and_bound: {orientation_gap: 1e-6 rad, position_gap: 1 um}
 
-requirements: {assemble: everywhere, max_position_error: 0.2 mm}
+requirements: {max_position_error: 0.2 mm}

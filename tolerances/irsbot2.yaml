@@ -8,7 +8,8 @@
 #   beams (VJM) on the two distal links of each leg (L2 = 452 mm, from the URDF).
 # The proximal parallelograms (frames 1-4) are perfect.
 # [A] the workspace box is irsbot2.md Sec. 4's "bigger usable region"; the paper's own runs use
-# its x <= 0 half (x from -400 mm to 0 mm). Home pose H = (0, 0, -500 mm) is on the grid.
+# its x <= 0 half (x from -400 mm to 0 mm). Home pose H = (0, 0, -500 mm) lies between grid rows
+# z = -515 mm and z = -490 mm; the sweep starts at the grid pose nearest to it.
 # Caution: above z = -315 mm this box crosses the flat configuration of the parallelograms
 # (crank parallel to the fixed side w; |sin(crank, w)| drops to 0.001 at (+-25, -190) and
 # (-+150, -265) mm, never exactly 0 on the grid). The sweep stays in the parallelogram branch

@@ -87,10 +87,7 @@ pub fn run(args: Args) -> Outcome {
     let mut ok = true;
     let mut studies = Vec::new();
     for set in source_sets(args.sources) {
-        let settings = PoseSettings {
-            sources: set,
-            solve: Default::default(),
-        };
+        let settings = PoseSettings::new(set);
         let total = paratol::sweep::Grid::new(&model).poses.len() as u64;
         let bar = progress_bar(total, args.quiet, set);
         let tick = || bar.as_ref().map_or((), |b| b.inc(1));
@@ -110,7 +107,7 @@ pub fn run(args: Args) -> Outcome {
         let written = super::plots::write_study(&model, &studies, &out, &stem)?;
         if !args.quiet {
             for p in written {
-                println!("wrote {}", p.display());
+                out!("wrote {}", p.display());
             }
         }
     }
@@ -132,7 +129,7 @@ fn progress_bar(total: u64, quiet: bool, set: SourceSet) -> Option<indicatif::Pr
 }
 
 fn print_summary(s: &results::Summary, dir: &Path) {
-    println!(
+    out!(
         "sources {}: {} poses, {} reachable, {:.1}% assemble; max energy {:.4e} J; max orientation error ≤ {:.4e} rad; \
          max position error ≤ {:.4e} m; {} SOCPs in {:.2} s → {}",
         s.sources,
@@ -147,7 +144,7 @@ fn print_summary(s: &results::Summary, dir: &Path) {
         dir.display()
     );
     for r in &s.requirements {
-        println!(
+        out!(
             "  requirement {}: {} (limit {:.4e}, value {:.4e})",
             r.name,
             if r.met { "met" } else { "NOT met" },
@@ -168,10 +165,7 @@ fn run_at(model: &Model, args: &Args, at: &str, out: &Path) -> Outcome {
     let columns = grid.column_names(model);
     let mut ok = true;
     for set in source_sets(args.sources) {
-        let settings = PoseSettings {
-            sources: set,
-            solve: Default::default(),
-        };
+        let settings = PoseSettings::new(set);
         let clock = std::time::Instant::now();
         let analysis = if assembly.converged {
             Some(analyse_pose(model, &graph, &layout, &data, &settings)?)

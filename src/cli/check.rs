@@ -117,19 +117,19 @@ pub fn run(sidecar: &Path, robot: Option<&Path>, as_json: bool) -> Outcome {
             "warnings": warnings,
             "elapsed_s": started.elapsed().as_secs_f64(),
         });
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        out!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(ok);
     }
     let t = &model.tree;
-    println!("robot `{}` from {}", t.name, model.sources.urdf.display());
-    println!(
+    out!("robot `{}` from {}", t.name, model.sources.urdf.display());
+    out!(
         "  {} links, {} joints ({} moving), base `{}`",
         t.links.len(),
         t.joints.len(),
         t.n_q,
         t.links[model.base].name
     );
-    println!(
+    out!(
         "{}",
         describe(&model, &g)
             .trim_end()
@@ -145,13 +145,13 @@ pub fn run(sidecar: &Path, robot: Option<&Path>, as_json: bool) -> Outcome {
         ("fixed", JointRole::Fixed),
     ] {
         let js = model.joints_with(role);
-        println!(
+        out!(
             "  {label:<9} ({:>2}): {}",
             js.len(),
             path_text(&model, &js).replace(" → ", ", ")
         );
     }
-    println!(
+    out!(
         "  error sources: {} geometric, {} clearance, {} flexibility (beams), {} elasticity, {} passive motions",
         count(SourceKind::Geometric),
         count(SourceKind::Clearance),
@@ -159,12 +159,14 @@ pub fn run(sidecar: &Path, robot: Option<&Path>, as_json: bool) -> Outcome {
         count(SourceKind::Elasticity),
         count(SourceKind::Passive)
     );
-    println!(
+    out!(
         "initial pose: assembled in {} iterations, closure residual {:.2e} m, {:.2e} rad",
-        init.iterations, init.residual_m, init.residual_rad
+        init.iterations,
+        init.residual_m,
+        init.residual_rad
     );
     let opt = |v: Option<usize>| v.map_or("n/a".to_string(), |v| v.to_string());
-    println!(
+    out!(
         "  dof {}, mobility {} (actuators free), {} (locked), redundant closure rows {}, idle motions {}",
         mob.dof,
         opt(mob.mobility),
@@ -173,14 +175,14 @@ pub fn run(sidecar: &Path, robot: Option<&Path>, as_json: bool) -> Outcome {
         opt(mob.idle_dof)
     );
     if !mob.idle_joints.is_empty() {
-        println!(
+        out!(
             "  idle joints (move without moving the platform): {}",
             names(&model, &mob.idle_joints).join(", ")
         );
     }
     for w in &warnings {
-        println!("warning: {w}");
+        out!("warning: {w}");
     }
-    println!("checked in {:.3} s", started.elapsed().as_secs_f64());
+    out!("checked in {:.3} s", started.elapsed().as_secs_f64());
     Ok(ok)
 }

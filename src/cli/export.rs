@@ -54,10 +54,7 @@ pub fn run(
             serde_json::to_value(problem::energy(&model, &layout, &lin, sources).problem)?
         }
         ProblemKind::Orientation | ProblemKind::Position => {
-            let settings = PoseSettings {
-                sources,
-                solve: Default::default(),
-            };
+            let settings = PoseSettings::new(sources);
             let margin = assembly_margin(&model, &layout, &lin, &settings)?;
             let state = if margin.assembles() {
                 ElasticState::rigid(&layout, lin.closure.nrows())
@@ -78,7 +75,7 @@ pub fn run(
             v
         }
     };
-    println!(
+    out!(
         "{}",
         serde_json::to_string(&json).context("cannot print the problem")?
     );

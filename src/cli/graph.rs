@@ -59,9 +59,9 @@ pub fn run(sidecar: &Path, robot: Option<&Path>, dot: bool) -> Outcome {
     let model = super::load(sidecar, robot)?;
     let g = graph::build(&model);
     if dot {
-        print!("{}", graph::dot::dot(&model, &g));
+        out!("{}", graph::dot::dot(&model, &g).trim_end_matches('\n'));
     } else {
-        print!("{}", describe(&model, &g));
+        out!("{}", describe(&model, &g).trim_end_matches('\n'));
     }
     Ok(true)
 }

@@ -1,6 +1,18 @@
 //! Command-line definitions (clap) and the commands. Raw arguments are turned
 //! into validated values before any work starts; the library does the work.
 
+/// `println!` that ends the program quietly when stdout is closed (`paratol … | head`).
+macro_rules! out {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = writeln!(std::io::stdout(), $($t)*) {
+            if e.kind() == std::io::ErrorKind::BrokenPipe {
+                std::process::exit(0);
+            }
+        }
+    }};
+}
+
 pub mod analyze;
 pub mod check;
 pub mod coords;

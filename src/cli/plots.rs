@@ -139,6 +139,7 @@ pub fn write_study(
             });
         }
     }
+    std::fs::create_dir_all(out.join("panels"))?;
     let mut written = Vec::new();
     let names = [
         "assembly_margin",

@@ -44,7 +44,7 @@ fn worst_case(b: &ErrorBound) -> String {
 }
 
 pub fn print_pose(model: &Model, r: &PoseRecord, set: SourceSet, at: &str) {
-    println!("pose {at} (sources: {})", set.name());
+    out!("pose {at} (sources: {})", set.name());
     let Some(a) = &r.analysis else {
         let res = r.assembly.as_ref().map_or(String::new(), |a| {
             format!(
@@ -52,7 +52,7 @@ pub fn print_pose(model: &Model, r: &PoseRecord, set: SourceSet, at: &str) {
                 a.residual_m, a.residual_rad
             )
         });
-        println!("  unreachable: the nominal closures cannot be solved here{res}");
+        out!("  unreachable: the nominal closures cannot be solved here{res}");
         return;
     };
     if let Some(asm) = &r.assembly {
@@ -65,14 +65,14 @@ pub fn print_pose(model: &Model, r: &PoseRecord, set: SourceSet, at: &str) {
                     .map(|i| format!("{} = {:.6} rad", model.tree.joints[j].name, asm.q[i]))
             })
             .collect();
-        println!(
+        out!(
             "  nominal assembly: residual {:.2e} m, {:.2e} rad; {}",
             asm.residual_m,
             asm.residual_rad,
             q.join(", ")
         );
     }
-    println!(
+    out!(
         "  assembly margin t* = {} ({}) — {}",
         a.assembly_margin,
         a.assembly_status,
@@ -82,31 +82,32 @@ pub fn print_pose(model: &Model, r: &PoseRecord, set: SourceSet, at: &str) {
             "does NOT assemble with rigid links"
         }
     );
-    println!(
+    out!(
         "  minimum assembly energy E* = {:.6e} J ({})",
-        a.energy, a.energy_status
+        a.energy,
+        a.energy_status
     );
-    println!(
+    out!(
         "  platform wrench (closures on the platform): {}",
         wrench(&a.platform_wrench)
     );
-    println!(
+    out!(
         "  paper's Eq. (26) w_p:                        {}",
         wrench(&a.paper_wrench)
     );
     for (c, w) in model.closures.iter().zip(&a.closure_wrenches) {
         if w.amax() > 0.0 {
-            println!("    closure {:<28} {}", c.name, wrench(w));
+            out!("    closure {:<28} {}", c.name, wrench(w));
         }
     }
     for (link, s) in &a.beam_stress {
-        println!(
+        out!(
             "  beam {:<30} peak von Mises {:.4} MPa",
             model.tree.links[*link].name,
             s * 1e-6
         );
     }
-    println!(
+    out!(
         "  max orientation error: {} ≤ max ≤ {} ({}, {} SOCPs)",
         urad(a.orientation.lb),
         urad(a.orientation.ub),
@@ -114,12 +115,12 @@ pub fn print_pose(model: &Model, r: &PoseRecord, set: SourceSet, at: &str) {
         a.orientation.socps
     );
     if !a.orientation.worst.is_empty() {
-        println!(
+        out!(
             "    worst case, largest variables:\n{}",
             worst_case(&a.orientation)
         );
     }
-    println!(
+    out!(
         "  max position error:    {} ≤ max ≤ {} ({}, {} SOCPs)",
         um(a.position.lb),
         um(a.position.ub),
@@ -127,13 +128,13 @@ pub fn print_pose(model: &Model, r: &PoseRecord, set: SourceSet, at: &str) {
         a.position.socps
     );
     if !a.position.worst.is_empty() {
-        println!(
+        out!(
             "    worst case, largest variables:\n{}",
             worst_case(&a.position)
         );
     }
     let t = &a.timings;
-    println!(
+    out!(
         "  time: model {:.2} ms, assembly {:.2} ms, energy {:.2} ms, orientation {:.2} ms, position {:.2} ms",
         t.model * 1e3,
         t.assembly * 1e3,

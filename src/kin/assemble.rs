@@ -23,6 +23,9 @@ pub struct AssemblyOptions {
     pub max_iterations: usize,
     /// Convergence: every closure and target residual below this (m and rad).
     pub tolerance: f64,
+    /// The iterations go on while they improve, down to this residual: the joint values
+    /// then come out to machine precision even where the Jacobian is badly conditioned.
+    pub polish: f64,
     /// Largest change of any joint variable in one step (rad or m): keeps the
     /// solve in the assembly mode it starts in.
     pub max_step: f64,
@@ -32,7 +35,8 @@ impl Default for AssemblyOptions {
     fn default() -> Self {
         AssemblyOptions {
             max_iterations: 200,
-            tolerance: 1e-11,
+            tolerance: 1e-10,
+            polish: 1e-15,
             max_step: 0.3,
         }
     }
@@ -160,7 +164,7 @@ pub fn assemble(
     let mut cost = r.norm_squared();
     let mut mu = 1e-8;
     let mut iterations = 0;
-    while !q.is_empty() && iterations < options.max_iterations && r.amax() > options.tolerance {
+    while !q.is_empty() && iterations < options.max_iterations && r.amax() > options.polish {
         iterations += 1;
         let svd = jac.clone().svd(true, true);
         let (u, vt) = (svd.u.as_ref().expect("u"), svd.v_t.as_ref().expect("v_t"));

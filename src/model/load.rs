@@ -180,6 +180,18 @@ fn resolve(file: SidecarFile, text: &str, path: &Path, tree: Tree, urdf: PathBuf
     } = load_joints::joints(&cx, &file, &mut warnings)?;
     let beams = load_links::beams(&cx, &file.links)?;
     let workspace = load_workspace::workspace(&cx, file.workspace.as_ref(), &roles, &mut warnings)?;
+    if platform.is_none()
+        && workspace
+            .axes
+            .iter()
+            .any(|a| matches!(a, super::GridAxis::Platform(..)))
+    {
+        return Err(cx.err(
+            &["workspace", "prescribe"],
+            "workspace.prescribe sets platform coordinates, but the file names no `platform:`; \
+             add the frame whose coordinates are prescribed",
+        ));
+    }
     let gaps = load_workspace::gaps(file.branch_and_bound.as_ref());
     let requirements = load_workspace::requirements(file.requirements.as_ref());
     Ok(Model {

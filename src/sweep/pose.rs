@@ -20,6 +20,22 @@ pub struct PoseSettings {
     pub solve: SolveSettings,
 }
 
+/// Support SOCPs one certified bound may use in a sweep before it stops with the
+/// bounds reached so far (status `not_converged`): a few poses where the solver's
+/// accuracy, not the gap, limits the bound must not hold up the whole map.
+pub const SWEEP_MAX_SOCPS: usize = 1000;
+
+impl PoseSettings {
+    /// The settings a sweep uses: the solver's defaults with [`SWEEP_MAX_SOCPS`].
+    pub fn new(sources: SourceSet) -> PoseSettings {
+        let solve = SolveSettings {
+            max_socps: SWEEP_MAX_SOCPS,
+            ..SolveSettings::default()
+        };
+        PoseSettings { sources, solve }
+    }
+}
+
 /// t* at or below 1 + this counts as assembling (the solver's relative accuracy).
 pub const ASSEMBLY_TOLERANCE: f64 = 1e-7;
 
