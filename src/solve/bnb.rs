@@ -15,7 +15,7 @@
 use super::sphere::{cell_bound, Mesh};
 use super::{SolveSettings, SupportOracle};
 use crate::error::{Error, Result};
-use crate::problem::NormProblem;
+use crate::problem::{ConicProblem, NormProblem};
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 use serde::Serialize;
 use std::cmp::Ordering;
@@ -55,6 +55,10 @@ pub struct NormBound {
     pub cells: usize,
 }
 
+/// Relative constraint violation up to which a support SOCP's solution counts as a
+/// feasible point for the lower bound.
+pub const FEASIBLE_TOL: f64 = 1e-9;
+
 /// A triangle on the heap, ordered by its bound.
 struct Cell {
     bound: f64,
@@ -88,6 +92,8 @@ enum Stop {
 /// The search state: mesh, support bounds per vertex, incumbent.
 struct Search {
     oracle: SupportOracle,
+    /// The feasible set, to check the points that set the lower bound.
+    feasible: ConicProblem,
     mesh: Mesh,
     h: Vec<Option<f64>>,
     max_socps: usize,
@@ -127,7 +133,11 @@ impl Search {
             )));
         }
         let norm = (s.v[0].powi(2) + s.v[1].powi(2) + s.v[2].powi(2)).sqrt();
-        if norm > self.lb {
+        // The lower bound must be attained: only points that meet every constraint to
+        // FEASIBLE_TOL count (an AlmostSolved SOCP may stop well outside the set).
+        let attained = norm > self.lb
+            && super::check::violation(&self.feasible, self.oracle.last_x()) <= FEASIBLE_TOL;
+        if attained {
             self.lb = norm;
             self.v_at_lb = s.v;
             self.x_at_lb.clear();
@@ -195,6 +205,7 @@ pub fn max_norm(
     };
     let mut search = Search {
         oracle,
+        feasible: problem.feasible.clone(),
         h: vec![None; mesh.dirs.len()],
         mesh,
         max_socps: settings.max_socps,

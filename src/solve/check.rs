@@ -153,3 +153,46 @@ pub fn check_norm_problem(p: &NormProblem) -> Result<()> {
     }
     check_vec("norm_offset", &p.norm_offset, 3)
 }
+
+/// The largest relative violation of `Ax + s = b, s ∈ K` at `x` (SI): equality rows
+/// relative to max(|bᵢ|, Σⱼ|Aᵢⱼxⱼ|), cone rows relative to the largest magnitude in
+/// the cone block. 0 for a point that is exactly feasible.
+pub fn violation(p: &ConicProblem, x: &[f64]) -> f64 {
+    let ax = p.a.mul_vec(x);
+    let mut mag = vec![0.0f64; p.m()];
+    for (c, &xc) in x.iter().enumerate().take(p.n()) {
+        for k in p.a.colptr[c]..p.a.colptr[c + 1] {
+            mag[p.a.rowval[k]] += (p.a.nzval[k] * xc).abs();
+        }
+    }
+    let s: Vec<f64> = p.b.iter().zip(&ax).map(|(b, a)| b - a).collect();
+    let scale = |i: usize| mag[i].max(p.b[i].abs()).max(f64::MIN_POSITIVE);
+    let mut worst = 0.0f64;
+    let mut row = 0;
+    for cone in &p.cones {
+        let d = cone.dim();
+        match cone {
+            Cone::Zero(_) => {
+                for (i, si) in s.iter().enumerate().skip(row).take(d) {
+                    worst = worst.max(si.abs() / scale(i));
+                }
+            }
+            Cone::Nonneg(_) => {
+                for (i, si) in s.iter().enumerate().skip(row).take(d) {
+                    worst = worst.max((-si).max(0.0) / scale(i));
+                }
+            }
+            Cone::Soc(_) => {
+                let tail = s[row + 1..row + d]
+                    .iter()
+                    .map(|v| v * v)
+                    .sum::<f64>()
+                    .sqrt();
+                let m = (row..row + d).map(scale).fold(0.0, f64::max);
+                worst = worst.max((tail - s[row]).max(0.0) / m);
+            }
+        }
+        row += d;
+    }
+    worst
+}

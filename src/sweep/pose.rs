@@ -282,8 +282,6 @@ pub struct ElasticState {
     pub closure_duals: DVector<f64>,
     /// Every linear-model column: δe and δb of the solution, zero elsewhere.
     pub elastic: DVector<f64>,
-    /// Every linear-model column of the solution (δc, δq, δe, δb).
-    pub solution: DVector<f64>,
     pub socps: usize,
 }
 
@@ -295,7 +293,6 @@ impl ElasticState {
             status: "assembles_rigidly".into(),
             closure_duals: DVector::zeros(closure_rows),
             elastic: DVector::zeros(layout.n),
-            solution: DVector::zeros(layout.n),
             socps: 0,
         }
     }
@@ -330,7 +327,6 @@ pub fn elastic_state(
         let r = en.equalities.a.nrows();
         state.closure_duals = &en.equalities.map * DVector::from_column_slice(&sol.z[..r]);
         for (k, &col) in en.columns.layout_col.iter().enumerate() {
-            state.solution[col] = sol.x[k];
             if matches!(
                 layout_source_kind(layout, col),
                 SourceKind::Flexibility | SourceKind::Elasticity
