@@ -67,6 +67,7 @@ impl Rows {
             feasible: self.problem(Csc::zeros(n, n), vec![0.0; n], scale),
             norm_rows: g,
             norm_offset: offset.to_vec(),
+            variable_bounds: Vec::new(),
         }
     }
 }
@@ -310,6 +311,7 @@ fn projection_of_a_coupled_six_dimensional_box() {
         feasible: rows.problem(Csc::zeros(n, n), vec![0.0; n], 1e-5),
         norm_rows: g.iter().map(|r| r.to_vec()).collect(),
         norm_offset: vec![0.0; 3],
+        variable_bounds: Vec::new(),
     };
     let x1 = c[0].min(c[3] + c[4]);
     let truth = (x1 * x1 + c[1] * c[1] + c[2] * c[2]).sqrt();
@@ -429,6 +431,7 @@ fn hit_and_run_samples_never_exceed_the_upper_bound() {
             feasible: set.rows().problem(Csc::zeros(4, 4), vec![0.0; 4], 1e-5),
             norm_rows: g.clone(),
             norm_offset: offset.clone(),
+            variable_bounds: Vec::new(),
         };
         let gap = 1e-9;
         let b = max_norm(&np, gap, false, &settings()).unwrap();

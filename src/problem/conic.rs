@@ -167,6 +167,29 @@ pub struct NormProblem {
     pub norm_rows: Vec<Vec<f64>>,
     /// g: 3 values.
     pub norm_offset: Vec<f64>,
+    /// Proven bounds |xⱼ| ≤ Xⱼ implied by the constraints (SI; +∞ for a variable the
+    /// cones do not bound, e.g. a passive joint motion); empty when unknown. They make
+    /// the branch and bound's upper bound rigorous without assuming a size of the set.
+    /// In JSON an unbounded variable is `null` (JSON has no infinity).
+    #[serde(default, with = "unbounded_as_null")]
+    pub variable_bounds: Vec<f64>,
+}
+
+/// Serialises +∞ as `null` and reads `null` back as +∞.
+mod unbounded_as_null {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &[f64], s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(v.iter().map(|x| x.is_finite().then_some(*x)))
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+        let raw: Vec<Option<f64>> = Vec::deserialize(d)?;
+        Ok(raw
+            .into_iter()
+            .map(|x| x.unwrap_or(f64::INFINITY))
+            .collect())
+    }
 }
 
 #[cfg(test)]
@@ -191,5 +214,28 @@ mod tests {
     fn cones_serialise_as_the_export_contract() {
         let j = serde_json::to_string(&vec![Cone::Zero(3), Cone::Soc(3)]).unwrap();
         assert_eq!(j, r#"[{"type":"zero","dim":3},{"type":"soc","dim":3}]"#);
+    }
+
+    #[test]
+    fn unbounded_variables_round_trip_through_json_as_null() {
+        let f = ConicProblem {
+            p: Csc::zeros(2, 2),
+            q: vec![0.0; 2],
+            a: Csc::zeros(0, 2),
+            b: vec![],
+            cones: vec![],
+            variables: vec!["a".into(), "b".into()],
+            scale: vec![1.0; 2],
+        };
+        let np = NormProblem {
+            feasible: f,
+            norm_rows: vec![vec![1.0, 0.0]; 3],
+            norm_offset: vec![0.0; 3],
+            variable_bounds: vec![2.5, f64::INFINITY],
+        };
+        let text = serde_json::to_string(&np).unwrap();
+        assert!(text.contains(r#""variable_bounds":[2.5,null]"#), "{text}");
+        let back: NormProblem = serde_json::from_str(&text).unwrap();
+        assert_eq!(back.variable_bounds, vec![2.5, f64::INFINITY]);
     }
 }

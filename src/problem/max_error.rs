@@ -106,11 +106,31 @@ pub fn max_error(
         .collect();
     let norm_offset: Vec<f64> = (0..3).map(|i| g6[r0 + i]).collect();
     let symmetric = eq.b.amax() == 0.0 && norm_offset.iter().all(|&v| v == 0.0);
+    // Proven |x_j| bounds: a clearance component by its clearance, an elastic one by the
+    // energy bound (max x_i s.t. ½xᵀKx ≤ E is √(2E (K⁻¹)_ii)); passive motions are free.
+    let mut variable_bounds = vec![f64::INFINITY; n];
+    for b in &bounds {
+        for &c in &b.cols {
+            variable_bounds[c] = b.bound;
+        }
+    }
+    if let Some(h) = held {
+        let limit = h.energy * (1.0 + ENERGY_SLACK);
+        for (first, k) in &blocks {
+            let kinv = k
+                .try_inverse()
+                .unwrap_or_else(|| nalgebra::Matrix6::from_element(f64::INFINITY));
+            for i in 0..6 {
+                variable_bounds[first + i] = (2.0 * limit * kinv[(i, i)].abs()).sqrt();
+            }
+        }
+    }
     MaxErrorProblem {
         problem: NormProblem {
             feasible,
             norm_rows,
             norm_offset,
+            variable_bounds,
         },
         columns,
         symmetric,

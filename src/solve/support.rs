@@ -55,6 +55,11 @@ pub struct SupportOracle {
     sol: Solution,
     q: Vec<f64>,
     z: Vec<f64>,
+    /// Proven |y_j| bounds in scaled units (+∞ where none is known).
+    bound_scaled: Vec<f64>,
+    /// The dual correction that removes the residual of the unbounded variables:
+    /// Δz on the zero-cone rows = −`correction` · r_free (dense, |rows| × |free|).
+    correction: Option<(Vec<usize>, Vec<usize>, nalgebra::DMatrix<f64>)>,
     /// Support SOCPs solved so far.
     pub socps: usize,
 }
@@ -69,8 +74,22 @@ impl SupportOracle {
             .map(|j| f.scale[j] * (g[0][j].powi(2) + g[1][j].powi(2) + g[2][j].powi(2)).sqrt())
             .fold(0.0, f64::max);
         let scaling = Scaling::with_q_magnitude(f, q_magnitude);
+        let session = Session::new(f, scaling, settings)?;
+        let bound_scaled: Vec<f64> = if problem.variable_bounds.len() == f.n() {
+            problem
+                .variable_bounds
+                .iter()
+                .zip(&f.scale)
+                .map(|(x, d)| x / d)
+                .collect()
+        } else {
+            vec![f64::INFINITY; f.n()]
+        };
+        let correction = free_correction(&session, &bound_scaled);
         Ok(SupportOracle {
-            session: Session::new(f, scaling, settings)?,
+            session,
+            bound_scaled,
+            correction,
             g,
             offset: [0, 1, 2].map(|i| problem.norm_offset[i]),
             variable_bound: settings.variable_bound,
@@ -118,11 +137,24 @@ impl SupportOracle {
     }
 
     /// b'ᵀz + Σ|r'ⱼ|X'ⱼ + rounding margin, in scaled units (see the module doc).
+    /// X'ⱼ is the proven bound of the problem where there is one; the residual of the
+    /// unbounded variables is first removed by moving z along the zero-cone rows (free
+    /// in K*), so the assumed size R only multiplies what rounding leaves of it.
     fn dual_bound_scaled(&mut self) -> f64 {
-        let (a, b, cones) = self.session.scaled_constraints();
         let raw = self.session.scaled_solution();
         self.z.copy_from_slice(&raw.z);
+        let (_, _, cones) = self.session.scaled_constraints();
         project_dual(cones, &mut self.z);
+        if let Some((rows, free, c)) = &self.correction {
+            let r = self.residual();
+            let r_free = nalgebra::DVector::from_iterator(free.len(), free.iter().map(|&j| r[j]));
+            let dz = c * r_free;
+            for (k, &i) in rows.iter().enumerate() {
+                self.z[i] -= dz[k];
+            }
+        }
+        let (a, b, _) = self.session.scaled_constraints();
+        let raw = self.session.scaled_solution();
         let q = self.session.scaled_q();
         let (mut bound, mut abs_sum) = (0.0, 0.0);
         for (bi, zi) in b.iter().zip(&self.z) {
@@ -137,12 +169,65 @@ impl SupportOracle {
                 r_abs += t.abs();
             }
             let y = yj.abs();
-            let x_bound = self.variable_bound * if y.is_finite() { y.max(1.0) } else { 1.0 };
+            let assumed = self.variable_bound * if y.is_finite() { y.max(1.0) } else { 1.0 };
+            let x_bound = if self.bound_scaled[j].is_finite() {
+                self.bound_scaled[j]
+            } else {
+                assumed
+            };
             bound += r.abs() * x_bound;
             abs_sum += r_abs * x_bound;
         }
         bound + 4.0 * f64::EPSILON * abs_sum
     }
+
+    /// r = q' + A'ᵀz (scaled) at the current z.
+    fn residual(&self) -> Vec<f64> {
+        let (a, _, _) = self.session.scaled_constraints();
+        let q = self.session.scaled_q();
+        (0..q.len())
+            .map(|j| {
+                q[j] + (a.colptr[j]..a.colptr[j + 1])
+                    .map(|k| a.nzval[k] * self.z[a.rowval[k]])
+                    .sum::<f64>()
+            })
+            .collect()
+    }
+}
+
+/// The least-norm dual correction on the zero-cone rows that cancels the residual of the
+/// variables without a proven bound; None when every variable is bounded or no zero
+/// rows exist.
+fn free_correction(
+    session: &Session,
+    bound_scaled: &[f64],
+) -> Option<(Vec<usize>, Vec<usize>, nalgebra::DMatrix<f64>)> {
+    let free: Vec<usize> = (0..bound_scaled.len())
+        .filter(|&j| !bound_scaled[j].is_finite())
+        .collect();
+    let (a, _, cones) = session.scaled_constraints();
+    let mut rows = Vec::new();
+    let mut at = 0;
+    for c in cones {
+        if let Cone::Zero(d) = c {
+            rows.extend(at..at + d);
+        }
+        at += c.dim();
+    }
+    if free.is_empty() || rows.is_empty() {
+        return None;
+    }
+    // M = A_{rows, free}ᵀ: |free| × |rows|; M Δz = r_free.
+    let mut m = nalgebra::DMatrix::zeros(free.len(), rows.len());
+    for (fj, &j) in free.iter().enumerate() {
+        for k in a.colptr[j]..a.colptr[j + 1] {
+            if let Some(ri) = rows.iter().position(|&r| r == a.rowval[k]) {
+                m[(fj, ri)] = a.nzval[k];
+            }
+        }
+    }
+    let pinv = m.pseudo_inverse(1e-12).ok()?;
+    Some((rows, free, pinv))
 }
 
 /// h(u) at one direction, with its maximiser: builds a solver for one SOCP.
