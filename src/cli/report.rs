@@ -107,31 +107,21 @@ pub fn print_pose(model: &Model, r: &PoseRecord, set: SourceSet, at: &str) {
             s * 1e-6
         );
     }
-    out!(
-        "  max orientation error: {} ≤ max ≤ {} ({}, {} SOCPs)",
-        urad(a.orientation.lb),
-        urad(a.orientation.ub),
-        a.orientation.status,
-        a.orientation.socps
-    );
-    if !a.orientation.worst.is_empty() {
+    let bounds: [(&str, &ErrorBound, fn(f64) -> String); 2] = [
+        ("orientation", &a.orientation, urad),
+        ("position", &a.position, um),
+    ];
+    for (what, b, unit) in bounds {
         out!(
-            "    worst case, largest variables:\n{}",
-            worst_case(&a.orientation)
+            "  max {what} error: {} ≤ max ≤ {} ({}, {} SOCPs)",
+            unit(b.lb),
+            unit(b.ub),
+            b.status,
+            b.socps
         );
-    }
-    out!(
-        "  max position error:    {} ≤ max ≤ {} ({}, {} SOCPs)",
-        um(a.position.lb),
-        um(a.position.ub),
-        a.position.status,
-        a.position.socps
-    );
-    if !a.position.worst.is_empty() {
-        out!(
-            "    worst case, largest variables:\n{}",
-            worst_case(&a.position)
-        );
+        if !b.worst.is_empty() {
+            out!("    worst case, largest variables:\n{}", worst_case(b));
+        }
     }
     let t = &a.timings;
     out!(
