@@ -107,8 +107,9 @@ pub fn print_pose(model: &Model, r: &PoseRecord, set: SourceSet, at: &str) {
             s * 1e-6
         );
     }
-    let bounds: [(&str, &ErrorBound, fn(f64) -> String); 2] = [
-        ("orientation", &a.orientation, urad),
+    let in_unit: fn(f64) -> String = urad;
+    let bounds = [
+        ("orientation", &a.orientation, in_unit),
         ("position", &a.position, um),
     ];
     for (what, b, unit) in bounds {
