@@ -45,6 +45,7 @@ fn case_data() -> Panel {
         ys,
         values,
         marked,
+        marked_label: "does not assemble".into(),
         log_scale: true,
         contour: Some(1.0),
         infinite_colour: true,

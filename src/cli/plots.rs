@@ -45,6 +45,9 @@ struct Field<'a> {
     log: bool,
     contour: Option<f64>,
     get: fn(&PoseAnalysis) -> f64,
+    /// An error-bound field (orientation, or position when `position`).
+    error_part: bool,
+    position: bool,
 }
 
 /// Write the panels of the studies (one figure + one file per panel). Only for
@@ -83,6 +86,8 @@ pub fn write_study(
                 log: false,
                 contour: Some(1.0),
                 get: |a| a.assembly_margin,
+                error_part: false,
+                position: false,
             });
             fields.push(Field {
                 title: "Minimum assembly energy".into(),
@@ -91,6 +96,8 @@ pub fn write_study(
                 log: true,
                 contour: None,
                 get: |a| a.energy,
+                error_part: false,
+                position: false,
             });
         }
         fields.push(Field {
@@ -100,6 +107,8 @@ pub fn write_study(
             log: false,
             contour: None,
             get: |a| a.orientation.ub,
+            error_part: true,
+            position: false,
         });
         fields.push(Field {
             title: format!("Max position error UB ({tag})"),
@@ -108,6 +117,8 @@ pub fn write_study(
             log: false,
             contour: None,
             get: |a| a.position.ub,
+            error_part: true,
+            position: true,
         });
         for f in fields {
             let values = result
@@ -115,11 +126,30 @@ pub fn write_study(
                 .iter()
                 .map(|r| r.analysis.as_ref().map(|a| (f.get)(a) * f.factor))
                 .collect();
-            let marked = result
-                .records
-                .iter()
-                .map(|r| r.analysis.as_ref().is_some_and(|a| !a.assembles))
-                .collect();
+            // Error maps mark the poses whose bound did not reach the gap; the assembly and
+            // energy maps mark the poses that do not assemble with rigid links.
+            let (marked, marked_label) = if f.error_part {
+                let uncertified = |a: &PoseAnalysis| {
+                    [&a.orientation, &a.position][usize::from(f.position)].status != "certified"
+                };
+                (
+                    result
+                        .records
+                        .iter()
+                        .map(|r| r.analysis.as_ref().is_some_and(uncertified))
+                        .collect(),
+                    "bound not certified",
+                )
+            } else {
+                (
+                    result
+                        .records
+                        .iter()
+                        .map(|r| r.analysis.as_ref().is_some_and(|a| !a.assembles))
+                        .collect(),
+                    "does not assemble",
+                )
+            };
             panels.push(Panel {
                 title: f.title,
                 colour_label: f.label.to_string(),
@@ -128,11 +158,8 @@ pub fn write_study(
                 xs: xs.clone(),
                 ys: ys.clone(),
                 values,
-                marked: if *set == SourceSet::All {
-                    marked
-                } else {
-                    Vec::new()
-                },
+                marked,
+                marked_label: marked_label.to_string(),
                 log_scale: f.log,
                 contour: f.contour,
                 infinite_colour: true,

@@ -60,6 +60,9 @@ pub struct Panel {
     /// Same indexing as `values` (or empty for none); marked cells get a cross,
     /// e.g. poses that do not assemble.
     pub marked: Vec<bool>,
+    /// What a mark means, for the legend (e.g. "does not assemble"); empty for
+    /// "marked pose".
+    pub marked_label: String,
     /// Colour scale in log10 of the value; non-positive values get the lowest colour.
     pub log_scale: bool,
     /// Draw the iso-line at this value (e.g. t* = 1).

@@ -73,7 +73,12 @@ pub fn legend_row<DB: DrawingBackend>(
         entries.push(("value = ∞".to_string(), Key::Swatch(INFINITE)));
     }
     if panel.marked.iter().any(|m| *m) {
-        entries.push(("marked pose".to_string(), Key::Cross));
+        let label = if panel.marked_label.is_empty() {
+            "marked pose"
+        } else {
+            &panel.marked_label
+        };
+        entries.push((label.to_string(), Key::Cross));
     }
     if let Some(level) = panel.contour {
         entries.push((format!("iso-line at {level}"), Key::Line));
