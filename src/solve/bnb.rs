@@ -161,6 +161,22 @@ impl Search {
     }
 }
 
+/// `d` turned by `angle` toward a fixed direction perpendicular to it (unit result).
+fn turned(d: [f64; 3], angle: f64) -> [f64; 3] {
+    if angle == 0.0 {
+        return d;
+    }
+    let d = Vector3::from(d).normalize();
+    let helper = if d.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let p = d.cross(&helper).normalize();
+    let t = d * angle.cos() + p * angle.sin();
+    [t.x, t.y, t.z]
+}
+
 /// The dominant direction of G D² Gᵀ + g gᵀ (D = diag(scale)): where the set is
 /// likely to be longest, so the first vertex looks there.
 fn first_direction(p: &NormProblem) -> [f64; 3] {
@@ -197,7 +213,7 @@ pub fn max_norm(
             "max_norm: a symmetric set needs a zero norm_offset".into(),
         ));
     }
-    let (mesh, faces) = Mesh::icosahedron(first_direction(problem));
+    let (mesh, faces) = Mesh::icosahedron(turned(first_direction(problem), settings.mesh_turn));
     let start = if symmetric {
         mesh.hemisphere(&faces)
     } else {

@@ -32,6 +32,10 @@ pub struct SolveSettings {
     /// each support SOCP into a rigorous slack on its upper bound (see
     /// [`support`](super::support)).
     pub variable_bound: f64,
+    /// Branch and bound: turn the starting icosahedron by this angle (rad) away from its
+    /// default first direction. A retry with another turn meets other support directions
+    /// (a direction whose SOCP stalls can otherwise hold a bound far above the maximum).
+    pub mesh_turn: f64,
 }
 
 impl Default for SolveSettings {
@@ -45,6 +49,7 @@ impl Default for SolveSettings {
             verbose: false,
             max_socps: 20_000,
             variable_bound: 1e3,
+            mesh_turn: 0.0,
         }
     }
 }

@@ -196,7 +196,7 @@ pub fn analyse_pose(
             }
         } else {
             bound_of(
-                max_norm(&me.problem, gap, me.symmetric, &settings.solve)?,
+                certified_bound(&me, gap, &settings.solve)?,
                 &me.columns.names,
             )
         };
@@ -340,6 +340,52 @@ pub fn elastic_state(
         state.energy = f64::NAN;
     }
     Ok(state)
+}
+
+/// Retries of a bound that stopped short of its gap: (solver tolerance, mesh turn in rad).
+const RETRIES: [(f64, f64); 3] = [(1e-10, 0.3), (1e-8, 0.0), (1e-10, 0.7)];
+
+/// The branch and bound, retried from a turned mesh and at another solver tolerance when
+/// it stops short of the gap: the support SOCPs of thin feasible sets sometimes stall at
+/// one direction or tolerance and not at another. Every run's LB is attained and every
+/// UB is valid, so the best of each is kept and the pair is certified once UB − LB ≤ gap.
+fn certified_bound(
+    me: &problem::MaxErrorProblem,
+    gap: f64,
+    settings: &SolveSettings,
+) -> Result<solve::NormBound> {
+    let mut best = max_norm(&me.problem, gap, me.symmetric, settings)?;
+    for (tol, turn) in RETRIES {
+        if !matches!(best.status, BoundStatus::NotConverged(_)) {
+            break;
+        }
+        let retry_settings = SolveSettings {
+            tol_gap_abs: tol,
+            tol_gap_rel: tol,
+            tol_feas: tol,
+            mesh_turn: turn,
+            ..settings.clone()
+        };
+        let retry = max_norm(&me.problem, gap, me.symmetric, &retry_settings)?;
+        best.socps += retry.socps;
+        best.cells += retry.cells;
+        if !matches!(
+            retry.status,
+            BoundStatus::Certified | BoundStatus::NotConverged(_)
+        ) {
+            continue;
+        }
+        if retry.lb > best.lb {
+            best.lb = retry.lb;
+            best.x_at_lb = retry.x_at_lb;
+            best.v_at_lb = retry.v_at_lb;
+        }
+        best.ub = best.ub.min(retry.ub);
+        if best.ub - best.lb <= gap {
+            best.status = BoundStatus::Certified;
+        }
+    }
+    Ok(best)
 }
 
 fn layout_source_kind(layout: &Layout, col: usize) -> SourceKind {
