@@ -53,7 +53,8 @@ pub struct Held {
 }
 
 /// Relative energy slack of [`Held`]: 1 %. With 0.1 % most support SOCPs of the IRSbot-2
-/// end AlmostSolved and few bounds certify (178 of 561 poses); with 1 % all tried certify.
+/// end AlmostSolved and few bounds certify (178 of 561 poses); with 1 % and the retries of
+/// `sweep::pose`, 526 of 561.
 pub const ENERGY_SLACK: f64 = 1e-2;
 
 /// `held`: the minimum energy of a pose that does not assemble rigidly, or None.
