@@ -13,37 +13,18 @@
 use std::path::Path;
 use std::time::Instant;
 
-use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SupportedConeT};
+use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver};
 
 use paratol::kin::Data;
 use paratol::linear::{linear_model, Layout};
 use paratol::model::Model;
-use paratol::problem::{self, Cone, ConicProblem, Csc, ErrorPart, Held, SourceSet};
+use paratol::problem::{self, ConicProblem, ErrorPart, Held, SourceSet};
+use paratol::solve::clarabel_backend::{to_clarabel_cones, to_clarabel_csc};
 use paratol::sweep::{analyse_pose, assemble_at, Grid, PoseSettings};
-
-fn csc(c: &Csc) -> CscMatrix<f64> {
-    CscMatrix::new(
-        c.m,
-        c.n,
-        c.colptr.clone(),
-        c.rowval.clone(),
-        c.nzval.clone(),
-    )
-}
 
 /// One direct Clarabel solve of `p` with objective vector `q` (setup included): seconds.
 fn direct(p: &ConicProblem, q: &[f64]) -> (f64, String) {
-    let cones: Vec<SupportedConeT<f64>> = p
-        .cones
-        .iter()
-        .filter(|c| c.dim() > 0)
-        .map(|c| match *c {
-            Cone::Zero(d) => SupportedConeT::ZeroConeT(d),
-            Cone::Nonneg(d) => SupportedConeT::NonnegativeConeT(d),
-            Cone::Soc(d) => SupportedConeT::SecondOrderConeT(d),
-        })
-        .collect();
+    let cones = to_clarabel_cones(&p.cones);
     let defaults = paratol::solve::SolveSettings::default();
     let settings = DefaultSettings {
         tol_gap_abs: defaults.tol_gap_abs,
@@ -53,7 +34,14 @@ fn direct(p: &ConicProblem, q: &[f64]) -> (f64, String) {
         ..DefaultSettings::default()
     };
     let clock = Instant::now();
-    let status = match DefaultSolver::new(&csc(&p.p), q, &csc(&p.a), &p.b, &cones, settings) {
+    let status = match DefaultSolver::new(
+        &to_clarabel_csc(&p.p),
+        q,
+        &to_clarabel_csc(&p.a),
+        &p.b,
+        &cones,
+        settings,
+    ) {
         Ok(mut solver) => {
             solver.solve();
             format!("{:?}", solver.solution.status)

@@ -47,18 +47,22 @@ fn write_outputs(
     result: &SweepResult,
     set: SourceSet,
     dir: &Path,
-) -> anyhow::Result<bool> {
+) -> anyhow::Result<results::Summary> {
     write_atomic(
         &dir.join("results.csv"),
         results::results_csv(model, result)?.as_bytes(),
     )?;
     let summary = results::summary(model, result, set.name());
-    let ok = summary.requirements.iter().all(|r| r.met);
     write_atomic(
         &dir.join("summary.json"),
         (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),
     )?;
-    Ok(ok)
+    Ok(summary)
+}
+
+/// Every requirement of the tolerance file is met.
+fn met(summary: &results::Summary) -> bool {
+    summary.requirements.iter().all(|r| r.met)
 }
 
 pub fn run(args: Args) -> Outcome {
@@ -96,8 +100,8 @@ pub fn run(args: Args) -> Outcome {
             b.finish_and_clear();
         }
         let dir = folder(&out, args.sources, set);
-        ok &= write_outputs(&model, &result, set, &dir)?;
-        let s = results::summary(&model, &result, set.name());
+        let s = write_outputs(&model, &result, set, &dir)?;
+        ok &= met(&s);
         if !args.quiet {
             print_summary(&s, &dir);
         }
@@ -186,7 +190,12 @@ fn run_at(model: &Model, args: &Args, at: &str, out: &Path) -> Outcome {
         };
         super::report::print_pose(model, &result.records[0], set, at);
         if args.out.is_some() {
-            ok &= write_outputs(model, &result, set, &folder(out, args.sources, set))?;
+            ok &= met(&write_outputs(
+                model,
+                &result,
+                set,
+                &folder(out, args.sources, set),
+            )?);
         }
     }
     Ok(ok)

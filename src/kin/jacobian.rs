@@ -40,7 +40,7 @@ pub fn closure_residual(model: &Model, data: &Data) -> DVector<f64> {
     let mut k = 0;
     for c in &model.closures {
         let d = screw::pose_difference(&data.frame(&c.b), &data.frame(&c.a));
-        let first = if c.kind == ClosureKind::Point { 3 } else { 0 };
+        let first = c.kind.first_row();
         r.rows_mut(k, c.kind.rows())
             .copy_from(&d.rows(first, c.kind.rows()));
         k += c.kind.rows();
@@ -59,7 +59,7 @@ pub fn closure_jacobian(model: &Model, data: &Data) -> DMatrix<f64> {
         let o_b = data.frame(&c.b).translation.vector;
         let diff = frame_jacobian(model, data, c.a.link, &o_a)
             - frame_jacobian(model, data, c.b.link, &o_b);
-        let first = if c.kind == ClosureKind::Point { 3 } else { 0 };
+        let first = c.kind.first_row();
         jac.rows_mut(k, c.kind.rows())
             .copy_from(&diff.rows(first, c.kind.rows()));
         k += c.kind.rows();

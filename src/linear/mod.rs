@@ -10,7 +10,7 @@ use nalgebra::{DMatrix, DVector, Vector3, Vector6};
 pub use sources::{sources, Source, SourceKind};
 
 use crate::kin::Data;
-use crate::model::{ClosureKind, Model};
+use crate::model::Model;
 
 /// Where each variable source sits in the variable vector x. Depends only on the model.
 #[derive(Debug, Clone)]
@@ -132,7 +132,7 @@ pub fn linear_model(model: &Model, data: &Data, layout: &Layout) -> LinearModel 
         let (rows_b, g_b) = frame_rows(model, data, layout, c.b.link, &o_b, &shared);
         let rows = rows_a - rows_b;
         let g = g_a - g_b;
-        let first = if c.kind == ClosureKind::Point { 3 } else { 0 };
+        let first = c.kind.first_row();
         let k = c.kind.rows();
         closure.rows_mut(row, k).copy_from(&rows.rows(first, k));
         closure_geometric

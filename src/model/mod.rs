@@ -50,6 +50,12 @@ impl ClosureKind {
             ClosureKind::Point => 3,
         }
     }
+
+    /// First component of a [rotation; translation] screw that the closure keeps:
+    /// 0 for a weld, 3 (the translation) for a point closure.
+    pub fn first_row(self) -> usize {
+        6 - self.rows()
+    }
 }
 
 /// Two frames that coincide once the robot is assembled.

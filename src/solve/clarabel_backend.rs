@@ -22,7 +22,8 @@ pub fn solve(problem: &ConicProblem, settings: &SolveSettings) -> Result<Solutio
     Ok(out)
 }
 
-fn to_clarabel_csc(c: &Csc) -> CscMatrix<f64> {
+/// Our CSC as Clarabel's (the bench solves exported problems with it directly).
+pub fn to_clarabel_csc(c: &Csc) -> CscMatrix<f64> {
     CscMatrix::new(
         c.m,
         c.n,
@@ -32,7 +33,8 @@ fn to_clarabel_csc(c: &Csc) -> CscMatrix<f64> {
     )
 }
 
-fn to_clarabel_cones(cones: &[Cone]) -> Vec<SupportedConeT<f64>> {
+/// Our cones as Clarabel's, empty blocks dropped.
+pub fn to_clarabel_cones(cones: &[Cone]) -> Vec<SupportedConeT<f64>> {
     cones
         .iter()
         .filter(|c| c.dim() > 0)
