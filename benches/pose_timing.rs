@@ -18,7 +18,7 @@ use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver};
 use paratol::kin::Data;
 use paratol::linear::{linear_model, Layout};
 use paratol::model::Model;
-use paratol::problem::{self, ConicProblem, ErrorPart, Held, SourceSet};
+use paratol::problem::{self, ConicProblem, ErrorPart, SourceSet};
 use paratol::solve::clarabel_backend::{to_clarabel_cones, to_clarabel_csc};
 use paratol::sweep::{analyse_pose, assemble_at, Grid, PoseSettings};
 
@@ -139,7 +139,6 @@ fn main() {
             t.direct += d;
             t.socps[1] += 1;
         }
-        let held = (!r.assembles && r.energy.is_finite()).then_some(Held { energy: r.energy });
         for (i, (part, bound)) in [
             (ErrorPart::Orientation, &r.orientation),
             (ErrorPart::Position, &r.position),
@@ -147,8 +146,15 @@ fn main() {
         .into_iter()
         .enumerate()
         {
-            let me =
-                problem::max_error(&model, &layout, &lin, settings.sources, part, held).problem;
+            let me = problem::max_error(
+                &model,
+                &layout,
+                &lin,
+                settings.sources,
+                part,
+                r.held.as_ref(),
+            )
+            .problem;
             // The support SOCP along the reported worst direction.
             let n = bound
                 .vector

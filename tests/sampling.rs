@@ -18,7 +18,7 @@ use nalgebra::{DMatrix, DVector};
 use paratol::kin::{Data, Prescribed};
 use paratol::linear::{linear_model, Layout};
 use paratol::model::{load, Model, PlatformCoord};
-use paratol::problem::{self, Cone, ConicProblem, Csc, ErrorPart, Held, NormProblem, SourceSet};
+use paratol::problem::{self, Cone, ConicProblem, Csc, ErrorPart, NormProblem, SourceSet};
 use paratol::sweep::{analyse_pose, assemble_at, ErrorBound, PoseSettings};
 
 /// Chain steps per (pose, part, source set); each step also scores both chord ends.
@@ -248,7 +248,13 @@ fn onto_equalities(set: &Set, rows: &[usize], x: &DVector<f64>) -> DVector<f64> 
 }
 
 /// Samples the feasible set of `p` and checks `bound` against it.
-fn check_bound(what: &str, p: &NormProblem, bound: &ErrorBound, rng: &mut Rng) -> Outcome {
+fn check_bound(
+    what: &str,
+    p: &NormProblem,
+    bound: &ErrorBound,
+    worst: &[f64],
+    rng: &mut Rng,
+) -> Outcome {
     let mut failures = Vec::new();
     // A bound that stopped early (`not_converged`) still claims LB ≤ max ≤ UB: check it too.
     assert!(
@@ -261,7 +267,7 @@ fn check_bound(what: &str, p: &NormProblem, bound: &ErrorBound, rng: &mut Rng) -
     let set = Set::new(&p.feasible);
     let n = p.feasible.n();
     // The returned worst case: feasible and attaining LB.
-    let worst = DVector::from_column_slice(&bound.worst);
+    let worst = DVector::from_column_slice(worst);
     assert_eq!(worst.len(), n, "{what}: worst case length");
     let (eq, cone) = set.violation(&worst);
     if eq > WORST_TOL {
@@ -351,6 +357,56 @@ fn check_bound(what: &str, p: &NormProblem, bound: &ErrorBound, rng: &mut Rng) -
     }
 }
 
+/// The held worst case, completed with the held elastic state and loaded clearances, is
+/// a state of the energy problem (closures and every clearance met) of energy E*: it
+/// is in the paper's set. A loaded clearance held at the wrong value, or a held column
+/// moved to the right-hand side with the wrong sign, breaks the closures here.
+fn check_held(
+    what: &str,
+    model: &Model,
+    layout: &Layout,
+    lin: &paratol::linear::LinearModel,
+    held: &problem::Held,
+    bound: &ErrorBound,
+) -> Vec<String> {
+    let en = problem::energy(model, layout, lin, SourceSet::All);
+    let x = &bound.worst;
+    let mut failures = Vec::new();
+    assert_eq!(
+        x.len(),
+        en.problem.n(),
+        "{what}: completed worst case length"
+    );
+    let names_match = bound.names == en.problem.variables;
+    assert!(
+        names_match,
+        "{what}: completed names differ from the energy problem's"
+    );
+    let v = paratol::solve::check::violation(&en.problem, x);
+    if v > WORST_TOL {
+        failures.push(format!(
+            "{what}: the completed worst case violates the energy problem by {v:.2e}"
+        ));
+    }
+    // ½xᵀPx with P stored as its upper triangle.
+    let p = &en.problem.p;
+    let mut energy = 0.0;
+    for j in 0..p.n {
+        for k in p.colptr[j]..p.colptr[j + 1] {
+            let i = p.rowval[k];
+            let twice = if i == j { 1.0 } else { 2.0 };
+            energy += 0.5 * twice * p.nzval[k] * x[i] * x[j];
+        }
+    }
+    if (energy - held.energy).abs() > 1e-9 * held.energy {
+        failures.push(format!(
+            "{what}: the completed worst case has energy {energy:e} J ≠ E* = {:e} J",
+            held.energy
+        ));
+    }
+    failures
+}
+
 #[test]
 fn samples_of_the_feasible_set_stay_below_the_certified_bound() {
     let sidecar = Path::new(env!("CARGO_MANIFEST_DIR")).join("tolerances/irsbot2.yaml");
@@ -386,9 +442,7 @@ fn samples_of_the_feasible_set_stay_below_the_certified_bound() {
                 analyse_pose(&model, &graph, &layout, &data, &settings).expect("pose analysis");
             // The same problems as analyse_pose builds: outside the assembly zone, the
             // energy held at (just above) the minimum E*.
-            let held = (!analysis.assembles && analysis.energy.is_finite()).then_some(Held {
-                energy: analysis.energy,
-            });
+            let held = analysis.held.as_ref();
             for (part, bound) in [
                 (ErrorPart::Orientation, &analysis.orientation),
                 (ErrorPart::Position, &analysis.position),
@@ -399,8 +453,17 @@ fn samples_of_the_feasible_set_stay_below_the_certified_bound() {
                     ratio,
                     t_star,
                     failures: f,
-                } = check_bound(&what, &me.problem, bound, &mut rng);
+                } = check_bound(
+                    &what,
+                    &me.problem,
+                    bound,
+                    &me.restrict(&bound.worst),
+                    &mut rng,
+                );
                 failures.extend(f);
+                if let Some(h) = held {
+                    failures.extend(check_held(&what, &model, &layout, &lin, h, bound));
+                }
                 eprintln!(
                     "{what}: {}, LB {:.6e} UB {:.6e}, best of {} samples = {ratio:.6} LB (energy {}, centre at t* = {t_star:.6})",
                     bound.status,

@@ -66,10 +66,7 @@ pub fn run(
             } else {
                 ErrorPart::Position
             };
-            let held = (!margin.assembles() && state.energy.is_finite()).then_some(problem::Held {
-                energy: state.energy,
-            });
-            let me = problem::max_error(&model, &layout, &lin, sources, part, held);
+            let me = problem::max_error(&model, &layout, &lin, sources, part, state.held.as_ref());
             let mut v = serde_json::to_value(&me.problem)?;
             v["symmetric"] = serde_json::json!(me.symmetric);
             v

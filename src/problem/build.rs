@@ -23,6 +23,11 @@ impl Rows {
         }
     }
 
+    /// Rows so far.
+    pub fn len(&self) -> usize {
+        self.b.len()
+    }
+
     fn push_cone(&mut self, cone: Cone) {
         match (self.cones.last_mut(), cone) {
             (Some(Cone::Zero(d)), Cone::Zero(k)) | (Some(Cone::Nonneg(d)), Cone::Nonneg(k)) => {
@@ -87,28 +92,6 @@ impl Rows {
             }
             self.push_cone(Cone::Soc(1 + bound.cols.len()));
         }
-    }
-
-    /// The energy bound Σ ½ xᵀK x ≤ limit over the given 6 × 6 blocks, as one
-    /// second-order cone (√(2·limit), Lᵀx) with K = L Lᵀ.
-    pub fn energy_bound(&mut self, limit: f64, blocks: &[(usize, nalgebra::Matrix6<f64>)]) {
-        // The block is divided by √(2·limit) (a positive factor keeps the cone) so that
-        // its head is 1, like the clearance rows.
-        let unit = 1.0 / (2.0 * limit).sqrt();
-        self.row(&[], 1.0);
-        for (first, k) in blocks {
-            let l = k
-                .cholesky()
-                .map(|c| c.l())
-                .unwrap_or_else(nalgebra::Matrix6::zeros);
-            for i in 0..6 {
-                // Row i of Lᵀ is column i of L.
-                let entries: Vec<(usize, f64)> =
-                    (0..6).map(|j| (first + j, -unit * l[(j, i)])).collect();
-                self.row(&entries, 0.0);
-            }
-        }
-        self.push_cone(Cone::Soc(1 + 6 * blocks.len()));
     }
 
     /// The finished problem with objective ½xᵀPx + qᵀx.

@@ -4,7 +4,9 @@
 use nalgebra::{DMatrix, Matrix6};
 
 use super::build::Rows;
-use super::select::{closure_system, reduce, select, Columns, Equalities, SourceSet, INCONSISTENT};
+use super::select::{
+    closure_system, reduce, select, Bound, Columns, Equalities, SourceSet, INCONSISTENT,
+};
 use super::{ConicProblem, Csc};
 use crate::linear::{Layout, LinearModel, SourceKind};
 use crate::model::Model;
@@ -17,6 +19,9 @@ pub struct EnergyProblem {
     pub problem: ConicProblem,
     pub columns: Columns,
     pub equalities: Equalities,
+    /// The clearance bounds, in `select` order, and the first row of each (two rows
+    /// `c ∓ x ≥ 0` for one component, a cone (c, x₁, x₂) for a pair).
+    pub clearances: Vec<(Bound, usize)>,
     /// False when the closures cannot hold whatever the deformations.
     pub consistent: bool,
 }
@@ -75,8 +80,10 @@ pub fn energy(
     }
     let mut rows = Rows::new(n);
     rows.equalities(&eq.a, &eq.b);
-    for b in &bounds {
-        rows.clearance(b, None);
+    let mut clearances = Vec::with_capacity(bounds.len());
+    for b in bounds {
+        clearances.push((b.clone(), rows.len()));
+        rows.clearance(&b, None);
     }
     let problem = rows.finish(
         Csc::from_dense(&p),
@@ -87,6 +94,7 @@ pub fn energy(
     EnergyProblem {
         problem,
         columns,
+        clearances,
         consistent: eq.inconsistency <= INCONSISTENT,
         equalities: eq,
     }

@@ -150,6 +150,25 @@ impl Search {
         Ok(s.ub)
     }
 
+    /// Takes `x` as the incumbent if it is feasible and better.
+    fn offer(&mut self, x: &[f64], p: &NormProblem) {
+        let v: [f64; 3] = [0, 1, 2].map(|i| {
+            p.norm_rows[i]
+                .iter()
+                .zip(x)
+                .map(|(g, x)| g * x)
+                .sum::<f64>()
+                + p.norm_offset[i]
+        });
+        let norm = (v[0].powi(2) + v[1].powi(2) + v[2].powi(2)).sqrt();
+        if norm > self.lb && super::check::violation(&self.feasible, x) <= FEASIBLE_TOL {
+            self.lb = norm;
+            self.v_at_lb = v;
+            self.x_at_lb.clear();
+            self.x_at_lb.extend_from_slice(x);
+        }
+    }
+
     fn bound(&mut self, tri: [usize; 3]) -> std::result::Result<f64, Stop> {
         let h = [
             self.vertex(tri[0])?,
@@ -202,6 +221,19 @@ pub fn max_norm(
     symmetric: bool,
     settings: &SolveSettings,
 ) -> Result<NormBound> {
+    max_norm_from(problem, gap, symmetric, settings, None)
+}
+
+/// [`max_norm`] with a point known to be feasible (e.g. the energy solution), which sets
+/// the first lower bound when it meets every constraint to [`FEASIBLE_TOL`]: on a set
+/// that is thin for the solver its SOCP points may all miss that test.
+pub fn max_norm_from(
+    problem: &NormProblem,
+    gap: f64,
+    symmetric: bool,
+    settings: &SolveSettings,
+    known: Option<&[f64]>,
+) -> Result<NormBound> {
     if !(gap.is_finite() && gap > 0.0) {
         return Err(Error::Usage(format!(
             "max_norm: the gap must be > 0, found {gap}"
@@ -230,6 +262,9 @@ pub fn max_norm(
         v_at_lb: [f64::NAN; 3],
         cells: 0,
     };
+    if let Some(x) = known.filter(|x| x.len() == problem.feasible.n()) {
+        search.offer(x, problem);
+    }
     let mut heap = BinaryHeap::new();
     let mut ub_dropped = f64::NEG_INFINITY;
     let outcome = run(&mut search, start, gap, &mut heap, &mut ub_dropped);

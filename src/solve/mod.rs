@@ -34,7 +34,7 @@ pub mod settings;
 pub mod sphere;
 pub mod support;
 
-pub use bnb::{max_norm, BoundStatus, NormBound};
+pub use bnb::{max_norm, max_norm_from, BoundStatus, NormBound};
 pub use clarabel_backend::{solve, Session};
 pub use settings::SolveSettings;
 pub use support::{support, Support, SupportOracle};

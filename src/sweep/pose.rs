@@ -10,7 +10,7 @@ use crate::kin::Data;
 use crate::linear::{linear_model, Layout, LinearModel, SourceKind};
 use crate::model::{beam::peak_von_mises, Model};
 use crate::problem::{self, ErrorPart, SourceSet};
-use crate::solve::{self, max_norm, BoundStatus, SolveSettings};
+use crate::solve::{self, max_norm_from, BoundStatus, SolveSettings};
 use crate::Result;
 
 /// What the pose analysis needs besides the model.
@@ -50,7 +50,8 @@ pub struct ErrorBound {
     /// `certified`, `singular`, `infeasible` or `not_converged: …`.
     pub status: String,
     pub socps: usize,
-    /// The worst-case configuration (problem variables, SI) and their names.
+    /// The worst-case configuration (SI) and its names: every variable of the pose,
+    /// held elastic deformations and loaded clearances included.
     pub worst: Vec<f64>,
     pub names: Vec<String>,
     /// The platform error vector there (base axes), rad or m.
@@ -91,10 +92,12 @@ pub struct PoseAnalysis {
     pub position: ErrorBound,
     /// SOCPs solved for this pose (all problems).
     pub socps: usize,
+    /// The elastic state the max-error bounds hold (outside the assembly zone).
+    pub held: Option<problem::Held>,
     pub timings: Timings,
 }
 
-fn bound_of(b: solve::NormBound, names: &[String]) -> ErrorBound {
+fn bound_of(b: solve::NormBound, me: &problem::MaxErrorProblem) -> ErrorBound {
     let status = match &b.status {
         BoundStatus::Certified => "certified".to_string(),
         BoundStatus::Singular => "singular".to_string(),
@@ -111,8 +114,8 @@ fn bound_of(b: solve::NormBound, names: &[String]) -> ErrorBound {
         ub,
         status,
         socps: b.socps,
-        worst: b.x_at_lb,
-        names: names.to_vec(),
+        worst: me.complete(&b.x_at_lb),
+        names: me.all_names.clone(),
         vector: b.v_at_lb,
     }
 }
@@ -163,14 +166,14 @@ pub fn analyse_pose(
     timings.energy = clock.elapsed().as_secs_f64();
 
     // Maximum orientation and position error.
-    let held = (!assembles && energy.is_finite()).then_some(problem::Held { energy });
+    let held = state.held.clone();
     let mut bounds = Vec::new();
     for (part, gap) in [
         (ErrorPart::Orientation, model.gaps.orientation),
         (ErrorPart::Position, model.gaps.position),
     ] {
         let clock = Instant::now();
-        let me = problem::max_error(model, layout, &lin, settings.sources, part, held);
+        let me = problem::max_error(model, layout, &lin, settings.sources, part, held.as_ref());
         let b = if me.columns.layout_col.is_empty() && me.consistent {
             // No clearance and no passive motion: the platform error is the fixed offset.
             let v: Vec<f64> = me.problem.norm_offset.clone();
@@ -180,8 +183,8 @@ pub fn analyse_pose(
                 ub: norm,
                 status: "certified".into(),
                 socps: 0,
-                worst: Vec::new(),
-                names: Vec::new(),
+                worst: me.complete(&[]),
+                names: me.all_names.clone(),
                 vector: [v[0], v[1], v[2]],
             }
         } else if !me.consistent {
@@ -191,14 +194,11 @@ pub fn analyse_pose(
                 status: "infeasible".into(),
                 socps: 0,
                 worst: Vec::new(),
-                names: me.columns.names.clone(),
+                names: me.all_names.clone(),
                 vector: [f64::NAN; 3],
             }
         } else {
-            bound_of(
-                certified_bound(&me, gap, &settings.solve)?,
-                &me.columns.names,
-            )
+            bound_of(certified_bound(&me, gap, &settings.solve)?, &me)
         };
         socps += b.socps;
         let t = clock.elapsed().as_secs_f64();
@@ -223,6 +223,7 @@ pub fn analyse_pose(
         orientation,
         position,
         socps,
+        held,
         timings,
     })
 }
@@ -282,6 +283,9 @@ pub struct ElasticState {
     pub closure_duals: DVector<f64>,
     /// Every linear-model column: δe and δb of the solution, zero elsewhere.
     pub elastic: DVector<f64>,
+    /// What the max-error problems hold (None when the pose assembles rigidly or the
+    /// energy solve failed).
+    pub held: Option<problem::Held>,
     pub socps: usize,
 }
 
@@ -293,6 +297,7 @@ impl ElasticState {
             status: "assembles_rigidly".into(),
             closure_duals: DVector::zeros(closure_rows),
             elastic: DVector::zeros(layout.n),
+            held: None,
             socps: 0,
         }
     }
@@ -334,6 +339,14 @@ pub fn elastic_state(
                 state.elastic[col] = sol.x[k];
             }
         }
+        if state.energy.is_finite() {
+            state.held = Some(problem::Held::from_energy(
+                &en,
+                state.energy,
+                &sol.x,
+                &sol.z,
+            ));
+        }
     } else if sol.status.is_primal_infeasible() {
         state.energy = f64::INFINITY;
     } else {
@@ -354,7 +367,8 @@ fn certified_bound(
     gap: f64,
     settings: &SolveSettings,
 ) -> Result<solve::NormBound> {
-    let mut best = max_norm(&me.problem, gap, me.symmetric, settings)?;
+    let known = me.known_feasible.as_deref();
+    let mut best = max_norm_from(&me.problem, gap, me.symmetric, settings, known)?;
     for (tol, turn) in RETRIES {
         if !matches!(best.status, BoundStatus::NotConverged(_)) {
             break;
@@ -366,7 +380,7 @@ fn certified_bound(
             mesh_turn: turn,
             ..settings.clone()
         };
-        let retry = max_norm(&me.problem, gap, me.symmetric, &retry_settings)?;
+        let retry = max_norm_from(&me.problem, gap, me.symmetric, &retry_settings, known)?;
         best.socps += retry.socps;
         best.cells += retry.cells;
         if !matches!(
