@@ -117,10 +117,10 @@ fn check_part(
 ) {
     let me = problem::max_error(model, layout, lin, SourceSet::Clearances, part, None);
     assert_eq!(
-        me.columns.names, bound.names,
+        me.all.names, bound.names,
         "{what}: the problem's columns are the bound's"
     );
-    let x = layout_vector(layout, &me.columns.layout_col, &bound.worst);
+    let x = layout_vector(layout, &me.all.layout_col, &bound.worst);
     let r0 = if part == ErrorPart::Orientation { 0 } else { 3 };
     let linear = (&lin.platform * &x).rows(r0, 3).into_owned();
     assert!(

@@ -292,6 +292,21 @@ fn check_bound(
     let d = DMatrix::from_diagonal(&DVector::from_column_slice(&p.feasible.scale));
     let e = DMatrix::from_fn(rows.len(), n, |i, j| set.a[(rows[i], j)]) * &d;
     let basis = &d * null_space(&e);
+    if basis.ncols() == 0 {
+        // The closures fix every variable (a forced assembly with its loaded contacts
+        // held): the set is the worst case alone, checked above, and the bound is exact.
+        if bound.ub - bound.lb > 1e-12 * bound.ub.abs() {
+            failures.push(format!(
+                "{what}: a one-point set has LB {:e} < UB {:e}",
+                bound.lb, bound.ub
+            ));
+        }
+        return Outcome {
+            ratio: 1.0,
+            t_star: f64::NAN,
+            failures,
+        };
+    }
     let (c, t_star) = centre(&p.feasible);
     assert!(
         t_star < 1.0 - 1e-6,
@@ -422,6 +437,9 @@ fn samples_of_the_feasible_set_stay_below_the_certified_bound() {
         (0.0, -0.44),
         (0.125, -0.39),
         (0.3, -0.515),
+        // Outside the assembly zone with unloaded contacts left to range: the held set
+        // is more than a point here (at the five above it is one point).
+        (0.375, -0.515),
     ];
     for (x, z) in poses {
         let target = [
@@ -464,12 +482,16 @@ fn samples_of_the_feasible_set_stay_below_the_certified_bound() {
                 if let Some(h) = held {
                     failures.extend(check_held(&what, &model, &layout, &lin, h, bound));
                 }
+                let samples = if t_star.is_nan() {
+                    "the one point".to_string()
+                } else {
+                    format!("{} samples", 3 * STEPS)
+                };
                 eprintln!(
-                    "{what}: {}, LB {:.6e} UB {:.6e}, best of {} samples = {ratio:.6} LB (energy {}, centre at t* = {t_star:.6})",
+                    "{what}: {}, LB {:.6e} UB {:.6e}, best of {samples} = {ratio:.6} LB (energy {}, centre at t* = {t_star:.6})",
                     bound.status,
                     bound.lb,
                     bound.ub,
-                    3 * STEPS,
                     if held.is_some() { "held at E*" } else { "free" }
                 );
             }

@@ -136,8 +136,12 @@ fn supports_are_mirrored(
                 width <= SUPPORT_WIDTH,
                 "{what} {part:?} along {u:?}: support known to {width:e} relative only"
             );
+            // The lower end u·v is taken at a primal point that meets the constraints to
+            // the solver's feasibility tolerance (1e-10, relative) only, and the passive
+            // motions are eliminated through each pose's own pseudo-inverse: intervals
+            // may miss each other by that much, not more.
             assert!(
-                apart <= 1e-12,
+                apart <= 1e-9,
                 "{what} {part:?}: h₊({u:?}) ∈ [{:e}, {:e}] but h₋(σu) ∈ [{:e}, {:e}]",
                 hp.0,
                 hp.1,

@@ -2,7 +2,7 @@
 //! platform over (δc, δq) subject to the closures and clearance sets, with the
 //! elastic deformations of the energy solution held fixed.
 
-use nalgebra::{DMatrix, Vector6};
+use nalgebra::{DMatrix, DVector, Vector6};
 
 use super::build::Rows;
 use super::energy::EnergyProblem;
@@ -29,45 +29,66 @@ impl ErrorPart {
     }
 }
 
+/// How one variable of the pose is obtained from the problem's variables y.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Slot {
+    /// Held at the energy solution.
+    Held(f64),
+    /// y[k].
+    Var(usize),
+    /// A passive motion eliminated through the closures: row k of q = q₀ + Q y.
+    Passive(usize),
+}
+
 /// The max-error problem and what the caller needs to read its solution.
 #[derive(Debug, Clone)]
 pub struct MaxErrorProblem {
     pub problem: NormProblem,
-    /// The problem's variables (without the held ones).
+    /// The problem's variables: the clearance components that range (held ones and
+    /// passive motions eliminated).
     pub columns: Columns,
     /// The feasible set is symmetric (x ↦ −x) and g = 0: half the sphere suffices.
     pub symmetric: bool,
     pub consistent: bool,
-    /// Every variable of the pose, held ones included (the energy problem's columns
-    /// when a state is held, else `columns`).
-    pub all_names: Vec<String>,
-    /// The held value of each of `all_names` (None: a variable of `problem`).
-    held_values: Vec<Option<f64>>,
+    /// Every variable of the pose: held elastic deformations and contacts, and the
+    /// passive motions (the energy problem's columns when a state is held).
+    pub all: Columns,
+    slots: Vec<Slot>,
+    /// q₀ (p) and Q (p × n): the eliminated passive motions as functions of y.
+    passive: (DVector<f64>, DMatrix<f64>),
     /// A feasible point of `problem` when one is known: the energy solution's values of
-    /// the variables that are not held.
+    /// the problem's variables.
     pub known_feasible: Option<Vec<f64>>,
 }
 
 impl MaxErrorProblem {
     /// The problem's variables out of a completed state (inverse of [`Self::complete`]).
     pub fn restrict(&self, full: &[f64]) -> Vec<f64> {
-        full.iter()
-            .zip(&self.held_values)
-            .filter(|(_, h)| h.is_none())
-            .map(|(x, _)| *x)
-            .collect()
+        let mut y = vec![0.0; self.columns.names.len()];
+        for (slot, x) in self.slots.iter().zip(full) {
+            if let Slot::Var(k) = *slot {
+                y[k] = *x;
+            }
+        }
+        y
     }
 
     /// A state of the problem's variables (length `columns`) completed with the held
-    /// values: one value per name of `all_names`.
-    pub fn complete(&self, x: &[f64]) -> Vec<f64> {
-        if x.len() != self.columns.names.len() {
+    /// values and the passive motions: one value per variable of `all`. Empty when `y`
+    /// has the wrong length (no solution).
+    pub fn complete(&self, y: &[f64]) -> Vec<f64> {
+        if y.len() != self.columns.names.len() {
             return Vec::new();
         }
-        let mut free = x.iter();
-        self.held_values
+        let (q0, q) = &self.passive;
+        let qy = q0 + q * DVector::from_column_slice(y);
+        self.slots
             .iter()
-            .map(|h| h.unwrap_or_else(|| *free.next().unwrap_or(&f64::NAN)))
+            .map(|slot| match *slot {
+                Slot::Held(v) => v,
+                Slot::Var(k) => y[k],
+                Slot::Passive(k) => qy[k],
+            })
             .collect()
     }
 }
@@ -168,21 +189,76 @@ pub fn max_error(
         }
     }
     let mut rhs = rhs_all;
+    for (j, v) in held_values.iter().enumerate() {
+        if let Some(x) = v {
+            rhs -= c_all.column(j) * *x;
+            offset += g_all.column(j) * *x;
+        }
+    }
+    let free: Vec<usize> = (0..all.names.len())
+        .filter(|&j| held_values[j].is_none())
+        .collect();
+    let eq = reduce(&c_all.select_columns(free.iter()), &rhs);
+    let consistent = eq.inconsistency <= INCONSISTENT;
+    // Free columns split into clearance components (bounded) and passive motions.
+    let mut bounded = vec![false; all.names.len()];
+    for b in &all_bounds {
+        for &c in &b.cols {
+            bounded[c] = true;
+        }
+    }
+    let (cl, pa): (Vec<usize>, Vec<usize>) = (0..free.len()).partition(|&k| bounded[free[k]]);
+    let a_cl = eq.a.select_columns(cl.iter());
+    let a_pa = eq.a.select_columns(pa.iter());
+    let g_free = g_all.select_columns(free.iter());
+    let (g_cl, g_pa) = (
+        g_free.select_columns(cl.iter()),
+        g_free.select_columns(pa.iter()),
+    );
+    // The closures fix the passive motions given the clearances (full column rank: no
+    // free motion with the actuators held): q = A_p⁺(b − A_c y), and what is left of
+    // the closures is their part outside the range of A_p. Fewer variables and no
+    // unbounded ones for the support SOCPs.
+    let elimination = eliminate_passive(&a_pa, &a_cl, &eq.b);
+    let (vars, a, b, g, passive) = match &elimination {
+        Some(e) => {
+            offset_add(&mut offset, &g_pa, &e.q0);
+            let vars: Vec<usize> = cl.iter().map(|&k| free[k]).collect();
+            (
+                vars,
+                e.a.clone(),
+                e.b.clone(),
+                &g_cl + &g_pa * &e.q,
+                (e.q0.clone(), e.q.clone()),
+            )
+        }
+        None => (
+            free.clone(),
+            eq.a.clone(),
+            eq.b.clone(),
+            g_free.clone(),
+            (DVector::zeros(0), DMatrix::zeros(0, free.len())),
+        ),
+    };
+    let mut slots: Vec<Slot> = held_values
+        .iter()
+        .map(|v| Slot::Held(v.unwrap_or(f64::NAN)))
+        .collect();
+    for (k, &j) in vars.iter().enumerate() {
+        slots[j] = Slot::Var(k);
+    }
+    if elimination.is_some() {
+        for (k, &p) in pa.iter().enumerate() {
+            slots[free[p]] = Slot::Passive(k);
+        }
+    }
     let mut new_index = vec![None; all.names.len()];
     let mut columns = Columns::default();
-    for (j, v) in held_values.iter().enumerate() {
-        match v {
-            Some(x) => {
-                rhs -= c_all.column(j) * *x;
-                offset += g_all.column(j) * *x;
-            }
-            None => {
-                new_index[j] = Some(columns.layout_col.len());
-                columns.layout_col.push(all.layout_col[j]);
-                columns.names.push(all.names[j].clone());
-                columns.scale.push(all.scale[j]);
-            }
-        }
+    for (k, &j) in vars.iter().enumerate() {
+        new_index[j] = Some(k);
+        columns.layout_col.push(all.layout_col[j]);
+        columns.names.push(all.names[j].clone());
+        columns.scale.push(all.scale[j]);
     }
     let bounds: Vec<Bound> = all_bounds
         .iter()
@@ -194,15 +270,10 @@ pub fn max_error(
             })
         })
         .collect();
-    let keep: Vec<usize> = (0..all.names.len())
-        .filter(|&j| new_index[j].is_some())
-        .collect();
-    let c = c_all.select_columns(keep.iter());
-    let eq = reduce(&c, &rhs);
 
     let n = columns.layout_col.len();
     let mut rows = Rows::new(n);
-    rows.equalities(&eq.a, &eq.b);
+    rows.equalities(&a, &b);
     for b in &bounds {
         rows.clearance(b, None);
     }
@@ -212,14 +283,13 @@ pub fn max_error(
         columns.names.clone(),
         columns.scale.clone(),
     );
-    let g: DMatrix<f64> = g_all.select_columns(keep.iter());
     let norm_rows = (0..3)
         .map(|i| g.row(r0 + i).iter().copied().collect())
         .collect();
     let norm_offset: Vec<f64> = (0..3).map(|i| offset[r0 + i]).collect();
-    let symmetric = eq.b.amax() == 0.0 && norm_offset.iter().all(|&v| v == 0.0);
-    // Proven |x_j| bounds: a clearance component by its clearance; passive motions are
-    // free.
+    let symmetric = b.amax() == 0.0 && norm_offset.iter().all(|&v| v == 0.0);
+    // Proven |x_j| bounds: a clearance component by its clearance; passive motions (when
+    // not eliminated) are free.
     let mut variable_bounds = vec![f64::INFINITY; n];
     for b in &bounds {
         for &c in &b.cols {
@@ -235,9 +305,72 @@ pub fn max_error(
         },
         columns,
         symmetric,
-        consistent: eq.inconsistency <= INCONSISTENT,
-        known_feasible: held.map(|h| keep.iter().map(|&j| h.x[j]).collect()),
-        all_names: all.names,
-        held_values,
+        consistent,
+        known_feasible: held.map(|h| onto_equalities(&a, &b, vars.iter().map(|&j| h.x[j]))),
+        all,
+        slots,
+        passive,
     }
+}
+
+/// y moved onto {a y = b} by the least-squares correction: the energy solution meets the
+/// closures to its solver's accuracy, which the elimination can amplify.
+fn onto_equalities(a: &DMatrix<f64>, b: &DVector<f64>, y: impl Iterator<Item = f64>) -> Vec<f64> {
+    let y = DVector::from_iterator(a.ncols(), y);
+    if a.nrows() == 0 {
+        return y.iter().copied().collect();
+    }
+    let r = b - a * &y;
+    let fix = a
+        .clone()
+        .svd(true, true)
+        .solve(&r, 1e-12 * a.amax())
+        .unwrap_or_else(|_| DVector::zeros(a.ncols()));
+    (y + fix).iter().copied().collect()
+}
+
+/// offset[0..6] += g_p q₀ (g_p: 6 × p).
+fn offset_add(offset: &mut Vector6<f64>, g_p: &DMatrix<f64>, q0: &DVector<f64>) {
+    let d = g_p * q0;
+    for i in 0..6 {
+        offset[i] += d[i];
+    }
+}
+
+/// The closures `A_p q + A_c y = b` with q eliminated.
+struct Elimination {
+    /// q = q0 + Q y.
+    q0: DVector<f64>,
+    q: DMatrix<f64>,
+    /// What is left: a y = b, independent rows.
+    a: DMatrix<f64>,
+    b: DVector<f64>,
+}
+
+/// None when there is no passive column or A_p is rank deficient (a passive motion the
+/// closures leave free: the support SOCPs then keep q and may find it unbounded).
+fn eliminate_passive(
+    a_p: &DMatrix<f64>,
+    a_c: &DMatrix<f64>,
+    b: &DVector<f64>,
+) -> Option<Elimination> {
+    let p = a_p.ncols();
+    if p == 0 || a_p.nrows() < p {
+        return None;
+    }
+    let svd = a_p.clone().svd(true, true);
+    let s = &svd.singular_values;
+    if s.min() <= 1e-10 * s.max() {
+        return None;
+    }
+    let pinv = svd.pseudo_inverse(0.0).ok()?;
+    // M = I − A_p A_p⁺ projects onto the complement of range(A_p).
+    let m = DMatrix::identity(a_p.nrows(), a_p.nrows()) - a_p * &pinv;
+    let rest = reduce(&(&m * a_c), &(&m * b));
+    Some(Elimination {
+        q0: &pinv * b,
+        q: -(&pinv * a_c),
+        a: rest.a,
+        b: rest.b,
+    })
 }

@@ -115,7 +115,7 @@ fn bound_of(b: solve::NormBound, me: &problem::MaxErrorProblem) -> ErrorBound {
         status,
         socps: b.socps,
         worst: me.complete(&b.x_at_lb),
-        names: me.all_names.clone(),
+        names: me.all.names.clone(),
         vector: b.v_at_lb,
     }
 }
@@ -184,7 +184,7 @@ pub fn analyse_pose(
                 status: "certified".into(),
                 socps: 0,
                 worst: me.complete(&[]),
-                names: me.all_names.clone(),
+                names: me.all.names.clone(),
                 vector: [v[0], v[1], v[2]],
             }
         } else if !me.consistent {
@@ -194,7 +194,7 @@ pub fn analyse_pose(
                 status: "infeasible".into(),
                 socps: 0,
                 worst: Vec::new(),
-                names: me.all_names.clone(),
+                names: me.all.names.clone(),
                 vector: [f64::NAN; 3],
             }
         } else {
