@@ -112,19 +112,6 @@ impl SolveSettings {
             verbose: self.verbose,
             presolve_enable: false,
             input_sparse_dropzeros: false,
-            iterative_refinement_max_iter: std::env::var("IR_MAX")
-                .ok()
-                .and_then(|v| v.parse().ok())
-                .unwrap_or(10),
-            iterative_refinement_reltol: std::env::var("IR_REL")
-                .ok()
-                .and_then(|v| v.parse().ok())
-                .unwrap_or(1e-13),
-            iterative_refinement_abstol: std::env::var("IR_ABS")
-                .ok()
-                .and_then(|v| v.parse().ok())
-                .unwrap_or(1e-12),
-            equilibrate_enable: std::env::var("NO_EQ").is_err(),
             ..clarabel::solver::DefaultSettings::default()
         }
     }
