@@ -20,6 +20,7 @@ pub mod export;
 pub mod graph;
 pub mod plots;
 pub mod report;
+pub mod study;
 
 use std::path::PathBuf;
 
@@ -98,6 +99,24 @@ pub enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// The tolerance study: the largest uniform scale of the geometric errors at which
+    /// the robot assembles everywhere, and the clearance scale that meets an accuracy
+    /// target (exact by homogeneity of the linear model, then checked by re-running).
+    Study {
+        sidecar: PathBuf,
+        #[arg(long)]
+        robot: Option<PathBuf>,
+        /// Output folder for study.json (default out/<sidecar stem>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Position accuracy target, e.g. `20um` (default: the tolerance file's
+        /// `requirements: max_position_error`).
+        #[arg(long)]
+        accuracy: Option<String>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
     /// One pose's conic problem as JSON (Clarabel's convention) on stdout.
     Export {
         sidecar: PathBuf,
@@ -145,6 +164,19 @@ pub fn run(cli: Cli) -> Outcome {
             threads,
             plots: !no_plots,
             quiet,
+        }),
+        Command::Study {
+            sidecar,
+            robot,
+            out,
+            accuracy,
+            threads,
+        } => study::run(study::Args {
+            sidecar,
+            robot,
+            out,
+            accuracy,
+            threads,
         }),
         Command::Export {
             sidecar,

@@ -11,6 +11,7 @@ mod load_links;
 mod load_match;
 mod load_workspace;
 pub mod rng;
+mod scale;
 pub mod sidecar;
 mod sidecar_specs;
 pub mod sidecar_values;

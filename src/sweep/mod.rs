@@ -3,6 +3,7 @@
 pub mod grid;
 pub mod pose;
 pub mod run;
+pub mod study;
 
 pub use grid::{Grid, GridPose};
 pub use pose::{

@@ -1,0 +1,133 @@
+//! `paratol study`: the tolerance study (largest geometric-error scale that assembles
+//! everywhere, clearance scale that meets the accuracy target), printed and written to
+//! study.json.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context};
+
+use paratol::model::units::{parse_si, Kind};
+use paratol::report::write_atomic;
+use paratol::sweep::study::{study, StudyResult, Worst};
+use paratol::sweep::Grid;
+
+use super::Outcome;
+
+pub struct Args {
+    pub sidecar: PathBuf,
+    pub robot: Option<PathBuf>,
+    pub out: Option<PathBuf>,
+    pub accuracy: Option<String>,
+    pub threads: Option<usize>,
+}
+
+pub fn run(args: Args) -> Outcome {
+    let model = super::load(&args.sidecar, args.robot.as_deref())?;
+    if model.platform.is_none() {
+        bail!(
+            "{}: no `platform:` in the tolerance file; add the frame whose pose error is reported",
+            args.sidecar.display()
+        );
+    }
+    let target = match &args.accuracy {
+        Some(text) => {
+            parse_si(text, Kind::Length).map_err(|e| anyhow::anyhow!("--accuracy `{text}`: {e}"))?
+        }
+        None => model.requirements.max_position_error.with_context(|| {
+            format!(
+                "{}: no accuracy target; give --accuracy (e.g. 20um) or \
+                 `requirements: max_position_error:` in the tolerance file",
+                args.sidecar.display()
+            )
+        })?,
+    };
+    if !(target.is_finite() && target > 0.0) {
+        bail!("--accuracy must be a length > 0, found {target} m");
+    }
+    let stem = args
+        .sidecar
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "robot".into());
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("out").join(&stem));
+    let threads = args
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let r = study(&model, target, threads)?;
+    let names = Grid::new(&model).column_names(&model);
+    print(&r, &names, &stem);
+    let path = out.join("study.json");
+    write_atomic(&path, (serde_json::to_string_pretty(&r)? + "\n").as_bytes())?;
+    out!("wrote {}", path.display());
+    Ok(true)
+}
+
+/// `(x, z) = (-400, -590) mm` from grid coordinates (mm for lengths, as given else).
+fn place(w: &Worst, names: &[String]) -> String {
+    if w.at.is_empty() {
+        return "no reachable pose".into();
+    }
+    let (mut keys, mut values) = (Vec::new(), Vec::new());
+    for (n, v) in names.iter().zip(&w.at) {
+        match n.strip_suffix("_m") {
+            Some(k) => {
+                keys.push(k.to_string());
+                values.push(format!("{:.0} mm", v * 1e3));
+            }
+            None => {
+                keys.push(n.clone());
+                values.push(format!("{v:.4}"));
+            }
+        }
+    }
+    format!("({}) = ({})", keys.join(", "), values.join(", "))
+}
+
+fn print(r: &StudyResult, names: &[String], stem: &str) {
+    out!(
+        "tolerance study of {stem}: {} reachable poses, {:.1} s",
+        r.reachable,
+        r.elapsed_s
+    );
+    out!(
+        "geometric errors: max assembly margin t* = {:.4} at {}",
+        r.max_margin.value,
+        place(&r.max_margin, names)
+    );
+    out!(
+        "  largest uniform scale of the geometric errors that assembles everywhere: {:.5}",
+        r.geometric_scale
+    );
+    out!(
+        "  check: with the geometric errors × {:.5}, max t* = {:.7}",
+        r.geometric_scale,
+        r.max_margin_at_scale
+    );
+    out!(
+        "clearances alone: max position error ≤ {:.2} µm at {}; max orientation error ≤ {:.4} mrad",
+        r.max_position_error.value * 1e6,
+        place(&r.max_position_error, names),
+        r.max_orientation_error.value * 1e3
+    );
+    out!(
+        "  clearance scale that meets {:.2} µm everywhere: {:.5}",
+        r.target_position_error_m * 1e6,
+        r.clearance_scale
+    );
+    out!(
+        "  check: with the clearances × {:.5}, max position error ≤ {:.3} µm, orientation ≤ {:.4} mrad",
+        r.clearance_scale,
+        r.max_position_error_at_scale * 1e6,
+        r.max_orientation_error_at_scale * 1e3
+    );
+    out!(
+        "both scales, all sources: max position error ≤ {:.3} µm, orientation ≤ {:.4} mrad ({} of {} poses certified)",
+        r.combined_max_position_error * 1e6,
+        r.combined_max_orientation_error * 1e3,
+        r.combined_certified,
+        r.reachable
+    );
+}
