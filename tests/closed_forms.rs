@@ -134,3 +134,68 @@ fn two_springs_share_the_gap_as_hookes_law_says() {
         a.platform_wrench
     );
 }
+
+/// The value of the named variable in a bound's worst case.
+fn worst_value(b: &paratol::sweep::ErrorBound, name: &str) -> f64 {
+    let k = b
+        .names
+        .iter()
+        .position(|n| n == name)
+        .unwrap_or_else(|| panic!("no variable {name} in {:?}", b.names));
+    b.worst[k]
+}
+
+/// Outside the assembly zone the loaded contact is held where the energy solution put it
+/// and the unloaded play ranges freely (tests/fixtures/forced_with_play.yaml): the tip's
+/// maximum position error is d + δL = 40 µm + 100 µm, its maximum orientation error δ.
+/// A bound over "energy ≤ E*(1 + slack)" would let the flexures give and exceed 140 µm;
+/// holding the tool's play too would miss the 100 µm.
+#[test]
+fn a_forced_assembly_holds_its_loaded_contact_and_frees_the_rest() {
+    let (model, result) = case_data("forced_with_play.yaml");
+    let a = result.records[0].analysis.as_ref().expect("one pose");
+    let (g, c, ka, kb, delta, lever) = (1e-4, 2e-5, 1e6, 3e6, 1e-3, 0.1);
+    assert!(
+        (a.assembly_margin - g / c).abs() < 1e-7 * g / c,
+        "t* = {}",
+        a.assembly_margin
+    );
+    let k = ka * kb / (ka + kb);
+    let e = 0.5 * k * (g - c) * (g - c);
+    assert!(
+        (a.energy - e).abs() <= 1e-6 * e,
+        "E* = {} expected {e}",
+        a.energy
+    );
+    // The held state is the numerical energy solution, exact to about 1e-6 relative
+    // (stiffnesses 1e6 … 1e12 in one problem): the bounds are checked to that.
+    let d = g - (g - c) * kb / (ka + kb);
+    let expected = d + delta * lever;
+    let p = &a.position;
+    assert!(p.status == "certified", "{}", p.status);
+    assert!(
+        (p.lb - expected).abs() <= 1e-6 * expected
+            && p.ub - p.lb <= model.gaps.position * (1.0 + 1e-9),
+        "position [{}, {}] against d + δL = {expected}",
+        p.lb,
+        p.ub
+    );
+    // The worst case: the pad at its contact −c (it takes up the gap; as exact as the
+    // energy solution), the tool tilted about +y by δ, which moves the tip (0.1 m above)
+    // along +x, with d — a wrong sign in the tilt or the held displacement would point
+    // them apart and give |d − δL| = 60 µm.
+    let pad = worst_value(p, "clearance:pad:TX");
+    assert!(
+        (pad + c).abs() <= 1e-6 * c,
+        "pad play in the worst case: {pad}"
+    );
+    let ry = worst_value(p, "clearance:tool:RY");
+    let rx = worst_value(p, "clearance:tool:RX");
+    assert!(
+        (ry - delta).abs() <= 1e-6 * delta && rx.abs() <= 1e-6 * delta,
+        "tool tilt in the worst case: RX {rx}, RY {ry}"
+    );
+    let o = &a.orientation;
+    assert!(o.status == "certified", "{}", o.status);
+    assert_certified("orientation", o.lb, o.ub, delta, model.gaps.orientation);
+}

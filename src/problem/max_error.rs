@@ -188,10 +188,16 @@ pub fn max_error(
             }
         }
     }
+    // The size of what was moved to the right-hand side: once the held terms cancel the
+    // geometric ones, what is left of rhs is rounding, and consistency is judged against
+    // the terms, not against that remainder.
+    let mut magnitude = rhs_all.norm();
     let mut rhs = rhs_all;
     for (j, v) in held_values.iter().enumerate() {
         if let Some(x) = v {
-            rhs -= c_all.column(j) * *x;
+            let term = c_all.column(j) * *x;
+            magnitude = magnitude.max(term.norm());
+            rhs -= term;
             offset += g_all.column(j) * *x;
         }
     }
@@ -199,7 +205,7 @@ pub fn max_error(
         .filter(|&j| held_values[j].is_none())
         .collect();
     let eq = reduce(&c_all.select_columns(free.iter()), &rhs);
-    let consistent = eq.inconsistency <= INCONSISTENT;
+    let consistent = eq.inconsistency * rhs.norm() <= INCONSISTENT * magnitude.max(rhs.norm());
     // Free columns split into clearance components (bounded) and passive motions.
     let mut bounded = vec![false; all.names.len()];
     for b in &all_bounds {

@@ -36,6 +36,10 @@ pub struct SolveSettings {
     /// default first direction. A retry with another turn meets other support directions
     /// (a direction whose SOCP stalls can otherwise hold a bound far above the maximum).
     pub mesh_turn: f64,
+    /// Clarabel's `max_step_fraction` (how close to the cone boundary a step may go).
+    /// A solve that stalls on a badly conditioned problem often passes with a shorter
+    /// step; the retries use that.
+    pub max_step_fraction: f64,
 }
 
 impl Default for SolveSettings {
@@ -50,6 +54,7 @@ impl Default for SolveSettings {
             max_socps: 20_000,
             variable_bound: 1e3,
             mesh_turn: 0.0,
+            max_step_fraction: 0.99,
         }
     }
 }
@@ -90,6 +95,13 @@ impl SolveSettings {
         if self.max_socps == 0 {
             return Err(bad("max_socps", "an integer ≥ 1", 0.0));
         }
+        if !(self.max_step_fraction > 0.0 && self.max_step_fraction < 1.0) {
+            return Err(bad(
+                "max_step_fraction",
+                "a number in (0, 1)",
+                self.max_step_fraction,
+            ));
+        }
         if !(self.variable_bound.is_finite() && self.variable_bound >= 1.0) {
             return Err(bad(
                 "variable_bound",
@@ -112,6 +124,7 @@ impl SolveSettings {
             verbose: self.verbose,
             presolve_enable: false,
             input_sparse_dropzeros: false,
+            max_step_fraction: self.max_step_fraction,
             ..clarabel::solver::DefaultSettings::default()
         }
     }

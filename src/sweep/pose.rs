@@ -39,6 +39,12 @@ impl PoseSettings {
 /// t* at or below 1 + this counts as assembling (the solver's relative accuracy).
 pub const ASSEMBLY_TOLERANCE: f64 = 1e-7;
 
+/// (tolerance, max step fraction) for an assembly solve that stalls at the defaults. The
+/// iterates do not depend on the tolerance until it stops them, so a stall is met again
+/// at any tolerance; a shorter step takes another path (IRSbot-2 with its geometric
+/// errors ÷ 100: 25 of 561 poses end InsufficientProgress at step 0.99, none at 0.9).
+const ASSEMBLY_RETRIES: [(f64, f64); 4] = [(1e-10, 0.9), (1e-10, 0.8), (1e-8, 0.7), (1e-8, 0.5)];
+
 /// Solver gap and feasibility tolerance of the energy problem.
 pub const ENERGY_TOLERANCE: f64 = 1e-13;
 
@@ -258,7 +264,24 @@ pub fn assembly_margin(
             socps: 0,
         });
     }
-    let sol = solve::solve(&asm.problem, &settings.solve)?;
+    let mut sol = solve::solve(&asm.problem, &settings.solve)?;
+    let mut socps = 1;
+    // A stall (insufficient progress) is retried with shorter interior-point steps, then
+    // also looser: t* is a margin, not a certificate, and 1e-8 of it decides `assembles`.
+    for (tol, step) in ASSEMBLY_RETRIES {
+        if sol.status.is_solved() || sol.status.is_primal_infeasible() {
+            break;
+        }
+        let looser = SolveSettings {
+            tol_gap_abs: tol,
+            tol_gap_rel: tol,
+            tol_feas: tol,
+            max_step_fraction: step,
+            ..settings.solve.clone()
+        };
+        sol = solve::solve(&asm.problem, &looser)?;
+        socps += 1;
+    }
     let value = if sol.status.is_solved() {
         sol.x[sol.x.len() - 1].max(0.0)
     } else if sol.status.is_primal_infeasible() {
@@ -269,7 +292,7 @@ pub fn assembly_margin(
     Ok(Margin {
         value,
         status: sol.status.to_string(),
-        socps: 1,
+        socps,
     })
 }
 
