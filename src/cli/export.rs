@@ -69,6 +69,15 @@ pub fn run(
             let me = problem::max_error(&model, &layout, &lin, sources, part, state.held.as_ref());
             let mut v = serde_json::to_value(&me.problem)?;
             v["symmetric"] = serde_json::json!(me.symmetric);
+            // What is not a variable: the held state (outside the assembly zone) and the
+            // passive motions the closures fix, so a re-solve can be read back.
+            let held: serde_json::Map<String, serde_json::Value> = me
+                .held_values()
+                .into_iter()
+                .map(|(k, x)| (k, serde_json::json!(x)))
+                .collect();
+            v["held"] = serde_json::Value::Object(held);
+            v["eliminated_passive"] = serde_json::json!(me.eliminated());
             v
         }
     };

@@ -73,6 +73,28 @@ impl MaxErrorProblem {
         y
     }
 
+    /// The held variables and their values (elastic deformations and loaded contacts).
+    pub fn held_values(&self) -> Vec<(String, f64)> {
+        self.slots
+            .iter()
+            .zip(&self.all.names)
+            .filter_map(|(slot, name)| match *slot {
+                Slot::Held(v) => Some((name.clone(), v)),
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// The passive motions eliminated through the closures: their names.
+    pub fn eliminated(&self) -> Vec<String> {
+        self.slots
+            .iter()
+            .zip(&self.all.names)
+            .filter(|(slot, _)| matches!(slot, Slot::Passive(_)))
+            .map(|(_, name)| name.clone())
+            .collect()
+    }
+
     /// A state of the problem's variables (length `columns`) completed with the held
     /// values and the passive motions: one value per variable of `all`. Empty when `y`
     /// has the wrong length (no solution).

@@ -60,6 +60,8 @@ pub fn header(model: &Model, result: &SweepResult) -> Vec<String> {
     h.extend(CONTRACT.iter().map(|s| s.to_string()));
     h.extend(WRENCH.iter().map(|w| format!("paper_wp_{w}")));
     h.push("max_von_mises_Pa".into());
+    // Clearance contacts that carry the assembly load (held in the max-error bounds).
+    h.push("loaded_contacts".into());
     h.extend(
         [
             "assembly_status",
@@ -128,6 +130,11 @@ pub fn row(model: &Model, r: &PoseRecord) -> Vec<String> {
     out.push(row_status(r));
     out.extend(a.paper_wrench.iter().map(|&v| num(v)));
     out.push(num(a.beam_stress.iter().map(|s| s.1).fold(0.0, f64::max)));
+    let loaded = a
+        .held
+        .as_ref()
+        .map_or(0, |h| h.loaded.iter().filter(|&&l| l).count());
+    out.push(loaded.to_string());
     out.extend(
         [
             &a.assembly_status,
@@ -148,7 +155,7 @@ pub fn row(model: &Model, r: &PoseRecord) -> Vec<String> {
 }
 
 fn header_extras(model: &Model) -> usize {
-    6 + 1 + 4 + 3 + 2 + 6 * model.closures.len()
+    6 + 1 + 1 + 4 + 3 + 2 + 6 * model.closures.len()
 }
 
 /// results.csv as text.
