@@ -207,3 +207,46 @@ fn five_bar_closure_and_platform_rows_match_finite_differences() {
         check_rows(&model, q);
     }
 }
+
+/// The identity behind dropping a passive joint's axial play from the problems
+/// (`problem::select`): its clearance column along the joint axis (RZ of a revolute in
+/// the aligned frame) is the same screw as the joint's passive motion, in the closure
+/// rows and the platform rows, so the free motion absorbs any value of it. A clearance
+/// frame whose z were not the joint axis would break this.
+#[test]
+fn axial_play_of_a_passive_joint_is_its_motion() {
+    let (model, qs) = case_data("irsbot2.yaml", &IRSBOT2_POSES);
+    let layout = Layout::new(&model);
+    let mut data = Data::new(&model);
+    let mut compared = 0;
+    for q in &qs {
+        forward_kinematics(&model, &mut data, q);
+        let lin = linear_model(&model, &data, &layout);
+        let column = |kind: SourceKind, joint: usize, k: usize| {
+            let (_, &off) = layout
+                .vars
+                .iter()
+                .zip(&layout.offsets)
+                .find(|(s, _)| s.kind == kind && s.at == joint)?;
+            let mut c = lin.closure.column(off + k).into_owned();
+            c.extend(lin.platform.column(off + k).iter().copied());
+            Some(c)
+        };
+        for j in 0..model.tree.joints.len() {
+            let (Some(play), Some(motion)) = (
+                column(SourceKind::Clearance, j, 2),
+                column(SourceKind::Passive, j, 0),
+            ) else {
+                continue;
+            };
+            let d = (&play - &motion).norm() / motion.norm().max(1e-300);
+            assert!(
+                d <= 1e-12,
+                "{}: axial play and passive motion differ by {d:e}",
+                model.tree.joints[j].name
+            );
+            compared += 1;
+        }
+    }
+    assert!(compared >= 8 * qs.len(), "compared {compared} joints");
+}

@@ -291,7 +291,11 @@ fn check_bound(
     let rows = set.equality_rows();
     let d = DMatrix::from_diagonal(&DVector::from_column_slice(&p.feasible.scale));
     let e = DMatrix::from_fn(rows.len(), n, |i, j| set.a[(rows[i], j)]) * &d;
-    let basis = &d * null_space(&e);
+    let basis = if n == 0 {
+        DMatrix::zeros(0, 0)
+    } else {
+        &d * null_space(&e)
+    };
     if basis.ncols() == 0 {
         // The closures fix every variable (a forced assembly with its loaded contacts
         // held): the set is the worst case alone, checked above, and the bound is exact.

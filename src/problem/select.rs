@@ -92,6 +92,19 @@ pub fn component_bounds(c: &Clearance) -> [f64; 6] {
     }
 }
 
+/// The clearance component (aligned frame, rotation first) that a passive joint's free
+/// motion absorbs, if the joint is passive.
+fn absorbed_component(model: &Model, joint: usize) -> Option<usize> {
+    if model.roles[joint] != crate::model::JointRole::Passive {
+        return None;
+    }
+    match model.tree.joints[joint].kind {
+        crate::model::JointKind::Prismatic => Some(5),
+        k if k.is_rotational() => Some(2),
+        _ => None,
+    }
+}
+
 /// Select the variables: clearance components with a non-zero bound, passive
 /// motions, and — when `elastic` — link flexibility and joint elasticity.
 /// Returns the columns and the clearance bounds over them.
@@ -110,7 +123,13 @@ pub fn select(model: &Model, layout: &Layout, elastic: bool) -> (Columns, Vec<Bo
         match s.kind {
             SourceKind::Clearance => {
                 let c = model.clearance[s.at].as_ref().expect("clearance source");
-                let b = component_bounds(c);
+                let mut b = component_bounds(c);
+                // Play along a passive joint's own motion (axial rotation of a revolute,
+                // axial translation of a prismatic) is the same screw as that motion,
+                // which is free: it changes nothing and has no variable.
+                if let Some(k) = absorbed_component(model, s.at) {
+                    b[k] = 0.0;
+                }
                 let radial = matches!(c, Clearance::Axisymmetric { .. });
                 let mut k = 0;
                 while k < 6 {

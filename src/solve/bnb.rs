@@ -342,7 +342,12 @@ fn single_point(problem: &NormProblem) -> Option<Vec<f64>> {
         }
         at += c.dim();
     }
-    if n == 0 || rows.len() < n {
+    if n == 0 {
+        // No variable at all (everything held or fixed by the closures): the set is the
+        // empty vector, if its constant rows hold.
+        return Some(Vec::new());
+    }
+    if rows.len() < n {
         return None;
     }
     let mut a = nalgebra::DMatrix::zeros(rows.len(), n);

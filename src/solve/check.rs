@@ -88,6 +88,10 @@ fn check_vec(name: &str, v: &[f64], len: usize) -> Result<()> {
 /// `variables` empty or one name per variable.
 pub fn check_problem(p: &ConicProblem) -> Result<()> {
     let (n, m) = (p.n(), p.m());
+    if n == 0 {
+        // Clarabel cannot factor an empty system (it panics).
+        return Err(err("n", "the problem has no variables".to_string()));
+    }
     check_vec("q", &p.q, n)?;
     check_vec("b", &p.b, m)?;
     check_csc("P", &p.p, n, n)?;
