@@ -84,19 +84,28 @@ fn main() {
             std::process::exit(2);
         }
     };
+    for sources in [SourceSet::All, SourceSet::Clearances] {
+        bench(&model, sources, poses);
+    }
+}
+
+/// The timings of one source set over `poses` grid poses.
+fn bench(model: &Model, sources: SourceSet, poses: usize) {
+    let model = model.clone();
     let grid = Grid::new(&model);
     let graph = paratol::graph::build(&model);
     let layout = Layout::new(&model);
     let settings = PoseSettings {
-        sources: SourceSet::All,
+        sources,
         solve: Default::default(),
     };
     let mut data = Data::new(&model);
     let mut t = Totals::default();
     let mut statuses = std::collections::BTreeMap::<String, usize>::new();
     println!(
-        "IRSbot-2, {poses} poses of the {}-pose grid, sources all, {} variables",
+        "IRSbot-2, {poses} poses of the {}-pose grid, sources {}, {} model columns",
         grid.poses.len(),
+        sources.name(),
         layout.n
     );
     for k in 0..poses {
@@ -167,9 +176,12 @@ fn main() {
             let q: Vec<f64> = (0..me.feasible.n())
                 .map(|j| -(0..3).map(|r| u[r] * me.norm_rows[r][j]).sum::<f64>())
                 .collect();
-            let (d, s) = direct(&me.feasible, &q);
-            *statuses.entry(format!("support: {s}")).or_default() += 1;
-            t.direct += d * bound.socps as f64;
+            // A bound that needed no SOCP (a one-point set) has nothing to compare.
+            if bound.socps > 0 && me.feasible.n() > 0 {
+                let (d, s) = direct(&me.feasible, &q);
+                *statuses.entry(format!("support: {s}")).or_default() += 1;
+                t.direct += d * bound.socps as f64;
+            }
             t.socps[2 + i] += bound.socps;
             t.bounds += 1;
         }

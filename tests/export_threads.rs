@@ -105,6 +105,17 @@ fn export_matches_analyze(sidecar: &str, at: &str) {
         f64::INFINITY
     };
     let margin = number(&row, "assembly_margin");
+    // With nothing to close (b = 0) analyze reports t* = 0 without a solve; the
+    // re-solve meets it to the solver's tolerance.
+    let t = if assembly.b.iter().all(|&v| v == 0.0) {
+        assert!(
+            t <= 1e-9,
+            "{sidecar}: b = 0 but the re-solve gives t* = {t}"
+        );
+        0.0
+    } else {
+        t
+    };
     close(
         &format!("{sidecar} assembly margin"),
         t,

@@ -264,6 +264,15 @@ pub fn assembly_margin(
             socps: 0,
         });
     }
+    if asm.problem.b.iter().all(|&v| v == 0.0) {
+        // Nothing to close (no geometric error reaches the loops, e.g. clearances only):
+        // x = 0, t = 0 is feasible, so t* = 0 without a solve.
+        return Ok(Margin {
+            value: 0.0,
+            status: "nothing_to_close".into(),
+            socps: 0,
+        });
+    }
     let mut sol = solve::solve(&asm.problem, &settings.solve)?;
     let mut socps = 1;
     // A stall (insufficient progress) is retried with shorter interior-point steps, then
