@@ -51,16 +51,23 @@ fn the_scales_give_back_the_limits_when_the_analyses_rerun() {
     // V(k) = k·V(1), so the re-run's UB is k·UB(1) to within the gaps.
     let k = r.clearance_scale;
     assert!((k * r.max_position_error.value - target).abs() < 1e-15);
+    // UB(1) ∈ [V, V + gap] and the re-run (gaps × k when k < 1) brackets V(k) = k·V to
+    // its own gap, so k·UB(1) and UB(k) are within k·gap of each other, and LB(k) ≤ k·UB(1).
     let predicted = k * r.max_position_error.value;
     assert!(
-        (r.max_position_error_at_scale - predicted).abs() <= gap * k.max(1.0) * (1.0 + 1e-9),
+        r.max_position_error_lb_at_scale <= predicted * (1.0 + 1e-9),
+        "LB {:e} at the clearance scale above k·UB(1) = {predicted:e}",
+        r.max_position_error_lb_at_scale
+    );
+    assert!(
+        (r.max_position_error_at_scale - predicted).abs() <= k * gap * (1.0 + 1e-9),
         "UB at the clearance scale {:e} against k·UB(1) = {predicted:e}",
         r.max_position_error_at_scale
     );
     let o_gap = model.gaps.orientation;
     let predicted = k * r.max_orientation_error.value;
     assert!(
-        (r.max_orientation_error_at_scale - predicted).abs() <= o_gap * k.max(1.0) * (1.0 + 1e-9),
+        (r.max_orientation_error_at_scale - predicted).abs() <= k * o_gap * (1.0 + 1e-9),
         "orientation UB at the clearance scale {:e} against k·UB(1) = {predicted:e}",
         r.max_orientation_error_at_scale
     );

@@ -118,8 +118,9 @@ fn print(r: &StudyResult, names: &[String], stem: &str) {
         r.clearance_scale
     );
     out!(
-        "  check: with the clearances × {:.5}, max position error ≤ {:.3} µm, orientation ≤ {:.4} mrad",
+        "  check: with the clearances × {:.5} (and the gaps), max position error {:.3} … {:.3} µm (certified), orientation ≤ {:.4} mrad",
         r.clearance_scale,
+        r.max_position_error_lb_at_scale * 1e6,
         r.max_position_error_at_scale * 1e6,
         r.max_orientation_error_at_scale * 1e3
     );

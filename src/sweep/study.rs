@@ -47,8 +47,10 @@ pub struct StudyResult {
     pub max_orientation_error: Worst,
     /// target / max position UB: the clearance scale that meets the target everywhere.
     pub clearance_scale: f64,
-    /// Clearances only, clearances × `clearance_scale`: max certified UBs, re-computed.
+    /// Clearances only, clearances × `clearance_scale` (gaps × the same scale when it is
+    /// below 1): max certified UBs, re-computed, and the largest position LB.
     pub max_position_error_at_scale: f64,
+    pub max_position_error_lb_at_scale: f64,
     pub max_orientation_error_at_scale: f64,
     /// All sources with both scales applied (the robot then assembles rigidly
     /// everywhere): max certified UBs, and how many poses certified of how many reachable.
@@ -122,6 +124,16 @@ fn max_ub(result: &SweepResult, position: bool) -> Worst {
     }))
 }
 
+/// The largest position-error lower bound of a sweep.
+fn max_lb(result: &SweepResult) -> f64 {
+    result
+        .records
+        .iter()
+        .filter_map(|r| r.analysis.as_ref())
+        .map(|a| a.position.lb)
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
 /// Runs the study (see the module doc) for an accuracy target on the position error.
 pub fn study(model: &Model, target: f64, threads: usize) -> Result<StudyResult> {
     let clock = std::time::Instant::now();
@@ -156,12 +168,11 @@ pub fn study(model: &Model, target: f64, threads: usize) -> Result<StudyResult> 
     } else {
         1.0
     };
-    let scaled = sweep(
-        &model.with_tolerance_scales(1.0, k),
-        &clearances,
-        threads,
-        quiet,
-    )?;
+    // The errors shrink by k, so the gaps do too: the check is as sharp as the first run.
+    let mut shrunk = model.with_tolerance_scales(1.0, k);
+    shrunk.gaps.position *= k.min(1.0);
+    shrunk.gaps.orientation *= k.min(1.0);
+    let scaled = sweep(&shrunk, &clearances, threads, quiet)?;
     let both = model.with_tolerance_scales(s_g, k);
     let combined = sweep(&both, &PoseSettings::new(SourceSet::All), threads, quiet)?;
     let reachable = combined
@@ -182,6 +193,7 @@ pub fn study(model: &Model, target: f64, threads: usize) -> Result<StudyResult> 
         target_position_error_m: target,
         clearance_scale,
         max_position_error_at_scale: max_ub(&scaled, true).value,
+        max_position_error_lb_at_scale: max_lb(&scaled),
         max_orientation_error_at_scale: max_ub(&scaled, false).value,
         max_position_error,
         max_orientation_error,
