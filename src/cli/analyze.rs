@@ -4,8 +4,6 @@
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
-use anyhow::bail;
-
 use paratol::kin::Data;
 use paratol::model::Model;
 use paratol::problem::SourceSet;
@@ -66,28 +64,12 @@ fn met(summary: &results::Summary) -> bool {
 }
 
 pub fn run(args: Args) -> Outcome {
-    let model = super::load(&args.sidecar, args.robot.as_deref())?;
-    if model.platform.is_none() {
-        bail!(
-            "{}: no `platform:` in the tolerance file; add the frame whose pose error is reported",
-            args.sidecar.display()
-        );
-    }
-    let stem = args
-        .sidecar
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "robot".into());
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| Path::new("out").join(&stem));
+    let model = super::load_with_platform(&args.sidecar, args.robot.as_deref())?;
+    let (stem, out) = super::output_folder(&args.sidecar, args.out.as_deref());
     if let Some(at) = &args.at {
         return run_at(&model, &args, at, &out);
     }
-    let threads = args
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let threads = super::worker_threads(args.threads);
     let mut ok = true;
     let mut studies = Vec::new();
     for set in source_sets(args.sources) {

@@ -195,3 +195,41 @@ pub fn load(
 ) -> anyhow::Result<paratol::model::Model> {
     Ok(paratol::model::load(sidecar, robot)?)
 }
+
+/// The model of a command that reports the platform's error: `load` plus the check that
+/// the tolerance file names a platform.
+pub fn load_with_platform(
+    sidecar: &std::path::Path,
+    robot: Option<&std::path::Path>,
+) -> anyhow::Result<paratol::model::Model> {
+    let model = load(sidecar, robot)?;
+    if model.platform.is_none() {
+        anyhow::bail!(
+            "{}: no `platform:` in the tolerance file; add the frame whose pose error is reported",
+            sidecar.display()
+        );
+    }
+    Ok(model)
+}
+
+/// The sidecar's file stem (`robot` when it has none) and the output folder: `out`, or
+/// out/<stem> by default.
+pub fn output_folder(
+    sidecar: &std::path::Path,
+    out: Option<&std::path::Path>,
+) -> (String, std::path::PathBuf) {
+    let stem = sidecar
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "robot".into());
+    let folder = out.map_or_else(
+        || std::path::Path::new("out").join(&stem),
+        |o| o.to_path_buf(),
+    );
+    (stem, folder)
+}
+
+/// `--threads`, or every core.
+pub fn worker_threads(threads: Option<usize>) -> usize {
+    threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+}

@@ -2,7 +2,7 @@
 //! everywhere, clearance scale that meets the accuracy target), printed and written to
 //! study.json.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{bail, Context};
 
@@ -22,13 +22,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Outcome {
-    let model = super::load(&args.sidecar, args.robot.as_deref())?;
-    if model.platform.is_none() {
-        bail!(
-            "{}: no `platform:` in the tolerance file; add the frame whose pose error is reported",
-            args.sidecar.display()
-        );
-    }
+    let model = super::load_with_platform(&args.sidecar, args.robot.as_deref())?;
     let target = match &args.accuracy {
         Some(text) => {
             parse_si(text, Kind::Length).map_err(|e| anyhow::anyhow!("--accuracy `{text}`: {e}"))?
@@ -44,18 +38,8 @@ pub fn run(args: Args) -> Outcome {
     if !(target.is_finite() && target > 0.0) {
         bail!("--accuracy must be a length > 0, found {target} m");
     }
-    let stem = args
-        .sidecar
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "robot".into());
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| Path::new("out").join(&stem));
-    let threads = args
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let (stem, out) = super::output_folder(&args.sidecar, args.out.as_deref());
+    let threads = super::worker_threads(args.threads);
     let r = study(&model, target, threads)?;
     let names = Grid::new(&model).column_names(&model);
     print(&r, &names, &stem);
@@ -97,15 +81,23 @@ fn print(r: &StudyResult, names: &[String], stem: &str) {
         r.max_margin.value,
         place(&r.max_margin, names)
     );
-    out!(
-        "  largest uniform scale of the geometric errors that assembles everywhere: {:.5}",
-        r.geometric_scale
-    );
-    out!(
-        "  check: with the geometric errors × {:.5}, max t* = {:.7}",
-        r.geometric_scale,
-        r.max_margin_at_scale
-    );
+    if r.geometric_scale.is_infinite() {
+        out!("  no geometric error reaches the loops: the robot assembles at any scale of them");
+    } else if r.geometric_scale == 0.0 {
+        out!(
+            "  no clearance scale closes the loops: any geometric error prevents a rigid assembly"
+        );
+    } else {
+        out!(
+            "  largest uniform scale of the geometric errors that assembles everywhere: {:.5}",
+            r.geometric_scale
+        );
+        out!(
+            "  check: with the geometric errors × {:.5}, max t* = {:.7}",
+            r.geometric_scale,
+            r.max_margin_at_scale
+        );
+    }
     out!(
         "clearances alone: max position error ≤ {:.2} µm at {}; max orientation error ≤ {:.4} mrad",
         r.max_position_error.value * 1e6,
@@ -124,8 +116,13 @@ fn print(r: &StudyResult, names: &[String], stem: &str) {
         r.max_position_error_at_scale * 1e6,
         r.max_orientation_error_at_scale * 1e3
     );
+    let both = if r.geometric_scale.is_finite() {
+        "both scales"
+    } else {
+        "the clearance scale"
+    };
     out!(
-        "both scales, all sources: max position error ≤ {:.3} µm, orientation ≤ {:.4} mrad ({} of {} poses certified)",
+        "{both}, all sources: max position error ≤ {:.3} µm, orientation ≤ {:.4} mrad ({} of {} poses certified)",
         r.combined_max_position_error * 1e6,
         r.combined_max_orientation_error * 1e3,
         r.combined_certified,

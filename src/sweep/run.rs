@@ -178,6 +178,14 @@ pub fn assemble_grid(model: &Model, grid: &Grid) -> Vec<Option<Assembly>> {
     out
 }
 
+/// A pool of `threads` workers (at least one).
+pub fn worker_pool(threads: usize) -> Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .build()
+        .map_err(|e| crate::Error::Usage(format!("cannot start {threads} threads: {e}")))
+}
+
 /// Analyse every reachable pose; `progress` is called once per finished pose.
 pub fn sweep(
     model: &Model,
@@ -190,10 +198,7 @@ pub fn sweep(
     let graph = crate::graph::build(model);
     let layout = Layout::new(model);
     let assemblies = assemble_grid(model, &grid);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.max(1))
-        .build()
-        .map_err(|e| crate::Error::Usage(format!("cannot start {threads} threads: {e}")))?;
+    let pool = worker_pool(threads)?;
     let analyses: Vec<Result<Option<PoseAnalysis>>> = pool.install(|| {
         assemblies
             .par_iter()

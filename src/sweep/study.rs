@@ -67,10 +67,7 @@ pub fn margins(model: &Model, threads: usize) -> Result<Vec<(Vec<f64>, Option<f6
     let layout = Layout::new(model);
     let assemblies = assemble_grid(model, &grid);
     let settings = PoseSettings::new(SourceSet::All);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.max(1))
-        .build()
-        .map_err(|e| crate::Error::Usage(format!("cannot start {threads} threads: {e}")))?;
+    let pool = super::run::worker_pool(threads)?;
     let values: Vec<Result<Option<f64>>> = pool.install(|| {
         assemblies
             .par_iter()
