@@ -5,7 +5,8 @@
 use nalgebra::{DMatrix, DVector, Vector6};
 
 use super::build::Rows;
-use super::energy::EnergyProblem;
+use super::eliminate::{eliminate_passive, onto_equalities};
+use super::held::Held;
 use super::select::{closure_system, reduce, select, Bound, Columns, SourceSet, INCONSISTENT};
 use super::{Csc, NormProblem};
 use crate::linear::{Layout, LinearModel};
@@ -112,66 +113,6 @@ impl MaxErrorProblem {
                 Slot::Passive(k) => qy[k],
             })
             .collect()
-    }
-}
-
-/// The elastic state of a pose that does not assemble rigidly, held while the clearances
-/// range (the paper's "δe, δb at the energy solution").
-///
-/// With δe = δe* fixed, every feasible clearance state is a minimiser of the energy, so
-/// complementary slackness with the energy duals applies to all of them: a clearance
-/// whose contact carries load (non-zero cone dual) sits at the one contact point the
-/// load exposes, in every such state. Those clearances are held at the energy solution;
-/// the unloaded ones range over their whole sets. This is the paper's set exactly, and
-/// unlike the raw form (δe fixed, every clearance free) it has an interior for the
-/// solver: the raw set only touches the loaded clearances' boundaries.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Held {
-    /// E*, J.
-    pub energy: f64,
-    /// The energy solution over the energy problem's variables (SI).
-    pub x: Vec<f64>,
-    /// Per clearance bound of the energy problem: its contact carries load.
-    pub loaded: Vec<bool>,
-}
-
-/// A clearance contact is loaded when its dual, times the clearance (a work, J), exceeds
-/// this fraction of the largest one. Over the IRSbot-2 grid (17 952 contacts) the ratios
-/// fall in two clusters, solver noise at 1e-16 … 1e-13 and loads at 1e-9 … 1, with a
-/// thin tail between. A contact wrongly left free only makes the set larger (the upper
-/// bound stays valid, the SOCPs get harder), so the threshold sits at the top of the
-/// valley: with 1e-10 instead, every bound of that grid moves by less than 2e-7 rad and
-/// 2e-8 m, well inside the gaps.
-pub const LOADED: f64 = 1e-8;
-
-impl Held {
-    /// From the energy problem's primal x and dual z (SI, Clarabel's convention).
-    pub fn from_energy(en: &EnergyProblem, energy: f64, x: &[f64], z: &[f64]) -> Held {
-        let work: Vec<f64> = en
-            .clearances
-            .iter()
-            .map(|(b, row)| {
-                let load = if b.cols.len() == 1 {
-                    z[*row].abs().max(z[row + 1].abs())
-                } else {
-                    z[row + 1..row + 1 + b.cols.len()]
-                        .iter()
-                        .map(|v| v * v)
-                        .sum::<f64>()
-                        .sqrt()
-                };
-                load * b.bound
-            })
-            .collect();
-        let largest = work.iter().copied().fold(0.0, f64::max);
-        Held {
-            energy,
-            x: x.to_vec(),
-            loaded: work
-                .iter()
-                .map(|&w| largest > 0.0 && w > LOADED * largest)
-                .collect(),
-        }
     }
 }
 
@@ -341,64 +282,10 @@ pub fn max_error(
     }
 }
 
-/// y moved onto {a y = b} by the least-squares correction: the energy solution meets the
-/// closures to its solver's accuracy, which the elimination can amplify.
-fn onto_equalities(a: &DMatrix<f64>, b: &DVector<f64>, y: impl Iterator<Item = f64>) -> Vec<f64> {
-    let y = DVector::from_iterator(a.ncols(), y);
-    if a.nrows() == 0 {
-        return y.iter().copied().collect();
-    }
-    let r = b - a * &y;
-    let fix = a
-        .clone()
-        .svd(true, true)
-        .solve(&r, 1e-12 * a.amax())
-        .unwrap_or_else(|_| DVector::zeros(a.ncols()));
-    (y + fix).iter().copied().collect()
-}
-
 /// offset[0..6] += g_p q₀ (g_p: 6 × p).
 fn offset_add(offset: &mut Vector6<f64>, g_p: &DMatrix<f64>, q0: &DVector<f64>) {
     let d = g_p * q0;
     for i in 0..6 {
         offset[i] += d[i];
     }
-}
-
-/// The closures `A_p q + A_c y = b` with q eliminated.
-struct Elimination {
-    /// q = q0 + Q y.
-    q0: DVector<f64>,
-    q: DMatrix<f64>,
-    /// What is left: a y = b, independent rows.
-    a: DMatrix<f64>,
-    b: DVector<f64>,
-}
-
-/// None when there is no passive column or A_p is rank deficient (a passive motion the
-/// closures leave free: the support SOCPs then keep q and may find it unbounded).
-fn eliminate_passive(
-    a_p: &DMatrix<f64>,
-    a_c: &DMatrix<f64>,
-    b: &DVector<f64>,
-) -> Option<Elimination> {
-    let p = a_p.ncols();
-    if p == 0 || a_p.nrows() < p {
-        return None;
-    }
-    let svd = a_p.clone().svd(true, true);
-    let s = &svd.singular_values;
-    if s.min() <= 1e-10 * s.max() {
-        return None;
-    }
-    let pinv = svd.pseudo_inverse(0.0).ok()?;
-    // M = I − A_p A_p⁺ projects onto the complement of range(A_p).
-    let m = DMatrix::identity(a_p.nrows(), a_p.nrows()) - a_p * &pinv;
-    let rest = reduce(&(&m * a_c), &(&m * b));
-    Some(Elimination {
-        q0: &pinv * b,
-        q: -(&pinv * a_c),
-        a: rest.a,
-        b: rest.b,
-    })
 }

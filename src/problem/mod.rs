@@ -4,12 +4,15 @@
 pub mod assembly;
 mod build;
 pub mod conic;
+pub mod eliminate;
 pub mod energy;
+pub mod held;
 pub mod max_error;
 pub mod select;
 
 pub use assembly::{assembly, AssemblyProblem};
 pub use conic::{Cone, ConicProblem, Csc, NormProblem};
 pub use energy::{energy, EnergyProblem};
-pub use max_error::{max_error, ErrorPart, Held, MaxErrorProblem};
+pub use held::Held;
+pub use max_error::{max_error, ErrorPart, MaxErrorProblem};
 pub use select::SourceSet;

@@ -264,8 +264,8 @@ pub fn max_norm_from(
             "max_norm: the gap must be > 0, found {gap}"
         )));
     }
-    if let Some(x) = single_point(problem) {
-        return Ok(at_single_point(problem, x));
+    if let Some(x) = super::point::single_point(problem) {
+        return Ok(super::point::at_single_point(problem, x));
     }
     let oracle = SupportOracle::new(problem, settings)?;
     if symmetric && problem.norm_offset.iter().any(|&g| g != 0.0) {
@@ -325,82 +325,6 @@ pub fn max_norm_from(
         socps: search.oracle.socps,
         cells: search.cells,
     })
-}
-
-/// The one point of F when its equality rows alone fix every variable (rank n), e.g. a
-/// forced assembly whose loaded contacts and elastic state are held: no SOCP can do
-/// better than solving them, and an interior-point solver would face a set without
-/// interior.
-fn single_point(problem: &NormProblem) -> Option<Vec<f64>> {
-    let f = &problem.feasible;
-    let n = f.n();
-    let mut rows = Vec::new();
-    let mut at = 0;
-    for c in &f.cones {
-        if let crate::problem::Cone::Zero(d) = c {
-            rows.extend(at..at + d);
-        }
-        at += c.dim();
-    }
-    if n == 0 {
-        // No variable at all (everything held or fixed by the closures): the set is the
-        // empty vector, if its constant rows hold.
-        return Some(Vec::new());
-    }
-    if rows.len() < n {
-        return None;
-    }
-    let mut a = nalgebra::DMatrix::zeros(rows.len(), n);
-    for j in 0..n {
-        for k in f.a.colptr[j]..f.a.colptr[j + 1] {
-            if let Some(r) = rows.iter().position(|&r| r == f.a.rowval[k]) {
-                a[(r, j)] = f.a.nzval[k];
-            }
-        }
-    }
-    let b = nalgebra::DVector::from_iterator(rows.len(), rows.iter().map(|&r| f.b[r]));
-    let svd = a.svd(true, true);
-    let s = &svd.singular_values;
-    if s.min() <= 1e-10 * s.max() {
-        return None;
-    }
-    let x = svd.solve(&b, 0.0).ok()?;
-    Some(x.iter().copied().collect())
-}
-
-/// The bound over a one-point set: LB = UB = ‖Gx + g‖ if x meets every constraint to
-/// [`FEASIBLE_TOL`], else the set is empty.
-fn at_single_point(problem: &NormProblem, x: Vec<f64>) -> NormBound {
-    let v: [f64; 3] = [0, 1, 2].map(|i| {
-        problem.norm_rows[i]
-            .iter()
-            .zip(&x)
-            .map(|(g, x)| g * x)
-            .sum::<f64>()
-            + problem.norm_offset[i]
-    });
-    let norm = (v[0].powi(2) + v[1].powi(2) + v[2].powi(2)).sqrt();
-    if super::check::violation(&problem.feasible, &x) <= FEASIBLE_TOL {
-        NormBound {
-            status: BoundStatus::Certified,
-            lb: norm,
-            ub: norm,
-            x_at_lb: x,
-            v_at_lb: v,
-            socps: 0,
-            cells: 0,
-        }
-    } else {
-        NormBound {
-            status: BoundStatus::Infeasible,
-            lb: f64::NEG_INFINITY,
-            ub: f64::NEG_INFINITY,
-            x_at_lb: Vec::new(),
-            v_at_lb: [f64::NAN; 3],
-            socps: 0,
-            cells: 0,
-        }
-    }
 }
 
 /// The loop: bound the start cells, then split the worst until UB − LB ≤ gap.

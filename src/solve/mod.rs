@@ -29,6 +29,7 @@
 pub mod bnb;
 pub mod check;
 pub mod clarabel_backend;
+pub mod point;
 pub mod scaling;
 pub mod settings;
 pub mod sphere;

@@ -4,6 +4,7 @@ pub mod grid;
 pub mod pose;
 pub mod run;
 pub mod study;
+pub mod wrench;
 
 pub use grid::{Grid, GridPose};
 pub use pose::{
