@@ -177,15 +177,7 @@ impl Search {
 
     /// Takes `x` as the incumbent if it is feasible and better.
     fn offer(&mut self, x: &[f64], p: &NormProblem) {
-        let v: [f64; 3] = [0, 1, 2].map(|i| {
-            p.norm_rows[i]
-                .iter()
-                .zip(x)
-                .map(|(g, x)| g * x)
-                .sum::<f64>()
-                + p.norm_offset[i]
-        });
-        let norm = (v[0].powi(2) + v[1].powi(2) + v[2].powi(2)).sqrt();
+        let (v, norm) = image(p, x);
         if norm > self.lb && super::check::violation(&self.feasible, x) <= FEASIBLE_TOL {
             self.lb = norm;
             self.v_at_lb = v;
@@ -203,6 +195,19 @@ impl Search {
         self.cells += 1;
         Ok(cell_bound(tri.map(|i| self.mesh.dirs[i]), h))
     }
+}
+
+/// v = G x + g and ‖v‖.
+pub(crate) fn image(p: &NormProblem, x: &[f64]) -> ([f64; 3], f64) {
+    let v: [f64; 3] = [0, 1, 2].map(|i| {
+        p.norm_rows[i]
+            .iter()
+            .zip(x)
+            .map(|(g, x)| g * x)
+            .sum::<f64>()
+            + p.norm_offset[i]
+    });
+    (v, (v[0].powi(2) + v[1].powi(2) + v[2].powi(2)).sqrt())
 }
 
 /// `d` turned by `angle` toward a fixed direction perpendicular to it (unit result).

@@ -48,15 +48,7 @@ pub fn single_point(problem: &NormProblem) -> Option<Vec<f64>> {
 /// The bound over a one-point set: LB = UB = ‖Gx + g‖ if x meets every constraint to
 /// [`FEASIBLE_TOL`], else the set is empty.
 pub fn at_single_point(problem: &NormProblem, x: Vec<f64>) -> NormBound {
-    let v: [f64; 3] = [0, 1, 2].map(|i| {
-        problem.norm_rows[i]
-            .iter()
-            .zip(&x)
-            .map(|(g, x)| g * x)
-            .sum::<f64>()
-            + problem.norm_offset[i]
-    });
-    let norm = (v[0].powi(2) + v[1].powi(2) + v[2].powi(2)).sqrt();
+    let (v, norm) = super::bnb::image(problem, &x);
     if super::check::violation(&problem.feasible, &x) <= FEASIBLE_TOL {
         NormBound {
             status: BoundStatus::Certified,

@@ -174,20 +174,9 @@ pub fn analyse_pose(
     ] {
         let clock = Instant::now();
         let me = problem::max_error(model, layout, &lin, settings.sources, part, held.as_ref());
-        let b = if me.columns.layout_col.is_empty() && me.consistent {
-            // No clearance and no passive motion: the platform error is the fixed offset.
-            let v: Vec<f64> = me.problem.norm_offset.clone();
-            let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
-            ErrorBound {
-                lb: norm,
-                ub: norm,
-                status: "certified".into(),
-                socps: 0,
-                worst: me.complete(&[]),
-                names: me.all.names.clone(),
-                vector: [v[0], v[1], v[2]],
-            }
-        } else if !me.consistent {
+        // A problem without variables (everything held, or fixed by the closures) is the
+        // one-point case of `max_norm`.
+        let b = if !me.consistent {
             ErrorBound {
                 lb: f64::NAN,
                 ub: f64::NAN,
