@@ -8,6 +8,7 @@ use std::process::Command;
 
 use paratol::model::{load, Model};
 use paratol::sweep::study::{margins, study};
+use paratol::sweep::{assemble_grid, Grid};
 
 fn five_bar() -> Model {
     let sidecar = Path::new(env!("CARGO_MANIFEST_DIR")).join("tolerances/five_bar.yaml");
@@ -34,8 +35,10 @@ fn the_scales_give_back_the_limits_when_the_analyses_rerun() {
         r.max_margin_at_scale
     );
     // Just above the scale, the worst pose no longer assembles.
+    let assemblies = assemble_grid(&model, &Grid::new(&model));
     let above = margins(
         &model.with_tolerance_scales(1.01 * r.geometric_scale, 1.0),
+        &assemblies,
         2,
     )
     .expect("margins")

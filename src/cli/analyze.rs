@@ -8,7 +8,10 @@ use paratol::kin::Data;
 use paratol::model::Model;
 use paratol::problem::SourceSet;
 use paratol::report::{results, write_atomic};
-use paratol::sweep::{analyse_pose, assemble_at, sweep, PoseRecord, PoseSettings, SweepResult};
+use paratol::sweep::{
+    analyse_pose, assemble_at, assemble_grid, sweep_assembled, PoseRecord, PoseSettings,
+    SweepResult,
+};
 
 use super::{coords::parse_at, Outcome, Sources};
 
@@ -72,12 +75,14 @@ pub fn run(args: Args) -> Outcome {
     let threads = super::worker_threads(args.threads);
     let mut ok = true;
     let mut studies = Vec::new();
+    // One warm-started assembly of the grid serves both source sets.
+    let grid = paratol::sweep::Grid::new(&model);
+    let assemblies = assemble_grid(&model, &grid);
     for set in source_sets(args.sources) {
         let settings = PoseSettings::new(set);
-        let total = paratol::sweep::Grid::new(&model).poses.len() as u64;
-        let bar = progress_bar(total, args.quiet, set);
+        let bar = progress_bar(grid.poses.len() as u64, args.quiet, set);
         let tick = || bar.as_ref().map_or((), |b| b.inc(1));
-        let result = sweep(&model, &settings, threads, &tick)?;
+        let result = sweep_assembled(&model, &assemblies, &settings, threads, &tick)?;
         if let Some(b) = bar {
             b.finish_and_clear();
         }

@@ -12,5 +12,6 @@ pub use pose::{
     PoseSettings, Timings,
 };
 pub use run::{
-    assemble_at, assemble_grid, assemble_initial, initial_q, sweep, PoseRecord, SweepResult,
+    assemble_at, assemble_grid, assemble_initial, initial_q, sweep, sweep_assembled, PoseRecord,
+    SweepResult,
 };

@@ -193,11 +193,24 @@ pub fn sweep(
     threads: usize,
     progress: &(dyn Fn() + Sync),
 ) -> Result<SweepResult> {
+    let assemblies = assemble_grid(model, &Grid::new(model));
+    sweep_assembled(model, &assemblies, settings, threads, progress)
+}
+
+/// [`sweep`] over the grid's nominal assemblies, computed once by [`assemble_grid`]. They
+/// depend on the geometry only, so several source sets or tolerance scales of one robot
+/// share them.
+pub fn sweep_assembled(
+    model: &Model,
+    assemblies: &[Option<Assembly>],
+    settings: &PoseSettings,
+    threads: usize,
+    progress: &(dyn Fn() + Sync),
+) -> Result<SweepResult> {
     let clock = Instant::now();
     let grid = Grid::new(model);
     let graph = crate::graph::build(model);
     let layout = Layout::new(model);
-    let assemblies = assemble_grid(model, &grid);
     let pool = worker_pool(threads)?;
     let analyses: Vec<Result<Option<PoseAnalysis>>> = pool.install(|| {
         assemblies
@@ -226,7 +239,7 @@ pub fn sweep(
         records.push(PoseRecord {
             coords: pose.coords.clone(),
             reachable: assembly.as_ref().is_some_and(|a| a.converged),
-            assembly,
+            assembly: assembly.clone(),
             analysis,
         });
     }

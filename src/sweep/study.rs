@@ -14,7 +14,8 @@
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::{assemble_grid, assembly_margin, sweep, Grid, PoseSettings, SweepResult};
+use super::{assemble_grid, assembly_margin, sweep_assembled, Grid, PoseSettings, SweepResult};
+use crate::kin::Assembly;
 use crate::kin::{forward_kinematics, Data};
 use crate::linear::{linear_model, Layout};
 use crate::model::Model;
@@ -61,11 +62,15 @@ pub struct StudyResult {
     pub elapsed_s: f64,
 }
 
-/// The assembly margin t* at every reachable pose (all sources), in grid order.
-pub fn margins(model: &Model, threads: usize) -> Result<Vec<(Vec<f64>, Option<f64>)>> {
+/// The assembly margin t* at every reachable pose (all sources), in grid order, from the
+/// grid's nominal assemblies ([`assemble_grid`]).
+pub fn margins(
+    model: &Model,
+    assemblies: &[Option<Assembly>],
+    threads: usize,
+) -> Result<Vec<(Vec<f64>, Option<f64>)>> {
     let grid = Grid::new(model);
     let layout = Layout::new(model);
-    let assemblies = assemble_grid(model, &grid);
     let settings = PoseSettings::new(SourceSet::All);
     let pool = super::run::worker_pool(threads)?;
     let values: Vec<Result<Option<f64>>> = pool.install(|| {
@@ -135,7 +140,9 @@ fn max_lb(result: &SweepResult) -> f64 {
 pub fn study(model: &Model, target: f64, threads: usize) -> Result<StudyResult> {
     let clock = std::time::Instant::now();
     let quiet = &|| {};
-    let t = margins(model, threads)?;
+    // The nominal assemblies depend on the geometry only: one for every run below.
+    let asm = assemble_grid(model, &Grid::new(model));
+    let t = margins(model, &asm, threads)?;
     let max_margin = worst(t.iter().filter_map(|(c, v)| Some((c.as_slice(), (*v)?))));
     let geometric_scale = if max_margin.value > 0.0 {
         1.0 / max_margin.value
@@ -147,7 +154,7 @@ pub fn study(model: &Model, target: f64, threads: usize) -> Result<StudyResult> 
     } else {
         1.0
     };
-    let at_scale = margins(&model.with_tolerance_scales(s_g, 1.0), threads)?;
+    let at_scale = margins(&model.with_tolerance_scales(s_g, 1.0), &asm, threads)?;
     let max_margin_at_scale = worst(
         at_scale
             .iter()
@@ -156,7 +163,7 @@ pub fn study(model: &Model, target: f64, threads: usize) -> Result<StudyResult> 
     .value;
 
     let clearances = PoseSettings::new(SourceSet::Clearances);
-    let base = sweep(model, &clearances, threads, quiet)?;
+    let base = sweep_assembled(model, &asm, &clearances, threads, quiet)?;
     let max_position_error = max_ub(&base, true);
     let max_orientation_error = max_ub(&base, false);
     let clearance_scale = target / max_position_error.value;
@@ -169,9 +176,10 @@ pub fn study(model: &Model, target: f64, threads: usize) -> Result<StudyResult> 
     let mut shrunk = model.with_tolerance_scales(1.0, k);
     shrunk.gaps.position *= k.min(1.0);
     shrunk.gaps.orientation *= k.min(1.0);
-    let scaled = sweep(&shrunk, &clearances, threads, quiet)?;
+    let scaled = sweep_assembled(&shrunk, &asm, &clearances, threads, quiet)?;
     let both = model.with_tolerance_scales(s_g, k);
-    let combined = sweep(&both, &PoseSettings::new(SourceSet::All), threads, quiet)?;
+    let all = PoseSettings::new(SourceSet::All);
+    let combined = sweep_assembled(&both, &asm, &all, threads, quiet)?;
     let reachable = combined
         .records
         .iter()
