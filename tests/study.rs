@@ -1,14 +1,19 @@
 //! The tolerance study (`paratol study`): its two scales follow from homogeneity of the
 //! linear model, so re-running the analyses at those scales must give back exactly the
 //! limits — t* = 1 at the worst pose, the accuracy target at the worst position error —
-//! and a scale that did nothing or acted on the wrong tolerance would miss them.
+//! and a scale that did nothing or acted on the wrong tolerance would miss them. Each
+//! scale is also bracketed: 1 % below it the property it claims holds at every pose,
+//! 1 % above it fails at one, proven by the certified bounds. And t* scales as s/k
+//! (geometric errors × s, clearances × k), so the combined run needs s·k, not s.
 
 use std::path::Path;
 use std::process::Command;
 
 use paratol::model::{load, Model};
+use paratol::problem::SourceSet;
+use paratol::sweep::pose::ASSEMBLY_TOLERANCE;
 use paratol::sweep::study::{margins, study};
-use paratol::sweep::{assemble_grid, Grid};
+use paratol::sweep::{assemble_grid, sweep_assembled, Grid, PoseSettings};
 
 fn five_bar() -> Model {
     let sidecar = Path::new(env!("CARGO_MANIFEST_DIR")).join("tolerances/five_bar.yaml");
@@ -27,7 +32,6 @@ fn the_scales_give_back_the_limits_when_the_analyses_rerun() {
         "the five-bar's geometric errors should not assemble rigidly (t* = {})",
         r.max_margin.value
     );
-    assert!((r.geometric_scale * r.max_margin.value - 1.0).abs() < 1e-12);
     // t*(s) = s·t*(1): the re-run meets t* = 1 to the solver's tolerance.
     assert!(
         (r.max_margin_at_scale - 1.0).abs() < 1e-6,
@@ -36,24 +40,53 @@ fn the_scales_give_back_the_limits_when_the_analyses_rerun() {
     );
     // Just above the scale, the worst pose no longer assembles.
     let assemblies = assemble_grid(&model, &Grid::new(&model));
-    let above = margins(
-        &model.with_tolerance_scales(1.01 * r.geometric_scale, 1.0),
-        &assemblies,
-        2,
-    )
-    .expect("margins")
-    .into_iter()
-    .filter_map(|(_, t)| t)
-    .fold(0.0, f64::max);
+    let margins_at = |s: f64, k: f64| -> Vec<f64> {
+        margins(&model.with_tolerance_scales(s, k), &assemblies, 2)
+            .expect("margins")
+            .into_iter()
+            .filter_map(|(_, t)| t)
+            .collect()
+    };
+    let max = |t: &[f64]| t.iter().copied().fold(0.0, f64::max);
+    let assembling = |t: &[f64]| t.iter().filter(|&&t| t <= 1.0 + ASSEMBLY_TOLERANCE).count();
+    let above = margins_at(1.01 * r.geometric_scale, 1.0);
     assert!(
-        (above - 1.01).abs() < 1e-6,
-        "max t* at 1.01 × the scale = {above}"
+        (max(&above) - 1.01).abs() < 1e-6 && assembling(&above) < r.reachable,
+        "max t* at 1.01 × the scale = {}, {} poses assemble",
+        max(&above),
+        assembling(&above)
     );
+    // Just below it, every reachable pose assembles.
+    let below = margins_at(0.99 * r.geometric_scale, 1.0);
+    assert_eq!(below.len(), r.reachable);
+    assert_eq!(
+        assembling(&below),
+        r.reachable,
+        "max t* at 0.99 × the scale = {}",
+        max(&below)
+    );
+
+    // Both scales as found (s, k): t* = (s/k)·t*(1, 1) = 1/k at the worst pose — the
+    // clearances shrink, so the robot assembles nowhere with k < 1. The combined run
+    // uses s·k and then assembles everywhere, with t* = 1 at the worst pose.
+    let k = r.clearance_scale;
+    let both = margins_at(r.geometric_scale, k);
+    assert!(
+        (max(&both) * k - 1.0).abs() < 1e-6,
+        "max t* with both scales = {}, 1/k = {}",
+        max(&both),
+        1.0 / k
+    );
+    assert!((r.combined_geometric_scale - r.geometric_scale * k).abs() <= 1e-15);
+    assert!(
+        (r.combined_max_margin - 1.0).abs() < 1e-6,
+        "combined max t* = {}",
+        r.combined_max_margin
+    );
+    assert_eq!(r.combined_assembled, r.reachable, "combined run assembles");
 
     // Clearances only: every certified interval [LB, UB] holds the true maximum V, and
     // V(k) = k·V(1), so the re-run's UB is k·UB(1) to within the gaps.
-    let k = r.clearance_scale;
-    assert!((k * r.max_position_error.value - target).abs() < 1e-15);
     // UB(1) ∈ [V, V + gap] and the re-run (gaps × k when k < 1) brackets V(k) = k·V to
     // its own gap, so k·UB(1) and UB(k) are within k·gap of each other, and LB(k) ≤ k·UB(1).
     let predicted = k * r.max_position_error.value;
@@ -75,6 +108,63 @@ fn the_scales_give_back_the_limits_when_the_analyses_rerun() {
         r.max_orientation_error_at_scale
     );
     assert_eq!(r.combined_certified, r.reachable, "combined run certifies");
+
+    // The clearance scale, bracketed with gaps of 1e-3 × the target: at 0.99 k every
+    // certified UB is below the target (V(0.99k) = 0.99·V(k) ≤ 0.99·target), at 1.01 k
+    // some certified LB is above it (V(1.01k) ≥ 1.01·(target − k·gap)).
+    assert!(k * gap < 1e-3 * target, "the first run's gap is too coarse");
+    let clearances = PoseSettings::new(SourceSet::Clearances);
+    let run = |scale: f64| {
+        let mut m = model.with_tolerance_scales(1.0, scale);
+        m.gaps.position = 1e-3 * target;
+        sweep_assembled(&m, &assemblies, &clearances, 2, &|| {}).expect("sweep")
+    };
+    let position = |sweep: &paratol::sweep::SweepResult| -> Vec<(f64, f64)> {
+        sweep
+            .records
+            .iter()
+            .filter_map(|rec| rec.analysis.as_ref())
+            .map(|a| (a.position.lb, a.position.ub))
+            .collect()
+    };
+    let below = position(&run(0.99 * k));
+    assert_eq!(below.len(), r.reachable);
+    let worst_ub = below.iter().map(|b| b.1).fold(0.0, f64::max);
+    assert!(
+        worst_ub <= target,
+        "at 0.99 k the max position UB is {worst_ub:e} > target {target:e}"
+    );
+    let above = position(&run(1.01 * k));
+    let worst_lb = above.iter().map(|b| b.0).fold(0.0, f64::max);
+    assert!(
+        worst_lb > target,
+        "at 1.01 k the max position LB is {worst_lb:e} ≤ target {target:e}"
+    );
+}
+
+#[test]
+fn the_assembly_margin_scales_as_the_geometric_over_the_clearance_scale_at_every_pose() {
+    // Assembly: min t s.t. C x = −s·g, ‖x_j‖ ≤ t·k·c_j. (x, t) ↦ (x/s, t·k/s) maps the
+    // feasible set at (s, k) onto the one at (1, 1), so t*(s, k) = (s/k)·t*(1, 1). A
+    // scale applied to the wrong tolerance, or clearances that did not scale, break it.
+    let model = five_bar();
+    let assemblies = assemble_grid(&model, &Grid::new(&model));
+    let base = margins(&model, &assemblies, 2).expect("margins");
+    assert!(
+        base.iter().all(|(_, t)| t.is_some()),
+        "every pose reachable"
+    );
+    for (s, k) in [(0.5, 2.0), (3.0, 0.25), (1.0, 0.1), (0.02, 1.0)] {
+        let scaled = margins(&model.with_tolerance_scales(s, k), &assemblies, 2).expect("margins");
+        for ((at, t1), (_, t)) in base.iter().zip(&scaled) {
+            let (t1, t) = (t1.expect("reachable"), t.expect("reachable"));
+            let predicted = s / k * t1;
+            assert!(
+                (t - predicted).abs() <= 1e-6 * predicted,
+                "at {at:?} with (s, k) = ({s}, {k}): t* = {t}, (s/k)·t*(1, 1) = {predicted}"
+            );
+        }
+    }
 }
 
 #[test]

@@ -116,13 +116,20 @@ fn print(r: &StudyResult, names: &[String], stem: &str) {
         r.max_position_error_at_scale * 1e6,
         r.max_orientation_error_at_scale * 1e3
     );
-    let both = if r.geometric_scale.is_finite() {
-        "both scales"
-    } else {
-        "the clearance scale"
-    };
+    // t* scales as (geometric scale) / (clearance scale): with the clearances × k, the
+    // geometric errors need × geometric_scale·k to assemble (the combined run's scale).
     out!(
-        "{both}, all sources: max position error ≤ {:.3} µm, orientation ≤ {:.4} mrad ({} of {} poses certified)",
+        "both requirements: clearances × {:.5} and geometric errors × {:.5} (t* grows as 1/{:.5} \
+         when the clearances shrink): max t* = {:.7}, {} of {} poses assemble",
+        r.clearance_scale,
+        r.combined_geometric_scale,
+        r.clearance_scale,
+        r.combined_max_margin,
+        r.combined_assembled,
+        r.reachable
+    );
+    out!(
+        "  all sources: max position error ≤ {:.3} µm, orientation ≤ {:.4} mrad ({} of {} poses certified)",
         r.combined_max_position_error * 1e6,
         r.combined_max_orientation_error * 1e3,
         r.combined_certified,

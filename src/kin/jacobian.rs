@@ -9,7 +9,7 @@ use crate::linear::{Source, SourceKind};
 use crate::model::{ClosureKind, Frame, Model};
 
 /// 6 × n_q twist Jacobian of a frame on `link`: column i is the twist of joint
-/// q_joint[i], base axes at `o_f` (zero when the joint does not move the link).
+/// q_joint\[i\], base axes at `o_f` (zero when the joint does not move the link).
 pub fn frame_jacobian(model: &Model, data: &Data, link: usize, o_f: &Vector3<f64>) -> DMatrix<f64> {
     let tree = &model.tree;
     let mut jac = DMatrix::zeros(6, tree.n_q);

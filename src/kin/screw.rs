@@ -28,20 +28,30 @@ pub fn shift(sigma: &Vector6<f64>, from: &Vector3<f64>, to: &Vector3<f64>) -> Ve
     Vector6::new(w.x, w.y, w.z, v.x, v.y, v.z)
 }
 
+/// Below this rotation angle (rad) [`exp`] and [`log`] use Taylor series: their closed
+/// forms lose digits to cancellation as θ → 0 ((θ − sin θ)/θ³ has relative error
+/// ~ε/θ², 1e-7 at θ = 1e-4). At 1e-2 the closed forms still hold 11 digits of the
+/// coefficients and the dropped Taylor terms are below 1e-17.
+const TAYLOR_BELOW: f64 = 1e-2;
+
 /// The SE(3) exponential of a screw expressed in the frame it acts in:
-/// rotation exp([δθ]×), translation V(δθ)·δp.
+/// rotation exp(\[δθ\]×), translation V(δθ)·δp, V = I + b\[θ\]× + c\[θ\]×²,
+/// b = (1 − cos θ)/θ², c = (θ − sin θ)/θ³.
 pub fn exp(sigma: &Vector6<f64>) -> Isometry3<f64> {
     let w = sigma.fixed_rows::<3>(0).into_owned();
     let v = sigma.fixed_rows::<3>(3).into_owned();
     let th = w.norm();
     let k = skew(&w);
-    let (b, c) = if th < 1e-6 {
-        (0.5 - th * th / 24.0, 1.0 / 6.0 - th * th / 120.0)
-    } else {
+    let t2 = th * th;
+    let (b, c) = if th < TAYLOR_BELOW {
         (
-            (1.0 - th.cos()) / (th * th),
-            (th - th.sin()) / (th * th * th),
+            0.5 - t2 / 24.0 + t2 * t2 / 720.0,
+            1.0 / 6.0 - t2 / 120.0 + t2 * t2 / 5040.0,
         )
+    } else {
+        // 1 − cos θ = 2 sin²(θ/2) without cancellation.
+        let s = (0.5 * th).sin();
+        (2.0 * s * s / t2, (th - th.sin()) / (t2 * th))
     };
     let vmat = Matrix3::identity() + b * k + c * k * k;
     Isometry3::from_parts(
@@ -74,83 +84,26 @@ pub fn change_frame(t_0_s: &Isometry3<f64>, t_0_f: &Isometry3<f64>) -> Matrix6<f
     rotate6(&r_0f).transpose() * transport(t_0_s, &t_0_f.translation.vector)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use proptest::prelude::*;
-
-    fn iso() -> impl Strategy<Value = Isometry3<f64>> {
-        (
-            prop::array::uniform3(-2.0..2.0f64),
-            prop::array::uniform3(-1.5..1.5f64),
-        )
-            .prop_map(|(t, w)| {
-                Isometry3::from_parts(
-                    Translation3::new(t[0], t[1], t[2]),
-                    UnitQuaternion::from_scaled_axis(Vector3::from(w)),
-                )
-            })
-    }
-
-    fn screw6() -> impl Strategy<Value = Vector6<f64>> {
-        prop::array::uniform6(-1.0..1.0f64).prop_map(Vector6::from)
-    }
-
-    proptest! {
-        #[test]
-        fn transport_composes_along_a_path(s in iso(), g in iso(), f in iso()) {
-            let direct = change_frame(&s, &f);
-            let composed = change_frame(&g, &f) * change_frame(&s, &g);
-            prop_assert!((direct - composed).norm() < 1e-12 * (1.0 + direct.norm()));
-            // The base-axes form: shift the screw from o_G to o_F.
-            let x = Vector6::new(0.3, -0.2, 0.1, 0.5, 0.4, -0.6);
-            let at_g = transport(&s, &g.translation.vector) * x;
-            let at_f = shift(&at_g, &g.translation.vector, &f.translation.vector);
-            prop_assert!((at_f - transport(&s, &f.translation.vector) * x).norm() < 1e-12);
-        }
-
-        #[test]
-        fn transport_there_and_back_is_identity(s in iso(), f in iso()) {
-            let round = change_frame(&s, &f) * change_frame(&f, &s);
-            prop_assert!((round - Matrix6::identity()).norm() < 1e-12);
-        }
-
-        #[test]
-        fn transport_is_the_derivative_of_a_perturbed_placement(s in iso(), rel in iso(), x in screw6()) {
-            // F rigidly attached downstream of S: T_0F(ε) = T_0S exp(εx) T_SF.
-            let h = 1e-6;
-            let moved = |e: f64| s * exp(&(x * e)) * rel;
-            let fd = pose_difference(&moved(-h), &moved(h)) / (2.0 * h);
-            let exact = transport(&s, &(s * rel).translation.vector) * x;
-            prop_assert!((fd - exact).norm() < 1e-6 * (1.0 + exact.norm()));
-        }
-
-        #[test]
-        fn weld_residual_is_zero_when_coincident_and_its_jacobian_is_exact(a in iso(), x in screw6(), y in screw6()) {
-            prop_assert!(pose_difference(&a, &a).norm() < 1e-15);
-            // Displace b by x and a by y (base axes at the common origin): the
-            // residual pose_difference(a, b) changes by x − y to first order.
-            let o = a.translation.vector;
-            let base_move = |v: &Vector6<f64>, e: f64| {
-                let w = v.fixed_rows::<3>(0) * e;
-                let p = v.fixed_rows::<3>(3) * e;
-                let r = UnitQuaternion::from_scaled_axis(w.into_owned());
-                Isometry3::from_parts(Translation3::from(o + p + r * (-o)), r) * a
-            };
-            let h = 1e-6;
-            let fd = (pose_difference(&base_move(&y, h), &base_move(&x, h))
-                - pose_difference(&base_move(&y, -h), &base_move(&x, -h)))
-                / (2.0 * h);
-            prop_assert!((fd - (x - y)).norm() < 1e-6);
-        }
-
-        #[test]
-        fn exp_of_small_rotation_screws_matches_its_first_order(x in screw6()) {
-            let h = 1e-7;
-            let t = exp(&(x * h));
-            let first = Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0) + x * h;
-            let got = pose_difference(&Isometry3::identity(), &t);
-            prop_assert!((got - first).norm() < 1e-12);
-        }
-    }
+/// The SE(3) logarithm, the inverse of [`exp`] for rotations of angle < π: the screw
+/// σ = [θ; V(θ)⁻¹ p] (rotation first, in the frame it acts in) with exp(σ) = `t`.
+/// V⁻¹ = I − ½\[θ\]× + d\[θ\]×², d = (1 − (θ/2) cot(θ/2))/θ², by its Taylor series
+/// 1/12 + θ²/720 + θ⁴/30240 below the same angle as [`exp`].
+pub fn log(t: &Isometry3<f64>) -> Vector6<f64> {
+    let w = t.rotation.scaled_axis();
+    let th = w.norm();
+    let k = skew(&w);
+    let t2 = th * th;
+    let d = if th < TAYLOR_BELOW {
+        1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0
+    } else {
+        let half = 0.5 * th;
+        (1.0 - half / half.tan()) / t2
+    };
+    let vinv = Matrix3::identity() - 0.5 * k + d * k * k;
+    let v = vinv * t.translation.vector;
+    Vector6::new(w.x, w.y, w.z, v.x, v.y, v.z)
 }
+
+#[cfg(test)]
+#[path = "screw_tests.rs"]
+mod tests;

@@ -69,7 +69,7 @@ impl Layout {
 /// `platform · x + platform_geometric` (rotation first, base axes at the platform origin).
 #[derive(Debug, Clone)]
 pub struct LinearModel {
-    /// m_c × n, rows of all closures stacked (weld 6 rows [rot; trans], point 3 rows [trans]),
+    /// m_c × n, rows of all closures stacked (weld 6 rows [rot; trans], point 3 rows \[trans\]),
     /// base axes at the closure point.
     pub closure: DMatrix<f64>,
     /// m_c: the geometric errors' contribution to the closure rows.

@@ -1,6 +1,6 @@
 //! The robot as the analyses see it: the URDF tree plus everything the
 //! tolerance file says about it, resolved to indices and SI values.
-//! Built once by [`load`] and never changed; configuration-dependent
+//! Built once by [`load`](fn@load) and never changed; configuration-dependent
 //! quantities live in [`crate::kin::Data`].
 
 pub mod beam;

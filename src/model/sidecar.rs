@@ -1,6 +1,6 @@
 //! The tolerance file ("sidecar") as written: serde types for DESIGN.md §1.1,
 //! values already in SI (units are checked while parsing), names not yet
-//! resolved against the robot. [`super::load`] turns it into a [`super::Model`].
+//! resolved against the robot. [`super::load`](fn@super::load) turns it into a [`super::Model`].
 //!
 //! Keys of the Extended-URDF sidecars are aliases: `closed_loop` + `type`
 //! (`3d` = point, `6d` = weld) for `closures`, `name_mot` for `actuated`.

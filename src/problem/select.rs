@@ -37,7 +37,7 @@ pub struct Columns {
     pub scale: Vec<f64>,
 }
 
-/// One clearance bound on the selected columns: ‖x[cols]‖ ≤ bound (a second-order cone
+/// One clearance bound on the selected columns: ‖x\[cols\]‖ ≤ bound (a second-order cone
 /// for two columns, a pair of inequalities for one).
 #[derive(Debug, Clone)]
 pub struct Bound {

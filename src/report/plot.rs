@@ -45,9 +45,9 @@ static DEJAVU_SANS: &[u8] = include_bytes!("fonts/DejaVuSans.ttf");
 pub struct Panel {
     /// Panel title, e.g. "Assembly margin t*".
     pub title: String,
-    /// Colour-bar label with units, e.g. "max position error UB [µm]".
+    /// Colour-bar label with units, e.g. "max position error UB \[µm\]".
     pub colour_label: String,
-    /// Axis labels with units, e.g. "x [mm]", "z [mm]". When both name the same
+    /// Axis labels with units, e.g. "x \[mm\]", "z \[mm\]". When both name the same
     /// unit in brackets, cells are drawn with equal scales on both axes.
     pub x_label: String,
     pub y_label: String,

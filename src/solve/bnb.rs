@@ -6,7 +6,12 @@
 //! [`cell_bound`]: the largest ‖v‖ with v in the triangle's cone and aₖ·v ≤ h(aₖ) at
 //! its three vertices aₖ — every point of the set whose direction is in the triangle
 //! obeys both, so the bound is valid given valid upper bounds of h (see
-//! [`support`](super::support)). It is never looser than h(u₀)/cos θ at a centre u₀.
+//! [`support`](mod@super::support)). It is at most min over vertices of h(aₖ)/cos dₖ,
+//! dₖ the largest angle from aₖ to the other two vertices (every direction of the
+//! triangle is within dₖ of aₖ), so it tends to h(u) as a triangle shrinks to u. It can
+//! be looser than h(u₀)/cos θ at its centre u₀ (θ its angular radius): the support at
+//! the vertices may exceed the one at the centre by more than that factor
+//! (`tests/certificate_bounds.rs` has such a set).
 //! Vertices are shared between neighbouring triangles, so a split costs at most three
 //! SOCPs. LB is the largest ‖Gx* + g‖ at the SOCP solutions x* (feasible to the solver's
 //! tolerance). The triangle with the largest bound is split into four until

@@ -4,7 +4,7 @@
 //!   after scaling it to unit magnitudes ([`scaling`]), and returns a [`Solution`] in SI
 //!   units. Not converging is a [`Status`], never an `Err`; `Err` is for malformed input.
 //! * [`max_norm`] bounds max ‖G x + g‖ over a conic feasible set with a certified branch
-//!   and bound over directions ([`bnb`]), one SOCP (a support function value, [`support`])
+//!   and bound over directions ([`bnb`]), one SOCP (a support function value, [`support`](mod@support))
 //!   per vertex of a spherical triangulation ([`sphere`]).
 //!
 //! # Sign convention of the duals

@@ -30,7 +30,7 @@ pub struct SolveSettings {
     /// Branch and bound: the assumed bound R on every feasible point, |xⱼ| ≤ R·scaleⱼ
     /// (or R·|x*ⱼ| where the solution x* is larger). It converts the dual residual of
     /// each support SOCP into a rigorous slack on its upper bound (see
-    /// [`support`](super::support)).
+    /// [`support`](mod@super::support)).
     pub variable_bound: f64,
     /// Branch and bound: turn the starting icosahedron by this angle (rad) away from its
     /// default first direction. A retry with another turn meets other support directions

@@ -10,6 +10,13 @@
 //! upper bound — scales by k: k = target / max UB(1) meets the target at every pose,
 //! proven by the bounds. Both are then checked by running the analyses again at the
 //! scales found.
+//!
+//! The two scales do not combine as they stand. With the geometric errors × s and the
+//! clearances × k, every feasible (x, t) of the assembly problem maps to (x/s, t·k/s) at
+//! s = k = 1, so t*(s, k) = (s/k)·t*(1, 1): shrinking the clearances alone makes the
+//! assembly *harder*, and the two study scales together give max t* = 1/k. The geometric
+//! scale that assembles everywhere once the clearances are × k is s·k; the combined run
+//! uses it (and then, every tolerance being × k of the run at (s, 1), every error is too).
 
 use rayon::prelude::*;
 use serde::Serialize;
@@ -53,8 +60,15 @@ pub struct StudyResult {
     pub max_position_error_at_scale: f64,
     pub max_position_error_lb_at_scale: f64,
     pub max_orientation_error_at_scale: f64,
-    /// All sources with both scales applied (the robot then assembles rigidly
-    /// everywhere): max certified UBs, and how many poses certified of how many reachable.
+    /// The geometric-error scale of the combined run: `geometric_scale × clearance_scale`,
+    /// the largest that assembles everywhere with the clearances × `clearance_scale`
+    /// (t* scales as geometric / clearance scale).
+    pub combined_geometric_scale: f64,
+    /// All sources, geometric errors × `combined_geometric_scale`, clearances ×
+    /// `clearance_scale`: max t* (1 to the solver's accuracy), how many poses assemble,
+    /// max certified UBs, and how many poses certified of how many reachable.
+    pub combined_max_margin: f64,
+    pub combined_assembled: usize,
     pub combined_max_position_error: f64,
     pub combined_max_orientation_error: f64,
     pub combined_certified: usize,
@@ -177,7 +191,21 @@ pub fn study(model: &Model, target: f64, threads: usize) -> Result<StudyResult> 
     shrunk.gaps.position *= k.min(1.0);
     shrunk.gaps.orientation *= k.min(1.0);
     let scaled = sweep_assembled(&shrunk, &asm, &clearances, threads, quiet)?;
-    let both = model.with_tolerance_scales(s_g, k);
+    // t*(s, k) = (s/k)·t*(1, 1): with the clearances × k the geometric errors must be
+    // × s·k to assemble (see the module doc).
+    let combined_geometric_scale = s_g * k;
+    let both = model.with_tolerance_scales(combined_geometric_scale, k);
+    let both_margins = margins(&both, &asm, threads)?;
+    let combined_assembled = both_margins
+        .iter()
+        .filter(|(_, t)| t.is_some_and(|t| t <= 1.0 + super::pose::ASSEMBLY_TOLERANCE))
+        .count();
+    let combined_max_margin = worst(
+        both_margins
+            .iter()
+            .filter_map(|(c, v)| Some((c.as_slice(), (*v)?))),
+    )
+    .value;
     let all = PoseSettings::new(SourceSet::All);
     let combined = sweep_assembled(&both, &asm, &all, threads, quiet)?;
     let reachable = combined
@@ -202,6 +230,9 @@ pub fn study(model: &Model, target: f64, threads: usize) -> Result<StudyResult> 
         max_orientation_error_at_scale: max_ub(&scaled, false).value,
         max_position_error,
         max_orientation_error,
+        combined_geometric_scale,
+        combined_max_margin,
+        combined_assembled,
         combined_max_position_error: max_ub(&combined, true).value,
         combined_max_orientation_error: max_ub(&combined, false).value,
         combined_certified,
