@@ -12,7 +12,7 @@ use std::process::Command;
 use paratol::model::{load, Model};
 use paratol::problem::SourceSet;
 use paratol::sweep::pose::ASSEMBLY_TOLERANCE;
-use paratol::sweep::study::{margins, study};
+use paratol::sweep::study::{margins, study, INSIDE_LIMIT};
 use paratol::sweep::{assemble_grid, sweep_assembled, Grid, PoseSettings};
 
 fn five_bar() -> Model {
@@ -68,7 +68,7 @@ fn the_scales_give_back_the_limits_when_the_analyses_rerun() {
 
     // Both scales as found (s, k): t* = (s/k)·t*(1, 1) = 1/k at the worst pose — the
     // clearances shrink, so the robot assembles nowhere with k < 1. The combined run
-    // uses s·k and then assembles everywhere, with t* = 1 at the worst pose.
+    // uses 0.99·s·k and then assembles everywhere, with t* = 0.99 at the worst pose.
     let k = r.clearance_scale;
     let both = margins_at(r.geometric_scale, k);
     assert!(
@@ -77,9 +77,10 @@ fn the_scales_give_back_the_limits_when_the_analyses_rerun() {
         max(&both),
         1.0 / k
     );
-    assert!((r.combined_geometric_scale - r.geometric_scale * k).abs() <= 1e-15);
+    assert_eq!(INSIDE_LIMIT, 0.99);
+    assert!((r.combined_geometric_scale - 0.99 * r.geometric_scale * k).abs() <= 1e-15);
     assert!(
-        (r.combined_max_margin - 1.0).abs() < 1e-6,
+        (r.combined_max_margin - 0.99).abs() < 1e-6,
         "combined max t* = {}",
         r.combined_max_margin
     );
@@ -109,14 +110,19 @@ fn the_scales_give_back_the_limits_when_the_analyses_rerun() {
     );
     assert_eq!(r.combined_certified, r.reachable, "combined run certifies");
 
-    // The clearance scale, bracketed with gaps of 1e-3 × the target: at 0.99 k every
-    // certified UB is below the target (V(0.99k) = 0.99·V(k) ≤ 0.99·target), at 1.01 k
-    // some certified LB is above it (V(1.01k) ≥ 1.01·(target − k·gap)).
-    assert!(k * gap < 1e-3 * target, "the first run's gap is too coarse");
+    // The clearance scale, bracketed with gaps g' = 1e-3 × the target. V(k) ≤ k·UB(1) =
+    // target and V(k) ≥ k·LB(1) ≥ target − k·gap. At 0.99 k every certified UB is at most
+    // 0.99·target + g' < target; at 1.01 k some certified LB is at least
+    // 1.01·(target − k·gap) − g' > target.
+    let fine = 1e-3 * target;
+    assert!(
+        1.01 * k * gap + fine < 0.01 * target,
+        "the first run's gap is too coarse"
+    );
     let clearances = PoseSettings::new(SourceSet::Clearances);
     let run = |scale: f64| {
         let mut m = model.with_tolerance_scales(1.0, scale);
-        m.gaps.position = 1e-3 * target;
+        m.gaps.position = fine;
         sweep_assembled(&m, &assemblies, &clearances, 2, &|| {}).expect("sweep")
     };
     let position = |sweep: &paratol::sweep::SweepResult| -> Vec<(f64, f64)> {

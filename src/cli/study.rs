@@ -120,7 +120,7 @@ fn print(r: &StudyResult, names: &[String], stem: &str) {
     // geometric errors need × geometric_scale·k to assemble (the combined run's scale).
     out!(
         "both requirements: clearances × {:.5} and geometric errors × {:.5} (t* grows as 1/{:.5} \
-         when the clearances shrink): max t* = {:.7}, {} of {} poses assemble",
+         when the clearances shrink; 1 % inside that limit): max t* = {:.7}, {} of {} poses assemble",
         r.clearance_scale,
         r.combined_geometric_scale,
         r.clearance_scale,

@@ -15,8 +15,9 @@
 //! clearances × k, every feasible (x, t) of the assembly problem maps to (x/s, t·k/s) at
 //! s = k = 1, so t*(s, k) = (s/k)·t*(1, 1): shrinking the clearances alone makes the
 //! assembly *harder*, and the two study scales together give max t* = 1/k. The geometric
-//! scale that assembles everywhere once the clearances are × k is s·k; the combined run
-//! uses it (and then, every tolerance being × k of the run at (s, 1), every error is too).
+//! scale that assembles everywhere once the clearances are × k is s·k. The combined run
+//! uses [`INSIDE_LIMIT`] × s·k: at s·k itself the worst pose is on the assembly limit,
+//! where its feasible set has no interior and no finite bound is found.
 
 use rayon::prelude::*;
 use serde::Serialize;
@@ -28,6 +29,10 @@ use crate::linear::{linear_model, Layout};
 use crate::model::Model;
 use crate::problem::SourceSet;
 use crate::Result;
+
+/// The combined run's geometric scale as a fraction of the assembly limit s·k: 1 %
+/// inside, the bracket `tests/study.rs` checks each scale with.
+pub const INSIDE_LIMIT: f64 = 0.99;
 
 /// A largest value over the grid and where it is.
 #[derive(Debug, Clone, Serialize)]
@@ -60,12 +65,14 @@ pub struct StudyResult {
     pub max_position_error_at_scale: f64,
     pub max_position_error_lb_at_scale: f64,
     pub max_orientation_error_at_scale: f64,
-    /// The geometric-error scale of the combined run: `geometric_scale × clearance_scale`,
-    /// the largest that assembles everywhere with the clearances × `clearance_scale`
-    /// (t* scales as geometric / clearance scale).
+    /// The geometric-error scale of the combined run: [`INSIDE_LIMIT`] ×
+    /// `geometric_scale` × `clearance_scale`; without the first factor the largest that
+    /// assembles everywhere with the clearances × `clearance_scale` (t* scales as
+    /// geometric / clearance scale).
     pub combined_geometric_scale: f64,
     /// All sources, geometric errors × `combined_geometric_scale`, clearances ×
-    /// `clearance_scale`: max t* (1 to the solver's accuracy), how many poses assemble,
+    /// `clearance_scale`: max t* ([`INSIDE_LIMIT`] to the solver's accuracy), how many
+    /// poses assemble,
     /// max certified UBs, and how many poses certified of how many reachable.
     pub combined_max_margin: f64,
     pub combined_assembled: usize,
@@ -192,8 +199,8 @@ pub fn study(model: &Model, target: f64, threads: usize) -> Result<StudyResult> 
     shrunk.gaps.orientation *= k.min(1.0);
     let scaled = sweep_assembled(&shrunk, &asm, &clearances, threads, quiet)?;
     // t*(s, k) = (s/k)·t*(1, 1): with the clearances × k the geometric errors must be
-    // × s·k to assemble (see the module doc).
-    let combined_geometric_scale = s_g * k;
+    // × s·k to assemble; the run stays just inside that limit (see the module doc).
+    let combined_geometric_scale = INSIDE_LIMIT * s_g * k;
     let both = model.with_tolerance_scales(combined_geometric_scale, k);
     let both_margins = margins(&both, &asm, threads)?;
     let combined_assembled = both_margins
