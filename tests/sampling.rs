@@ -1,15 +1,27 @@
 //! DESIGN §6: the certified max-error bounds of the IRSbot-2 against dense random
 //! sampling of the feasible set. At poses spread over the grid, for orientation and
 //! position and for both source sets, hit-and-run samples of {x : A_eq x = b_eq, cones}
-//! never exceed UB, and the returned worst case is feasible and attains LB.
+//! never exceed UB, the returned worst case is feasible and attains LB, and the best
+//! sample comes within a proven distance of LB.
 //!
 //! The sets are the problems `analyse_pose` bounds (`problem::max_error` with the same
-//! `Held`: outside the assembly zone the elastic variables stay, limited by the energy
-//! cone ½δᵀKδ ≤ E*(1 + slack)). Hit-and-run works in the null space of the equality rows,
-//! scaled by the problems' `scale`; each step's chord is cut exactly at every non-negative
-//! and second-order cone, and both chord ends are scored too (the maximum of a convex
-//! norm lies on the boundary). Half the chains start just inside the set next to the
-//! worst case, half at a strictly feasible centre (min t with every cone bound scaled by t).
+//! `Held`: outside the assembly zone the elastic deformations are fixed at the energy
+//! solution δe* and the loaded clearance contacts at their contact points, the unloaded
+//! clearances range; at most poses of the grid this leaves one point). Hit-and-run works
+//! in the null space of the equality rows, scaled by the problems' `scale`; each step's
+//! chord is cut exactly at every non-negative and second-order cone, and both chord ends
+//! are scored too (the maximum of a convex norm lies on the boundary). Half the chains
+//! start just inside the set next to the worst case w, a fraction λ of the way to a
+//! strictly feasible centre c (min t with every cone bound scaled by t), half at c.
+//!
+//! How close the sampler must get: the norm is 1-Lipschitz in v = Gx + g, so the start
+//! w + λ(c − w) scores at least ‖Gw + g‖ − λ‖G(c − w)‖, and every later point of its chain
+//! can only raise the chain's best (a chord's ends score at least its interior point).
+//! The best sample must reach that floor, and so LB − λ(UB + LB) (c is in the set, so
+//! ‖Gc + g‖ ≤ UB): within 2λ(1 + gap/LB) of LB, λ = 1e-4 at these poses.
+//! The centre chains alone reach 0.49 … 0.73 of LB in the 20-odd-dimensional clearance
+//! sets (measured; hit-and-run mixes slowly toward extreme points), which is printed, not
+//! asserted: it measures the sampler, not the bound.
 
 use std::path::Path;
 
@@ -321,7 +333,9 @@ fn check_bound(
     let chains = 10;
     let mut lambdas = 0.0f64;
     let mut best = f64::NEG_INFINITY;
+    let mut best_centre = f64::NEG_INFINITY;
     for k in 0..chains {
+        let mut chain_best = f64::NEG_INFINITY;
         // Half the chains start next to the worst case, half at the centre.
         // (as near as lies inside: the worst case is only feasible to the solver's tolerance).
         let start = |lambda: f64| &near_worst + (&c - &near_worst) * lambda;
@@ -351,10 +365,14 @@ fn check_bound(
                 "{what}: unbounded chord ({lo}, {hi})"
             );
             for y in [&x + &dir * lo, &x + &dir * hi] {
-                best = best.max(norm_at(p, &y));
+                chain_best = chain_best.max(norm_at(p, &y));
             }
             x += &dir * (lo + (hi - lo) * rng.uniform());
-            best = best.max(norm_at(p, &x));
+            chain_best = chain_best.max(norm_at(p, &x));
+        }
+        best = best.max(chain_best);
+        if k % 2 == 1 {
+            best_centre = best_centre.max(chain_best);
         }
         let (eq, cone) = set.violation(&x);
         assert!(
@@ -362,13 +380,40 @@ fn check_bound(
             "{what}: the chain left the feasible set by {eq:e}, {cone:e}"
         );
     }
+    // The floor the chains started at the worst case guarantee (module doc).
+    let dv: Vec<f64> = (0..3)
+        .map(|i| {
+            p.norm_rows[i]
+                .iter()
+                .zip((&c - &near_worst).iter())
+                .map(|(g, d)| g * d)
+                .sum::<f64>()
+        })
+        .collect();
+    let reach = norm_at(p, &near_worst) - lambdas * dv.iter().map(|d| d * d).sum::<f64>().sqrt();
+    if best < reach * (1.0 - UB_SLACK) {
+        failures.push(format!(
+            "{what}: the best sample {best:e} is below the floor {reach:e} of its start"
+        ));
+    }
+    // ‖G(c − w)‖ ≤ ‖Gc + g‖ + ‖Gw + g‖ ≤ UB + LB: the stated fraction, 2λ(1 + gap/LB).
+    let stated = bound.lb - lambdas * (bound.ub + bound.lb);
+    if best < stated - WORST_TOL * bound.lb {
+        failures.push(format!(
+            "{what}: the best sample {best:e} is below LB − λ(UB + LB) = {stated:e} (λ = {lambdas})"
+        ));
+    }
     if best > bound.ub * (1.0 + UB_SLACK) {
         failures.push(format!(
             "{what}: a feasible sample has norm {best:e} > UB {:e}",
             bound.ub
         ));
     }
-    eprintln!("{what}: chains started at the worst case moved {lambdas} of the way to the centre");
+    eprintln!(
+        "{what}: chains started at the worst case moved {lambdas} of the way to the centre; \
+         the centre chains reached {:.6} LB",
+        best_centre / bound.lb
+    );
     Outcome {
         ratio: best / bound.lb,
         t_star,
