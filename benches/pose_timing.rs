@@ -92,7 +92,7 @@ fn main() {
 /// The timings of one source set over `poses` grid poses.
 fn bench(model: &Model, sources: SourceSet, poses: usize) {
     let model = model.clone();
-    let grid = Grid::new(&model);
+    let grid = Grid::new(&model).expect("the grid fits");
     let graph = paratol::graph::build(&model);
     let layout = Layout::new(&model);
     let settings = PoseSettings {

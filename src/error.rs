@@ -33,6 +33,12 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
+    /// An output could not be written (or its folder locked, renamed, cleaned).
+    #[error("cannot write {}: {reason}", path.display())]
+    Write {
+        path: PathBuf,
+        reason: std::io::Error,
+    },
     #[error("{}: {message}", path.display())]
     Urdf { path: PathBuf, message: String },
     #[error("{}: {message}", place(path, *at))]

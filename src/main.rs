@@ -1,5 +1,6 @@
 //! The `paratol` binary: parse arguments, call the library, print, map the
-//! outcome to an exit code (0 success, 1 a check failed, 2 bad input or usage).
+//! outcome to an exit code (0 success, 1 a check failed, 2 bad input or usage, 130 / 143
+//! interrupted by SIGINT / SIGTERM).
 
 mod cli;
 
@@ -19,6 +20,9 @@ fn main() {
         Ok(false) => std::process::exit(1),
         Err(e) => {
             eprintln!("error: {e}");
+            if let Some(i) = e.downcast_ref::<cli::interrupt::Interrupted>() {
+                std::process::exit(i.exit_code());
+            }
             for cause in e.chain().skip(1) {
                 eprintln!("  caused by: {cause}");
             }

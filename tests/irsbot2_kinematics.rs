@@ -175,7 +175,7 @@ fn assembled_check_poses_match_the_closed_form() {
 #[test]
 fn every_grid_pose_matches_the_closed_form() {
     let model = case_data();
-    let grid = Grid::new(&model);
+    let grid = Grid::new(&model).expect("the grid fits");
     assert_eq!(grid.poses.len(), 33 * 17, "the default grid is x 33 × z 17");
     let assemblies = assemble_grid(&model, &grid);
     let mut worst: f64 = 0.0;
@@ -279,7 +279,7 @@ fn mobility_at_the_check_poses_and_over_the_grid() {
         forward_kinematics(&model, &mut data, &a.q);
         check_twist_space(&model, &data, &format!("({x}, {z}) mm"));
     }
-    let grid = Grid::new(&model);
+    let grid = Grid::new(&model).expect("the grid fits");
     for (pose, a) in grid.poses.iter().zip(assemble_grid(&model, &grid)) {
         let at = format!("({}, {}) mm", pose.coords[0] * 1e3, pose.coords[1] * 1e3);
         let a = a.unwrap_or_else(|| panic!("{at} was never tried"));

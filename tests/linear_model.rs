@@ -39,7 +39,7 @@ fn dense(m: &nalgebra::Matrix6xX<f64>) -> DMatrix<f64> {
 /// each assembled with `assemble_at`.
 fn case_data(file: &str, coords: &[[f64; 2]]) -> (Model, Vec<DVector<f64>>) {
     let model = load(&sidecar(file), None).expect("the tolerance file loads");
-    let grid = Grid::new(&model);
+    let grid = Grid::new(&model).expect("the grid fits");
     let mut qs = Vec::new();
     for c in coords {
         let pose = grid

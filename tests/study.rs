@@ -35,7 +35,7 @@ fn the_scales_give_back_the_limits_when_the_analyses_rerun() {
         r.max_margin_at_scale
     );
     // Just above the scale, the worst pose no longer assembles.
-    let assemblies = assemble_grid(&model, &Grid::new(&model));
+    let assemblies = assemble_grid(&model, &Grid::new(&model).expect("the grid fits"));
     let above = margins(
         &model.with_tolerance_scales(1.01 * r.geometric_scale, 1.0),
         &assemblies,

@@ -437,7 +437,7 @@ fn omnid_delta_ruu() {
     assert_assembled("omnid from its initial", &a);
     check_omnid_pose(&model, &data, "initial");
 
-    let grid = Grid::new(&model);
+    let grid = Grid::new(&model).expect("the grid fits");
     assert_eq!(grid.poses.len(), 27);
     for (pose, a) in grid.poses.iter().zip(assemble_grid(&model, &grid)) {
         let at = format!("{:?} m", pose.coords);

@@ -72,11 +72,13 @@ pub fn run(args: Args) -> Outcome {
     if let Some(at) = &args.at {
         return run_at(&model, &args, at, &out);
     }
+    // The whole set (tables, summaries, pictures) is written into a temporary folder
+    // that replaces `out` at the end: a run stopped anywhere leaves the old set.
+    let output = super::output::begin(&out)?;
     let threads = super::worker_threads(args.threads);
-    let mut ok = true;
     let mut studies = Vec::new();
     // One warm-started assembly of the grid serves both source sets.
-    let grid = paratol::sweep::Grid::new(&model);
+    let grid = paratol::sweep::Grid::new(&model)?;
     let assemblies = assemble_grid(&model, &grid);
     for set in source_sets(args.sources) {
         let settings = PoseSettings::new(set);
@@ -86,23 +88,32 @@ pub fn run(args: Args) -> Outcome {
         if let Some(b) = bar {
             b.finish_and_clear();
         }
-        let dir = folder(&out, args.sources, set);
-        let s = write_outputs(&model, &result, set, &dir)?;
-        ok &= met(&s);
-        if !args.quiet {
-            print_summary(&s, &dir);
-        }
         studies.push((set, result));
     }
-    if args.plots {
-        let written = super::plots::write_study(&model, &studies, &out, &stem)?;
-        if !args.quiet {
-            for p in written {
-                out!("wrote {}", p.display());
-            }
+    output.start_writing();
+    let mut summaries = Vec::new();
+    for (set, result) in &studies {
+        let dir = folder(output.root(), args.sources, *set);
+        summaries.push((*set, write_outputs(&model, result, *set, &dir)?));
+        super::interrupt::checkpoint(&format!("{} is left as it was", out.display()))?;
+    }
+    let written = if args.plots {
+        super::plots::write_study(&model, &studies, output.root(), &stem)?
+    } else {
+        Vec::new()
+    };
+    let written: Vec<PathBuf> = written.iter().map(|p| output.final_path(p)).collect();
+    super::output::commit(output, &out)?;
+    if !args.quiet {
+        for (set, s) in &summaries {
+            print_summary(s, &folder(&out, args.sources, *set));
+        }
+        for p in written {
+            out!("wrote {}", p.display());
         }
     }
-    Ok(ok)
+    super::output::committed(&out)?;
+    Ok(summaries.iter().all(|(_, s)| met(s)))
 }
 
 fn progress_bar(total: u64, quiet: bool, set: SourceSet) -> Option<indicatif::ProgressBar> {
@@ -152,8 +163,12 @@ fn run_at(model: &Model, args: &Args, at: &str, out: &Path) -> Outcome {
     let layout = paratol::linear::Layout::new(model);
     let mut data = Data::new(model);
     let assembly = assemble_at(model, &mut data, &prescribed);
-    let grid = paratol::sweep::Grid::new(model);
-    let columns = grid.column_names(model);
+    // One pose: the column names only, not the whole grid.
+    let columns = paratol::sweep::grid::column_names(model);
+    let output = match args.out {
+        Some(_) => Some(super::output::begin(out)?),
+        None => None,
+    };
     let mut ok = true;
     for set in source_sets(args.sources) {
         let settings = PoseSettings::new(set);
@@ -176,14 +191,16 @@ fn run_at(model: &Model, args: &Args, at: &str, out: &Path) -> Outcome {
             elapsed_s: clock.elapsed().as_secs_f64(),
         };
         super::report::print_pose(model, &result.records[0], set, at);
-        if args.out.is_some() {
-            ok &= met(&write_outputs(
-                model,
-                &result,
-                set,
-                &folder(out, args.sources, set),
-            )?);
+        if let Some(output) = &output {
+            output.start_writing();
+            let dir = folder(output.root(), args.sources, set);
+            ok &= met(&write_outputs(model, &result, set, &dir)?);
+            super::interrupt::checkpoint(&format!("{} is left as it was", out.display()))?;
         }
+    }
+    if let Some(output) = output {
+        super::output::commit(output, out)?;
+        super::output::committed(out)?;
     }
     Ok(ok)
 }

@@ -18,6 +18,8 @@ pub mod check;
 pub mod coords;
 pub mod export;
 pub mod graph;
+pub mod interrupt;
+pub mod output;
 pub mod plots;
 pub mod report;
 pub mod study;
@@ -135,6 +137,8 @@ pub enum Command {
 pub type Outcome = anyhow::Result<bool>;
 
 pub fn run(cli: Cli) -> Outcome {
+    // SIGINT / SIGTERM end every command with 130 / 143, never halfway through a write.
+    interrupt::install();
     match cli.command {
         Command::Check {
             sidecar,

@@ -166,7 +166,11 @@ pub fn write_study(
             });
         }
     }
-    std::fs::create_dir_all(out.join("panels"))?;
+    let panels_dir = out.join("panels");
+    std::fs::create_dir_all(&panels_dir).map_err(|reason| paratol::Error::Write {
+        path: panels_dir.clone(),
+        reason,
+    })?;
     let mut written = Vec::new();
     let names = [
         "assembly_margin",
@@ -183,7 +187,9 @@ pub fn write_study(
         } else {
             names[k]
         };
-        written.extend(write_panel(p, &out.join("panels").join(name))?);
+        written.extend(write_panel(p, &panels_dir.join(name))?);
+        // A signal while drawing stops here; the set's temporary folder is removed.
+        super::interrupt::checkpoint("the output folder is left as it was")?;
     }
     written.extend(write_figure(
         &panels,

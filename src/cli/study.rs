@@ -8,8 +8,8 @@ use anyhow::{bail, Context};
 
 use paratol::model::units::{parse_si, Kind};
 use paratol::report::write_atomic;
+use paratol::sweep::grid::column_names;
 use paratol::sweep::study::{study, StudyResult, Worst};
-use paratol::sweep::Grid;
 
 use super::Outcome;
 
@@ -39,13 +39,18 @@ pub fn run(args: Args) -> Outcome {
         bail!("--accuracy must be a length > 0, found {target} m");
     }
     let (stem, out) = super::output_folder(&args.sidecar, args.out.as_deref());
+    // Locked before the study, so a folder that cannot be written fails at once.
+    let lock = super::output::lock(&out)?;
     let threads = super::worker_threads(args.threads);
     let r = study(&model, target, threads)?;
-    let names = Grid::new(&model).column_names(&model);
+    let names = column_names(&model);
     print(&r, &names, &stem);
     let path = out.join("study.json");
+    lock.start_writing();
     write_atomic(&path, (serde_json::to_string_pretty(&r)? + "\n").as_bytes())?;
+    drop(lock);
     out!("wrote {}", path.display());
+    super::output::committed(&out)?;
     Ok(true)
 }
 

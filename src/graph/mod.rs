@@ -14,6 +14,14 @@ pub enum LoopRole {
     LegToPlatform(usize),
     /// Between two different legs, away from the platform.
     BetweenLegs(usize, usize),
+    /// One end in a leg, the other on the base side (the base, or a link that no leg
+    /// reaches: above the base or hung from above it), away from the platform.
+    LegToBase(usize),
+    /// One end on the platform body, the other on the base side; or both on the
+    /// platform body, which no leg reaches.
+    PlatformToBase,
+    /// Both ends on the base side, away from the platform.
+    OnBase,
 }
 
 /// The paths of one closure. Joint indices, root side first.
@@ -138,12 +146,7 @@ pub fn build(model: &Model) -> Graph {
             let pb = path_from_base(model, c.b.link);
             let shared = pa.iter().zip(&pb).take_while(|(x, y)| x == y).count();
             let (la, lb) = (leg_of_link[c.a.link], leg_of_link[c.b.link]);
-            let role = match (on_platform(c.a.link), on_platform(c.b.link)) {
-                (true, false) => LoopRole::LegToPlatform(lb.unwrap_or(0)),
-                (false, true) | (true, true) => LoopRole::LegToPlatform(la.unwrap_or(0)),
-                _ if la == lb => LoopRole::InLeg(la.unwrap_or(0)),
-                _ => LoopRole::BetweenLegs(la.unwrap_or(0), lb.unwrap_or(0)),
-            };
+            let role = role(on_platform(c.a.link), on_platform(c.b.link), la, lb);
             ClosurePaths {
                 common: pa[..shared].to_vec(),
                 path_a: pa[shared..].to_vec(),
@@ -165,6 +168,26 @@ pub fn build(model: &Model) -> Graph {
     }
 }
 
+/// The role of a closure from where its ends are: on the platform body or not, and the
+/// leg of each (None on the base side). Only legs that exist are named, so a mechanism
+/// without legs (every link on the base side) has a role for every closure too.
+fn role(plat_a: bool, plat_b: bool, la: Option<usize>, lb: Option<usize>) -> LoopRole {
+    // The leg of the end that is not on the platform (a's when both are).
+    let other = match (plat_a, plat_b) {
+        (true, false) => Some(lb),
+        (false, true) | (true, true) => Some(la),
+        (false, false) => None,
+    };
+    match (other, la, lb) {
+        (Some(Some(l)), _, _) => LoopRole::LegToPlatform(l),
+        (Some(None), _, _) => LoopRole::PlatformToBase,
+        (None, Some(a), Some(b)) if a == b => LoopRole::InLeg(a),
+        (None, Some(a), Some(b)) => LoopRole::BetweenLegs(a, b),
+        (None, Some(l), None) | (None, None, Some(l)) => LoopRole::LegToBase(l),
+        (None, None, None) => LoopRole::OnBase,
+    }
+}
+
 impl LoopRole {
     /// Readable description using the graph's leg names.
     pub fn describe(&self, graph: &Graph) -> String {
@@ -174,6 +197,9 @@ impl LoopRole {
             LoopRole::BetweenLegs(a, b) => {
                 format!("between {} and {}", graph.legs[a].name, graph.legs[b].name)
             }
+            LoopRole::LegToBase(l) => format!("{} to base", graph.legs[l].name),
+            LoopRole::PlatformToBase => "platform to base".into(),
+            LoopRole::OnBase => "on the base".into(),
         }
     }
 }

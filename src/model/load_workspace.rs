@@ -70,6 +70,14 @@ pub(super) fn workspace(
         }
         (None, None) => {}
     }
+    // The product of the axes, checked before anything of that size is allocated.
+    let block = if spec.actuators.is_some() {
+        "actuators"
+    } else {
+        "prescribe"
+    };
+    crate::sweep::grid::pose_count(&axes)
+        .map_err(|e| cx.err(&["workspace", block], format!("workspace.{block}: {e}")))?;
     let mut initial = Vec::new();
     for (name, q) in &spec.initial.0 {
         let keys = ["workspace", "initial", name.as_str()];

@@ -1,16 +1,25 @@
-//! Files written whole or not at all: into a temporary file beside the target,
-//! then renamed over it, so an interrupted run never leaves half a file.
+//! Files written whole or not at all: one file into a temporary file beside the target,
+//! then renamed over it ([`write_atomic`]); a whole output folder into a temporary folder
+//! that replaces it in one step ([`OutputSet`]); one writer per folder ([`DirLock`]).
+
+#[path = "atomic_lock.rs"]
+pub mod lock;
+#[path = "atomic_set.rs"]
+pub mod set;
 
 use std::io::Write;
 use std::path::Path;
+
+pub use lock::DirLock;
+pub use set::OutputSet;
 
 use crate::error::{Error, Result};
 
 /// Write `bytes` to `path` atomically (temporary file in the same folder + rename).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let io = |source| Error::Io {
+    let io = |reason| Error::Write {
         path: path.to_path_buf(),
-        source,
+        reason,
     };
     let dir = path
         .parent()

@@ -192,9 +192,12 @@ fn write_both(stem: &Path, size: (u32, u32), content: &Content) -> Result<Vec<Pa
             .map_err(|e| plot_error(&svg_path, e.to_string()))?;
     }
     let tmp = temporary(&svg_path, "svg");
-    std::fs::write(&tmp, text.as_bytes()).map_err(|e| {
+    std::fs::write(&tmp, text.as_bytes()).map_err(|reason| {
         let _ = std::fs::remove_file(&tmp);
-        plot_error(&svg_path, format!("cannot write: {e}"))
+        Error::Write {
+            path: svg_path.clone(),
+            reason,
+        }
     })?;
     rename(&tmp, &svg_path)?;
 
@@ -242,9 +245,12 @@ fn temporary(path: &Path, ext: &str) -> PathBuf {
 }
 
 fn rename(from: &Path, to: &Path) -> Result<()> {
-    std::fs::rename(from, to).map_err(|source| {
+    std::fs::rename(from, to).map_err(|reason| {
         let _ = std::fs::remove_file(from);
-        plot_error(to, format!("cannot write: {source}"))
+        Error::Write {
+            path: to.to_path_buf(),
+            reason,
+        }
     })
 }
 

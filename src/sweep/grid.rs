@@ -4,8 +4,84 @@
 
 use std::collections::VecDeque;
 
+use crate::error::{Error, Result};
 use crate::kin::Prescribed;
 use crate::model::{GridAxis, Model};
+
+/// The largest grid a run accepts. Every pose's results stay in memory until the files
+/// are written: about 14 kB per pose on the IRSbot-2 (its record holds the worst-case
+/// configuration with the names of its ~150 variables), so 10⁶ poses is ~14 GB, and at
+/// ~40 ms per pose and core 10⁶ poses is already 6 hours on 2 cores. A larger grid is
+/// a step in the wrong unit far more often than an intended run.
+pub const MAX_POSES: usize = 1_000_000;
+
+/// Why a grid is refused: its size overflows `usize`, or is above [`MAX_POSES`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct TooLarge {
+    /// Values along each axis.
+    pub dims: Vec<usize>,
+    /// Their product, `None` when it overflows `usize`.
+    pub poses: Option<usize>,
+}
+
+impl std::fmt::Display for TooLarge {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let dims: Vec<String> = self.dims.iter().map(|d| d.to_string()).collect();
+        // The exact count may overflow; its f64 value is exact enough to read.
+        let approx: f64 = self.dims.iter().map(|&d| d as f64).product();
+        let count = match self.poses {
+            Some(n) => n.to_string(),
+            None => format!("{approx:.3e}"),
+        };
+        write!(
+            f,
+            "the grid has {} = {count} poses, more than the limit of {MAX_POSES} \
+             (each pose's results are kept in memory); use a coarser step or fewer axes",
+            dims.join(" × ")
+        )
+    }
+}
+
+/// Values along each axis.
+fn dims(axes: &[GridAxis]) -> Vec<usize> {
+    axes.iter().map(|a| values(a).len()).collect()
+}
+
+/// The number of poses of a grid over `axes` (1 without axes), checked: the product in
+/// `usize` without wrapping, and at most [`MAX_POSES`].
+pub fn pose_count(axes: &[GridAxis]) -> std::result::Result<usize, TooLarge> {
+    let dims = dims(axes);
+    let poses = dims.iter().try_fold(1usize, |acc, &d| acc.checked_mul(d));
+    match poses {
+        Some(n) if n <= MAX_POSES => Ok(n),
+        _ => Err(TooLarge { dims, poses }),
+    }
+}
+
+/// results.csv coordinate columns of a grid over the model's workspace axes, without
+/// building the grid: `x_m`, `yaw_rad`, `<joint>_rad`, `<joint>_m`.
+pub fn column_names(model: &Model) -> Vec<String> {
+    names(model, &model.workspace.axes)
+}
+
+fn names(model: &Model, axes: &[GridAxis]) -> Vec<String> {
+    axes.iter()
+        .map(|a| match a {
+            GridAxis::Platform(c, _) => {
+                format!("{}_{}", c.name(), if c.is_angle() { "rad" } else { "m" })
+            }
+            GridAxis::Actuator(j, _) => {
+                let joint = &model.tree.joints[*j];
+                let unit = if joint.kind.is_rotational() {
+                    "rad"
+                } else {
+                    "m"
+                };
+                format!("{}_{unit}", joint.name)
+            }
+        })
+        .collect()
+}
 
 /// One pose of the grid.
 #[derive(Debug, Clone, PartialEq)]
@@ -32,10 +108,13 @@ fn values(axis: &GridAxis) -> &[f64] {
 }
 
 impl Grid {
-    pub fn new(model: &Model) -> Grid {
+    /// The grid of the model's workspace. A model from [`crate::model::load`] always
+    /// fits (the loader refuses larger grids with the file and line); a model built by
+    /// hand with too large a grid gets an error here, before anything is allocated.
+    pub fn new(model: &Model) -> Result<Grid> {
         let axes = model.workspace.axes.clone();
-        let dims: Vec<usize> = axes.iter().map(|a| values(a).len()).collect();
-        let total: usize = dims.iter().product();
+        let total = pose_count(&axes).map_err(|e| Error::Usage(format!("workspace: {e}")))?;
+        let dims = dims(&axes);
         let mut poses = Vec::with_capacity(total);
         for index in 0..total {
             let mut rest = index;
@@ -51,31 +130,12 @@ impl Grid {
                 coords,
             });
         }
-        Grid { axes, poses }
+        Ok(Grid { axes, poses })
     }
 
     /// results.csv coordinate columns: `x_m`, `yaw_rad`, `<joint>_rad`, `<joint>_m`.
     pub fn column_names(&self, model: &Model) -> Vec<String> {
-        self.axes
-            .iter()
-            .map(|a| match a {
-                GridAxis::Platform(c, _) => {
-                    format!("{}_{}", c.name(), if c.is_angle() { "rad" } else { "m" })
-                }
-                GridAxis::Actuator(j, _) => {
-                    let joint = &model.tree.joints[*j];
-                    format!(
-                        "{}_{}",
-                        joint.name,
-                        if joint.kind.is_rotational() {
-                            "rad"
-                        } else {
-                            "m"
-                        }
-                    )
-                }
-            })
-            .collect()
+        names(model, &self.axes)
     }
 
     /// The prescribed values of one pose, for the assembly solve.
@@ -92,7 +152,7 @@ impl Grid {
 
     /// Grid neighbours (one step along one axis), in a fixed order.
     pub fn neighbours(&self, pose: &GridPose) -> Vec<usize> {
-        let dims: Vec<usize> = self.axes.iter().map(|a| values(a).len()).collect();
+        let dims = dims(&self.axes);
         let mut out = Vec::new();
         for k in 0..dims.len() {
             for delta in [-1i64, 1] {

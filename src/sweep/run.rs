@@ -193,7 +193,7 @@ pub fn sweep(
     threads: usize,
     progress: &(dyn Fn() + Sync),
 ) -> Result<SweepResult> {
-    let assemblies = assemble_grid(model, &Grid::new(model));
+    let assemblies = assemble_grid(model, &Grid::new(model)?);
     sweep_assembled(model, &assemblies, settings, threads, progress)
 }
 
@@ -208,7 +208,7 @@ pub fn sweep_assembled(
     progress: &(dyn Fn() + Sync),
 ) -> Result<SweepResult> {
     let clock = Instant::now();
-    let grid = Grid::new(model);
+    let grid = Grid::new(model)?;
     let graph = crate::graph::build(model);
     let layout = Layout::new(model);
     let pool = worker_pool(threads)?;

@@ -69,7 +69,7 @@ pub fn margins(
     assemblies: &[Option<Assembly>],
     threads: usize,
 ) -> Result<Vec<(Vec<f64>, Option<f64>)>> {
-    let grid = Grid::new(model);
+    let grid = Grid::new(model)?;
     let layout = Layout::new(model);
     let settings = PoseSettings::new(SourceSet::All);
     let pool = super::run::worker_pool(threads)?;
@@ -141,7 +141,7 @@ pub fn study(model: &Model, target: f64, threads: usize) -> Result<StudyResult> 
     let clock = std::time::Instant::now();
     let quiet = &|| {};
     // The nominal assemblies depend on the geometry only: one for every run below.
-    let asm = assemble_grid(model, &Grid::new(model));
+    let asm = assemble_grid(model, &Grid::new(model)?);
     let t = margins(model, &asm, threads)?;
     let max_margin = worst(t.iter().filter_map(|(c, v)| Some((c.as_slice(), (*v)?))));
     let geometric_scale = if max_margin.value > 0.0 {

@@ -52,7 +52,10 @@ pub fn platform_wrench(
     let body = crate::graph::rigid_body(model, p.link);
     let mut total = Vector6::zeros();
     for (k, c) in model.closures.iter().enumerate() {
-        if !matches!(graph.closures[k].role, LoopRole::LegToPlatform(_)) {
+        if !matches!(
+            graph.closures[k].role,
+            LoopRole::LegToPlatform(_) | LoopRole::PlatformToBase
+        ) {
             continue;
         }
         let sign = match (body[c.a.link], body[c.b.link]) {

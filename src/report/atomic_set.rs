@@ -1,0 +1,309 @@
+//! An output set written whole or not at all: every file of a run goes into a fresh
+//! temporary folder beside the output folder (same parent, so one file system), and the
+//! finished folder replaces the old one in one step.
+//!
+//! The replacement is `renameat2(RENAME_EXCHANGE)` on Linux: the old and the new folder
+//! swap names atomically, so at every instant `DIR` is one complete set, old or new; the
+//! old one (now under the temporary name) is then removed. Where the exchange is not
+//! available the folder is replaced by two renames, `DIR` → `.DIR.old-<pid>` then
+//! `.DIR.tmp-<pid>` → `DIR`. A crash between the two (a kill -9 or a power cut; SIGINT
+//! and SIGTERM are held off by the binary while it commits) leaves no `DIR` but the old
+//! complete set at `.DIR.old-<pid>`: the next run into `DIR` puts it back before anything
+//! else ([`OutputSet::begin`]), and removes every stale temporary folder of `DIR`.
+//!
+//! Writers are serialised by a [`DirLock`]. The old folder is only replaced when it holds
+//! nothing but paratol's own files; `study.json` (written by `paratol study`) is carried
+//! into the new set, everything else of the old set is dropped, so no picture or table of
+//! an earlier run survives beside the new results.
+
+use std::path::{Path, PathBuf};
+
+use super::lock::DirLock;
+use crate::error::{Error, Result};
+
+/// A set being written: lock held, temporary folder created. Dropped without
+/// [`OutputSet::commit`], it removes its temporary folder and leaves `DIR` as it was.
+#[derive(Debug)]
+pub struct OutputSet {
+    /// The output folder as the user named it (for messages).
+    shown: PathBuf,
+    /// The output folder, absolute, symlinks resolved.
+    target: PathBuf,
+    /// The temporary folder the set is written into.
+    tmp: PathBuf,
+    lock: DirLock,
+    committed: bool,
+}
+
+/// What an entry of an existing output folder is to a new `analyze` set.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Entry {
+    /// Written by `analyze` (or a stray temporary file of an older run): replaced.
+    Replaced,
+    /// Written by another paratol command: carried into the new set.
+    Carried,
+    /// Not paratol's: the folder is not replaced.
+    Foreign,
+}
+
+fn classify(name: &str) -> Entry {
+    let ours = ["results.csv", "summary.json", "panels", "clearances"];
+    let picture = name.ends_with("_fig5.svg") || name.ends_with("_fig5.png");
+    let stray = name.starts_with('.') && name.contains(".tmp");
+    if ours.contains(&name) || picture || stray {
+        Entry::Replaced
+    } else if name == "study.json" {
+        Entry::Carried
+    } else {
+        Entry::Foreign
+    }
+}
+
+fn write_error(path: &Path, reason: std::io::Error) -> Error {
+    Error::Write {
+        path: path.to_path_buf(),
+        reason,
+    }
+}
+
+fn reason(text: String) -> std::io::Error {
+    std::io::Error::other(text)
+}
+
+/// `dir` made absolute with symlinks resolved, its parent created; `dir` itself need not
+/// exist, but when it does it must be a folder.
+fn resolve(dir: &Path) -> Result<PathBuf> {
+    if let Ok(meta) = std::fs::metadata(dir) {
+        if !meta.is_dir() {
+            return Err(write_error(
+                dir,
+                reason("it is a file, not a folder".into()),
+            ));
+        }
+        return std::fs::canonicalize(dir).map_err(|e| write_error(dir, e));
+    }
+    let name = dir
+        .file_name()
+        .ok_or_else(|| write_error(dir, reason("the path names no folder".into())))?;
+    let parent = dir.parent().filter(|p| !p.as_os_str().is_empty());
+    let parent = parent.unwrap_or(Path::new("."));
+    if let Some(file) = parent.ancestors().find(|a| a.is_file()) {
+        let why = format!("`{}` is a file, not a folder", file.display());
+        return Err(write_error(dir, reason(why)));
+    }
+    std::fs::create_dir_all(parent).map_err(|e| write_error(parent, e))?;
+    let parent = std::fs::canonicalize(parent).map_err(|e| write_error(parent, e))?;
+    Ok(parent.join(name))
+}
+
+/// Hidden siblings of `target`: `.<name>.<kind>-<pid>`.
+fn siblings(target: &Path, kind: &str) -> Vec<PathBuf> {
+    let Some(name) = target.file_name().map(|n| n.to_string_lossy().into_owned()) else {
+        return Vec::new();
+    };
+    let prefix = format!(".{name}.{kind}-");
+    let Some(Ok(entries)) = target.parent().map(std::fs::read_dir) else {
+        return Vec::new();
+    };
+    entries
+        .filter_map(|e| e.ok())
+        .filter(|e| {
+            let n = e.file_name().to_string_lossy().into_owned();
+            n.strip_prefix(&prefix)
+                .is_some_and(|pid| !pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit()))
+        })
+        .map(|e| e.path())
+        .collect()
+}
+
+fn sibling(target: &Path, kind: &str) -> PathBuf {
+    let name = target
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    target.with_file_name(format!(".{name}.{kind}-{}", std::process::id()))
+}
+
+/// What an interrupted earlier run left (the lock is held, so nobody else is writing):
+/// the old set put back when `DIR` is missing, every temporary folder removed.
+fn recover(target: &Path) -> Result<()> {
+    for old in siblings(target, "old") {
+        if !target.exists() {
+            std::fs::rename(&old, target).map_err(|e| write_error(target, e))?;
+        } else {
+            std::fs::remove_dir_all(&old).map_err(|e| write_error(&old, e))?;
+        }
+    }
+    for tmp in siblings(target, "tmp") {
+        std::fs::remove_dir_all(&tmp).map_err(|e| write_error(&tmp, e))?;
+    }
+    Ok(())
+}
+
+/// The entries of the existing folder, each classified; an error names the first entry
+/// that is not paratol's.
+fn entries(target: &Path, shown: &Path) -> Result<Vec<(PathBuf, Entry)>> {
+    let Ok(list) = std::fs::read_dir(target) else {
+        return Ok(Vec::new());
+    };
+    let mut out = Vec::new();
+    for e in list {
+        let e = e.map_err(|e| write_error(shown, e))?;
+        let name = e.file_name().to_string_lossy().into_owned();
+        let kind = classify(&name);
+        if kind == Entry::Foreign {
+            let why = format!(
+                "it holds `{name}`, which paratol did not write; an output folder is replaced \
+                 as a whole, so choose a new or empty folder, or move `{name}` away"
+            );
+            return Err(write_error(shown, reason(why)));
+        }
+        out.push((e.path(), kind));
+    }
+    Ok(out)
+}
+
+/// Lock the folder `dir` for a command that writes single files into it with
+/// [`super::write_atomic`] (e.g. `study.json`), after the recovery [`OutputSet::begin`]
+/// does. Returns the lock and the resolved folder.
+pub fn lock_folder(dir: &Path) -> Result<(DirLock, PathBuf)> {
+    let target = resolve(dir)?;
+    let lock = DirLock::acquire(&target)?;
+    recover(&target)?;
+    Ok((lock, target))
+}
+
+impl OutputSet {
+    /// Lock `dir`, recover what an interrupted run left, check that an existing `dir`
+    /// holds only paratol's files, and create the empty temporary folder. Call it before
+    /// the long computation, so that a run that cannot write fails at once.
+    pub fn begin(dir: &Path) -> Result<OutputSet> {
+        let target = resolve(dir)?;
+        let lock = DirLock::acquire(&target)?;
+        recover(&target)?;
+        entries(&target, dir)?;
+        let tmp = sibling(&target, "tmp");
+        std::fs::create_dir(&tmp).map_err(|e| write_error(&tmp, e))?;
+        Ok(OutputSet {
+            shown: dir.to_path_buf(),
+            target,
+            tmp,
+            lock,
+            committed: false,
+        })
+    }
+
+    /// The folder to write the set into (the temporary folder).
+    pub fn root(&self) -> &Path {
+        &self.tmp
+    }
+
+    /// Where `path`, a file inside [`OutputSet::root`], ends up once committed, as the
+    /// user named the output folder.
+    pub fn final_path(&self, path: &Path) -> PathBuf {
+        match path.strip_prefix(&self.tmp) {
+            Ok(rest) => self.shown.join(rest),
+            Err(_) => path.to_path_buf(),
+        }
+    }
+
+    /// The paths to remove if the process must stop before the set is committed: the
+    /// temporary folder and the lock file.
+    pub fn cleanup_paths(&self) -> Vec<PathBuf> {
+        vec![self.tmp.clone(), self.lock.path().to_path_buf()]
+    }
+
+    /// The taken-over lock's pid, when a dead run had left its lock file.
+    pub fn stale_lock(&self) -> Option<u32> {
+        self.lock.stale_pid
+    }
+
+    /// Put the finished set in place of the old one (see the module doc).
+    pub fn commit(mut self) -> Result<()> {
+        for (path, kind) in entries(&self.target, &self.shown)? {
+            if kind == Entry::Carried {
+                let dest = self.tmp.join(path.file_name().unwrap_or_default());
+                if !dest.exists() && std::fs::hard_link(&path, &dest).is_err() {
+                    std::fs::copy(&path, &dest).map_err(|e| write_error(&dest, e))?;
+                }
+            }
+        }
+        sync_dir(&self.tmp);
+        if self.target.exists() {
+            self.replace()?;
+        } else {
+            std::fs::rename(&self.tmp, &self.target).map_err(|e| write_error(&self.shown, e))?;
+        }
+        self.committed = true;
+        if let Some(parent) = self.target.parent() {
+            sync_dir(parent);
+        }
+        Ok(())
+    }
+
+    /// Swap the new folder in; the old one is removed afterwards (best effort: what is
+    /// left is removed by the next run's recovery).
+    fn replace(&mut self) -> Result<()> {
+        if exchange(&self.tmp, &self.target).is_ok() {
+            let _ = std::fs::remove_dir_all(&self.tmp);
+            return Ok(());
+        }
+        let old = sibling(&self.target, "old");
+        std::fs::rename(&self.target, &old).map_err(|e| write_error(&self.shown, e))?;
+        if let Err(e) = std::fs::rename(&self.tmp, &self.target) {
+            let _ = std::fs::rename(&old, &self.target);
+            return Err(write_error(&self.shown, e));
+        }
+        let _ = std::fs::remove_dir_all(&old);
+        Ok(())
+    }
+}
+
+impl Drop for OutputSet {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = std::fs::remove_dir_all(&self.tmp);
+        }
+    }
+}
+
+/// Flush a folder's entries to disk (so a power cut after the rename finds the files).
+fn sync_dir(dir: &Path) {
+    if let Ok(f) = std::fs::File::open(dir) {
+        let _ = f.sync_all();
+    }
+}
+
+/// Swap the names of two folders atomically (Linux 3.15+, most local file systems).
+#[cfg(target_os = "linux")]
+fn exchange(a: &Path, b: &Path) -> std::io::Result<()> {
+    use std::os::unix::ffi::OsStrExt;
+    let c = |p: &Path| std::ffi::CString::new(p.as_os_str().as_bytes()).map_err(reason_io);
+    let (a, b) = (c(a)?, c(b)?);
+    // SAFETY: two valid NUL-terminated paths, relative to the current folder.
+    let r = unsafe {
+        libc::syscall(
+            libc::SYS_renameat2,
+            libc::AT_FDCWD,
+            a.as_ptr(),
+            libc::AT_FDCWD,
+            b.as_ptr(),
+            libc::RENAME_EXCHANGE,
+        )
+    };
+    if r == 0 {
+        Ok(())
+    } else {
+        Err(std::io::Error::last_os_error())
+    }
+}
+
+#[cfg(target_os = "linux")]
+fn reason_io(e: std::ffi::NulError) -> std::io::Error {
+    std::io::Error::new(std::io::ErrorKind::InvalidInput, e)
+}
+
+#[cfg(not(target_os = "linux"))]
+fn exchange(_: &Path, _: &Path) -> std::io::Result<()> {
+    Err(std::io::ErrorKind::Unsupported.into())
+}
