@@ -183,10 +183,21 @@ fn interrupted_runs_leave_one_complete_set_and_no_temporary_file() {
                 took.mul_f64(0.5)
             };
         let sig = if rng.next() < 0.5 { "-INT" } else { "-TERM" };
-        let mut child = analyze(dir, "new.yaml", &out).spawn().expect("spawn");
+        let child = analyze(dir, "new.yaml", &out).spawn().expect("spawn");
         std::thread::sleep(at);
         signal(&child, sig);
-        let status = child.wait().expect("wait for paratol");
+        let done = child.wait_with_output().expect("wait for paratol");
+        let status = done.status;
+        let err = String::from_utf8_lossy(&done.stderr);
+        // The phase the signal met, from the message (for the report).
+        let phase = ["computing", "starting", "writing", "drawing", "committing"]
+            .into_iter()
+            .find(|p| err.contains(&format!("while {p}")))
+            .unwrap_or(if stopped_by(&status) {
+                "start-up"
+            } else {
+                "finished"
+            });
         let what = format!("trial {trial}: {sig} after {at:?}, {status:?}");
         let (number, code) = if sig == "-INT" { (2, 130) } else { (15, 143) };
         // Finished first (0, 1), or stopped: 130 / 143, or the default action of the
@@ -197,7 +208,7 @@ fn interrupted_runs_leave_one_complete_set_and_no_temporary_file() {
         let found = snapshot(&out);
         let set =
             ["neither", "old", "new"][usize::from(found == old) + 2 * usize::from(found == new)];
-        eprintln!("{what}: {set} set");
+        eprintln!("{what} ({phase}): {set} set");
         if found == old {
             saw_old += 1;
             assert!(stopped, "{what}: the old set after a finished run");
@@ -210,6 +221,11 @@ fn interrupted_runs_leave_one_complete_set_and_no_temporary_file() {
         assert_eq!(leftovers(dir, "out"), ["ref_new", "ref_old"], "{what}");
     }
     eprintln!("{trials} interrupts: {saw_old} left the old set, {saw_new} the new one");
+}
+
+/// Ended by a signal's default action (before the handler was installed).
+fn stopped_by(status: &std::process::ExitStatus) -> bool {
+    status.signal().is_some()
 }
 
 fn run(c: &mut Command) -> Output {

@@ -95,7 +95,10 @@ pub fn run(args: Args) -> Outcome {
     for (set, result) in &studies {
         let dir = folder(output.root(), args.sources, *set);
         summaries.push((*set, write_outputs(&model, result, *set, &dir)?));
-        super::interrupt::checkpoint(&format!("{} is left as it was", out.display()))?;
+        super::interrupt::checkpoint(&format!(
+            "while writing; {} is left as it was",
+            out.display()
+        ))?;
     }
     let written = if args.plots {
         super::plots::write_study(&model, &studies, output.root(), &stem)?
@@ -195,7 +198,10 @@ fn run_at(model: &Model, args: &Args, at: &str, out: &Path) -> Outcome {
             output.start_writing();
             let dir = folder(output.root(), args.sources, set);
             ok &= met(&write_outputs(model, &result, set, &dir)?);
-            super::interrupt::checkpoint(&format!("{} is left as it was", out.display()))?;
+            super::interrupt::checkpoint(&format!(
+                "while writing; {} is left as it was",
+                out.display()
+            ))?;
         }
     }
     if let Some(output) = output {

@@ -91,7 +91,7 @@ fn on_signal(signal: i32) {
     let what = if s.cleanup.is_empty() {
         ""
     } else {
-        "; the output folder is left as it was"
+        " while computing; the output folder is left as it was"
     };
     eprintln!("error: interrupted by {}{what}", signal_name(signal));
     std::process::exit(128 + signal);
@@ -128,7 +128,7 @@ pub fn guarded<T>(
         Guard::new(inner, paths)
     });
     state().writing = false;
-    checkpoint("nothing written")?;
+    checkpoint("while starting; nothing written")?;
     Ok(made?)
 }
 

@@ -22,14 +22,20 @@ pub fn begin(out: &Path) -> anyhow::Result<Guard<OutputSet>> {
 
 /// Put the finished set in place; an interrupt before leaves `out` as it was.
 pub fn commit(set: Guard<OutputSet>, out: &Path) -> anyhow::Result<()> {
-    interrupt::checkpoint(&format!("{} is left as it was", out.display()))?;
+    interrupt::checkpoint(&format!(
+        "while writing; {} is left as it was",
+        out.display()
+    ))?;
     set.finish(OutputSet::commit).transpose()?;
     Ok(())
 }
 
 /// After the commit: stop with the signal that arrived while committing, if any.
 pub fn committed(out: &Path) -> anyhow::Result<()> {
-    interrupt::checkpoint(&format!("{} holds the new complete set", out.display()))?;
+    interrupt::checkpoint(&format!(
+        "while committing; {} holds the new complete set",
+        out.display()
+    ))?;
     Ok(())
 }
 

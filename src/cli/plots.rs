@@ -189,7 +189,9 @@ pub fn write_study(
         };
         written.extend(write_panel(p, &panels_dir.join(name))?);
         // A signal while drawing stops here; the set's temporary folder is removed.
-        super::interrupt::checkpoint("the output folder is left as it was")?;
+        super::interrupt::checkpoint(
+            "while drawing the pictures; the output folder is left as it was",
+        )?;
     }
     written.extend(write_figure(
         &panels,
