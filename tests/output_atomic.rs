@@ -6,7 +6,8 @@
 //! "cannot write <path>: <reason>".
 //!
 //! The runs are the built binary as separate processes on the five-bar with a coarse grid,
-//! in a temporary folder. `PARATOL_INTERRUPT_TRIALS=20` runs more trials by hand.
+//! in a temporary folder. `PARATOL_INTERRUPT_TRIALS=20` runs more trials by hand;
+//! `PARATOL_BIN=…/paratol` runs them against another build (an older one fails them).
 
 use std::collections::BTreeMap;
 use std::os::unix::process::ExitStatusExt;
@@ -49,8 +50,13 @@ fn case_data() -> tempfile::TempDir {
     dir
 }
 
+/// The binary under test; `PARATOL_BIN` runs the same trials against another build.
+fn bin() -> String {
+    std::env::var("PARATOL_BIN").unwrap_or_else(|_| BIN.to_string())
+}
+
 fn analyze(dir: &Path, design: &str, out: &Path) -> Command {
-    let mut c = Command::new(BIN);
+    let mut c = Command::new(bin());
     c.current_dir(dir)
         .args(["analyze", design, "--quiet", "--threads", "1", "--out"])
         .arg(out)
@@ -268,7 +274,7 @@ fn a_lock_left_by_a_dead_run_is_taken_over() {
     let mut dead = Command::new("true").spawn().expect("spawn true");
     dead.wait().expect("wait");
     std::fs::write(dir.join(".out.lock"), format!("{}\n", dead.id())).expect("write a lock");
-    let r = run(&mut analyze(dir, "old.yaml", &dir.join("out")).arg("--no-plots"));
+    let r = run(analyze(dir, "old.yaml", &dir.join("out")).arg("--no-plots"));
     let err = String::from_utf8_lossy(&r.stderr);
     assert!(matches!(r.status.code(), Some(0 | 1)), "{err}");
     assert!(
@@ -332,7 +338,7 @@ fn a_set_replaces_the_old_one_whole_and_keeps_the_study() {
     std::fs::write(out.join("study.json"), "{}\n").expect("a study");
     std::fs::write(out.join(".results.csv.tmp-123"), "stray").expect("a stray");
     // Without pictures: none of the old design's may stay beside the new tables.
-    let r = run(&mut analyze(dir, "new.yaml", &out).arg("--no-plots"));
+    let r = run(analyze(dir, "new.yaml", &out).arg("--no-plots"));
     assert!(matches!(r.status.code(), Some(0 | 1)));
     let mut names: Vec<String> = std::fs::read_dir(&out)
         .unwrap()
