@@ -1,3 +1,4 @@
+#![cfg(unix)]
 //! Output sets written whole or not at all (issue 10, finding 9): `analyze --out DIR`
 //! interrupted by SIGINT / SIGTERM at random moments over a folder holding another
 //! design's results leaves DIR holding one complete set, old or new, and no temporary
@@ -326,6 +327,27 @@ fn write_failures_say_cannot_write_and_touch_nothing() {
     );
     let stray = leftovers(dir, "mine");
     assert_eq!(stray, ["plain"], "no temporary folder or lock left");
+}
+
+#[test]
+fn a_read_only_parent_says_cannot_write_with_the_reason() {
+    use std::os::unix::fs::PermissionsExt;
+    let case = case_data();
+    let dir = case.path();
+    let ro = dir.join("ro");
+    std::fs::create_dir(&ro).unwrap();
+    std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o555)).unwrap();
+    if std::fs::write(ro.join("probe"), "").is_ok() {
+        // Root ignores permission bits: nothing to test here.
+        eprintln!("skipped: this user can write into a read-only folder");
+        return;
+    }
+    let r = run(&mut analyze(dir, "old.yaml", &ro.join("out")));
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(2), "{err}");
+    assert!(err.starts_with("error: cannot write "), "{err}");
+    assert!(err.contains("ro/out") && err.contains("ermission denied"), "{err}");
+    assert_eq!(std::fs::read_dir(&ro).unwrap().count(), 0);
 }
 
 #[test]

@@ -230,7 +230,7 @@ impl OutputSet {
         }
         sync_dir(&self.tmp);
         if self.target.exists() {
-            self.replace()?;
+            self.replace(exchange)?;
         } else {
             std::fs::rename(&self.tmp, &self.target).map_err(|e| write_error(&self.shown, e))?;
         }
@@ -243,7 +243,7 @@ impl OutputSet {
 
     /// Swap the new folder in; the old one is removed afterwards (best effort: what is
     /// left is removed by the next run's recovery).
-    fn replace(&mut self) -> Result<()> {
+    fn replace(&mut self, exchange: Exchange) -> Result<()> {
         if exchange(&self.tmp, &self.target).is_ok() {
             let _ = std::fs::remove_dir_all(&self.tmp);
             return Ok(());
@@ -266,6 +266,9 @@ impl Drop for OutputSet {
         }
     }
 }
+
+/// Swaps the names of two folders in one step, or fails.
+type Exchange = fn(&Path, &Path) -> std::io::Result<()>;
 
 /// Flush a folder's entries to disk (so a power cut after the rename finds the files).
 fn sync_dir(dir: &Path) {
@@ -306,4 +309,83 @@ fn reason_io(e: std::ffi::NulError) -> std::io::Error {
 #[cfg(not(target_os = "linux"))]
 fn exchange(_: &Path, _: &Path) -> std::io::Result<()> {
     Err(std::io::ErrorKind::Unsupported.into())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    /// A set begun over `out` holding the old `results.csv`, with the new one written.
+    fn half_done(out: &Path) -> OutputSet {
+        std::fs::create_dir_all(out).unwrap();
+        std::fs::write(out.join("results.csv"), "old").unwrap();
+        let set = OutputSet::begin(out).unwrap();
+        std::fs::write(set.root().join("results.csv"), "new").unwrap();
+        set
+    }
+
+    #[test]
+    fn entries_are_told_apart() {
+        for n in ["results.csv", "panels", "clearances", "irsbot2_fig5.png", ".x.tmp-12"] {
+            assert_eq!(classify(n), Entry::Replaced, "{n}");
+        }
+        assert_eq!(classify("study.json"), Entry::Carried);
+        for n in ["notes.txt", "fig5.png", ".DS_Store", "results.csv.bak"] {
+            assert_eq!(classify(n), Entry::Foreign, "{n}");
+        }
+    }
+
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn exchange_swaps_two_folders() {
+        let dir = tempfile::tempdir().unwrap();
+        let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+        std::fs::create_dir(&a).unwrap();
+        std::fs::create_dir(&b).unwrap();
+        std::fs::write(a.join("in_a"), "").unwrap();
+        match exchange(&a, &b) {
+            Ok(()) => {
+                assert!(b.join("in_a").exists() && !a.join("in_a").exists());
+            }
+            // A file system without RENAME_EXCHANGE: the two-rename path is used.
+            Err(e) => eprintln!("skipped: renameat2(RENAME_EXCHANGE) unsupported here: {e}"),
+        }
+    }
+
+    #[test]
+    fn the_two_rename_fallback_leaves_the_new_set_and_nothing_beside_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("out");
+        let mut set = half_done(&out);
+        set.replace(|_, _| Err(std::io::ErrorKind::Unsupported.into()))
+            .unwrap();
+        set.committed = true;
+        drop(set);
+        assert_eq!(std::fs::read_to_string(out.join("results.csv")).unwrap(), "new");
+        assert_eq!(names(dir.path()), ["out"]);
+    }
+
+    #[test]
+    fn commit_replaces_the_old_set_and_carries_the_study() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("out");
+        std::fs::create_dir_all(out.join("panels")).unwrap();
+        std::fs::write(out.join("panels/energy.png"), "old picture").unwrap();
+        std::fs::write(out.join("old_fig5.svg"), "old picture").unwrap();
+        std::fs::write(out.join("study.json"), "{}").unwrap();
+        let set = half_done(&out);
+        set.commit().unwrap();
+        assert_eq!(names(&out), ["results.csv", "study.json"]);
+        assert_eq!(std::fs::read_to_string(out.join("results.csv")).unwrap(), "new");
+        assert_eq!(names(dir.path()), ["out"], "no temporary folder, no lock");
+    }
 }
