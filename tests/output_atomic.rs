@@ -8,7 +8,8 @@
 //!
 //! The runs are the built binary as separate processes on the five-bar with a coarse grid,
 //! in a temporary folder. `PARATOL_INTERRUPT_TRIALS=20` runs more trials by hand;
-//! `PARATOL_BIN=…/paratol` runs them against another build (an older one fails them).
+//! `PARATOL_INTERRUPT_SEED=N` draws other moments; `PARATOL_BIN=…/paratol` runs them
+//! against another build (the one before this fix fails them).
 
 use std::collections::BTreeMap;
 use std::os::unix::process::ExitStatusExt;
@@ -176,7 +177,11 @@ fn interrupted_runs_leave_one_complete_set_and_no_temporary_file() {
         .ok()
         .and_then(|t| t.parse().ok())
         .unwrap_or(4);
-    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    let seed = std::env::var("PARATOL_INTERRUPT_SEED")
+        .ok()
+        .and_then(|t| t.parse().ok())
+        .unwrap_or(0x9e37_79b9_7f4a_7c15_u64);
+    let mut rng = Rng(seed.max(1));
     let (mut saw_old, mut saw_new) = (0, 0);
     for trial in 0..trials {
         let out = dir.join("out");
@@ -346,7 +351,10 @@ fn a_read_only_parent_says_cannot_write_with_the_reason() {
     let err = String::from_utf8_lossy(&r.stderr);
     assert_eq!(r.status.code(), Some(2), "{err}");
     assert!(err.starts_with("error: cannot write "), "{err}");
-    assert!(err.contains("ro/out") && err.contains("ermission denied"), "{err}");
+    assert!(
+        err.contains("ro/out") && err.contains("ermission denied"),
+        "{err}"
+    );
     assert_eq!(std::fs::read_dir(&ro).unwrap().count(), 0);
 }
 

@@ -335,7 +335,13 @@ mod tests {
 
     #[test]
     fn entries_are_told_apart() {
-        for n in ["results.csv", "panels", "clearances", "irsbot2_fig5.png", ".x.tmp-12"] {
+        for n in [
+            "results.csv",
+            "panels",
+            "clearances",
+            "irsbot2_fig5.png",
+            ".x.tmp-12",
+        ] {
             assert_eq!(classify(n), Entry::Replaced, "{n}");
         }
         assert_eq!(classify("study.json"), Entry::Carried);
@@ -370,7 +376,10 @@ mod tests {
             .unwrap();
         set.committed = true;
         drop(set);
-        assert_eq!(std::fs::read_to_string(out.join("results.csv")).unwrap(), "new");
+        assert_eq!(
+            std::fs::read_to_string(out.join("results.csv")).unwrap(),
+            "new"
+        );
         assert_eq!(names(dir.path()), ["out"]);
     }
 
@@ -385,7 +394,10 @@ mod tests {
         let set = half_done(&out);
         set.commit().unwrap();
         assert_eq!(names(&out), ["results.csv", "study.json"]);
-        assert_eq!(std::fs::read_to_string(out.join("results.csv")).unwrap(), "new");
+        assert_eq!(
+            std::fs::read_to_string(out.join("results.csv")).unwrap(),
+            "new"
+        );
         assert_eq!(names(dir.path()), ["out"], "no temporary folder, no lock");
     }
 }

@@ -9,10 +9,11 @@ use crate::kin::Prescribed;
 use crate::model::{GridAxis, Model};
 
 /// The largest grid a run accepts. Every pose's results stay in memory until the files
-/// are written: about 14 kB per pose on the IRSbot-2 (its record holds the worst-case
-/// configuration with the names of its ~150 variables), so 10⁶ poses is ~14 GB, and at
-/// ~40 ms per pose and core 10⁶ poses is already 6 hours on 2 cores. A larger grid is
-/// a step in the wrong unit far more often than an intended run.
+/// are written: 24 kB per pose on the IRSbot-2 (peak RSS of `analyze` over 33 and 297 poses:
+/// 12.5 and 18.9 MB; a record keeps the worst-case configuration with its variables'
+/// names), so 10⁶ poses need ~24 GB, about what a workstation has, and at 0.2 s per pose
+/// and core (debug build, same runs) they take days. Larger grids are a step in the
+/// wrong unit far more often than an intended run.
 pub const MAX_POSES: usize = 1_000_000;
 
 /// Why a grid is refused: its size overflows `usize`, or is above [`MAX_POSES`].
