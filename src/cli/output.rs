@@ -13,7 +13,7 @@ pub fn begin(out: &Path) -> anyhow::Result<Guard<OutputSet>> {
     let set = interrupt::guarded(|| OutputSet::begin(out), OutputSet::cleanup_paths)?;
     if let Some(pid) = set.stale_lock() {
         eprintln!(
-            "note: {}: took over the lock left by pid {pid}, which is no longer running",
+            "note: {}: took over the lock left by pid {pid}, which no longer holds it",
             out.display()
         );
     }
