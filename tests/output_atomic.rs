@@ -249,7 +249,11 @@ fn a_second_run_into_a_locked_folder_is_refused_with_the_holders_pid() {
     let case = case_data();
     let dir = case.path();
     let out = dir.join("out");
-    let mut first = analyze(dir, "new.yaml", &out).spawn().expect("spawn");
+    // Both source sets: a longer run, still writing when the second one starts.
+    let mut first = analyze(dir, "new.yaml", &out)
+        .args(["--sources", "both"])
+        .spawn()
+        .expect("spawn");
     let lock = dir.join(".out.lock");
     let clock = Instant::now();
     while !std::fs::read_to_string(&lock).is_ok_and(|t| t.ends_with('\n')) {
@@ -269,6 +273,7 @@ fn a_second_run_into_a_locked_folder_is_refused_with_the_holders_pid() {
     assert!(matches!(first_done.code(), Some(0 | 1)));
     // The first run's set, whole, and the lock gone.
     assert!(out.join("new_fig5.png").is_file());
+    assert!(out.join("clearances/results.csv").is_file());
     assert!(!out.join("old_fig5.png").exists());
     assert_eq!(leftovers(dir, "out"), Vec::<String>::new());
 }

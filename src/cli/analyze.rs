@@ -202,6 +202,7 @@ fn run_at(model: &Model, args: &Args, at: &str, out: &Path) -> Outcome {
                 "while writing; {} is left as it was",
                 out.display()
             ))?;
+            output.start_computing();
         }
     }
     if let Some(output) = output {

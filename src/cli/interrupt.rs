@@ -144,6 +144,12 @@ impl<T> Guard<T> {
         state().writing = true;
     }
 
+    /// Back to computing: a signal ends the process at once again, removing the
+    /// registered paths.
+    pub fn start_computing(&self) {
+        state().writing = false;
+    }
+
     /// Run the last step (commit) on what is held, with signals held off.
     pub fn finish<R>(mut self, last: impl FnOnce(T) -> R) -> Option<R> {
         self.start_writing();
