@@ -109,7 +109,7 @@ fn values(axis: &GridAxis) -> &[f64] {
 }
 
 impl Grid {
-    /// The grid of the model's workspace. A model from [`crate::model::load`] always
+    /// The grid of the model's workspace. A model from [`crate::model::load()`] always
     /// fits (the loader refuses larger grids with the file and line); a model built by
     /// hand with too large a grid gets an error here, before anything is allocated.
     pub fn new(model: &Model) -> Result<Grid> {
