@@ -228,7 +228,7 @@ impl OutputSet {
                 }
             }
         }
-        sync_dir(&self.tmp);
+        sync_tree(&self.tmp);
         if self.target.exists() {
             self.replace(exchange)?;
         } else {
@@ -275,6 +275,22 @@ fn sync_dir(dir: &Path) {
     if let Ok(f) = std::fs::File::open(dir) {
         let _ = f.sync_all();
     }
+}
+
+/// Flush every file under `dir`, then the folders: the pictures are written without a
+/// sync of their own, and a set must be on disk whole before it replaces the old one.
+fn sync_tree(dir: &Path) {
+    if let Ok(list) = std::fs::read_dir(dir) {
+        for e in list.flatten() {
+            let path = e.path();
+            if path.is_dir() {
+                sync_tree(&path);
+            } else if let Ok(f) = std::fs::File::open(&path) {
+                let _ = f.sync_all();
+            }
+        }
+    }
+    sync_dir(dir);
 }
 
 /// Swap the names of two folders atomically (Linux 3.15+, most local file systems).
