@@ -1,4 +1,4 @@
-#![cfg(unix)]
+#![cfg(target_os = "linux")]
 //! Output sets written whole or not at all (issue 10, finding 9): `analyze --out DIR`
 //! interrupted by SIGINT / SIGTERM at random moments over a folder holding another
 //! design's results leaves DIR holding one complete set, old or new, and no temporary
@@ -153,10 +153,14 @@ impl Rng {
 
 /// Send `sig` (`-INT`, `-TERM`) to the child (a zombie if it has already finished).
 fn signal(child: &Child, sig: &str) {
-    Command::new("kill")
-        .args([sig, &child.id().to_string()])
-        .status()
-        .expect("run kill");
+    let number = if sig == "-INT" {
+        libc::SIGINT
+    } else {
+        libc::SIGTERM
+    };
+    let pid = i32::try_from(child.id()).expect("a pid");
+    // SAFETY: kill(2) on our own child, not yet reaped (so its pid is not reused).
+    unsafe { libc::kill(pid, number) };
 }
 
 #[test]
@@ -282,7 +286,11 @@ fn a_second_run_into_a_locked_folder_is_refused_with_the_holders_pid() {
 fn a_lock_left_by_a_dead_run_is_taken_over() {
     let case = case_data();
     let dir = case.path();
-    let mut dead = Command::new("true").spawn().expect("spawn true");
+    let mut dead = Command::new(bin())
+        .arg("--version")
+        .stdout(Stdio::null())
+        .spawn()
+        .expect("spawn");
     dead.wait().expect("wait");
     std::fs::write(dir.join(".out.lock"), format!("{}\n", dead.id())).expect("write a lock");
     let r = run(analyze(dir, "old.yaml", &dir.join("out")).arg("--no-plots"));
