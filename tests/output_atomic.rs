@@ -427,3 +427,29 @@ fn a_crash_between_the_two_renames_is_recovered_by_the_next_run() {
     );
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
 }
+
+#[test]
+fn study_and_analyze_are_refused_while_another_process_holds_the_folder() {
+    let case = case_data();
+    let dir = case.path();
+    let out = dir.join("out");
+    let canonical = std::fs::canonicalize(dir).unwrap().join("out");
+    let held = paratol::report::atomic::DirLock::acquire(&canonical).expect("lock");
+    for args in [&["study", "old.yaml"][..], &["analyze", "old.yaml"]] {
+        let r = run(Command::new(bin())
+            .current_dir(dir)
+            .args(args)
+            .arg("--out")
+            .arg(&out));
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{args:?}: {err}");
+        let pid = format!(
+            "another paratol run (pid {}) is writing it",
+            std::process::id()
+        );
+        assert!(err.contains(&pid), "{args:?}: {err}");
+        assert!(!out.exists(), "{args:?}: nothing written");
+    }
+    drop(held);
+    assert_eq!(leftovers(dir, "out"), Vec::<String>::new());
+}
