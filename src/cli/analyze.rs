@@ -94,14 +94,16 @@ pub fn run(args: Args) -> Outcome {
     let mut summaries = Vec::new();
     for (set, result) in &studies {
         let dir = folder(output.root(), args.sources, *set);
-        summaries.push((*set, write_outputs(&model, result, *set, &dir)?));
+        let written = write_outputs(&model, result, *set, &dir);
+        summaries.push((*set, written.map_err(|e| super::output::shown(&output, e))?));
         super::interrupt::checkpoint(&format!(
             "while writing; {} is left as it was",
             out.display()
         ))?;
     }
     let written = if args.plots {
-        super::plots::write_study(&model, &studies, output.root(), &stem)?
+        super::plots::write_study(&model, &studies, output.root(), &stem)
+            .map_err(|e| super::output::shown(&output, e))?
     } else {
         Vec::new()
     };
@@ -197,7 +199,8 @@ fn run_at(model: &Model, args: &Args, at: &str, out: &Path) -> Outcome {
         if let Some(output) = &output {
             output.start_writing();
             let dir = folder(output.root(), args.sources, set);
-            ok &= met(&write_outputs(model, &result, set, &dir)?);
+            let written = write_outputs(model, &result, set, &dir);
+            ok &= met(&written.map_err(|e| super::output::shown(output, e))?);
             super::interrupt::checkpoint(&format!(
                 "while writing; {} is left as it was",
                 out.display()

@@ -46,3 +46,11 @@ pub fn lock(out: &Path) -> anyhow::Result<Guard<DirLock>> {
         |lock| vec![lock.path().to_path_buf()],
     )
 }
+
+/// A write error of the set with the file's final path instead of its temporary one.
+pub fn shown(set: &OutputSet, e: anyhow::Error) -> anyhow::Error {
+    match e.downcast::<paratol::Error>() {
+        Ok(e) => set.explain(e).into(),
+        Err(e) => e,
+    }
+}

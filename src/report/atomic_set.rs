@@ -207,6 +207,22 @@ impl OutputSet {
         }
     }
 
+    /// `e` with a path inside [`OutputSet::root`] replaced by its final place, so a write
+    /// failure names the file the user asked for.
+    pub fn explain(&self, e: Error) -> Error {
+        match e {
+            Error::Write { path, reason } => Error::Write {
+                path: self.final_path(&path),
+                reason,
+            },
+            Error::Plot { path, message } => Error::Plot {
+                path: self.final_path(&path),
+                message,
+            },
+            e => e,
+        }
+    }
+
     /// The paths to remove if the process must stop before the set is committed: the
     /// temporary folder and the lock file.
     pub fn cleanup_paths(&self) -> Vec<PathBuf> {

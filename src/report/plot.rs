@@ -191,25 +191,38 @@ fn write_both(stem: &Path, size: (u32, u32), content: &Content) -> Result<Vec<Pa
             .draw(&svg.into_drawing_area())
             .map_err(|e| plot_error(&svg_path, e.to_string()))?;
     }
-    let tmp = temporary(&svg_path, "svg");
-    std::fs::write(&tmp, text.as_bytes()).map_err(|reason| {
+    write_file(&svg_path, "svg", text.as_bytes())?;
+
+    // Drawn in memory and encoded here, so a failure to write (a full disk) is reported
+    // as such, not as a backend error.
+    let mut rgb = vec![0u8; 3 * size.0 as usize * size.1 as usize];
+    {
+        let png = Typeset::new(BitMapBackend::with_buffer(&mut rgb, size), font, true);
+        content
+            .draw(&png.into_drawing_area())
+            .map_err(|e| plot_error(&png_path, e.to_string()))?;
+    }
+    let image = image::RgbImage::from_raw(size.0, size.1, rgb)
+        .ok_or_else(|| plot_error(&png_path, "the picture buffer has the wrong size".into()))?;
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    image
+        .write_to(&mut bytes, image::ImageFormat::Png)
+        .map_err(|e| plot_error(&png_path, format!("cannot encode the picture: {e}")))?;
+    write_file(&png_path, "png", bytes.get_ref())?;
+    Ok(vec![svg_path, png_path])
+}
+
+/// `bytes` into a temporary file beside `path`, renamed into place.
+fn write_file(path: &Path, ext: &str, bytes: &[u8]) -> Result<()> {
+    let tmp = temporary(path, ext);
+    std::fs::write(&tmp, bytes).map_err(|reason| {
         let _ = std::fs::remove_file(&tmp);
         Error::Write {
-            path: svg_path.clone(),
+            path: path.to_path_buf(),
             reason,
         }
     })?;
-    rename(&tmp, &svg_path)?;
-
-    let tmp = temporary(&png_path, "png");
-    let png = Typeset::new(BitMapBackend::new(&tmp, size), font, true);
-    let drawn = content.draw(&png.into_drawing_area());
-    if let Err(e) = drawn {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(plot_error(&png_path, e.to_string()));
-    }
-    rename(&tmp, &png_path)?;
-    Ok(vec![svg_path, png_path])
+    rename(&tmp, path)
 }
 
 /// The embedded font, registered once per process with plotters (whose text
@@ -232,8 +245,7 @@ fn with_suffix(stem: &Path, suffix: &str) -> PathBuf {
     PathBuf::from(s)
 }
 
-/// A hidden file beside `path` ending in `.ext` (the bitmap backend picks the
-/// format from the extension).
+/// A hidden file beside `path` ending in `.ext`.
 fn temporary(path: &Path, ext: &str) -> PathBuf {
     static COUNT: AtomicUsize = AtomicUsize::new(0);
     let k = COUNT.fetch_add(1, Ordering::Relaxed);
