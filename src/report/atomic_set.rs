@@ -416,6 +416,20 @@ mod tests {
     }
 
     #[test]
+    fn errors_name_the_final_path() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("out");
+        let set = OutputSet::begin(&out).unwrap();
+        let e = Error::Write {
+            path: set.root().join("panels/energy.png"),
+            reason: std::io::ErrorKind::StorageFull.into(),
+        };
+        let text = set.explain(e).to_string();
+        let expected = format!("cannot write {}: ", out.join("panels/energy.png").display());
+        assert!(text.starts_with(&expected), "{text}");
+    }
+
+    #[test]
     fn commit_replaces_the_old_set_and_carries_the_study() {
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().join("out");
