@@ -39,7 +39,7 @@ fn the_scales_give_back_the_limits_when_the_analyses_rerun() {
         r.max_margin_at_scale
     );
     // Just above the scale, the worst pose no longer assembles.
-    let assemblies = assemble_grid(&model, &Grid::new(&model));
+    let assemblies = assemble_grid(&model, &Grid::new(&model).expect("the grid fits"));
     let margins_at = |s: f64, k: f64| -> Vec<f64> {
         margins(&model.with_tolerance_scales(s, k), &assemblies, 2)
             .expect("margins")

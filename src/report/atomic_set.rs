@@ -1,0 +1,449 @@
+//! An output set written whole or not at all: every file of a run goes into a fresh
+//! temporary folder beside the output folder (same parent, so one file system), and the
+//! finished folder replaces the old one in one step.
+//!
+//! The replacement is `renameat2(RENAME_EXCHANGE)` on Linux: the old and the new folder
+//! swap names atomically, so at every instant `DIR` is one complete set, old or new; the
+//! old one (now under the temporary name) is then removed. Where the exchange is not
+//! available the folder is replaced by two renames, `DIR` → `.DIR.old-<pid>` then
+//! `.DIR.tmp-<pid>` → `DIR`. A crash between the two (a kill -9 or a power cut; SIGINT
+//! and SIGTERM are held off by the binary while it commits) leaves no `DIR` but the old
+//! complete set at `.DIR.old-<pid>`: the next run into `DIR` puts it back before anything
+//! else ([`OutputSet::begin`]), and removes every stale temporary folder of `DIR`.
+//!
+//! Writers are serialised by a [`DirLock`]. The old folder is only replaced when it holds
+//! nothing but paratol's own files; `study.json` (written by `paratol study`) is carried
+//! into the new set, everything else of the old set is dropped, so no picture or table of
+//! an earlier run survives beside the new results.
+
+use std::path::{Path, PathBuf};
+
+use super::lock::DirLock;
+use crate::error::{Error, Result};
+
+/// A set being written: lock held, temporary folder created. Dropped without
+/// [`OutputSet::commit`], it removes its temporary folder and leaves `DIR` as it was.
+#[derive(Debug)]
+pub struct OutputSet {
+    /// The output folder as the user named it (for messages).
+    shown: PathBuf,
+    /// The output folder, absolute, symlinks resolved.
+    target: PathBuf,
+    /// The temporary folder the set is written into.
+    tmp: PathBuf,
+    lock: DirLock,
+    committed: bool,
+}
+
+/// What an entry of an existing output folder is to a new `analyze` set.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Entry {
+    /// Written by `analyze` (or a stray temporary file of an older run): replaced.
+    Replaced,
+    /// Written by another paratol command: carried into the new set.
+    Carried,
+    /// Not paratol's: the folder is not replaced.
+    Foreign,
+}
+
+fn classify(name: &str) -> Entry {
+    let ours = ["results.csv", "summary.json", "panels", "clearances"];
+    let picture = name.ends_with("_fig5.svg") || name.ends_with("_fig5.png");
+    let stray = name.starts_with('.') && name.contains(".tmp");
+    if ours.contains(&name) || picture || stray {
+        Entry::Replaced
+    } else if name == "study.json" {
+        Entry::Carried
+    } else {
+        Entry::Foreign
+    }
+}
+
+fn write_error(path: &Path, reason: std::io::Error) -> Error {
+    Error::Write {
+        path: path.to_path_buf(),
+        reason,
+    }
+}
+
+fn reason(text: String) -> std::io::Error {
+    std::io::Error::other(text)
+}
+
+/// `dir` made absolute with symlinks resolved, its parent created; `dir` itself need not
+/// exist, but when it does it must be a folder.
+fn resolve(dir: &Path) -> Result<PathBuf> {
+    if let Ok(meta) = std::fs::metadata(dir) {
+        if !meta.is_dir() {
+            return Err(write_error(
+                dir,
+                reason("it is a file, not a folder".into()),
+            ));
+        }
+        return std::fs::canonicalize(dir).map_err(|e| write_error(dir, e));
+    }
+    let name = dir
+        .file_name()
+        .ok_or_else(|| write_error(dir, reason("the path names no folder".into())))?;
+    let parent = dir.parent().filter(|p| !p.as_os_str().is_empty());
+    let parent = parent.unwrap_or(Path::new("."));
+    if let Some(file) = parent.ancestors().find(|a| a.is_file()) {
+        let why = format!("`{}` is a file, not a folder", file.display());
+        return Err(write_error(dir, reason(why)));
+    }
+    std::fs::create_dir_all(parent).map_err(|e| write_error(parent, e))?;
+    let parent = std::fs::canonicalize(parent).map_err(|e| write_error(parent, e))?;
+    Ok(parent.join(name))
+}
+
+/// Hidden siblings of `target`: `.<name>.<kind>-<pid>`.
+fn siblings(target: &Path, kind: &str) -> Vec<PathBuf> {
+    let Some(name) = target.file_name().map(|n| n.to_string_lossy().into_owned()) else {
+        return Vec::new();
+    };
+    let prefix = format!(".{name}.{kind}-");
+    let Some(Ok(entries)) = target.parent().map(std::fs::read_dir) else {
+        return Vec::new();
+    };
+    entries
+        .filter_map(|e| e.ok())
+        .filter(|e| {
+            let n = e.file_name().to_string_lossy().into_owned();
+            n.strip_prefix(&prefix)
+                .is_some_and(|pid| !pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit()))
+        })
+        .map(|e| e.path())
+        .collect()
+}
+
+fn sibling(target: &Path, kind: &str) -> PathBuf {
+    let name = target
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    target.with_file_name(format!(".{name}.{kind}-{}", std::process::id()))
+}
+
+/// What an interrupted earlier run left (the lock is held, so nobody else is writing):
+/// the old set put back when `DIR` is missing, every temporary folder removed.
+fn recover(target: &Path) -> Result<()> {
+    for old in siblings(target, "old") {
+        if !target.exists() {
+            std::fs::rename(&old, target).map_err(|e| write_error(target, e))?;
+        } else {
+            std::fs::remove_dir_all(&old).map_err(|e| write_error(&old, e))?;
+        }
+    }
+    for tmp in siblings(target, "tmp") {
+        std::fs::remove_dir_all(&tmp).map_err(|e| write_error(&tmp, e))?;
+    }
+    Ok(())
+}
+
+/// The entries of the existing folder, each classified; an error names the first entry
+/// that is not paratol's.
+fn entries(target: &Path, shown: &Path) -> Result<Vec<(PathBuf, Entry)>> {
+    let Ok(list) = std::fs::read_dir(target) else {
+        return Ok(Vec::new());
+    };
+    let mut out = Vec::new();
+    for e in list {
+        let e = e.map_err(|e| write_error(shown, e))?;
+        let name = e.file_name().to_string_lossy().into_owned();
+        let kind = classify(&name);
+        if kind == Entry::Foreign {
+            let why = format!(
+                "it holds `{name}`, which paratol did not write; an output folder is replaced \
+                 as a whole, so choose a new or empty folder, or move `{name}` away"
+            );
+            return Err(write_error(shown, reason(why)));
+        }
+        out.push((e.path(), kind));
+    }
+    Ok(out)
+}
+
+/// Lock the folder `dir` for a command that writes single files into it with
+/// [`super::write_atomic`] (e.g. `study.json`), after the recovery [`OutputSet::begin`]
+/// does. Returns the lock and the resolved folder.
+pub fn lock_folder(dir: &Path) -> Result<(DirLock, PathBuf)> {
+    let target = resolve(dir)?;
+    let lock = DirLock::acquire(&target)?;
+    recover(&target)?;
+    Ok((lock, target))
+}
+
+impl OutputSet {
+    /// Lock `dir`, recover what an interrupted run left, check that an existing `dir`
+    /// holds only paratol's files, and create the empty temporary folder. Call it before
+    /// the long computation, so that a run that cannot write fails at once.
+    pub fn begin(dir: &Path) -> Result<OutputSet> {
+        let target = resolve(dir)?;
+        let lock = DirLock::acquire(&target)?;
+        recover(&target)?;
+        entries(&target, dir)?;
+        let tmp = sibling(&target, "tmp");
+        std::fs::create_dir(&tmp).map_err(|e| write_error(&tmp, e))?;
+        Ok(OutputSet {
+            shown: dir.to_path_buf(),
+            target,
+            tmp,
+            lock,
+            committed: false,
+        })
+    }
+
+    /// The folder to write the set into (the temporary folder).
+    pub fn root(&self) -> &Path {
+        &self.tmp
+    }
+
+    /// Where `path`, a file inside [`OutputSet::root`], ends up once committed, as the
+    /// user named the output folder.
+    pub fn final_path(&self, path: &Path) -> PathBuf {
+        match path.strip_prefix(&self.tmp) {
+            Ok(rest) => self.shown.join(rest),
+            Err(_) => path.to_path_buf(),
+        }
+    }
+
+    /// `e` with a path inside [`OutputSet::root`] replaced by its final place, so a write
+    /// failure names the file the user asked for.
+    pub fn explain(&self, e: Error) -> Error {
+        match e {
+            Error::Write { path, reason } => Error::Write {
+                path: self.final_path(&path),
+                reason,
+            },
+            Error::Plot { path, message } => Error::Plot {
+                path: self.final_path(&path),
+                message,
+            },
+            e => e,
+        }
+    }
+
+    /// The paths to remove if the process must stop before the set is committed: the
+    /// temporary folder and the lock file.
+    pub fn cleanup_paths(&self) -> Vec<PathBuf> {
+        vec![self.tmp.clone(), self.lock.path().to_path_buf()]
+    }
+
+    /// The taken-over lock's pid, when a dead run had left its lock file.
+    pub fn stale_lock(&self) -> Option<u32> {
+        self.lock.stale_pid
+    }
+
+    /// Put the finished set in place of the old one (see the module doc).
+    pub fn commit(mut self) -> Result<()> {
+        for (path, kind) in entries(&self.target, &self.shown)? {
+            if kind == Entry::Carried {
+                let dest = self.tmp.join(path.file_name().unwrap_or_default());
+                if !dest.exists() && std::fs::hard_link(&path, &dest).is_err() {
+                    std::fs::copy(&path, &dest).map_err(|e| write_error(&dest, e))?;
+                }
+            }
+        }
+        sync_tree(&self.tmp);
+        if self.target.exists() {
+            self.replace(exchange)?;
+        } else {
+            std::fs::rename(&self.tmp, &self.target).map_err(|e| write_error(&self.shown, e))?;
+        }
+        self.committed = true;
+        if let Some(parent) = self.target.parent() {
+            sync_dir(parent);
+        }
+        Ok(())
+    }
+
+    /// Swap the new folder in; the old one is removed afterwards (best effort: what is
+    /// left is removed by the next run's recovery).
+    fn replace(&mut self, exchange: Exchange) -> Result<()> {
+        if exchange(&self.tmp, &self.target).is_ok() {
+            let _ = std::fs::remove_dir_all(&self.tmp);
+            return Ok(());
+        }
+        let old = sibling(&self.target, "old");
+        std::fs::rename(&self.target, &old).map_err(|e| write_error(&self.shown, e))?;
+        if let Err(e) = std::fs::rename(&self.tmp, &self.target) {
+            let _ = std::fs::rename(&old, &self.target);
+            return Err(write_error(&self.shown, e));
+        }
+        let _ = std::fs::remove_dir_all(&old);
+        Ok(())
+    }
+}
+
+impl Drop for OutputSet {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = std::fs::remove_dir_all(&self.tmp);
+        }
+    }
+}
+
+/// Swaps the names of two folders in one step, or fails.
+type Exchange = fn(&Path, &Path) -> std::io::Result<()>;
+
+/// Flush a folder's entries to disk (so a power cut after the rename finds the files).
+fn sync_dir(dir: &Path) {
+    if let Ok(f) = std::fs::File::open(dir) {
+        let _ = f.sync_all();
+    }
+}
+
+/// Flush every file under `dir`, then the folders: the pictures are written without a
+/// sync of their own, and a set must be on disk whole before it replaces the old one.
+fn sync_tree(dir: &Path) {
+    if let Ok(list) = std::fs::read_dir(dir) {
+        for e in list.flatten() {
+            let path = e.path();
+            if path.is_dir() {
+                sync_tree(&path);
+            } else if let Ok(f) = std::fs::File::open(&path) {
+                let _ = f.sync_all();
+            }
+        }
+    }
+    sync_dir(dir);
+}
+
+/// Swap the names of two folders atomically (Linux 3.15+, most local file systems).
+#[cfg(target_os = "linux")]
+fn exchange(a: &Path, b: &Path) -> std::io::Result<()> {
+    use std::os::unix::ffi::OsStrExt;
+    let c = |p: &Path| std::ffi::CString::new(p.as_os_str().as_bytes()).map_err(reason_io);
+    let (a, b) = (c(a)?, c(b)?);
+    // SAFETY: two valid NUL-terminated paths, relative to the current folder.
+    let r = unsafe {
+        libc::syscall(
+            libc::SYS_renameat2,
+            libc::AT_FDCWD,
+            a.as_ptr(),
+            libc::AT_FDCWD,
+            b.as_ptr(),
+            libc::RENAME_EXCHANGE,
+        )
+    };
+    if r == 0 {
+        Ok(())
+    } else {
+        Err(std::io::Error::last_os_error())
+    }
+}
+
+#[cfg(target_os = "linux")]
+fn reason_io(e: std::ffi::NulError) -> std::io::Error {
+    std::io::Error::new(std::io::ErrorKind::InvalidInput, e)
+}
+
+#[cfg(not(target_os = "linux"))]
+fn exchange(_: &Path, _: &Path) -> std::io::Result<()> {
+    Err(std::io::ErrorKind::Unsupported.into())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    /// A set begun over `out` holding the old `results.csv`, with the new one written.
+    fn half_done(out: &Path) -> OutputSet {
+        std::fs::create_dir_all(out).unwrap();
+        std::fs::write(out.join("results.csv"), "old").unwrap();
+        let set = OutputSet::begin(out).unwrap();
+        std::fs::write(set.root().join("results.csv"), "new").unwrap();
+        set
+    }
+
+    #[test]
+    fn entries_are_told_apart() {
+        for n in [
+            "results.csv",
+            "panels",
+            "clearances",
+            "irsbot2_fig5.png",
+            ".x.tmp-12",
+        ] {
+            assert_eq!(classify(n), Entry::Replaced, "{n}");
+        }
+        assert_eq!(classify("study.json"), Entry::Carried);
+        for n in ["notes.txt", "fig5.png", ".DS_Store", "results.csv.bak"] {
+            assert_eq!(classify(n), Entry::Foreign, "{n}");
+        }
+    }
+
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn exchange_swaps_two_folders() {
+        let dir = tempfile::tempdir().unwrap();
+        let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+        std::fs::create_dir(&a).unwrap();
+        std::fs::create_dir(&b).unwrap();
+        std::fs::write(a.join("in_a"), "").unwrap();
+        match exchange(&a, &b) {
+            Ok(()) => {
+                assert!(b.join("in_a").exists() && !a.join("in_a").exists());
+            }
+            // A file system without RENAME_EXCHANGE: the two-rename path is used.
+            Err(e) => eprintln!("skipped: renameat2(RENAME_EXCHANGE) unsupported here: {e}"),
+        }
+    }
+
+    #[test]
+    fn the_two_rename_fallback_leaves_the_new_set_and_nothing_beside_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("out");
+        let mut set = half_done(&out);
+        set.replace(|_, _| Err(std::io::ErrorKind::Unsupported.into()))
+            .unwrap();
+        set.committed = true;
+        drop(set);
+        assert_eq!(
+            std::fs::read_to_string(out.join("results.csv")).unwrap(),
+            "new"
+        );
+        assert_eq!(names(dir.path()), ["out"]);
+    }
+
+    #[test]
+    fn errors_name_the_final_path() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("out");
+        let set = OutputSet::begin(&out).unwrap();
+        let e = Error::Write {
+            path: set.root().join("panels/energy.png"),
+            reason: std::io::ErrorKind::StorageFull.into(),
+        };
+        let text = set.explain(e).to_string();
+        let expected = format!("cannot write {}: ", out.join("panels/energy.png").display());
+        assert!(text.starts_with(&expected), "{text}");
+    }
+
+    #[test]
+    fn commit_replaces_the_old_set_and_carries_the_study() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("out");
+        std::fs::create_dir_all(out.join("panels")).unwrap();
+        std::fs::write(out.join("panels/energy.png"), "old picture").unwrap();
+        std::fs::write(out.join("old_fig5.svg"), "old picture").unwrap();
+        std::fs::write(out.join("study.json"), "{}").unwrap();
+        let set = half_done(&out);
+        set.commit().unwrap();
+        assert_eq!(names(&out), ["results.csv", "study.json"]);
+        assert_eq!(
+            std::fs::read_to_string(out.join("results.csv")).unwrap(),
+            "new"
+        );
+        assert_eq!(names(dir.path()), ["out"], "no temporary folder, no lock");
+    }
+}
