@@ -154,7 +154,7 @@ fn the_assembly_margin_scales_as_the_geometric_over_the_clearance_scale_at_every
     // feasible set at (s, k) onto the one at (1, 1), so t*(s, k) = (s/k)·t*(1, 1). A
     // scale applied to the wrong tolerance, or clearances that did not scale, break it.
     let model = five_bar();
-    let assemblies = assemble_grid(&model, &Grid::new(&model));
+    let assemblies = assemble_grid(&model, &Grid::new(&model).expect("the grid fits"));
     let base = margins(&model, &assemblies, 2).expect("margins");
     assert!(
         base.iter().all(|(_, t)| t.is_some()),
