@@ -5,7 +5,8 @@ use std::path::{Path, PathBuf};
 
 use paratol::model::{load, Model};
 use paratol::problem::SourceSet;
-use paratol::sweep::{sweep, PoseSettings, SweepResult};
+use paratol::solve::BoundStatus;
+use paratol::sweep::{sweep, PoseSettings, PoseStatus, SweepResult};
 
 fn fixture(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -145,13 +146,21 @@ fn worst_value(b: &paratol::sweep::ErrorBound, name: &str) -> f64 {
     b.worst[k]
 }
 
-/// Outside the assembly zone the loaded contact is held where the energy solution put it
-/// and the unloaded play ranges freely (tests/fixtures/forced_with_play.yaml): the tip's
-/// maximum position error is d + δL = 40 µm + 100 µm, its maximum orientation error δ.
-/// A bound over "energy ≤ E*(1 + slack)" would let the flexures give and exceed 140 µm;
-/// holding the tool's play too would miss the 100 µm.
+/// Outside the assembly zone the max-error set is the paper's: the elastic state held at
+/// the energy solution, every clearance free (tests/fixtures/forced_with_play.yaml). The
+/// pad's play is pinned by the closure where the flexures put it and the tool's play
+/// ranges freely: the tip's maximum position error is d + δL = 40 µm + 100 µm, its
+/// maximum orientation error δ. Holding the tool's play too would miss the 100 µm; a
+/// bound over "energy ≤ E*(1 + slack)" would let the flexures give and exceed 140 µm.
+///
+/// The held state is the numerical energy solution: its bounds are certified for that
+/// state (status `certified_for_energy_state`) and the state's own error is proven
+/// separately (`Held::state_error`, J). The check here is that status' equivalent of
+/// `assert_certified`: the closed form of the computed state lies in [LB, UB] with
+/// UB − LB ≤ gap, the exact state lies within the proven error of the computed one, and
+/// so the exact 140 µm lies in [LB, UB] widened by that error's effect on the tip.
 #[test]
-fn a_forced_assembly_holds_its_loaded_contact_and_frees_the_rest() {
+fn a_forced_assembly_frees_every_clearance_around_its_elastic_state() {
     let (model, result) = case_data("forced_with_play.yaml");
     let a = result.records[0].analysis.as_ref().expect("one pose");
     let (g, c, ka, kb, delta, lever) = (1e-4, 2e-5, 1e6, 3e6, 1e-3, 0.1);
@@ -167,23 +176,37 @@ fn a_forced_assembly_holds_its_loaded_contact_and_frees_the_rest() {
         "E* = {} expected {e}",
         a.energy
     );
-    // The held state is the numerical energy solution, exact to about 1e-6 relative
-    // (stiffnesses 1e6 … 1e12 in one problem): the bounds are checked to that.
-    let d = g - (g - c) * kb / (ka + kb);
-    let expected = d + delta * lever;
+    assert_eq!(a.status(), PoseStatus::CertifiedForEnergyState);
+    let held = a.held.as_ref().expect("an elastic state is held");
+    let rho = held.state_error;
     let p = &a.position;
-    assert!(p.status == "certified", "{}", p.status);
+    // The exact flexure displacement x_a = −(g − c) k_b/(k_a + k_b) = −60 µm and the
+    // computed one: ½ k_a (x_a* − x_a)² ≤ ρ is what the proof claims.
+    let xa_exact = -(g - c) * kb / (ka + kb);
+    let xa = worst_value(p, "elasticity:spring_a:TZ");
+    let reach = (2.0 * rho / ka).sqrt();
     assert!(
-        (p.lb - expected).abs() <= 1e-6 * expected
-            && p.ub - p.lb <= model.gaps.position * (1.0 + 1e-9),
-        "position [{}, {}] against d + δL = {expected}",
+        (xa - xa_exact).abs() <= reach,
+        "computed x_a {xa:e}, exact {xa_exact:e}: further apart than the proven {reach:e}"
+    );
+    assert!(
+        reach < model.gaps.position,
+        "the proven state error {reach:e} m is not small"
+    );
+    // At the computed state the closed form is d* + δL with d* = g + x_a*.
+    let at_state = g + xa + delta * lever;
+    assert_certified("position", p.lb, p.ub, at_state, model.gaps.position);
+    let exact = g + xa_exact + delta * lever;
+    assert!(
+        p.lb - reach <= exact && exact <= p.ub + reach,
+        "exact {exact:e} outside [{:e}, {:e}] widened by {reach:e}",
         p.lb,
         p.ub
     );
-    // The worst case: the pad at its contact −c (it takes up the gap; as exact as the
-    // energy solution), the tool tilted about +y by δ, which moves the tip (0.1 m above)
-    // along +x, with d — a wrong sign in the tilt or the held displacement would point
-    // them apart and give |d − δL| = 60 µm.
+    // The worst case: the pad pinned at the contact −c (to the state's accuracy), the
+    // tool tilted about +y by δ, which moves the tip (0.1 m above) along +x, with d — a
+    // wrong sign in the tilt or the held displacement would point them apart and give
+    // |d − δL| = 60 µm.
     let pad = worst_value(p, "clearance:pad:TX");
     assert!(
         (pad + c).abs() <= 1e-6 * c,
@@ -196,6 +219,6 @@ fn a_forced_assembly_holds_its_loaded_contact_and_frees_the_rest() {
         "tool tilt in the worst case: RX {rx}, RY {ry}"
     );
     let o = &a.orientation;
-    assert!(o.status == "certified", "{}", o.status);
+    assert_eq!(o.status, BoundStatus::Certified);
     assert_certified("orientation", o.lb, o.ub, delta, model.gaps.orientation);
 }

@@ -180,7 +180,7 @@ fn the_linear_worst_case_agrees_with_the_nonlinear_model_to_second_order() {
             (ErrorPart::Position, &analysis.position),
             (ErrorPart::Orientation, &analysis.orientation),
         ] {
-            assert_eq!(bound.status, "certified");
+            assert_eq!(bound.status, paratol::solve::BoundStatus::Certified);
             check_part(
                 &format!("({x}, {z}) {part:?}"),
                 &model,

@@ -22,7 +22,7 @@ use paratol::kin::{Data, Prescribed};
 use paratol::linear::{linear_model, Layout};
 use paratol::model::{load, Model, PlatformCoord};
 use paratol::problem::{self, ErrorPart, SourceSet};
-use paratol::solve::SupportOracle;
+use paratol::solve::{BoundStatus, SupportOracle};
 use paratol::sweep::{analyse_pose, assemble_at, PoseAnalysis, PoseSettings};
 
 /// Each support value is known to this, relative: its SOCP's primal value and its rigorous
@@ -73,8 +73,8 @@ fn analyse(
     };
     let a = analyse_pose(model, graph, layout, data, &settings).expect("pose analysis");
     assert_eq!(
-        (a.orientation.status.as_str(), a.position.status.as_str()),
-        ("certified", "certified"),
+        (&a.orientation.status, &a.position.status),
+        (&BoundStatus::Certified, &BoundStatus::Certified),
         "({x}, {z})"
     );
     a

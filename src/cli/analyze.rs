@@ -61,9 +61,10 @@ fn write_outputs(
     Ok(summary)
 }
 
-/// Every requirement of the tolerance file is met.
+/// Every requirement of the tolerance file is met and every reachable pose (at least
+/// one) is certified: otherwise `analyze` exits 1.
 fn met(summary: &results::Summary) -> bool {
-    summary.requirements.iter().all(|r| r.met)
+    summary.all_certified && summary.requirements.iter().all(|r| r.met)
 }
 
 pub fn run(args: Args) -> Outcome {
@@ -119,28 +120,59 @@ fn progress_bar(total: u64, quiet: bool, set: SourceSet) -> Option<indicatif::Pr
     Some(bar)
 }
 
+/// A maximum for the summary line: `none` when no pose gives one.
+fn value(v: Option<f64>, unit: &str) -> String {
+    v.map_or("none".into(), |v| format!("{v:.4e} {unit}"))
+}
+
+/// What the summary line says about the certificates.
+fn certificates(s: &results::Summary) -> String {
+    if s.reachable == 0 {
+        return "NOT CERTIFIED: no pose is reachable".into();
+    }
+    let state = if s.certified_for_energy_state > 0 {
+        format!(
+            " ({} for the computed energy state, its error ≤ {})",
+            s.certified_for_energy_state,
+            value(s.max_energy_state_error_j, "J")
+        )
+    } else {
+        String::new()
+    };
+    let head = if s.all_certified {
+        String::new()
+    } else {
+        format!(
+            "NOT CERTIFIED: {} of {} reachable poses have no proven bound; ",
+            s.not_certified, s.reachable
+        )
+    };
+    format!("{head}{} of {} certified{state}", s.certified, s.reachable)
+}
+
 fn print_summary(s: &results::Summary, dir: &Path) {
     out!(
-        "sources {}: {} poses, {} reachable, {:.1}% assemble; max energy {:.4e} J; max orientation error ≤ {:.4e} rad; \
-         max position error ≤ {:.4e} m; {} SOCPs in {:.2} s → {}",
+        "sources {}: {} poses, {} reachable, {:.1}% assemble; max energy {}; max orientation error ≤ {}; \
+         max position error ≤ {}; {}; {} SOCPs in {:.2} s → {}",
         s.sources,
         s.poses,
         s.reachable,
         100.0 * s.assemble_fraction,
-        s.max_energy_j,
-        s.max_orientation_error_ub_rad,
-        s.max_position_error_ub_m,
+        value(s.max_energy_j, "J"),
+        value(s.max_orientation_error_ub_rad, "rad"),
+        value(s.max_position_error_ub_m, "m"),
+        certificates(s),
         s.socp_solves,
         s.elapsed_s,
         dir.display()
     );
     for r in &s.requirements {
         out!(
-            "  requirement {}: {} (limit {:.4e}, value {:.4e})",
+            "  requirement {}: {} (limit {:.4e}, value {})",
             r.name,
             if r.met { "met" } else { "NOT met" },
             r.limit,
-            r.value
+            r.value.map_or("none".into(), |v| format!("{v:.4e}"))
         );
     }
 }

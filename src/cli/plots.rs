@@ -130,7 +130,9 @@ pub fn write_study(
             // energy maps mark the poses that do not assemble with rigid links.
             let (marked, marked_label) = if f.error_part {
                 let uncertified = |a: &PoseAnalysis| {
-                    [&a.orientation, &a.position][usize::from(f.position)].status != "certified"
+                    ![&a.orientation, &a.position][usize::from(f.position)]
+                        .status
+                        .is_certified()
                 };
                 (
                     result

@@ -1,6 +1,7 @@
 //! The maximum pose error (paper Eq. 27): maximise ‖δx_R‖ or ‖δx_T‖ of the
 //! platform over (δc, δq) subject to the closures and clearance sets, with the
-//! elastic deformations of the energy solution held fixed.
+//! elastic deformations of the energy solution held fixed and every clearance free in
+//! its set (the paper's set; no contact is held).
 
 use nalgebra::{DMatrix, DVector, Vector6};
 
@@ -51,7 +52,7 @@ pub struct MaxErrorProblem {
     /// The feasible set is symmetric (x ↦ −x) and g = 0: half the sphere suffices.
     pub symmetric: bool,
     pub consistent: bool,
-    /// Every variable of the pose: held elastic deformations and contacts, and the
+    /// Every variable of the pose: held elastic deformations, clearances and the
     /// passive motions (the energy problem's columns when a state is held).
     pub all: Columns,
     slots: Vec<Slot>,
@@ -74,7 +75,7 @@ impl MaxErrorProblem {
         y
     }
 
-    /// The held variables and their values (elastic deformations and loaded contacts).
+    /// The held variables and their values (the elastic deformations).
     pub fn held_values(&self) -> Vec<(String, f64)> {
         self.slots
             .iter()
@@ -135,19 +136,12 @@ pub fn max_error(
         SourceSet::Clearances => Vector6::zeros(),
     };
 
-    // Held values: the elastic variables and the loaded clearances.
+    // Held values: the elastic variables only.
     let mut held_values = vec![None; all.names.len()];
     if let Some(h) = held {
         for (first, _) in super::energy::elastic_blocks(model, layout, &all) {
             for (v, x) in held_values[first..first + 6].iter_mut().zip(&h.x[first..]) {
                 *v = Some(*x);
-            }
-        }
-        for (b, &loaded) in all_bounds.iter().zip(&h.loaded) {
-            if loaded {
-                for &c in &b.cols {
-                    held_values[c] = Some(h.x[c]);
-                }
             }
         }
     }

@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use crate::model::Model;
-use crate::sweep::{PoseRecord, SweepResult};
+use crate::sweep::{PoseRecord, PoseStatus, SweepResult};
 
 /// The contract columns after the coordinates, in order (DESIGN §7).
 pub const CONTRACT: [&str; 15] = [
@@ -60,8 +60,9 @@ pub fn header(model: &Model, result: &SweepResult) -> Vec<String> {
     h.extend(CONTRACT.iter().map(|s| s.to_string()));
     h.extend(WRENCH.iter().map(|w| format!("paper_wp_{w}")));
     h.push("max_von_mises_Pa".into());
-    // Clearance contacts that carry the assembly load (held in the max-error bounds).
-    h.push("loaded_contacts".into());
+    // Outside the assembly zone: the proven bound on ½(δe* − δe_exact)ᵀK(δe* − δe_exact),
+    // how far the held elastic state may be from the exact minimiser.
+    h.push("energy_state_error_J".into());
     h.extend(
         [
             "assembly_status",
@@ -83,23 +84,11 @@ pub fn header(model: &Model, result: &SweepResult) -> Vec<String> {
     h
 }
 
-/// Overall status of a row: `unreachable`, `certified`, `singular`, or the first
-/// problem that did not end as it should.
-pub fn row_status(r: &PoseRecord) -> String {
-    let Some(a) = &r.analysis else {
-        return "unreachable".into();
-    };
-    for s in [&a.orientation.status, &a.position.status] {
-        if s == "singular" {
-            return "singular".into();
-        }
-    }
-    for s in [&a.orientation.status, &a.position.status] {
-        if s != "certified" {
-            return s.split(':').next().unwrap_or("").to_string();
-        }
-    }
-    "certified".into()
+/// Overall status of a row (see [`PoseStatus::of_bounds`]).
+pub fn row_status(r: &PoseRecord) -> PoseStatus {
+    r.analysis
+        .as_ref()
+        .map_or(PoseStatus::Unreachable, |a| a.status())
 }
 
 /// One CSV row (same length as [`header`]).
@@ -127,23 +116,20 @@ pub fn row(model: &Model, r: &PoseRecord) -> Vec<String> {
         ]
         .map(num),
     );
-    out.push(row_status(r));
+    out.push(row_status(r).to_string());
     out.extend(a.paper_wrench.iter().map(|&v| num(v)));
     out.push(num(a.beam_stress.iter().map(|s| s.1).fold(0.0, f64::max)));
-    let loaded = a
-        .held
-        .as_ref()
-        .map_or(0, |h| h.loaded.iter().filter(|&&l| l).count());
-    out.push(loaded.to_string());
-    out.extend(
-        [
-            &a.assembly_status,
-            &a.energy_status,
-            &a.orientation.status,
-            &a.position.status,
-        ]
-        .map(|s| s.clone()),
+    out.push(
+        a.held
+            .as_ref()
+            .map_or(String::new(), |h| num(h.state_error)),
     );
+    out.extend([
+        a.assembly_status.to_string(),
+        a.energy_status.to_string(),
+        a.orientation.status.to_string(),
+        a.position.status.to_string(),
+    ]);
     out.extend([a.orientation.socps, a.position.socps, a.socps].map(|n| n.to_string()));
     let asm = r.assembly.as_ref();
     out.push(asm.map_or(String::new(), |a| num(a.residual_m)));
@@ -180,21 +166,34 @@ pub struct Argmax {
     pub at: serde_json::Map<String, serde_json::Value>,
 }
 
-/// summary.json (DESIGN §7 keys first).
+/// summary.json (DESIGN §7 keys first). A maximum over no pose is `null`, never NaN.
 #[derive(Debug, Clone, Serialize)]
 pub struct Summary {
     pub poses: usize,
     pub reachable: usize,
     pub assemble_fraction: f64,
     #[serde(rename = "max_energy_J")]
-    pub max_energy_j: f64,
-    pub max_orientation_error_ub_rad: f64,
-    pub max_position_error_ub_m: f64,
+    pub max_energy_j: Option<f64>,
+    pub max_orientation_error_ub_rad: Option<f64>,
+    pub max_position_error_ub_m: Option<f64>,
     pub elapsed_s: f64,
     pub socp_solves: usize,
     pub sources: String,
+    /// Reachable poses whose bounds are proven (`certified` or
+    /// `certified_for_energy_state`).
     pub certified: usize,
+    /// Of those, the poses proven for the computed energy state (outside the assembly
+    /// zone), whose state error is bounded by `max_energy_state_error_J`.
+    pub certified_for_energy_state: usize,
+    /// The largest proven energy-state error of those poses, J.
+    #[serde(rename = "max_energy_state_error_J")]
+    pub max_energy_state_error_j: Option<f64>,
+    /// Reachable poses whose bounds are not proven (singular, infeasible, not converged).
+    pub not_certified: usize,
     pub singular: usize,
+    /// At least one pose is reachable and every reachable pose is certified: the run's
+    /// bounds are a proof. False makes `analyze` exit 1.
+    pub all_certified: bool,
     pub max_energy_at: Option<Argmax>,
     pub max_orientation_error_at: Option<Argmax>,
     pub max_position_error_at: Option<Argmax>,
@@ -204,19 +203,21 @@ pub struct Summary {
     pub requirements: Vec<RequirementCheck>,
 }
 
-/// One requirement of the sidecar and whether the sweep meets it.
+/// One requirement of the sidecar and whether the sweep meets it (`value` null when no
+/// pose gives one: not met).
 #[derive(Debug, Clone, Serialize)]
 pub struct RequirementCheck {
     pub name: String,
     pub limit: f64,
-    pub value: f64,
+    pub value: Option<f64>,
     pub met: bool,
 }
 
+/// The largest non-NaN value of `field` over the analysed poses, and where.
 fn argmax(
     result: &SweepResult,
     field: impl Fn(&crate::sweep::PoseAnalysis) -> f64,
-) -> (f64, Option<Argmax>) {
+) -> (Option<f64>, Option<Argmax>) {
     let mut best: Option<(f64, &PoseRecord)> = None;
     for r in &result.records {
         if let Some(a) = &r.analysis {
@@ -227,7 +228,7 @@ fn argmax(
         }
     }
     match best {
-        None => (f64::NAN, None),
+        None => (None, None),
         Some((v, r)) => {
             let at = result
                 .columns
@@ -235,48 +236,32 @@ fn argmax(
                 .zip(&r.coords)
                 .map(|(c, &x)| (c.clone(), serde_json::json!(x)))
                 .collect();
-            (v, Some(Argmax { value: v, at }))
+            (Some(v), Some(Argmax { value: v, at }))
         }
     }
 }
 
-pub fn summary(model: &Model, result: &SweepResult, sources: &str) -> Summary {
-    let reachable = result
-        .records
-        .iter()
-        .filter(|r| r.analysis.is_some())
-        .count();
-    let assembling = result
-        .records
-        .iter()
-        .filter(|r| r.analysis.as_ref().is_some_and(|a| a.assembles))
-        .count();
-    let (max_e, e_at) = argmax(result, |a| a.energy);
-    let (max_o, o_at) = argmax(result, |a| a.orientation.ub);
-    let (max_p, p_at) = argmax(result, |a| a.position.ub);
-    let fraction = if reachable > 0 {
-        assembling as f64 / reachable as f64
-    } else {
-        0.0
-    };
+/// The requirement checks of the tolerance file against the sweep's figures.
+fn requirement_checks(
+    model: &Model,
+    fraction: f64,
+    maxima: [Option<f64>; 3],
+) -> Vec<RequirementCheck> {
     let req = &model.requirements;
+    let [max_e, max_o, max_p] = maxima;
     let mut checks = Vec::new();
-    let mut check = |name: &str, limit: Option<f64>, value: f64, at_least: bool| {
+    let mut check = |name: &str, limit: Option<f64>, value: Option<f64>, at_least: bool| {
         if let Some(limit) = limit {
-            let met = if at_least {
-                value >= limit
-            } else {
-                value <= limit
-            };
+            let met = value.is_some_and(|v| if at_least { v >= limit } else { v <= limit });
             checks.push(RequirementCheck {
                 name: name.into(),
                 limit,
                 value,
-                met: met && !value.is_nan(),
+                met,
             });
         }
     };
-    check("assemble", req.assemble_fraction, fraction, true);
+    check("assemble", req.assemble_fraction, Some(fraction), true);
     check("max_position_error", req.max_position_error, max_p, false);
     check(
         "max_orientation_error",
@@ -285,6 +270,30 @@ pub fn summary(model: &Model, result: &SweepResult, sources: &str) -> Summary {
         false,
     );
     check("max_energy", req.max_energy, max_e, false);
+    checks
+}
+
+pub fn summary(model: &Model, result: &SweepResult, sources: &str) -> Summary {
+    let statuses: Vec<PoseStatus> = result.records.iter().map(row_status).collect();
+    let count = |f: &dyn Fn(PoseStatus) -> bool| statuses.iter().filter(|&&s| f(s)).count();
+    let reachable = count(&|s| s != PoseStatus::Unreachable);
+    let certified = count(&|s| s.is_certified());
+    let assembling = result
+        .records
+        .iter()
+        .filter(|r| r.analysis.as_ref().is_some_and(|a| a.assembles))
+        .count();
+    let (max_e, e_at) = argmax(result, |a| a.energy);
+    let (max_o, o_at) = argmax(result, |a| a.orientation.ub);
+    let (max_p, p_at) = argmax(result, |a| a.position.ub);
+    let (max_state_error, _) = argmax(result, |a| {
+        a.held.as_ref().map_or(f64::NAN, |h| h.state_error)
+    });
+    let fraction = if reachable > 0 {
+        assembling as f64 / reachable as f64
+    } else {
+        0.0
+    };
     Summary {
         poses: result.records.len(),
         reachable,
@@ -295,22 +304,18 @@ pub fn summary(model: &Model, result: &SweepResult, sources: &str) -> Summary {
         elapsed_s: result.elapsed_s,
         socp_solves: result.socps,
         sources: sources.into(),
-        certified: result
-            .records
-            .iter()
-            .filter(|r| row_status(r) == "certified")
-            .count(),
-        singular: result
-            .records
-            .iter()
-            .filter(|r| row_status(r) == "singular")
-            .count(),
+        certified,
+        certified_for_energy_state: count(&|s| s == PoseStatus::CertifiedForEnergyState),
+        max_energy_state_error_j: max_state_error,
+        not_certified: reachable - certified,
+        singular: count(&|s| s == PoseStatus::Singular),
+        all_certified: reachable > 0 && certified == reachable,
         max_energy_at: e_at,
         max_orientation_error_at: o_at,
         max_position_error_at: p_at,
         orientation_gap_rad: model.gaps.orientation,
         position_gap_m: model.gaps.position,
         geometric_error_seed: model.seed,
-        requirements: checks,
+        requirements: requirement_checks(model, fraction, [max_e, max_o, max_p]),
     }
 }

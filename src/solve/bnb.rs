@@ -13,7 +13,7 @@
 //! UB − LB ≤ gap, UB = the largest bound of any live or discarded triangle.
 
 use super::sphere::{cell_bound, Mesh};
-use super::{SolveSettings, SupportOracle};
+use super::{SolveSettings, Status, SupportOracle};
 use crate::error::{Error, Result};
 use crate::problem::{ConicProblem, NormProblem};
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
@@ -35,6 +35,24 @@ pub enum BoundStatus {
     /// Stopped early (SOCP cap, a failed SOCP, a cell too small to split); LB and UB
     /// are still valid bounds.
     NotConverged(String),
+}
+
+impl BoundStatus {
+    pub fn is_certified(&self) -> bool {
+        *self == BoundStatus::Certified
+    }
+}
+
+/// The text of results.csv: `certified`, `singular`, `infeasible`, `not_converged: why`.
+impl std::fmt::Display for BoundStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            BoundStatus::Certified => f.write_str("certified"),
+            BoundStatus::Singular => f.write_str("singular"),
+            BoundStatus::Infeasible => f.write_str("infeasible"),
+            BoundStatus::NotConverged(why) => write!(f, "not_converged: {why}"),
+        }
+    }
 }
 
 /// Certified bounds on max ‖G x + g‖ over the feasible set.
@@ -127,7 +145,22 @@ impl Search {
             .eval(u)
             .map_err(|e| Stop::NotConverged(e.to_string()))?;
         if s.status.is_primal_infeasible() {
-            return Err(Stop::Infeasible);
+            // Only a full certificate on a set where no point was accepted proves it
+            // empty. An `AlmostPrimalInfeasible` SOCP, or any infeasibility claim after a
+            // feasible point was accepted, is the solver failing on a thin set: the cell
+            // stays open and the bound is not certified.
+            if s.status == Status::PrimalInfeasible && self.lb == f64::NEG_INFINITY {
+                return Err(Stop::Infeasible);
+            }
+            return Err(Stop::NotConverged(format!(
+                "the support SOCP along {u:?} ended {}{}",
+                s.status,
+                if self.lb > f64::NEG_INFINITY {
+                    " after a feasible point was accepted"
+                } else {
+                    ""
+                }
+            )));
         }
         if s.status.is_dual_infeasible() {
             return Err(Stop::Singular);

@@ -29,6 +29,7 @@
 pub mod bnb;
 pub mod check;
 pub mod clarabel_backend;
+pub mod energy_state;
 pub mod point;
 pub mod scaling;
 pub mod settings;

@@ -3,6 +3,7 @@
 pub mod grid;
 pub mod pose;
 pub mod run;
+pub mod status;
 pub mod study;
 pub mod wrench;
 
@@ -15,3 +16,4 @@ pub use run::{
     assemble_at, assemble_grid, assemble_initial, initial_q, sweep, sweep_assembled, PoseRecord,
     SweepResult,
 };
+pub use status::{EnergyStatus, MarginStatus, PoseStatus};

@@ -5,13 +5,14 @@ use std::time::Instant;
 
 use nalgebra::{DVector, Vector6};
 
+use super::status::{EnergyStatus, MarginStatus, PoseStatus};
 use super::wrench::{beam_stress, closure_wrenches, paper_wrench, platform_wrench};
 use crate::graph::Graph;
 use crate::kin::Data;
 use crate::linear::{linear_model, Layout, LinearModel, SourceKind};
 use crate::model::Model;
 use crate::problem::{self, ErrorPart, SourceSet};
-use crate::solve::{self, max_norm_from, BoundStatus, SolveSettings};
+use crate::solve::{self, max_norm_from, BoundStatus, SolveSettings, Status};
 use crate::Result;
 
 /// What the pose analysis needs besides the model.
@@ -49,16 +50,26 @@ const ASSEMBLY_RETRIES: [(f64, f64); 4] = [(1e-10, 0.9), (1e-10, 0.8), (1e-8, 0.
 /// Solver gap and feasibility tolerance of the energy problem.
 pub const ENERGY_TOLERANCE: f64 = 1e-13;
 
+/// (tolerance, max step fraction) for an energy solve that does not end `Solved` at
+/// [`ENERGY_TOLERANCE`]: shorter steps first (the stall is met again at any tolerance),
+/// then looser (a looser state is still proven, only its error bound grows). Only a
+/// `Solved` state is held; `AlmostSolved` is never taken as the energy solution.
+const ENERGY_RETRIES: [(f64, f64); 4] = [
+    (ENERGY_TOLERANCE, 0.9),
+    (ENERGY_TOLERANCE, 0.7),
+    (1e-11, 0.9),
+    (1e-10, 0.7),
+];
+
 /// A certified bound on a maximum platform error, with its worst case.
 #[derive(Debug, Clone)]
 pub struct ErrorBound {
     pub lb: f64,
     pub ub: f64,
-    /// `certified`, `singular`, `infeasible` or `not_converged: …`.
-    pub status: String,
+    pub status: BoundStatus,
     pub socps: usize,
     /// The worst-case configuration (SI) and its names: every variable of the pose,
-    /// held elastic deformations and loaded clearances included.
+    /// held elastic deformations included.
     pub worst: Vec<f64>,
     pub names: Vec<String>,
     /// The platform error vector there (base axes), rad or m.
@@ -82,10 +93,10 @@ pub struct PoseAnalysis {
     /// t*, the clearance scale needed to assemble rigidly (∞ when none helps).
     pub assembly_margin: f64,
     pub assembles: bool,
-    pub assembly_status: String,
+    pub assembly_status: MarginStatus,
     /// E*, J (∞ when no deformation can close the loops).
     pub energy: f64,
-    pub energy_status: String,
+    pub energy_status: EnergyStatus,
     /// Wrench [moment; force] that side a exerts on side b of each closure, base axes at
     /// the closure point (N·m, N).
     pub closure_wrenches: Vec<Vector6<f64>>,
@@ -104,13 +115,18 @@ pub struct PoseAnalysis {
     pub timings: Timings,
 }
 
+impl PoseAnalysis {
+    /// The pose's overall outcome.
+    pub fn status(&self) -> PoseStatus {
+        PoseStatus::of_bounds(
+            &self.orientation.status,
+            &self.position.status,
+            self.held.is_some(),
+        )
+    }
+}
+
 fn bound_of(b: solve::NormBound, me: &problem::MaxErrorProblem) -> ErrorBound {
-    let status = match &b.status {
-        BoundStatus::Certified => "certified".to_string(),
-        BoundStatus::Singular => "singular".to_string(),
-        BoundStatus::Infeasible => "infeasible".to_string(),
-        BoundStatus::NotConverged(why) => format!("not_converged: {why}"),
-    };
     let (lb, ub) = match b.status {
         BoundStatus::Singular => (b.lb, f64::INFINITY),
         BoundStatus::Infeasible => (f64::NAN, f64::NAN),
@@ -119,7 +135,7 @@ fn bound_of(b: solve::NormBound, me: &problem::MaxErrorProblem) -> ErrorBound {
     ErrorBound {
         lb,
         ub,
-        status,
+        status: b.status,
         socps: b.socps,
         worst: me.complete(&b.x_at_lb),
         names: me.all.names.clone(),
@@ -157,7 +173,7 @@ pub fn analyse_pose(
     };
     socps += state.socps;
     let (assembly_margin, assembly_status) = (margin.value, margin.status);
-    let (energy, energy_status) = (state.energy, state.status.clone());
+    let (energy, energy_status) = (state.energy, state.status);
     let (closure_duals, elastic) = (&state.closure_duals, &state.elastic);
     let closure_wrenches = closure_wrenches(model, &lin, closure_duals);
     let platform_wrench = platform_wrench(model, graph, &lin, &closure_wrenches);
@@ -176,16 +192,10 @@ pub fn analyse_pose(
         let me = problem::max_error(model, layout, &lin, settings.sources, part, held.as_ref());
         // A problem without variables (everything held, or fixed by the closures) is the
         // one-point case of `max_norm`.
-        let b = if !me.consistent {
-            ErrorBound {
-                lb: f64::NAN,
-                ub: f64::NAN,
-                status: "infeasible".into(),
-                socps: 0,
-                worst: Vec::new(),
-                names: me.all.names.clone(),
-                vector: [f64::NAN; 3],
-            }
+        let b = if let Some(status) = without_state(assembles, settings.sources, &state) {
+            no_bound(status, &me)
+        } else if !me.consistent {
+            no_bound(BoundStatus::Infeasible, &me)
         } else {
             bound_of(certified_bound(&me, gap, &settings.solve)?, &me)
         };
@@ -217,12 +227,42 @@ pub fn analyse_pose(
     })
 }
 
+/// Outside the assembly zone, the bound's status when there is no elastic state to hold:
+/// infeasible when no deformation closes the loops, not converged when the energy solve
+/// did not end `Solved` (its state is never used as exact). None when the bounds can be
+/// computed.
+fn without_state(assembles: bool, sources: SourceSet, state: &ElasticState) -> Option<BoundStatus> {
+    if assembles || sources != SourceSet::All || state.held.is_some() {
+        return None;
+    }
+    Some(match state.status {
+        EnergyStatus::ClosuresUnreachable => BoundStatus::Infeasible,
+        EnergyStatus::Solver(s) if s.is_primal_infeasible() => BoundStatus::Infeasible,
+        s => BoundStatus::NotConverged(format!(
+            "the energy solve ended {s}: no elastic state to hold"
+        )),
+    })
+}
+
+/// A bound that was not computed: LB = UB = NaN.
+fn no_bound(status: BoundStatus, me: &problem::MaxErrorProblem) -> ErrorBound {
+    ErrorBound {
+        lb: f64::NAN,
+        ub: f64::NAN,
+        status,
+        socps: 0,
+        worst: Vec::new(),
+        names: me.all.names.clone(),
+        vector: [f64::NAN; 3],
+    }
+}
+
 /// The assembly margin t* of one pose.
 #[derive(Debug, Clone)]
 pub struct Margin {
     /// t* (∞ when no clearance scale closes the loops; NaN when the solver failed).
     pub value: f64,
-    pub status: String,
+    pub status: MarginStatus,
     pub socps: usize,
 }
 
@@ -243,7 +283,7 @@ pub fn assembly_margin(
     if !asm.consistent {
         return Ok(Margin {
             value: f64::INFINITY,
-            status: "closures_unreachable".into(),
+            status: MarginStatus::ClosuresUnreachable,
             socps: 0,
         });
     }
@@ -252,7 +292,7 @@ pub fn assembly_margin(
         // x = 0, t = 0 is feasible, so t* = 0 without a solve.
         return Ok(Margin {
             value: 0.0,
-            status: "nothing_to_close".into(),
+            status: MarginStatus::NothingToClose,
             socps: 0,
         });
     }
@@ -283,7 +323,7 @@ pub fn assembly_margin(
     };
     Ok(Margin {
         value,
-        status: sol.status.to_string(),
+        status: MarginStatus::Solver(sol.status),
         socps,
     })
 }
@@ -293,13 +333,13 @@ pub fn assembly_margin(
 pub struct ElasticState {
     /// E*, J.
     pub energy: f64,
-    pub status: String,
+    pub status: EnergyStatus,
     /// Duals of the closure rows (m_c), the closure wrenches stacked.
     pub closure_duals: DVector<f64>,
     /// Every linear-model column: δe and δb of the solution, zero elsewhere.
     pub elastic: DVector<f64>,
     /// What the max-error problems hold (None when the pose assembles rigidly or the
-    /// energy solve failed).
+    /// energy solve did not end `Solved`).
     pub held: Option<problem::Held>,
     pub socps: usize,
 }
@@ -309,7 +349,7 @@ impl ElasticState {
     pub fn rigid(layout: &Layout, closure_rows: usize) -> ElasticState {
         ElasticState {
             energy: 0.0,
-            status: "assembles_rigidly".into(),
+            status: EnergyStatus::AssemblesRigidly,
             closure_duals: DVector::zeros(closure_rows),
             elastic: DVector::zeros(layout.n),
             held: None,
@@ -329,20 +369,26 @@ pub fn elastic_state(
     let en = problem::energy(model, layout, lin, settings.sources);
     if !en.consistent {
         state.energy = f64::INFINITY;
-        state.status = "closures_unreachable".into();
+        state.status = EnergyStatus::ClosuresUnreachable;
         return Ok(state);
     }
     // The multipliers (the wrenches) and the deformations converge more slowly than the
     // objective when stiffnesses span many decades (IRSbot-2: 1 to 1e8 N·m/rad), so this
     // solve runs to tighter gaps than the others.
-    let mut tight = settings.solve.clone();
-    tight.tol_gap_abs = tight.tol_gap_abs.min(ENERGY_TOLERANCE);
-    tight.tol_gap_rel = tight.tol_gap_rel.min(ENERGY_TOLERANCE);
-    tight.tol_feas = tight.tol_feas.min(ENERGY_TOLERANCE);
-    let sol = solve::solve(&en.problem, &tight)?;
+    let mut sol = solve::solve(
+        &en.problem,
+        &at_tolerance(&settings.solve, ENERGY_TOLERANCE, None),
+    )?;
     state.socps = 1;
-    state.status = sol.status.to_string();
-    if sol.status.is_solved() {
+    for (tol, step) in ENERGY_RETRIES {
+        if sol.status == Status::Solved || sol.status.is_primal_infeasible() {
+            break;
+        }
+        sol = solve::solve(&en.problem, &at_tolerance(&settings.solve, tol, Some(step)))?;
+        state.socps += 1;
+    }
+    state.status = EnergyStatus::Solver(sol.status);
+    if sol.status == Status::Solved {
         state.energy = sol.primal_objective.max(0.0);
         let r = en.equalities.a.nrows();
         state.closure_duals = &en.equalities.map * DVector::from_column_slice(&sol.z[..r]);
@@ -355,12 +401,23 @@ pub fn elastic_state(
             }
         }
         if state.energy.is_finite() {
-            state.held = Some(problem::Held::from_energy(
+            let blocks = problem::energy::elastic_blocks(model, layout, &en.columns);
+            // The state held is the solution made feasible (contacts on their boundaries,
+            // closures to rounding), with its proven error; the raw solution when none
+            // could be built (its error then unknown).
+            let proven = solve::energy_state::state_error(
                 &en,
-                state.energy,
+                &blocks,
                 &sol.x,
                 &sol.z,
-            ));
+                settings.solve.variable_bound,
+            );
+            let (x, state_error) = proven.unwrap_or_else(|| (sol.x.clone(), f64::INFINITY));
+            state.held = Some(problem::Held {
+                energy: state.energy,
+                x,
+                state_error,
+            });
         }
     } else if sol.status.is_primal_infeasible() {
         state.energy = f64::INFINITY;
@@ -368,6 +425,17 @@ pub fn elastic_state(
         state.energy = f64::NAN;
     }
     Ok(state)
+}
+
+/// `base` with gap and feasibility tolerances at most `tol` (and the given step).
+fn at_tolerance(base: &SolveSettings, tol: f64, step: Option<f64>) -> SolveSettings {
+    SolveSettings {
+        tol_gap_abs: base.tol_gap_abs.min(tol),
+        tol_gap_rel: base.tol_gap_rel.min(tol),
+        tol_feas: base.tol_feas.min(tol),
+        max_step_fraction: step.unwrap_or(base.max_step_fraction),
+        ..base.clone()
+    }
 }
 
 /// Retries of a bound that stopped short of its gap: (solver tolerance, mesh turn in rad).

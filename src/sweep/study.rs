@@ -189,7 +189,7 @@ pub fn study(model: &Model, target: f64, threads: usize) -> Result<StudyResult> 
         .records
         .iter()
         .filter_map(|r| r.analysis.as_ref())
-        .filter(|a| a.orientation.status == "certified" && a.position.status == "certified")
+        .filter(|a| a.status().is_certified())
         .count();
     Ok(StudyResult {
         max_margin,
