@@ -39,13 +39,44 @@ pub fn eliminate_passive(
     let pinv = svd.pseudo_inverse(0.0).ok()?;
     // M = I − A_p A_p⁺ projects onto the complement of range(A_p).
     let m = DMatrix::identity(a_p.nrows(), a_p.nrows()) - a_p * &pinv;
-    let rest = reduce(&(&m * a_c), &(&m * b));
+    let rest = beyond_noise(reduce(&(&m * a_c), &(&m * b)), a_p, a_c, b);
     Some(Elimination {
         q0: &pinv * b,
         q: -(&pinv * a_c),
         a: rest.a,
         b: rest.b,
     })
+}
+
+/// What is left of the closures once the passive motions are eliminated, without the
+/// rows that are rounding of the projection. `reduce` judges rank against the projected
+/// rows themselves; when the passive motions absorb every closure direction (an
+/// isostatic loop: Gepetto's 5bar_linkage_iso6d) those rows are all noise (~1e-16 of the
+/// closure Jacobian) and were kept as real equalities, a set without interior on which
+/// no support SOCP met the feasibility test. A row is dropped when its coefficients are
+/// below 1e-10 of the unprojected closure rows [A_p A_c] (the same relative level as
+/// `reduce`) and its right-hand side below 1e-10 of b's: it then constrains nothing
+/// beyond rounding. A row with a real right-hand side is kept, so an inconsistent
+/// system stays inconsistent.
+fn beyond_noise(
+    rest: super::select::Equalities,
+    a_p: &DMatrix<f64>,
+    a_c: &DMatrix<f64>,
+    b: &DVector<f64>,
+) -> super::select::Equalities {
+    let reference = a_p.amax().max(a_c.amax());
+    let keep: Vec<usize> = (0..rest.a.nrows())
+        .filter(|&i| rest.a.row(i).amax() > 1e-10 * reference || rest.b[i].abs() > 1e-10 * b.amax())
+        .collect();
+    if keep.len() == rest.a.nrows() {
+        return rest;
+    }
+    super::select::Equalities {
+        a: rest.a.select_rows(keep.iter()),
+        b: rest.b.select_rows(keep.iter()),
+        map: rest.map.select_columns(keep.iter()),
+        inconsistency: rest.inconsistency,
+    }
 }
 
 /// y moved onto {a y = b} by the least-squares correction: the energy solution meets the
