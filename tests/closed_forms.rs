@@ -222,3 +222,51 @@ fn a_forced_assembly_frees_every_clearance_around_its_elastic_state() {
     assert_eq!(o.status, BoundStatus::Certified);
     assert_certified("orientation", o.lb, o.ub, delta, model.gaps.orientation);
 }
+
+/// The proven energy-state error holds however loosely the energy is solved: on the forced
+/// assembly, solved to 1e-4 … 1e-12, the exact flexure displacement −60 µm always lies
+/// within √(2ρ/k_a) of the state returned, and the bound shrinks with the tolerance.
+#[test]
+fn the_energy_state_error_bounds_the_exact_state_at_any_tolerance() {
+    use paratol::kin::{forward_kinematics, Data};
+    use paratol::linear::{linear_model, Layout};
+    use paratol::solve::{energy_state::state_error, solve, SolveSettings, Status};
+    let model = load(&fixture("forced_with_play.yaml"), None).expect("fixture loads");
+    let layout = Layout::new(&model);
+    let mut data = Data::new(&model);
+    let q = paratol::sweep::initial_q(&model);
+    forward_kinematics(&model, &mut data, &q);
+    let lin = linear_model(&model, &data, &layout);
+    let en = paratol::problem::energy(&model, &layout, &lin, SourceSet::All);
+    let blocks = paratol::problem::energy::elastic_blocks(&model, &layout, &en.columns);
+    let xa_col = en
+        .columns
+        .names
+        .iter()
+        .position(|n| n == "elasticity:spring_a:TZ")
+        .expect("spring_a's axial elasticity is a variable");
+    let (g, c, ka, kb) = (1e-4, 2e-5, 1e6, 3e6);
+    let xa_exact = -(g - c) * kb / (ka + kb);
+    let mut last = f64::INFINITY;
+    for tol in [1e-4, 1e-6, 1e-8, 1e-10, 1e-12] {
+        let settings = SolveSettings::with_tolerances(tol, tol).expect("valid");
+        let sol = solve(&en.problem, &settings).expect("solves");
+        assert!(sol.status == Status::Solved || sol.status == Status::AlmostSolved);
+        let (x, rho) = state_error(&en, &blocks, &sol.x, &sol.z, settings.variable_bound)
+            .expect("a feasible point is built");
+        let reach = (2.0 * rho / ka).sqrt();
+        assert!(
+            (x[xa_col] - xa_exact).abs() <= reach,
+            "tol {tol:e}: x_a {:e}, exact {xa_exact:e}, proven within {reach:e}",
+            x[xa_col]
+        );
+        assert!(
+            rho <= last * (1.0 + 1e-6),
+            "tol {tol:e}: ρ {rho:e} after {last:e}"
+        );
+        eprintln!("tol {tol:e}: ρ = {rho:e} J, x_a within {reach:e} m");
+        last = rho;
+    }
+    // E* = 2.4e-3 J: solved to 1e-12 the state is proven to 1e-8 of its energy.
+    assert!(last < 2.4e-11, "ρ at 1e-12: {last:e} J");
+}

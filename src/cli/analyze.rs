@@ -208,14 +208,13 @@ fn run_at(model: &Model, args: &Args, at: &str, out: &Path) -> Outcome {
             elapsed_s: clock.elapsed().as_secs_f64(),
         };
         super::report::print_pose(model, &result.records[0], set, at);
-        if args.out.is_some() {
-            ok &= met(&write_outputs(
-                model,
-                &result,
-                set,
-                &folder(out, args.sources, set),
-            )?);
-        }
+        // Exit 1 when the pose is not certified, with or without --out.
+        let summary = if args.out.is_some() {
+            write_outputs(model, &result, set, &folder(out, args.sources, set))?
+        } else {
+            results::summary(model, &result, set.name())
+        };
+        ok &= met(&summary);
     }
     Ok(ok)
 }

@@ -87,6 +87,14 @@ pub fn print_pose(model: &Model, r: &PoseRecord, set: SourceSet, at: &str) {
         a.energy,
         a.energy_status
     );
+    if let Some(h) = &a.held {
+        out!(
+            "  held elastic state: ½(δe − δe_exact)ᵀK(δe − δe_exact) ≤ {:.3e} J (proven); \
+             the bounds below are certified for that state (pose status {})",
+            h.state_error,
+            a.status()
+        );
+    }
     out!(
         "  platform wrench (closures on the platform): {}",
         wrench(&a.platform_wrench)
