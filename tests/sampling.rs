@@ -247,12 +247,99 @@ fn onto_equalities(set: &Set, rows: &[usize], x: &DVector<f64>) -> DVector<f64> 
     x + fix
 }
 
-/// Samples the feasible set of `p` and checks `bound` against it.
+/// The feasible set with the clearances that touch their boundary at `x0` (the held energy
+/// state; within 1e-5 of their clearance) fixed there, their cone rows dropped. Outside the assembly zone the max-error
+/// set is the paper's (every clearance free) and the loaded contacts only touch their
+/// cones: the set has no interior for hit-and-run. Fixing them samples a subset, which
+/// can only lower the best sample: a sample above UB is still a failure.
+fn pinned(p: &ConicProblem, x0: &[f64]) -> ConicProblem {
+    let dense = p.a.to_dense();
+    let x = DVector::from_column_slice(x0);
+    let s = DVector::from_column_slice(&p.b) - &dense * &x;
+    let columns: Vec<Vec<usize>> = (0..p.m())
+        .map(|i| (0..p.n()).filter(|&j| dense[(i, j)] != 0.0).collect())
+        .collect();
+    let cols_of = |i: usize| columns[i].iter().copied();
+    let mut fixed = vec![false; p.n()];
+    let mut drop = vec![false; p.m()];
+    let mut at = 0;
+    for c in &p.cones {
+        let d = c.dim();
+        match c {
+            Cone::Zero(_) => {}
+            Cone::Nonneg(_) => {
+                for i in at..at + d {
+                    if columns[i].len() == 1 && s[i] <= 1e-5 * p.b[i].abs() {
+                        fixed[columns[i][0]] = true;
+                    }
+                }
+            }
+            Cone::Soc(_) => {
+                if s[at] - s.rows(at + 1, d - 1).norm() <= 1e-5 * p.b[at].abs() {
+                    (at..at + d).for_each(|i| drop[i] = true);
+                    for i in at + 1..at + d {
+                        cols_of(i).for_each(|j| fixed[j] = true);
+                    }
+                }
+            }
+        }
+        at += d;
+    }
+    // A cone row over fixed columns only is dropped (it holds at x0).
+    for i in 0..p.m() {
+        if !drop[i] && cols_of(i).count() > 0 && cols_of(i).all(|j| fixed[j]) {
+            drop[i] = true;
+        }
+    }
+    let mut t = Vec::new();
+    let mut b = Vec::new();
+    let mut cones = Vec::new();
+    for j in (0..p.n()).filter(|&j| fixed[j]) {
+        t.push((b.len(), j, 1.0));
+        b.push(x0[j]);
+    }
+    if !b.is_empty() {
+        cones.push(Cone::Zero(b.len()));
+    }
+    let mut at = 0;
+    for c in &p.cones {
+        let d = c.dim();
+        let kept: Vec<usize> = (at..at + d)
+            .filter(|&i| !drop[i] || matches!(c, Cone::Zero(_)))
+            .collect();
+        for &i in &kept {
+            cols_of(i).for_each(|j| t.push((b.len(), j, dense[(i, j)])));
+            b.push(p.b[i]);
+        }
+        if !kept.is_empty() {
+            cones.push(match c {
+                Cone::Zero(_) => Cone::Zero(kept.len()),
+                Cone::Nonneg(_) => Cone::Nonneg(kept.len()),
+                Cone::Soc(_) => Cone::Soc(kept.len()),
+            });
+        }
+        at += d;
+    }
+    ConicProblem {
+        p: Csc::zeros(p.n(), p.n()),
+        q: vec![0.0; p.n()],
+        a: Csc::from_triplets(b.len(), p.n(), t),
+        b,
+        cones,
+        variables: p.variables.clone(),
+        scale: p.scale.clone(),
+    }
+}
+
+/// Samples the feasible set of `p` and checks `bound` against it; `pin`: the held energy
+/// state (outside the assembly zone), whose touching contacts are fixed when the set has
+/// no interior (see [`pinned`]).
 fn check_bound(
     what: &str,
     p: &NormProblem,
     bound: &ErrorBound,
     worst: &[f64],
+    pin: Option<&[f64]>,
     rng: &mut Rng,
 ) -> Outcome {
     let mut failures = Vec::new();
@@ -287,6 +374,11 @@ fn check_bound(
             bound.lb
         ));
     }
+    let mut sampled = centre(&p.feasible);
+    let pinned_set = pin
+        .filter(|_| sampled.1 >= 1.0 - 1e-6)
+        .map(|x0| pinned(&p.feasible, x0));
+    let set = pinned_set.as_ref().map_or(set, Set::new);
     // Hit-and-run in the scaled null space of the equalities, from points on them.
     let rows = set.equality_rows();
     let d = DMatrix::from_diagonal(&DVector::from_column_slice(&p.feasible.scale));
@@ -297,9 +389,10 @@ fn check_bound(
         &d * null_space(&e)
     };
     if basis.ncols() == 0 {
-        // The closures fix every variable (a forced assembly with its loaded contacts
-        // held): the set is the worst case alone, checked above, and the bound is exact.
-        if bound.ub - bound.lb > 1e-12 * bound.ub.abs() {
+        // The closures fix every variable: the set is the worst case alone, checked
+        // above, and the bound is exact. (With pinned contacts only the sampled subset is
+        // a point, and the set is thin, not one point: the gap applies.)
+        if pinned_set.is_none() && bound.ub - bound.lb > 1e-12 * bound.ub.abs() {
             failures.push(format!(
                 "{what}: a one-point set has LB {:e} < UB {:e}",
                 bound.lb, bound.ub
@@ -311,7 +404,10 @@ fn check_bound(
             failures,
         };
     }
-    let (c, t_star) = centre(&p.feasible);
+    if let Some(q) = &pinned_set {
+        sampled = centre(q);
+    }
+    let (c, t_star) = sampled;
     assert!(
         t_star < 1.0 - 1e-6,
         "{what}: the feasible set has no interior (t* = {t_star})"
@@ -480,6 +576,7 @@ fn samples_of_the_feasible_set_stay_below_the_certified_bound() {
                     &me.problem,
                     bound,
                     &me.restrict(&bound.worst),
+                    held.map(|h| me.restrict(&h.x)).as_deref(),
                     &mut rng,
                 );
                 failures.extend(f);
