@@ -77,6 +77,10 @@ pub fn run(
                 .map(|(k, x)| (k, serde_json::json!(x)))
                 .collect();
             v["held"] = serde_json::Value::Object(held);
+            // The proven bound on ½(δe − δe_exact)ᵀK(δe − δe_exact) of that state, J.
+            if let Some(h) = &state.held {
+                v["energy_state_error_J"] = serde_json::json!(h.state_error);
+            }
             v["eliminated_passive"] = serde_json::json!(me.eliminated());
             v
         }

@@ -11,6 +11,14 @@
 //! SOCPs. LB is the largest ‖Gx* + g‖ at the SOCP solutions x* (feasible to the solver's
 //! tolerance). The triangle with the largest bound is split into four until
 //! UB − LB ≤ gap, UB = the largest bound of any live or discarded triangle.
+//!
+//! A search seeded by a known feasible point (outside the assembly zone: the energy
+//! state, in a set whose loaded contacts only touch their cones) starts from the
+//! octahedron instead (8 octants, 6 SOCPs; an octant's bound is a box corner): on the
+//! IRSbot-2 grid that halves the support SOCPs of those bounds (14 590 → 7 858), every
+//! bound still certified. An `AlmostPrimalInfeasible` support SOCP, or any
+//! infeasibility claim after a feasible point was accepted, leaves the search
+//! `NotConverged` (the cell stays open), never `Infeasible`.
 
 use super::sphere::{cell_bound, Mesh};
 use super::{SolveSettings, Status, SupportOracle};
@@ -311,7 +319,16 @@ pub fn max_norm_from(
             "max_norm: a symmetric set needs a zero norm_offset".into(),
         ));
     }
-    let (mesh, faces) = Mesh::icosahedron(turned(first_direction(problem), settings.mesh_turn));
+    // A set seeded by a known point (the energy state, outside the assembly zone) is
+    // thin: its loaded contacts only touch their cones, and its image is all but a point,
+    // which the octahedron's six directions bound. Otherwise the icosahedron's cells,
+    // smaller, split less.
+    let first = turned(first_direction(problem), settings.mesh_turn);
+    let (mesh, faces) = if known.is_some() {
+        Mesh::octahedron(first)
+    } else {
+        Mesh::icosahedron(first)
+    };
     let start = if symmetric {
         mesh.hemisphere(&faces)
     } else {

@@ -67,6 +67,44 @@ impl Mesh {
         (mesh, faces)
     }
 
+    /// The octahedron rotated so that its first vertex points along `first` (any non-zero
+    /// vector; the z axis when zero), with its 8 faces (octants). Vertices 0, 1, 2 are
+    /// three orthogonal directions, 3, 4, 5 their opposites. An octant's bound from its
+    /// three vertices is the corner of the box [0, h₀] × [0, h₁] × [0, h₂]: for a set whose
+    /// image is all but a point, 6 SOCPs certify where the icosahedron takes 12.
+    pub fn octahedron(first: Dir) -> (Mesh, Vec<[usize; 3]>) {
+        let target = vec3(&first);
+        let d0 = if target.norm() > 0.0 {
+            target.normalize()
+        } else {
+            Vector3::z()
+        };
+        let helper = if d0.x.abs() < 0.9 {
+            Vector3::x()
+        } else {
+            Vector3::y()
+        };
+        let d1 = d0.cross(&helper).normalize();
+        let d2 = d0.cross(&d1);
+        let dirs: Vec<Dir> = [d0, d1, d2, -d0, -d1, -d2]
+            .iter()
+            .map(|v| normalise(*v))
+            .collect();
+        let mut faces = Vec::with_capacity(8);
+        for a in [0, 3] {
+            for b in [1, 4] {
+                for c in [2, 5] {
+                    faces.push([a, b, c]);
+                }
+            }
+        }
+        let mesh = Mesh {
+            dirs,
+            midpoints: HashMap::new(),
+        };
+        (mesh, faces)
+    }
+
     /// The vertex at the normalised midpoint of a and b (made once, then shared).
     pub fn midpoint(&mut self, a: usize, b: usize) -> usize {
         let key = (a.min(b), a.max(b));
@@ -91,7 +129,7 @@ impl Mesh {
     }
 
     /// The faces whose centre has a positive component along a direction `e`: one of
-    /// each antipodal pair of icosahedron faces.
+    /// each antipodal pair of icosahedron (or octahedron) faces.
     ///
     /// `e` is a fixed combination of the first three vertices, so it turns with the
     /// mesh and no face centre is orthogonal to it (checked in the tests).
@@ -175,6 +213,32 @@ pub fn cell_bound(a: [Dir; 3], h: [f64; 3]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn octahedron_has_8_octants_and_a_hemisphere_takes_4() {
+        let (mesh, faces) = Mesh::octahedron([0.3, -0.2, 0.9]);
+        assert_eq!(faces.len(), 8);
+        assert!((vec3(&mesh.dirs[0]) - Vector3::new(0.3, -0.2, 0.9).normalize()).norm() < 1e-12);
+        for i in 0..3 {
+            for j in 0..3 {
+                let d = vec3(&mesh.dirs[i]).dot(&vec3(&mesh.dirs[j]));
+                assert!((d - f64::from(u8::from(i == j))).abs() < 1e-12);
+            }
+            assert!((vec3(&mesh.dirs[i]) + vec3(&mesh.dirs[i + 3])).norm() < 1e-12);
+        }
+        let half = mesh.hemisphere(&faces);
+        assert_eq!(half.len(), 4);
+        let centre = |t: &[usize; 3]| t.iter().map(|&i| vec3(&mesh.dirs[i])).sum::<Vector3<f64>>();
+        for f in &faces {
+            let c = centre(f);
+            assert!(half
+                .iter()
+                .any(|h| (centre(h) - c).norm() < 1e-9 || (centre(h) + c).norm() < 1e-9));
+        }
+        // An octant's bound is the box corner.
+        let b = cell_bound([mesh.dirs[0], mesh.dirs[1], mesh.dirs[2]], [3.0, 1.0, 2.0]);
+        assert!((b - 14f64.sqrt()).abs() < 1e-12, "{b}");
+    }
 
     #[test]
     fn icosahedron_has_20_faces_and_a_hemisphere_takes_one_of_each_antipodal_pair() {
