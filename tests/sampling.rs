@@ -286,9 +286,9 @@ fn pinned(p: &ConicProblem, x0: &[f64]) -> ConicProblem {
         at += d;
     }
     // A cone row over fixed columns only is dropped (it holds at x0).
-    for i in 0..p.m() {
-        if !drop[i] && cols_of(i).count() > 0 && cols_of(i).all(|j| fixed[j]) {
-            drop[i] = true;
+    for (d, cols) in drop.iter_mut().zip(&columns) {
+        if !cols.is_empty() && cols.iter().all(|&j| fixed[j]) {
+            *d = true;
         }
     }
     let mut t = Vec::new();
