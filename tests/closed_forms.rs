@@ -270,3 +270,35 @@ fn the_energy_state_error_bounds_the_exact_state_at_any_tolerance() {
     // E* = 2.4e-3 J: solved to 1e-12 the state is proven to 1e-8 of its energy.
     assert!(last < 2.4e-11, "ρ at 1e-12: {last:e} J");
 }
+
+/// An energy solve that does not end `Solved` is never held as the elastic state: with
+/// two interior-point iterations allowed, the forced assembly's energy stops early at
+/// every retry and its bounds are `not_converged`, not a number read off that state.
+#[test]
+fn an_unsolved_energy_state_is_never_held() {
+    let model = load(&fixture("forced_with_play.yaml"), None).expect("fixture loads");
+    let settings = PoseSettings {
+        sources: SourceSet::All,
+        solve: paratol::solve::SolveSettings {
+            max_iter: 2,
+            ..Default::default()
+        },
+    };
+    let result = sweep(&model, &settings, 1, &|| {}).expect("sweeps");
+    let a = result.records[0].analysis.as_ref().expect("one pose");
+    assert!(!a.assembles);
+    assert!(a.held.is_none(), "a held state from {}", a.energy_status);
+    assert_eq!(
+        a.energy_status,
+        paratol::sweep::EnergyStatus::Solver(paratol::solve::Status::MaxIterations)
+    );
+    for b in [&a.orientation, &a.position] {
+        assert!(
+            matches!(&b.status, BoundStatus::NotConverged(why) if why.contains("energy")),
+            "{}",
+            b.status
+        );
+        assert!(b.lb.is_nan() && b.ub.is_nan());
+    }
+    assert_eq!(a.status(), PoseStatus::NotConverged);
+}
