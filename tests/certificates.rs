@@ -46,7 +46,7 @@ fn iso6d_five_bar_certifies_every_pose() {
         Some(&urdf),
     )
     .unwrap_or_else(|e| panic!("{e}"));
-    let grid = Grid::new(&model);
+    let grid = Grid::new(&model).expect("the grid fits");
     let layout = Layout::new(&model);
     let mut data = Data::new(&model);
     let assemblies = assemble_grid(&model, &grid);
