@@ -18,6 +18,7 @@ pub mod check;
 pub mod coords;
 pub mod export;
 pub mod graph;
+pub mod init;
 pub mod plots;
 pub mod report;
 pub mod study;
@@ -66,6 +67,16 @@ pub enum Command {
         /// Print the JSON object of DESIGN §7 instead of the summary.
         #[arg(long)]
         json: bool,
+    },
+    /// A starter tolerance file for a URDF: closures, platform, actuators, templates.
+    Init {
+        urdf: PathBuf,
+        /// Where to write it (default: the URDF's path with `.yaml`).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Replace an existing file.
+        #[arg(long)]
+        force: bool,
     },
     /// The kinematic tree, its legs and closures.
     Graph {
@@ -141,6 +152,7 @@ pub fn run(cli: Cli) -> Outcome {
             robot,
             json,
         } => check::run(&sidecar, robot.as_deref(), json),
+        Command::Init { urdf, out, force } => init::run(&urdf, out.as_deref(), force),
         Command::Graph {
             sidecar,
             robot,

@@ -170,7 +170,7 @@ fn resolve(file: SidecarFile, text: &str, path: &Path, tree: Tree, urdf: PathBuf
         None => None,
     };
     let closures = load_closures::closures(&cx, &file)?;
-    let mut warnings = Vec::new();
+    let mut warnings = mimic_warnings(&tree);
     let JointData {
         roles,
         clearance,
@@ -214,6 +214,21 @@ fn resolve(file: SidecarFile, text: &str, path: &Path, tree: Tree, urdf: PathBuf
         warnings,
         tree,
     })
+}
+
+/// One warning per `<mimic>` joint: the coupling is not modelled, so the joint
+/// counts as an independent one (a degree of freedom the robot does not have).
+fn mimic_warnings(tree: &Tree) -> Vec<String> {
+    tree.mimics
+        .iter()
+        .map(|m| {
+            format!(
+                "joint `{}` mimics `{}` in the URDF (q = {} · q_{} + {}); the coupling is not \
+                 modelled: `{}` is treated as an independent joint, which adds a degree of freedom",
+                m.joint, m.leader, m.multiplier, m.leader, m.offset, m.joint
+            )
+        })
+        .collect()
 }
 
 /// Where `keys` occur one after the other in `text` (each as a whole name,

@@ -163,7 +163,7 @@ fn grid(cx: &Ctx, keys: &[&str], g: &GridSpec, kind: Kind) -> Result<Vec<f64>> {
         ));
     }
     let mut values: Vec<f64> = (0..count as usize)
-        .map(|k| from + k as f64 * step)
+        .map(|k| on_grid(from, step, k))
         .collect();
     if let Some(last) = values.last_mut() {
         if (*last - to).abs() <= 1e-9 * step {
@@ -171,6 +171,29 @@ fn grid(cx: &Ctx, keys: &[&str], g: &GridSpec, kind: Kind) -> Result<Vec<f64>> {
         }
     }
     Ok(values)
+}
+
+/// `from + k·step`, rounded to the decimals that `from` and `step` are written with
+/// (as SI values), so that −0.4 + 16 · 0.04 is 0.24 and not 0.24000000000000002.
+/// Values needing more than 15 decimals are left as computed.
+fn on_grid(from: f64, step: f64, k: usize) -> f64 {
+    let v = from + k as f64 * step;
+    let decimals = |x: f64| {
+        let s = format!("{}", x.abs());
+        s.find('.').map_or(0, |dot| s.len() - dot - 1)
+    };
+    let d = decimals(from).max(decimals(step));
+    if d > 15 {
+        return v;
+    }
+    let scale = 10f64.powi(d as i32);
+    let r = (v * scale).round() / scale;
+    // Keep the computed value if rounding moved it by more than noise.
+    if (r - v).abs() <= 1e-9 * step {
+        r
+    } else {
+        v
+    }
 }
 
 pub(super) fn gaps(spec: Option<&GapsSpec>) -> Gaps {

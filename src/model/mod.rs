@@ -17,6 +17,7 @@ mod sidecar_specs;
 pub mod sidecar_values;
 pub mod tree;
 pub mod units;
+pub mod urdf_xml;
 
 use std::path::PathBuf;
 

@@ -66,6 +66,8 @@ pub struct Tree {
     pub n_q: usize,
     /// Joint index of each variable in q.
     pub q_joint: Vec<usize>,
+    /// `<mimic>` couplings of the URDF (reported, not modelled).
+    pub mimics: Vec<super::urdf_xml::Mimic>,
 }
 
 impl Tree {
@@ -90,8 +92,13 @@ impl Tree {
                  e.g. `xacro robot.urdf.xacro > robot.urdf`"
             )));
         }
-        let robot = urdf_rs::read_from_string(text)
-            .map_err(|e| fail(format!("not a readable URDF: {e}")))?;
+        let robot = urdf_rs::read_from_string(text).map_err(|e| {
+            // urdf-rs parses a re-serialised copy: its positions are not the file's.
+            fail(match super::urdf_xml::first_error(text) {
+                Some((line, what)) => format!("line {line}: not a readable URDF: {what}"),
+                None => format!("not a readable URDF: {e}"),
+            })
+        })?;
         build(robot, text).map_err(fail)
     }
 
@@ -333,8 +340,22 @@ fn build(robot: urdf_rs::Robot, text: &str) -> std::result::Result<Tree, String>
             limits,
         });
     }
+    let mimics = robot
+        .joints
+        .iter()
+        .filter_map(|j| {
+            let m = j.mimic.as_ref()?;
+            Some(super::urdf_xml::Mimic {
+                joint: j.name.clone(),
+                leader: m.joint.clone(),
+                multiplier: m.multiplier.unwrap_or(1.0),
+                offset: m.offset.unwrap_or(0.0),
+            })
+        })
+        .collect();
     Ok(Tree {
         name: robot.name,
+        mimics,
         links,
         n_q: q_joint.len(),
         q_joint,

@@ -1,5 +1,6 @@
 //! Outputs: CSV rows, JSON summaries, pictures.
 pub mod atomic;
+pub mod init;
 pub mod plot;
 pub mod results;
 

@@ -1,0 +1,226 @@
+//! The choices of `paratol init` that need the kinematics: closure kinds, the
+//! platform, the actuated set and the prescribed coordinates, each from the
+//! mobility analysis at the assembled initial pose.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::detect::{Candidate, KindHint};
+use crate::kin::jacobian::{closure_jacobian, platform_jacobian};
+use crate::kin::mobility::rank_and_null;
+use crate::kin::{assemble, mobility, Assembly, AssemblyOptions, Data, Mobility};
+use crate::model::{Closure, ClosureKind, Frame, JointRole, Model, PlatformCoord, Tree};
+
+/// Why the platform link was chosen.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum PlatformReason {
+    /// Its name reads as an end effector (`platform`, `effector`, `tool`, …).
+    Named,
+    /// The rigid body on which this many closure frames meet.
+    ClosureTarget(usize),
+    /// The leaf link farthest from the base (in joints).
+    DeepestLeaf,
+}
+
+/// Name tokens that mark an end effector.
+const EFFECTOR_WORDS: [&str; 10] = [
+    "platform",
+    "effector",
+    "endeffector",
+    "ee",
+    "eef",
+    "eff",
+    "tcp",
+    "tool",
+    "flange",
+    "nacelle",
+];
+
+fn depth(tree: &Tree, link: usize) -> usize {
+    tree.chain_to(link).len()
+}
+
+/// Does `link` move relative to the base at all?
+fn moves(tree: &Tree, link: usize) -> bool {
+    tree.chain_to(link)
+        .iter()
+        .any(|&j| tree.joints[j].kind.is_moving())
+}
+
+/// The first link of the rigid body `link` belongs to (up through fixed joints).
+fn body_of(tree: &Tree, link: usize) -> usize {
+    let mut l = link;
+    while let Some(j) = tree.links[l].parent_joint {
+        if tree.joints[j].kind.is_moving() {
+            break;
+        }
+        l = tree.joints[j].parent;
+    }
+    l
+}
+
+/// The platform: a link named like an end effector (the deepest), else the rigid
+/// body where most closure frames meet (at least two), else the deepest leaf.
+pub fn platform(tree: &Tree, closures: &[Candidate]) -> Option<(usize, PlatformReason)> {
+    let deepest = |it: &mut dyn Iterator<Item = usize>| {
+        it.filter(|&l| moves(tree, l))
+            .max_by_key(|&l| (depth(tree, l), std::cmp::Reverse(l)))
+    };
+    let named = deepest(&mut (0..tree.links.len()).filter(|&l| {
+        let lower = tree.links[l].name.to_lowercase();
+        lower
+            .split(|c: char| !c.is_ascii_alphabetic())
+            .any(|t| EFFECTOR_WORDS.contains(&t))
+            || lower.contains("end_effector")
+    }));
+    if let Some(l) = named {
+        return Some((l, PlatformReason::Named));
+    }
+    let mut counts: Vec<(usize, usize)> = Vec::new();
+    for c in closures {
+        for l in [c.a_link, c.b_link] {
+            let body = body_of(tree, l);
+            match counts.iter_mut().find(|(b, _)| *b == body) {
+                Some(e) => e.1 += 1,
+                None => counts.push((body, 1)),
+            }
+        }
+    }
+    let best = counts
+        .iter()
+        .filter(|(b, n)| *n >= 2 && moves(tree, *b))
+        .max_by_key(|(b, n)| (*n, std::cmp::Reverse(*b)));
+    if let Some(&(b, n)) = best {
+        return Some((b, PlatformReason::ClosureTarget(n)));
+    }
+    deepest(&mut (0..tree.links.len()).filter(|&l| tree.links[l].child_joints.is_empty()))
+        .map(|l| (l, PlatformReason::DeepestLeaf))
+}
+
+/// The model's closures from candidates and their kinds.
+pub fn set_closures(model: &mut Model, cands: &[Candidate], kinds: &[ClosureKind]) {
+    model.closures = cands
+        .iter()
+        .zip(kinds)
+        .map(|(c, &kind)| Closure {
+            name: format!("{}~{}", c.a, c.b),
+            a: Frame {
+                name: c.a.clone(),
+                link: c.a_link,
+                offset: c.offset_a,
+            },
+            b: Frame {
+                name: c.b.clone(),
+                link: c.b_link,
+                offset: c.offset_b,
+            },
+            kind,
+        })
+        .collect();
+}
+
+/// Assemble from `q0` with no prescribed value.
+pub fn close(model: &Model, data: &mut Data, q0: &DVector<f64>) -> Assembly {
+    assemble(model, data, q0, &[], &AssemblyOptions::default())
+}
+
+/// Kinds: a convention's hint, and for `Either` a weld when the two frames can be
+/// brought to coincide in orientation too (the weld assembles from the point-closed
+/// pose) and welding keeps the platform mobility (the cut is not a pin or a ball).
+/// Returns the kinds, the assembly and, per closure, whether the weld was tried.
+pub fn kinds(
+    model: &mut Model,
+    data: &mut Data,
+    cands: &[Candidate],
+) -> (Vec<ClosureKind>, Assembly) {
+    let mut kinds: Vec<ClosureKind> = cands
+        .iter()
+        .map(|c| match c.hint {
+            KindHint::Weld => ClosureKind::Weld,
+            KindHint::Point | KindHint::Either => ClosureKind::Point,
+        })
+        .collect();
+    set_closures(model, cands, &kinds);
+    let mut asm = close(model, data, &DVector::zeros(model.tree.n_q));
+    if !asm.converged {
+        return (kinds, asm);
+    }
+    for (i, c) in cands.iter().enumerate() {
+        if c.hint != KindHint::Either {
+            continue;
+        }
+        let before = mobility(model, data).mobility;
+        let mut trial = kinds.clone();
+        trial[i] = ClosureKind::Weld;
+        set_closures(model, cands, &trial);
+        let welded = close(model, data, &asm.q);
+        if welded.converged && mobility(model, data).mobility == before {
+            kinds = trial;
+            asm = welded;
+        } else {
+            set_closures(model, cands, &kinds);
+            crate::kin::forward_kinematics(model, data, &asm.q);
+        }
+    }
+    (kinds, asm)
+}
+
+/// Actuated joints: moving joints nearest the root first (fewest joints above
+/// them, then tree order), each kept when locking it lowers the platform mobility,
+/// until the locked mobility is 0. `data` holds the assembled pose.
+pub fn actuated(model: &mut Model, data: &Data) -> (Vec<usize>, Mobility) {
+    let tree = &model.tree;
+    let mut order: Vec<usize> = tree.q_joint.clone();
+    order.sort_by_key(|&j| (depth(tree, tree.joints[j].child), j));
+    let mut chosen = Vec::new();
+    let mut current = mobility(model, data);
+    for j in order {
+        if current.locked_mobility.is_none_or(|m| m == 0) {
+            break;
+        }
+        model.roles[j] = JointRole::Actuated;
+        let m = mobility(model, data);
+        if m.locked_mobility < current.locked_mobility {
+            chosen.push(j);
+            current = m;
+        } else {
+            model.roles[j] = JointRole::Passive;
+        }
+    }
+    (chosen, current)
+}
+
+/// Platform coordinates to prescribe: as many as the platform mobility, chosen
+/// in the order x y z roll pitch yaw when each adds a direction of the platform's
+/// twist space (rotations scaled by `length` so both kinds of row compare).
+pub fn prescribed(model: &Model, data: &Data, frame: &Frame, length: f64) -> Vec<PlatformCoord> {
+    let jc = closure_jacobian(model, data);
+    let (_, null_c) = rank_and_null(&jc);
+    let jp = platform_jacobian(model, data, frame) * null_c;
+    let row = |c: PlatformCoord| -> usize {
+        match c {
+            PlatformCoord::Roll => 0,
+            PlatformCoord::Pitch => 1,
+            PlatformCoord::Yaw => 2,
+            PlatformCoord::X => 3,
+            PlatformCoord::Y => 4,
+            PlatformCoord::Z => 5,
+        }
+    };
+    let mut chosen: Vec<PlatformCoord> = Vec::new();
+    let mut rank = 0;
+    for c in PlatformCoord::ALL {
+        let mut rows: Vec<PlatformCoord> = chosen.clone();
+        rows.push(c);
+        let mut m = DMatrix::zeros(rows.len(), jp.ncols());
+        for (k, &r) in rows.iter().enumerate() {
+            let scale = if r.is_angle() { length } else { 1.0 };
+            m.row_mut(k).copy_from(&(jp.row(row(r)) * scale));
+        }
+        let (r, _) = rank_and_null(&m.transpose());
+        if r > rank {
+            rank = r;
+            chosen = rows;
+        }
+    }
+    chosen
+}

@@ -1,0 +1,130 @@
+//! `paratol init`: a starter tolerance file for a bare URDF. The proposal
+//! ([`propose`]) is a value — closures with the reason each was found, the
+//! platform and why, the actuated set, the mobility at the assembled initial
+//! pose — and [`yaml::render`] writes it as a tolerance file that `check` loads
+//! as written. Nothing here touches the file system.
+
+pub mod choose;
+pub mod detect;
+pub mod yaml;
+
+use nalgebra::{DVector, Isometry3};
+
+use crate::kin::{forward_kinematics, Data, Mobility};
+use crate::model::{urdf_xml, ClosureKind, Frame, Model, PlatformCoord, Tree};
+pub use choose::PlatformReason;
+pub use detect::{Candidate, Detection, KindHint};
+
+/// Coincidence tolerance of `init`'s geometric pairing, relative to the robot's
+/// characteristic length (and in rad for orientations): 10 µm on a 1 m robot.
+/// CAD exports place mating frames within ~1e-9 L; distinct parts of a design
+/// rarely share a point to 1e-5 L by accident.
+pub const COINCIDENCE: f64 = 1e-5;
+
+/// One proposed closure with its kind.
+#[derive(Debug, Clone)]
+pub struct ProposedClosure {
+    pub candidate: Candidate,
+    pub kind: ClosureKind,
+}
+
+/// Everything `init` found, in SI.
+#[derive(Debug, Clone)]
+pub struct Proposal {
+    pub robot: String,
+    /// The model the proposal describes (closures, platform, actuated roles set).
+    pub model: Model,
+    pub closures: Vec<ProposedClosure>,
+    pub platform: Option<(usize, PlatformReason)>,
+    /// Actuated joints (indices into `tree.joints`), nearest the root first.
+    pub actuated: Vec<usize>,
+    /// Did the loops close from q = 0? (iterations, residual m, residual rad)
+    pub converged: bool,
+    pub iterations: usize,
+    pub residual_m: f64,
+    pub residual_rad: f64,
+    /// The assembled initial configuration.
+    pub q: DVector<f64>,
+    /// Mobility with the proposed actuators.
+    pub mobility: Mobility,
+    /// Platform placement in the base frame at the assembled pose.
+    pub platform_pose: Option<Isometry3<f64>>,
+    /// Coordinates proposed for `workspace.prescribe`.
+    pub prescribe: Vec<PlatformCoord>,
+    /// Farthest link origin from the base at q = 0 (m), at least 1 mm.
+    pub length: f64,
+    /// Remarks for the file's header (mimic joints, ignored constraints, …).
+    pub warnings: Vec<String>,
+}
+
+/// Farthest link origin from the base at the pose `data` holds (m), at least 1 mm.
+pub fn characteristic_length(data: &Data) -> f64 {
+    data.t_0_link
+        .iter()
+        .map(|t| t.translation.vector.norm())
+        .fold(1e-3, f64::max)
+}
+
+/// Propose a tolerance file for `tree`, whose URDF text is `text`.
+pub fn propose(tree: Tree, text: &str) -> Proposal {
+    let mut model = Model::from_tree(tree);
+    let mut data = Data::new(&model);
+    forward_kinematics(&model, &mut data, &DVector::zeros(model.tree.n_q));
+    let length = characteristic_length(&data);
+    let mut warnings: Vec<String> = model
+        .tree
+        .mimics
+        .iter()
+        .map(|m| {
+            format!(
+                "joint `{}` mimics `{}` in the URDF; the coupling is not modelled",
+                m.joint, m.leader
+            )
+        })
+        .collect();
+    let (mut cands, w) = detect::from_constraints(&model.tree, &urdf_xml::constraints(text));
+    warnings.extend(w);
+    cands.extend(detect::by_name(&model.tree));
+    let used: Vec<usize> = cands.iter().flat_map(|c| [c.a_link, c.b_link]).collect();
+    cands.extend(detect::coincident(
+        &model.tree,
+        &data,
+        &used,
+        COINCIDENCE * length,
+        COINCIDENCE,
+    ));
+    let platform = choose::platform(&model.tree, &cands);
+    model.platform = platform.as_ref().map(|&(l, _)| model.link_frame(l));
+    let (kinds, asm) = choose::kinds(&mut model, &mut data, &cands);
+    let (actuated, mobility) = if asm.converged {
+        choose::actuated(&mut model, &data)
+    } else {
+        (Vec::new(), crate::kin::mobility(&model, &data))
+    };
+    let platform_pose = model.platform.as_ref().map(|p: &Frame| data.frame(p));
+    let prescribe = match (&model.platform, asm.converged) {
+        (Some(p), true) => choose::prescribed(&model, &data, p, length),
+        _ => Vec::new(),
+    };
+    Proposal {
+        robot: model.tree.name.clone(),
+        closures: cands
+            .into_iter()
+            .zip(kinds)
+            .map(|(candidate, kind)| ProposedClosure { candidate, kind })
+            .collect(),
+        platform,
+        actuated,
+        converged: asm.converged,
+        iterations: asm.iterations,
+        residual_m: asm.residual_m,
+        residual_rad: asm.residual_rad,
+        q: asm.q,
+        mobility,
+        platform_pose,
+        prescribe,
+        length,
+        warnings,
+        model,
+    }
+}
