@@ -59,7 +59,8 @@ fn body_of(tree: &Tree, link: usize) -> usize {
 }
 
 /// The platform: a link named like an end effector (the deepest), else the rigid
-/// body where most closure frames meet (at least two), else the deepest leaf.
+/// body where most closure frames meet (at least two), else the deepest leaf that
+/// is not itself a closure frame (else the deepest leaf).
 pub fn platform(tree: &Tree, closures: &[Candidate]) -> Option<(usize, PlatformReason)> {
     let deepest = |it: &mut dyn Iterator<Item = usize>| {
         it.filter(|&l| moves(tree, l))
@@ -92,7 +93,10 @@ pub fn platform(tree: &Tree, closures: &[Candidate]) -> Option<(usize, PlatformR
     if let Some(&(b, n)) = best {
         return Some((b, PlatformReason::ClosureTarget(n)));
     }
-    deepest(&mut (0..tree.links.len()).filter(|&l| tree.links[l].child_joints.is_empty()))
+    let leaf = |l: &usize| tree.links[*l].child_joints.is_empty();
+    let frame = |l: &usize| closures.iter().any(|c| c.a_link == *l || c.b_link == *l);
+    deepest(&mut (0..tree.links.len()).filter(|l| leaf(l) && !frame(l)))
+        .or_else(|| deepest(&mut (0..tree.links.len()).filter(leaf)))
         .map(|l| (l, PlatformReason::DeepestLeaf))
 }
 
@@ -125,8 +129,9 @@ pub fn close(model: &Model, data: &mut Data, q0: &DVector<f64>) -> Assembly {
 
 /// Kinds: a convention's hint, and for `Either` a weld when the two frames can be
 /// brought to coincide in orientation too (the weld assembles from the point-closed
-/// pose) and welding keeps the platform mobility (the cut is not a pin or a ball).
-/// Returns the kinds, the assembly and, per closure, whether the weld was tried.
+/// pose) and welding keeps the platform mobility (so the cut is not a pin or a
+/// ball: the weld only ties motions that leave the platform still, such as the
+/// spins of Gepetto's half joints at the cut).
 pub fn kinds(
     model: &mut Model,
     data: &mut Data,
@@ -166,26 +171,35 @@ pub fn kinds(
 
 /// Actuated joints: moving joints nearest the root first (fewest joints above
 /// them, then tree order), each kept when locking it lowers the platform mobility,
-/// until the locked mobility is 0. `data` holds the assembled pose.
+/// until the locked mobility is 0. Passes repeat: a joint whose locking changed
+/// nothing may lower the mobility once others are locked. `data` holds the pose.
 pub fn actuated(model: &mut Model, data: &Data) -> (Vec<usize>, Mobility) {
     let tree = &model.tree;
     let mut order: Vec<usize> = tree.q_joint.clone();
     order.sort_by_key(|&j| (depth(tree, tree.joints[j].child), j));
     let mut chosen = Vec::new();
     let mut current = mobility(model, data);
-    for j in order {
-        if current.locked_mobility.is_none_or(|m| m == 0) {
+    let done = |m: &Mobility| m.locked_mobility.is_none_or(|v| v == 0);
+    while !done(&current) {
+        let before = chosen.len();
+        for &j in &order {
+            if done(&current) || chosen.contains(&j) {
+                continue;
+            }
+            model.roles[j] = JointRole::Actuated;
+            let m = mobility(model, data);
+            if m.locked_mobility < current.locked_mobility {
+                chosen.push(j);
+                current = m;
+            } else {
+                model.roles[j] = JointRole::Passive;
+            }
+        }
+        if chosen.len() == before {
             break;
         }
-        model.roles[j] = JointRole::Actuated;
-        let m = mobility(model, data);
-        if m.locked_mobility < current.locked_mobility {
-            chosen.push(j);
-            current = m;
-        } else {
-            model.roles[j] = JointRole::Passive;
-        }
     }
+    chosen.sort_by_key(|&j| order.iter().position(|&o| o == j));
     (chosen, current)
 }
 
