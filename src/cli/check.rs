@@ -2,13 +2,16 @@
 
 use std::path::Path;
 
-use anyhow::bail;
 use serde_json::json;
 
 use paratol::graph;
-use paratol::kin::{mobility, Data};
+use paratol::kin::{mobility, AssemblyOptions, Data};
 use paratol::linear::{Layout, SourceKind};
 use paratol::model::{JointRole, Model};
+use paratol::report::error_report::ErrorReport;
+use paratol::report::frames::{
+    closure_frames, frames_report, ClosureFrames, FramePose, FramesReport,
+};
 use paratol::sweep::assemble_initial;
 
 use super::graph::{describe, path_text};
@@ -21,22 +24,101 @@ fn names(model: &Model, joints: &[usize]) -> Vec<String> {
         .collect()
 }
 
-pub fn run(sidecar: &Path, robot: Option<&Path>, as_json: bool) -> Outcome {
+/// `check`, and with `--json` one JSON object on stdout whatever happens: the
+/// report, or `{"error", "file", "line", "column"}` when the input is bad (exit 2).
+pub fn run(
+    sidecar: &Path,
+    robot: Option<&Path>,
+    as_json: bool,
+    frames: Option<&[String]>,
+) -> Outcome {
+    let result = check(sidecar, robot, as_json, frames);
+    if let (Err(e), true) = (&result, as_json) {
+        let message = e
+            .chain()
+            .map(|c| c.to_string())
+            .collect::<Vec<_>>()
+            .join(": ");
+        let report = match e.downcast_ref::<paratol::Error>() {
+            Some(err) => ErrorReport::from_error(err, message),
+            None => ErrorReport::other(message, Some(sidecar.display().to_string())),
+        };
+        out!("{}", serde_json::to_string_pretty(&report)?);
+    }
+    result
+}
+
+/// The closures that do not meet after a failed assembly, worst first, as
+/// "closure `name` (kind): residual d m, a rad" (at most five).
+fn not_meeting(model: &Model, data: &Data) -> String {
+    let tol = AssemblyOptions::default().tolerance;
+    let mut c = closure_frames(model, data);
+    c.retain(|c| c.distance_m > tol || (c.constrained && c.angle_rad > tol));
+    c.sort_by(|x, y| {
+        let worst = |c: &ClosureFrames| {
+            c.distance_m
+                .max(if c.constrained { c.angle_rad } else { 0.0 })
+        };
+        worst(y).total_cmp(&worst(x))
+    });
+    let shown: Vec<String> = c
+        .iter()
+        .take(5)
+        .map(|c| {
+            let angle = if c.constrained {
+                format!(", {:.3e} rad", c.angle_rad)
+            } else {
+                String::new()
+            };
+            format!(
+                "closure `{}` ({}): residual {:.3e} m{angle}",
+                c.name, c.kind, c.distance_m
+            )
+        })
+        .collect();
+    let more = c.len().saturating_sub(5);
+    let tail = if more > 0 {
+        format!(" and {more} more")
+    } else {
+        String::new()
+    };
+    format!("{}{tail}", shown.join("; "))
+}
+
+fn check(
+    sidecar: &Path,
+    robot: Option<&Path>,
+    as_json: bool,
+    frames: Option<&[String]>,
+) -> Outcome {
     let started = std::time::Instant::now();
     let model = super::load(sidecar, robot)?;
     let g = graph::build(&model);
     let mut data = Data::new(&model);
     let init = assemble_initial(&model, &mut data);
+    if let Some(names) = frames {
+        let report = frames_report(&model, &data, names, init.converged)?;
+        if as_json {
+            out!("{}", serde_json::to_string_pretty(&report)?);
+        } else {
+            print_frames(&report);
+        }
+        if init.converged {
+            return Ok(true);
+        }
+    }
     if !init.converged {
-        bail!(
-            "{}: the closures do not meet at the initial configuration: residual {:.3e} m, {:.3e} rad \
-             after {} iterations; check the closure frames and offsets, or give `workspace: initial:` \
-             joint values near an assembled pose",
-            sidecar.display(),
-            init.residual_m,
-            init.residual_rad,
-            init.iterations
-        );
+        return Err(paratol::Error::Assembly {
+            path: sidecar.to_path_buf(),
+            message: format!(
+                "the closures do not meet at the initial configuration after {} iterations: {}; \
+                 check the closure frames and offsets (`check --frames` shows where they are), \
+                 or give `workspace: initial:` joint values near an assembled pose",
+                init.iterations,
+                not_meeting(&model, &data)
+            ),
+        }
+        .into());
     }
     let mob = mobility(&model, &data);
     let layout = Layout::new(&model);
@@ -55,11 +137,29 @@ pub fn run(sidecar: &Path, robot: Option<&Path>, as_json: bool) -> Outcome {
             mob.locked_mobility.unwrap_or(0)
         ));
     }
+    let idle_actuated: Vec<usize> = mob
+        .idle_joints
+        .iter()
+        .copied()
+        .filter(|&j| model.roles[j] == JointRole::Actuated)
+        .collect();
+    if !idle_actuated.is_empty() {
+        warnings.push(format!(
+            "actuated joint(s) {} idle: they move while every closure holds and the platform \
+             stays still, so they drive nothing; a closure between the wrong frames, or a \
+             missing one, leaves a leg open",
+            names(&model, &idle_actuated)
+                .iter()
+                .map(|n| format!("`{n}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    }
     if model.platform.is_none() {
         warnings
             .push("no `platform:` in the tolerance file: `analyze` and `export` need one".into());
     }
-    let ok = mob.locked_mobility.is_none_or(|m| m == 0);
+    let ok = mob.locked_mobility.is_none_or(|m| m == 0) && idle_actuated.is_empty();
     if as_json {
         let closures: Vec<_> = model
             .closures
@@ -112,6 +212,7 @@ pub fn run(sidecar: &Path, robot: Option<&Path>, as_json: bool) -> Outcome {
                 "redundant_rows": mob.redundant_rows,
                 "idle_dof": mob.idle_dof,
                 "idle_joints": names(&model, &mob.idle_joints),
+                "idle_actuated": names(&model, &idle_actuated),
                 "q": q,
             },
             "warnings": warnings,
@@ -185,4 +286,42 @@ pub fn run(sidecar: &Path, robot: Option<&Path>, as_json: bool) -> Outcome {
     }
     out!("checked in {:.3} s", started.elapsed().as_secs_f64());
     Ok(ok)
+}
+
+fn pose_line(label: &str, f: &FramePose) -> String {
+    let p = f.position_m.map(|v| v * 1e3);
+    let r = f.rpy_rad;
+    let m = f.rotation;
+    format!(
+        "  {label} `{}` (link `{}`): x {:.6} y {:.6} z {:.6} mm; roll {:.9} pitch {:.9} yaw {:.9} rad\n    \
+         R = [[{:.9}, {:.9}, {:.9}], [{:.9}, {:.9}, {:.9}], [{:.9}, {:.9}, {:.9}]]",
+        f.name, f.link, p[0], p[1], p[2], r[0], r[1], r[2],
+        m[0][0], m[0][1], m[0][2], m[1][0], m[1][1], m[1][2], m[2][0], m[2][1], m[2][2]
+    )
+}
+
+/// The `--frames` text: base frame, mm and rad.
+fn print_frames(r: &FramesReport) {
+    if r.assembled {
+        out!("frames at the assembled initial pose (base frame):");
+    } else {
+        out!("frames where the assembly solve stopped (the closures do NOT meet; base frame):");
+    }
+    if let Some(p) = &r.platform {
+        out!("{}", pose_line("platform", p));
+    }
+    for c in &r.closures {
+        out!("closure `{}` ({}):", c.name, c.kind);
+        out!("{}", pose_line("a", &c.a));
+        out!("{}", pose_line("b", &c.b));
+        let o = c.offset_m.map(|v| v * 1e3);
+        out!(
+            "  mismatch: o_b − o_a = ({:.6}, {:.6}, {:.6}) mm, distance {:.3e} m, orientations {:.3e} rad apart{}",
+            o[0], o[1], o[2], c.distance_m, c.angle_rad,
+            if c.constrained { "" } else { " (not constrained by a point closure)" }
+        );
+    }
+    for f in &r.frames {
+        out!("{}", pose_line("frame", f));
+    }
 }

@@ -67,6 +67,10 @@ pub enum Command {
         /// Print the JSON object of DESIGN §7 instead of the summary.
         #[arg(long)]
         json: bool,
+        /// Print the poses of the platform and of the closure frames at the initial
+        /// pose; with names (links, joints or closures, comma-separated), only those.
+        #[arg(long, num_args = 0..=1, value_delimiter = ',', value_name = "NAMES")]
+        frames: Option<Vec<String>>,
     },
     /// A starter tolerance file for a URDF: closures, platform, actuators, templates.
     Init {
@@ -151,7 +155,8 @@ pub fn run(cli: Cli) -> Outcome {
             sidecar,
             robot,
             json,
-        } => check::run(&sidecar, robot.as_deref(), json),
+            frames,
+        } => check::run(&sidecar, robot.as_deref(), json, frames.as_deref()),
         Command::Init { urdf, out, force } => init::run(&urdf, out.as_deref(), force),
         Command::Graph {
             sidecar,

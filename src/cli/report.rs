@@ -60,9 +60,10 @@ pub fn print_pose(model: &Model, r: &PoseRecord, set: SourceSet, at: &str) {
             .actuated()
             .iter()
             .filter_map(|&j| {
-                model.tree.joints[j]
-                    .q_index
-                    .map(|i| format!("{} = {:.6} rad", model.tree.joints[j].name, asm.q[i]))
+                model.tree.joints[j].q_index.map(|i| {
+                    let joint = &model.tree.joints[j];
+                    format!("{} = {:.6} {}", joint.name, asm.q[i], joint.kind.unit())
+                })
             })
             .collect();
         out!(

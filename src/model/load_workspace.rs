@@ -78,7 +78,8 @@ pub(super) fn workspace(
         if let Some((lo, hi)) = tree.joints[j].limits {
             if !(lo..=hi).contains(&v) {
                 warnings.push(format!(
-                    "workspace.initial: `{name}` = {v} is outside its URDF limits [{lo}, {hi}]"
+                    "workspace.initial: `{name}` = {v} {u} is outside its URDF limits [{lo}, {hi}] {u}",
+                    u = tree.joints[j].kind.unit()
                 ));
             }
         }

@@ -25,6 +25,14 @@ impl JointKind {
     pub fn is_rotational(self) -> bool {
         matches!(self, JointKind::Revolute | JointKind::Continuous)
     }
+    /// The SI unit of the joint's value: `rad`, or `m` for a prismatic joint.
+    pub fn unit(self) -> &'static str {
+        if self == JointKind::Prismatic {
+            "m"
+        } else {
+            "rad"
+        }
+    }
 }
 
 /// One URDF joint. Its frame (the child side, at the joint origin) is the

@@ -1,5 +1,7 @@
 //! Outputs: CSV rows, JSON summaries, pictures.
 pub mod atomic;
+pub mod error_report;
+pub mod frames;
 pub mod init;
 pub mod plot;
 pub mod results;
