@@ -113,8 +113,14 @@ fn tag(
     let body = &text[start + 1..end];
     if let Some(name) = body.strip_prefix('/') {
         let name = name.trim();
+        let encloses = stack.iter().any(|(open, _)| open == name);
         return match stack.pop() {
             Some((open, _)) if open == name => Ok(end + 1),
+            // `</robot>` while `<link>` is open: the error is the unclosed `<link>`.
+            Some((open, at)) if encloses => Err((
+                at,
+                format!("element `<{open}>` is never closed (`</{name}>` on line {line} ends its parent)"),
+            )),
             Some((open, at)) => Err((
                 line,
                 format!("`</{name}>` closes `<{open}>` opened on line {at}"),
@@ -250,8 +256,12 @@ mod tests {
         assert_eq!(first_error(ok), None);
         let unclosed = "<robot name=\"r\">\n<link name=\"b\">\n</robot>\n";
         let (line, m) = first_error(unclosed).unwrap();
+        assert_eq!(line, 2, "{m}");
+        assert!(m.contains("<link>") && m.contains("line 3"), "{m}");
+        let crossed = "<robot>\n<a>\n</b>\n</robot>";
+        let (line, m) = first_error(crossed).unwrap();
         assert_eq!(line, 3, "{m}");
-        assert!(m.contains("<link>") && m.contains("line 2"), "{m}");
+        assert!(m.contains("`</b>` closes `<a>` opened on line 2"), "{m}");
         let quote = "<robot name=\"r\">\n\n<link name=\"b/>\n<link name=\"c\"/>\n</robot>";
         assert_eq!(first_error(quote).unwrap().0, 3);
         let number =
