@@ -2,12 +2,10 @@
 
 use std::path::Path;
 
-use serde_json::json;
-
 use paratol::graph;
 use paratol::kin::{mobility, AssemblyOptions, Data};
-use paratol::linear::{Layout, SourceKind};
 use paratol::model::{JointRole, Model};
+use paratol::report::check::{check_report, CheckReport};
 use paratol::report::error_report::ErrorReport;
 use paratol::report::frames::{
     closure_frames, frames_report, ClosureFrames, FramePose, FramesReport,
@@ -16,13 +14,6 @@ use paratol::sweep::assemble_initial;
 
 use super::graph::{describe, path_text};
 use super::Outcome;
-
-fn names(model: &Model, joints: &[usize]) -> Vec<String> {
-    joints
-        .iter()
-        .map(|&j| model.tree.joints[j].name.clone())
-        .collect()
-}
 
 /// `check`, and with `--json` one JSON object on stdout whatever happens: the
 /// report, or `{"error", "file", "line", "column"}` when the input is bad (exit 2).
@@ -121,106 +112,20 @@ fn check(
         .into());
     }
     let mob = mobility(&model, &data);
-    let layout = Layout::new(&model);
-    let count = |k: SourceKind| {
-        layout
-            .vars
-            .iter()
-            .chain(&layout.geometric)
-            .filter(|s| s.kind == k)
-            .count()
-    };
-    let mut warnings = model.warnings.clone();
-    if mob.locked_mobility.is_some_and(|m| m > 0) {
-        warnings.push(format!(
-            "with the actuators locked the platform can still move ({} directions): the robot is not controllable here",
-            mob.locked_mobility.unwrap_or(0)
-        ));
-    }
-    let idle_actuated: Vec<usize> = mob
-        .idle_joints
-        .iter()
-        .copied()
-        .filter(|&j| model.roles[j] == JointRole::Actuated)
-        .collect();
-    if !idle_actuated.is_empty() {
-        warnings.push(format!(
-            "actuated joint(s) {} idle: they move while every closure holds and the platform \
-             stays still, so they drive nothing; a closure between the wrong frames, or a \
-             missing one, leaves a leg open",
-            names(&model, &idle_actuated)
-                .iter()
-                .map(|n| format!("`{n}`"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        ));
-    }
-    if model.platform.is_none() {
-        warnings
-            .push("no `platform:` in the tolerance file: `analyze` and `export` need one".into());
-    }
-    let ok = mob.locked_mobility.is_none_or(|m| m == 0) && idle_actuated.is_empty();
-    if as_json {
-        let closures: Vec<_> = model
-            .closures
-            .iter()
-            .zip(&g.closures)
-            .map(|(c, p)| {
-                json!({
-                    "name": c.name, "a": c.a.name, "b": c.b.name,
-                    "type": format!("{:?}", c.kind).to_lowercase(),
-                    "role": p.role.describe(&g),
-                    "path_a": names(&model, &p.path_a), "path_b": names(&model, &p.path_b),
-                })
-            })
-            .collect();
-        let q: serde_json::Map<String, serde_json::Value> = model
-            .tree
-            .q_joint
-            .iter()
-            .enumerate()
-            .map(|(i, &j)| (model.tree.joints[j].name.clone(), json!(init.q[i])))
-            .collect();
-        let out = json!({
-            "robot": model.tree.name,
-            "urdf": model.sources.urdf.display().to_string(),
-            "sidecar": model.sources.sidecar.display().to_string(),
-            "links": model.tree.links.iter().map(|l| l.name.clone()).collect::<Vec<_>>(),
-            "joints": model.tree.joints.iter().map(|j| j.name.clone()).collect::<Vec<_>>(),
-            "actuated": names(&model, &model.joints_with(JointRole::Actuated)),
-            "passive": names(&model, &model.joints_with(JointRole::Passive)),
-            "compliant": names(&model, &model.joints_with(JointRole::Compliant)),
-            "fixed": names(&model, &model.joints_with(JointRole::Fixed)),
-            "legs": g.legs.iter().map(|l| json!({"name": l.name, "roots": names(&model, &l.roots)})).collect::<Vec<_>>(),
-            "closures": closures,
-            "platform": model.platform.as_ref().map(|p| p.name.clone()),
-            "platform_path": names(&model, &g.platform_path),
-            "error_sources": {
-                "geometric": count(SourceKind::Geometric),
-                "clearance": count(SourceKind::Clearance),
-                "flexibility": count(SourceKind::Flexibility),
-                "elasticity": count(SourceKind::Elasticity),
-                "passive": count(SourceKind::Passive),
-            },
-            "initial_pose": {
-                "closure_residual_m": init.residual_m,
-                "closure_residual_rad": init.residual_rad,
-                "iterations": init.iterations,
-                "dof": mob.dof,
-                "mobility": mob.mobility,
-                "locked_mobility": mob.locked_mobility,
-                "redundant_rows": mob.redundant_rows,
-                "idle_dof": mob.idle_dof,
-                "idle_joints": names(&model, &mob.idle_joints),
-                "idle_actuated": names(&model, &idle_actuated),
-                "q": q,
-            },
-            "warnings": warnings,
-            "elapsed_s": started.elapsed().as_secs_f64(),
-        });
-        out!("{}", serde_json::to_string_pretty(&out)?);
+    let report = check_report(&model, &g, &init, &mob, started.elapsed().as_secs_f64());
+    let ok = report.failures.is_empty();
+    if frames.is_some() {
         return Ok(ok);
     }
+    if as_json {
+        out!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        print_text(&model, &g, &report);
+    }
+    Ok(ok)
+}
+
+fn print_text(model: &Model, g: &graph::Graph, r: &CheckReport) {
     let t = &model.tree;
     out!("robot `{}` from {}", t.name, model.sources.urdf.display());
     out!(
@@ -232,7 +137,7 @@ fn check(
     );
     out!(
         "{}",
-        describe(&model, &g)
+        describe(model, g)
             .trim_end()
             .lines()
             .map(|l| format!("  {l}"))
@@ -249,43 +154,40 @@ fn check(
         out!(
             "  {label:<9} ({:>2}): {}",
             js.len(),
-            path_text(&model, &js).replace(" → ", ", ")
+            path_text(model, &js).replace(" → ", ", ")
         );
     }
+    let e = &r.error_sources;
     out!(
         "  error sources: {} geometric, {} clearance, {} flexibility (beams), {} elasticity, {} passive motions",
-        count(SourceKind::Geometric),
-        count(SourceKind::Clearance),
-        count(SourceKind::Flexibility),
-        count(SourceKind::Elasticity),
-        count(SourceKind::Passive)
+        e.geometric, e.clearance, e.flexibility, e.elasticity, e.passive
     );
+    let p = &r.initial_pose;
     out!(
         "initial pose: assembled in {} iterations, closure residual {:.2e} m, {:.2e} rad",
-        init.iterations,
-        init.residual_m,
-        init.residual_rad
+        p.iterations,
+        p.closure_residual_m,
+        p.closure_residual_rad
     );
     let opt = |v: Option<usize>| v.map_or("n/a".to_string(), |v| v.to_string());
     out!(
         "  dof {}, mobility {} (actuators free), {} (locked), redundant closure rows {}, idle motions {}",
-        mob.dof,
-        opt(mob.mobility),
-        opt(mob.locked_mobility),
-        mob.redundant_rows,
-        opt(mob.idle_dof)
+        p.dof,
+        opt(p.mobility),
+        opt(p.locked_mobility),
+        p.redundant_rows,
+        opt(p.idle_dof)
     );
-    if !mob.idle_joints.is_empty() {
+    if !p.idle_joints.is_empty() {
         out!(
             "  idle joints (move without moving the platform): {}",
-            names(&model, &mob.idle_joints).join(", ")
+            p.idle_joints.join(", ")
         );
     }
-    for w in &warnings {
+    for w in &r.warnings {
         out!("warning: {w}");
     }
-    out!("checked in {:.3} s", started.elapsed().as_secs_f64());
-    Ok(ok)
+    out!("checked in {:.3} s", r.elapsed_s);
 }
 
 fn pose_line(label: &str, f: &FramePose) -> String {

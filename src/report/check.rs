@@ -1,0 +1,230 @@
+//! The `check` report (DESIGN §7 `check --json`): structure, assembled initial
+//! pose, mobility, and the verdict with the reasons. The binary prints it as
+//! JSON or as text; nothing here prints.
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use crate::graph::Graph;
+use crate::kin::{Assembly, Mobility};
+use crate::linear::{Layout, SourceKind};
+use crate::model::{ClosureKind, JointRole, Model};
+
+/// Why a check fails (exit 1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Failure {
+    /// With the actuators locked the platform can still move.
+    NotControllable,
+    /// An actuated joint moves while every closure holds and the platform stays still.
+    IdleActuator,
+}
+
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct LegReport {
+    pub name: String,
+    pub roots: Vec<String>,
+}
+
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct ClosureReport {
+    pub name: String,
+    pub a: String,
+    pub b: String,
+    #[serde(rename = "type")]
+    pub kind: &'static str,
+    pub role: String,
+    pub path_a: Vec<String>,
+    pub path_b: Vec<String>,
+}
+
+/// Counts of error-source blocks (and passive motions) in the linear model.
+#[derive(Debug, Clone, Copy, Serialize, PartialEq, Eq)]
+pub struct ErrorSources {
+    pub geometric: usize,
+    pub clearance: usize,
+    pub flexibility: usize,
+    pub elasticity: usize,
+    pub passive: usize,
+}
+
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct InitialPose {
+    pub closure_residual_m: f64,
+    pub closure_residual_rad: f64,
+    pub iterations: usize,
+    pub dof: usize,
+    pub mobility: Option<usize>,
+    pub locked_mobility: Option<usize>,
+    pub redundant_rows: usize,
+    pub idle_dof: Option<usize>,
+    pub idle_joints: Vec<String>,
+    /// Actuated joints among the idle ones (a failure).
+    pub idle_actuated: Vec<String>,
+    /// Joint values (rad, or m for prismatic joints), by name.
+    pub q: BTreeMap<String, f64>,
+}
+
+/// The whole report.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct CheckReport {
+    pub robot: String,
+    pub urdf: String,
+    pub sidecar: String,
+    pub links: Vec<String>,
+    pub joints: Vec<String>,
+    pub actuated: Vec<String>,
+    pub passive: Vec<String>,
+    pub compliant: Vec<String>,
+    pub fixed: Vec<String>,
+    pub legs: Vec<LegReport>,
+    pub closures: Vec<ClosureReport>,
+    pub platform: Option<String>,
+    pub platform_path: Vec<String>,
+    pub error_sources: ErrorSources,
+    pub initial_pose: InitialPose,
+    /// Empty when the check passes.
+    pub failures: Vec<Failure>,
+    pub warnings: Vec<String>,
+    pub elapsed_s: f64,
+}
+
+/// Joint names of `joints` (indices into `tree.joints`).
+pub fn names(model: &Model, joints: &[usize]) -> Vec<String> {
+    joints
+        .iter()
+        .map(|&j| model.tree.joints[j].name.clone())
+        .collect()
+}
+
+/// Counts of each source kind in the model's linear layout.
+pub fn error_sources(model: &Model) -> ErrorSources {
+    let layout = Layout::new(model);
+    let count = |k: SourceKind| {
+        layout
+            .vars
+            .iter()
+            .chain(&layout.geometric)
+            .filter(|s| s.kind == k)
+            .count()
+    };
+    ErrorSources {
+        geometric: count(SourceKind::Geometric),
+        clearance: count(SourceKind::Clearance),
+        flexibility: count(SourceKind::Flexibility),
+        elasticity: count(SourceKind::Elasticity),
+        passive: count(SourceKind::Passive),
+    }
+}
+
+/// The failures of a mobility analysis and the warnings that explain them, after
+/// the model's own warnings.
+fn verdict(model: &Model, mob: &Mobility, idle_actuated: &[usize]) -> (Vec<Failure>, Vec<String>) {
+    let mut failures = Vec::new();
+    let mut warnings = model.warnings.clone();
+    if let Some(m) = mob.locked_mobility.filter(|&m| m > 0) {
+        failures.push(Failure::NotControllable);
+        warnings.push(format!(
+            "with the actuators locked the platform can still move ({m} directions): the robot is not controllable here"
+        ));
+    }
+    if !idle_actuated.is_empty() {
+        failures.push(Failure::IdleActuator);
+        let list: Vec<String> = names(model, idle_actuated)
+            .iter()
+            .map(|n| format!("`{n}`"))
+            .collect();
+        warnings.push(format!(
+            "actuated joint(s) {} idle: they move while every closure holds and the platform \
+             stays still, so they drive nothing; a closure between the wrong frames, or a \
+             missing one, leaves a leg open",
+            list.join(", ")
+        ));
+    }
+    if model.platform.is_none() {
+        warnings
+            .push("no `platform:` in the tolerance file: `analyze` and `export` need one".into());
+    }
+    (failures, warnings)
+}
+
+/// The report of an assembled initial pose `init` with mobility `mob`.
+pub fn check_report(
+    model: &Model,
+    g: &Graph,
+    init: &Assembly,
+    mob: &Mobility,
+    elapsed_s: f64,
+) -> CheckReport {
+    let idle_actuated: Vec<usize> = mob
+        .idle_joints
+        .iter()
+        .copied()
+        .filter(|&j| model.roles[j] == JointRole::Actuated)
+        .collect();
+    let (failures, warnings) = verdict(model, mob, &idle_actuated);
+    let closures = model
+        .closures
+        .iter()
+        .zip(&g.closures)
+        .map(|(c, p)| ClosureReport {
+            name: c.name.clone(),
+            a: c.a.name.clone(),
+            b: c.b.name.clone(),
+            kind: match c.kind {
+                ClosureKind::Weld => "weld",
+                ClosureKind::Point => "point",
+            },
+            role: p.role.describe(g),
+            path_a: names(model, &p.path_a),
+            path_b: names(model, &p.path_b),
+        })
+        .collect();
+    let t = &model.tree;
+    let q = t
+        .q_joint
+        .iter()
+        .enumerate()
+        .map(|(i, &j)| (t.joints[j].name.clone(), init.q[i]))
+        .collect();
+    CheckReport {
+        robot: t.name.clone(),
+        urdf: model.sources.urdf.display().to_string(),
+        sidecar: model.sources.sidecar.display().to_string(),
+        links: t.links.iter().map(|l| l.name.clone()).collect(),
+        joints: t.joints.iter().map(|j| j.name.clone()).collect(),
+        actuated: names(model, &model.joints_with(JointRole::Actuated)),
+        passive: names(model, &model.joints_with(JointRole::Passive)),
+        compliant: names(model, &model.joints_with(JointRole::Compliant)),
+        fixed: names(model, &model.joints_with(JointRole::Fixed)),
+        legs: g
+            .legs
+            .iter()
+            .map(|l| LegReport {
+                name: l.name.clone(),
+                roots: names(model, &l.roots),
+            })
+            .collect(),
+        closures,
+        platform: model.platform.as_ref().map(|p| p.name.clone()),
+        platform_path: names(model, &g.platform_path),
+        error_sources: error_sources(model),
+        initial_pose: InitialPose {
+            closure_residual_m: init.residual_m,
+            closure_residual_rad: init.residual_rad,
+            iterations: init.iterations,
+            dof: mob.dof,
+            mobility: mob.mobility,
+            locked_mobility: mob.locked_mobility,
+            redundant_rows: mob.redundant_rows,
+            idle_dof: mob.idle_dof,
+            idle_joints: names(model, &mob.idle_joints),
+            idle_actuated: names(model, &idle_actuated),
+            q,
+        },
+        failures,
+        warnings,
+        elapsed_s,
+    }
+}
