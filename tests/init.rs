@@ -247,12 +247,22 @@ fn coincident_leaves_and_closing_names_are_paired_with_the_right_kind() {
         .map(|&j| p.model.tree.joints[j].name.as_str())
         .collect();
     assert_eq!(names, ["ja1", "jb1"]);
-    // Same orientation: the leaves read as one rigid part split in two, a weld:
-    // the five-bar becomes a four-bar, 1 dof, one motor.
+    // Same orientation: a weld would freeze the pin between the legs (mobility 2 → 1),
+    // so the aligned frames are read as a pin cut: a point closure, dof 2.
     let p = proposal(&five_bar("0 0 0", ["tip1", "tip2"]));
+    assert_eq!(p.closures[0].kind, ClosureKind::Point);
+    assert_eq!((p.mobility.dof, p.mobility.mobility), (2, Some(2)));
+    // With a spin joint under the second tip (Gepetto's half joint), welding ties only
+    // that spin: the weld keeps the mobility and is kept; 5 joints − 6 rows, 3 of them
+    // redundant in the plane = 2 dof.
+    let spun = five_bar("0 0 0", ["tip1", "tip2"]).replace(
+        r#"<joint name="fb" type="fixed"><parent link="b2"/><child link="tip2"/>"#,
+        r#"<joint name="fb" type="continuous"><axis xyz="0 0 1"/><parent link="b2"/><child link="tip2"/>"#,
+    );
+    let p = proposal(&spun);
     assert_eq!(p.closures[0].kind, ClosureKind::Weld);
-    assert_eq!((p.mobility.dof, p.mobility.mobility), (1, Some(1)));
-    assert_eq!(p.actuated.len(), 1);
+    assert_eq!((p.mobility.dof, p.mobility.mobility), (2, Some(2)));
+    assert_eq!(p.mobility.redundant_rows, 3);
     // placo's `closing_<name>_1/_2` is a position constraint: a point closure
     // whatever the orientations, and the names win over the geometry.
     let p = proposal(&five_bar("0 0 0", ["closing_tip_1", "closing_tip_2"]));
@@ -264,4 +274,35 @@ fn coincident_leaves_and_closing_names_are_paired_with_the_right_kind() {
     // Leaves 1 mm apart on a 0.3 m robot are not "the same place" (10 µm × 0.3).
     let apart = five_bar("0 0 0", ["tip1", "tip2"]).replace("-0.1 0.1 0\"", "-0.099 0.1 0\"");
     assert!(proposal(&apart).closures.is_empty());
+}
+
+#[test]
+fn init_on_the_project_five_bar_rebuilds_its_hand_written_sidecar() {
+    // tolerances/five_bar.yaml (robots/EXPECTED.md): the tip, on a pin, welded to
+    // distal_2_end; 5 joints − 3 independent planar rows = 2 dof, motors mot1 and mot2.
+    let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/five_bar.urdf");
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let (v, body) = init_and_check(&urdf, dir.path());
+    assert_eq!(v["closures"][0]["a"], "tip");
+    assert_eq!(v["closures"][0]["b"], "distal_2_end");
+    assert_eq!(v["closures"][0]["type"], "weld");
+    assert_eq!(v["platform"], "tip");
+    assert_eq!(v["actuated"], serde_json::json!(["mot1", "mot2"]));
+    let pose = &v["initial_pose"];
+    assert_eq!(
+        (pose["dof"].as_u64(), pose["mobility"].as_u64()),
+        (Some(2), Some(2))
+    );
+    assert_eq!(pose["redundant_rows"], 3);
+    // The robot: key is relative to the written file and loads from elsewhere too.
+    assert!(
+        body.contains("robot: \"/") || body.contains("robot: \"."),
+        "{body}"
+    );
+    // The workspace grid is centred on the tip, at (0, 400 mm) per the fixture.
+    assert!(body.contains("x: {from: -"), "{body}");
+    assert!(
+        body.contains("y: {from: 3") && body.contains("to: 4"),
+        "{body}"
+    );
 }

@@ -5,7 +5,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::detect::{Candidate, KindHint};
-use crate::kin::jacobian::{closure_jacobian, platform_jacobian};
+use crate::kin::jacobian::{closure_jacobian, frame_jacobian, platform_jacobian};
 use crate::kin::mobility::rank_and_null;
 use crate::kin::{assemble, mobility, Assembly, AssemblyOptions, Data, Mobility};
 use crate::model::{Closure, ClosureKind, Frame, JointRole, Model, PlatformCoord, Tree};
@@ -127,15 +127,48 @@ pub fn close(model: &Model, data: &mut Data, q0: &DVector<f64>) -> Assembly {
     assemble(model, data, q0, &[], &AssemblyOptions::default())
 }
 
+/// Rank of the motions of every link that is not a closure frame (6 rows per link,
+/// rotations scaled by `length`), over the closure-keeping joint motions: the
+/// mechanism's mobility as its bodies see it, blind to the frames at the cuts.
+fn body_mobility(model: &Model, data: &Data, cands: &[Candidate], length: f64) -> usize {
+    let (_, null_c) = rank_and_null(&closure_jacobian(model, data));
+    let links: Vec<usize> = (1..model.tree.links.len())
+        .filter(|&l| !cands.iter().any(|c| c.a_link == l || c.b_link == l))
+        .collect();
+    let mut m = DMatrix::zeros(6 * links.len(), null_c.ncols());
+    for (k, &l) in links.iter().enumerate() {
+        let o = data.t_0_link[l].translation.vector;
+        let mut jl = frame_jacobian(model, data, l, &o) * &null_c;
+        jl.rows_mut(0, 3).scale_mut(length);
+        m.rows_mut(6 * k, 6).copy_from(&jl);
+    }
+    rank_and_null(&m).0
+}
+
+/// (platform mobility, body mobility) at the pose `data` holds.
+fn mobilities(
+    model: &Model,
+    data: &Data,
+    cands: &[Candidate],
+    length: f64,
+) -> (Option<usize>, usize) {
+    (
+        mobility(model, data).mobility,
+        body_mobility(model, data, cands, length),
+    )
+}
+
 /// Kinds: a convention's hint, and for `Either` a weld when the two frames can be
 /// brought to coincide in orientation too (the weld assembles from the point-closed
-/// pose) and welding keeps the platform mobility (so the cut is not a pin or a
-/// ball: the weld only ties motions that leave the platform still, such as the
-/// spins of Gepetto's half joints at the cut).
+/// pose) and welding keeps either the platform mobility or the mobility of the
+/// bodies other than the cut frames (so the cut is not a pin or a ball: the weld
+/// only ties motions such as the spins of Gepetto's half joints at the cut, or of
+/// a platform frame that is itself one side of the cut).
 pub fn kinds(
     model: &mut Model,
     data: &mut Data,
     cands: &[Candidate],
+    length: f64,
 ) -> (Vec<ClosureKind>, Assembly) {
     let mut kinds: Vec<ClosureKind> = cands
         .iter()
@@ -153,12 +186,13 @@ pub fn kinds(
         if c.hint != KindHint::Either {
             continue;
         }
-        let before = mobility(model, data).mobility;
+        let before = mobilities(model, data, cands, length);
         let mut trial = kinds.clone();
         trial[i] = ClosureKind::Weld;
         set_closures(model, cands, &trial);
         let welded = close(model, data, &asm.q);
-        if welded.converged && mobility(model, data).mobility == before {
+        let after = mobilities(model, data, cands, length);
+        if welded.converged && (after.0 == before.0 || after.1 == before.1) {
             kinds = trial;
             asm = welded;
         } else {

@@ -28,7 +28,7 @@ pub enum Detection {
 pub enum KindHint {
     /// Origins coincide: `3D` in a Gepetto name, placo's position task, URDF+ `position`.
     Point,
-    /// Frames coincide: `6D` in a Gepetto name, or orientations that agree.
+    /// Frames coincide: `6D` in a Gepetto name, a URDF+ constraint other than `position`.
     Weld,
     /// Not said: decided from the geometry (see `choose`).
     Either,
@@ -202,7 +202,8 @@ fn can_move_apart(tree: &Tree, a: usize, b: usize) -> bool {
 }
 
 /// Leaf links (no child joint) at the same place at the pose `data` holds, within
-/// `tol_m`; a weld when their orientations also agree within `tol_rad`. Each leaf
+/// `tol_m`; a weld candidate when their orientations also agree within `tol_rad`
+/// (else a point closure). Each leaf
 /// joins at most one pair (nearest first); links in `used` are skipped.
 pub fn coincident(
     tree: &Tree,
@@ -240,8 +241,10 @@ pub fn coincident(
             b_link: b,
             offset_a: Isometry3::identity(),
             offset_b: Isometry3::identity(),
+            // Agreeing orientations allow a weld; `choose::kinds` keeps it only if it
+            // removes no platform motion (aligned frames at a pin or a ball are common).
             hint: if angle <= tol_rad {
-                KindHint::Weld
+                KindHint::Either
             } else {
                 KindHint::Point
             },

@@ -95,7 +95,7 @@ pub fn propose(tree: Tree, text: &str) -> Proposal {
     ));
     let platform = choose::platform(&model.tree, &cands);
     model.platform = platform.as_ref().map(|&(l, _)| model.link_frame(l));
-    let (kinds, asm) = choose::kinds(&mut model, &mut data, &cands);
+    let (kinds, asm) = choose::kinds(&mut model, &mut data, &cands, length);
     let (actuated, mobility) = if asm.converged {
         choose::actuated(&mut model, &data)
     } else {

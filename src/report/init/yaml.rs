@@ -70,7 +70,7 @@ fn why(c: &ProposedClosure) -> String {
         (KindHint::Point, _) => "point: the convention constrains the origins only",
         (KindHint::Weld, _) => "weld: the convention or the geometry says the frames coincide",
         (KindHint::Either, ClosureKind::Weld) => {
-            "weld: the frames can coincide in orientation too and welding keeps the mobility"
+            "weld: the frames can coincide in orientation too and welding removes no motion of the platform (or of the links)"
         }
         (KindHint::Either, ClosureKind::Point) => {
             "point: a weld would not assemble or would remove a platform motion"
