@@ -209,7 +209,7 @@ fn mimic_is_warned_and_urdf_errors_have_a_line() {
 fn grid_values_are_the_decimal_values_written() {
     let sidecar = format!(
         "{SIDECAR}workspace:\n  prescribe:\n    x: {{from: -30 mm, to: 30 mm, step: 10 mm}}\n    \
-         y: {{from: 0.25 m, to: 0.35 m, step: 0.01 m}}\n"
+         y: {{from: 0.25 m, to: 0.35 m, step: 0.01 m}}\n    z: {{from: -62.036 mm, to: -58.036 mm, step: 1 mm}}\n"
     );
     let urdf = five_bar("");
     let m = paratol::model::load_from_str(
@@ -237,6 +237,9 @@ fn grid_values_are_the_decimal_values_written() {
         y,
         ["0.25", "0.26", "0.27", "0.28", "0.29", "0.3", "0.31", "0.32", "0.33", "0.34", "0.35"]
     );
+    // The unit conversion adds noise of its own: −58.036 mm = −0.058036000000000004 m.
+    assert_eq!(printed[2], ["-0.062036", "-0.061036", "-0.060036", "-0.059036", "-0.058036"]);
+    assert_eq!((-58.036f64 * 1e-3).to_string(), "-0.058036000000000004");
     // Computed naively as from + k·step, both axes carry noise (the finding):
     // −0.03 + 1·0.01 = −0.019999999999999997, 0.25 + 9·0.01 = 0.33999999999999997.
     assert_eq!((-0.03f64 + 0.01).to_string(), "-0.019999999999999997");

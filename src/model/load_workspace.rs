@@ -168,7 +168,7 @@ fn grid(cx: &Ctx, keys: &[&str], g: &GridSpec, kind: Kind) -> Result<Vec<f64>> {
         .collect();
     if let Some(last) = values.last_mut() {
         if (*last - to).abs() <= 1e-9 * step {
-            *last = to;
+            *last = on_grid(to, step, 0);
         }
     }
     Ok(values)
@@ -176,21 +176,24 @@ fn grid(cx: &Ctx, keys: &[&str], g: &GridSpec, kind: Kind) -> Result<Vec<f64>> {
 
 /// `from + k·step`, rounded to the decimals that `from` and `step` are written with
 /// (as SI values), so that −0.4 + 16 · 0.04 is 0.24 and not 0.24000000000000002.
-/// Values needing more than 15 decimals are left as computed.
+/// "Written with d decimals" tolerates the noise of the unit conversion
+/// (−62.036 mm is −0.062036000000000004 m): 1e-9 step. Values that need more than
+/// 15 decimals are left as computed.
 fn on_grid(from: f64, step: f64, k: usize) -> f64 {
     let v = from + k as f64 * step;
+    let tol = 1e-9 * step;
     let decimals = |x: f64| {
-        let s = format!("{}", x.abs());
-        s.find('.').map_or(0, |dot| s.len() - dot - 1)
+        (0..=15).find(|&d| {
+            let s = 10f64.powi(d);
+            ((x * s).round() / s - x).abs() <= tol
+        })
     };
-    let d = decimals(from).max(decimals(step));
-    if d > 15 {
+    let (Some(a), Some(b)) = (decimals(from), decimals(step)) else {
         return v;
-    }
-    let scale = 10f64.powi(d as i32);
+    };
+    let scale = 10f64.powi(a.max(b));
     let r = (v * scale).round() / scale;
-    // Keep the computed value if rounding moved it by more than noise.
-    if (r - v).abs() <= 1e-9 * step {
+    if (r - v).abs() <= tol {
         r
     } else {
         v
