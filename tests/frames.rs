@@ -238,10 +238,43 @@ fn grid_values_are_the_decimal_values_written() {
         ["0.25", "0.26", "0.27", "0.28", "0.29", "0.3", "0.31", "0.32", "0.33", "0.34", "0.35"]
     );
     // The unit conversion adds noise of its own: −58.036 mm = −0.058036000000000004 m.
-    assert_eq!(printed[2], ["-0.062036", "-0.061036", "-0.060036", "-0.059036", "-0.058036"]);
+    assert_eq!(
+        printed[2],
+        [
+            "-0.062036",
+            "-0.061036",
+            "-0.060036",
+            "-0.059036",
+            "-0.058036"
+        ]
+    );
     assert_eq!((-58.036f64 * 1e-3).to_string(), "-0.058036000000000004");
     // Computed naively as from + k·step, both axes carry noise (the finding):
     // −0.03 + 1·0.01 = −0.019999999999999997, 0.25 + 9·0.01 = 0.33999999999999997.
     assert_eq!((-0.03f64 + 0.01).to_string(), "-0.019999999999999997");
     assert_eq!((0.25f64 + 9.0 * 0.01).to_string(), "0.33999999999999997");
+}
+
+#[test]
+fn prismatic_joint_values_are_printed_in_metres() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    std::fs::write(
+        dir.path().join("pr.urdf"),
+        r#"<robot name="pr"><link name="base"/><link name="slider"/>
+<joint name="p" type="prismatic"><parent link="base"/><child link="slider"/><axis xyz="1 0 0"/>
+<limit lower="-1" upper="1" effort="0" velocity="0"/></joint></robot>"#,
+    )
+    .expect("write");
+    std::fs::write(
+        dir.path().join("pr.yaml"),
+        "robot: pr.urdf\nplatform: slider\nactuated: [p]\njoints:\n  p: {clearance: {radial_rotation: 0 rad, \
+         axial_rotation: 0 rad, radial_translation: 10 um, axial_translation: 0 um}}\n\
+         workspace:\n  actuators: {p: {from: 0 mm, to: 20 mm, step: 10 mm}}\n",
+    )
+    .expect("write");
+    let out = run(dir.path(), &["analyze", "pr.yaml", "--at", "p=10mm"]);
+    let t = text(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{t}{}", text(&out.stderr));
+    assert!(t.contains("p = 0.010000 m"), "{t}");
+    assert!(!t.contains("p = 0.010000 rad"), "{t}");
 }
