@@ -51,7 +51,7 @@ pub struct Proposal {
     pub platform_pose: Option<Isometry3<f64>>,
     /// Coordinates proposed for `workspace.prescribe`.
     pub prescribe: Vec<PlatformCoord>,
-    /// Farthest link origin from the base at q = 0 (m), at least 1 mm.
+    /// Farthest link origin or closure point from the base at q = 0 (m), at least 1 mm.
     pub length: f64,
     /// Remarks for the file's header (mimic joints, ignored constraints, …).
     pub warnings: Vec<String>,
@@ -85,6 +85,17 @@ pub fn propose(tree: Tree, text: &str) -> Proposal {
     let (mut cands, w) = detect::from_constraints(&model.tree, &urdf_xml::constraints(text));
     warnings.extend(w);
     cands.extend(detect::by_name(&model.tree));
+    // Closure points off their links' origins (URDF+ offsets) belong to the robot's size.
+    let length = cands
+        .iter()
+        .flat_map(|c| {
+            [
+                data.t_0_link[c.a_link] * c.offset_a,
+                data.t_0_link[c.b_link] * c.offset_b,
+            ]
+        })
+        .map(|t| t.translation.vector.norm())
+        .fold(length, f64::max);
     let used: Vec<usize> = cands.iter().flat_map(|c| [c.a_link, c.b_link]).collect();
     cands.extend(detect::coincident(
         &model.tree,

@@ -113,7 +113,7 @@ fn header(out: &mut String, p: &Proposal, urdf_name: &str) {
     let _ = writeln!(out, "# with the actuators free, {} with the proposed actuators locked; {} idle motions, {} redundant closure rows.", opt(m.locked_mobility), opt(m.idle_dof), m.redundant_rows);
     let _ = writeln!(
         out,
-        "# Characteristic length {} mm (farthest link origin from the base at q = 0).",
+        "# Characteristic length {} mm (farthest link origin or closure point from the base at q = 0).",
         num(p.length * 1e3, 3)
     );
     for w in &p.warnings {
