@@ -18,6 +18,7 @@ pub mod check;
 pub mod coords;
 pub mod export;
 pub mod graph;
+pub mod init;
 pub mod interrupt;
 pub mod output;
 pub mod plots;
@@ -68,6 +69,20 @@ pub enum Command {
         /// Print the JSON object of DESIGN §7 instead of the summary.
         #[arg(long)]
         json: bool,
+        /// Print the poses of the platform and of the closure frames at the initial
+        /// pose; with names (links, joints or closures, comma-separated), only those.
+        #[arg(long, num_args = 0..=1, value_delimiter = ',', value_name = "NAMES")]
+        frames: Option<Vec<String>>,
+    },
+    /// A starter tolerance file for a URDF: closures, platform, actuators, templates.
+    Init {
+        urdf: PathBuf,
+        /// Where to write it (default: the URDF's path with `.yaml`).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Replace an existing file.
+        #[arg(long)]
+        force: bool,
     },
     /// The kinematic tree, its legs and closures.
     Graph {
@@ -144,7 +159,9 @@ pub fn run(cli: Cli) -> Outcome {
             sidecar,
             robot,
             json,
-        } => check::run(&sidecar, robot.as_deref(), json),
+            frames,
+        } => check::run(&sidecar, robot.as_deref(), json, frames.as_deref()),
+        Command::Init { urdf, out, force } => init::run(&urdf, out.as_deref(), force),
         Command::Graph {
             sidecar,
             robot,

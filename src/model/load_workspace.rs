@@ -86,7 +86,8 @@ pub(super) fn workspace(
         if let Some((lo, hi)) = tree.joints[j].limits {
             if !(lo..=hi).contains(&v) {
                 warnings.push(format!(
-                    "workspace.initial: `{name}` = {v} is outside its URDF limits [{lo}, {hi}]"
+                    "workspace.initial: `{name}` = {v} {u} is outside its URDF limits [{lo}, {hi}] {u}",
+                    u = tree.joints[j].kind.unit()
                 ));
             }
         }
@@ -171,14 +172,40 @@ fn grid(cx: &Ctx, keys: &[&str], g: &GridSpec, kind: Kind) -> Result<Vec<f64>> {
         ));
     }
     let mut values: Vec<f64> = (0..count as usize)
-        .map(|k| from + k as f64 * step)
+        .map(|k| on_grid(from, step, k))
         .collect();
     if let Some(last) = values.last_mut() {
         if (*last - to).abs() <= 1e-9 * step {
-            *last = to;
+            *last = on_grid(to, step, 0);
         }
     }
     Ok(values)
+}
+
+/// `from + k·step`, rounded to the decimals that `from` and `step` are written with
+/// (as SI values), so that −0.4 + 16 · 0.04 is 0.24 and not 0.24000000000000002.
+/// "Written with d decimals" tolerates the noise of the unit conversion
+/// (−62.036 mm is −0.062036000000000004 m): 1e-9 step. Values that need more than
+/// 15 decimals are left as computed.
+fn on_grid(from: f64, step: f64, k: usize) -> f64 {
+    let v = from + k as f64 * step;
+    let tol = 1e-9 * step;
+    let decimals = |x: f64| {
+        (0..=15).find(|&d| {
+            let s = 10f64.powi(d);
+            ((x * s).round() / s - x).abs() <= tol
+        })
+    };
+    let (Some(a), Some(b)) = (decimals(from), decimals(step)) else {
+        return v;
+    };
+    let scale = 10f64.powi(a.max(b));
+    let r = (v * scale).round() / scale;
+    if (r - v).abs() <= tol {
+        r
+    } else {
+        v
+    }
 }
 
 pub(super) fn gaps(spec: Option<&GapsSpec>) -> Gaps {
