@@ -159,6 +159,17 @@ impl Ctx<'_> {
 }
 
 fn resolve(file: SidecarFile, text: &str, path: &Path, tree: Tree, urdf: PathBuf) -> Result<Model> {
+    let mut warnings = Vec::new();
+    let expanded = super::ext_joints::expand(
+        &Ctx {
+            text,
+            path,
+            tree: &tree,
+        },
+        &file,
+        &mut warnings,
+    )?;
+    let tree = expanded.unwrap_or(tree);
     let cx = Ctx {
         text,
         path,
@@ -170,7 +181,6 @@ fn resolve(file: SidecarFile, text: &str, path: &Path, tree: Tree, urdf: PathBuf
         None => None,
     };
     let closures = load_closures::closures(&cx, &file)?;
-    let mut warnings = Vec::new();
     let JointData {
         roles,
         clearance,

@@ -29,7 +29,16 @@ pub(super) fn joints(
     let tree = cx.tree;
     let n = tree.joints.len();
     let mut roles = actuated(cx, &file.actuated)?;
-    let joint_names: Vec<&str> = tree.joints.iter().map(|j| j.name.as_str()).collect();
+    // The intermediate axes of an Extended-URDF multi-axis joint are not addressable:
+    // the file names the URDF joint, whose name the chain's last axis carries.
+    let joint_names: Vec<&str> = tree
+        .joints
+        .iter()
+        .map(|j| match &j.group {
+            Some(g) if !g.is_last() => "",
+            _ => j.name.as_str(),
+        })
+        .collect();
     let link_names: Vec<&str> = tree.links.iter().map(|l| l.name.as_str()).collect();
     let entries = &file.joints.0;
     let keys = Keys::new(
@@ -54,6 +63,9 @@ pub(super) fn joints(
     };
     for j in 0..n {
         let name = joint_names[j];
+        if name.is_empty() {
+            continue;
+        }
         if let Some(e) = pick(j, "compliant", &|s| s.compliant.is_some())? {
             if entries[e].1.compliant == Some(true) {
                 let why = match roles[j] {
@@ -95,6 +107,7 @@ pub(super) fn joints(
             ));
         }
     }
+    super::ext_joints::spread(cx, &mut roles, &data.clearance, &mut data.geometric_error)?;
     if sampled && data.seed.is_none() {
         data.seed = Some(0);
     }
@@ -122,6 +135,16 @@ fn actuated(cx: &Ctx, names: &[String]) -> Result<Vec<JointRole>> {
                 format!("{key}: no joint named `{name}`{}", tree.suggest_joint(name)),
             ));
         };
+        if let Some(g) = &tree.joints[j].group {
+            return Err(cx.err(
+                &keys,
+                format!(
+                    "{key}: joint `{name}` is made {} by `joint_type`; a multi-axis joint cannot be \
+                     actuated (actuate a revolute or prismatic joint)",
+                    g.kind.label()
+                ),
+            ));
+        }
         match roles[j] {
             JointRole::Fixed => {
                 return Err(cx.err(

@@ -4,6 +4,7 @@
 //! quantities live in [`crate::kin::Data`].
 
 pub mod beam;
+pub mod ext_joints;
 pub mod load;
 mod load_closures;
 mod load_joints;

@@ -3,7 +3,8 @@
 //! resolved against the robot. [`super::load`] turns it into a [`super::Model`].
 //!
 //! Keys of the Extended-URDF sidecars are aliases: `closed_loop` + `type`
-//! (`3d` = point, `6d` = weld) for `closures`, `name_mot` for `actuated`.
+//! (`3d` = point, `6d` = weld) for `closures`, `name_mot` for `actuated`;
+//! their `joint_name` + `joint_type` override URDF joint types (`ext_joints`).
 
 use serde::Deserialize;
 
@@ -32,6 +33,12 @@ pub struct SidecarFile {
     pub closed_loop_type: Vec<ClosureType>,
     #[serde(default, alias = "name_mot")]
     pub actuated: Vec<String>,
+    /// Extended-URDF joint overrides: URDF joint names, one `joint_type` each.
+    #[serde(default)]
+    pub joint_name: Vec<String>,
+    /// `SPHERICAL`, `FIXED` or `UJOINT_<a><b>` (a ≠ b in X, Y, Z), one per `joint_name`.
+    #[serde(default)]
+    pub joint_type: Vec<String>,
     #[serde(default)]
     pub joints: Ordered<String, JointSpec>,
     #[serde(default)]

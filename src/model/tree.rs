@@ -45,6 +45,9 @@ pub struct Joint {
     pub q_index: Option<usize>,
     /// Lower and upper position limits, when the URDF gives a revolute/prismatic range.
     pub limits: Option<(f64, f64)>,
+    /// Set when this joint is one axis of a multi-axis joint that the tolerance file's
+    /// Extended-URDF `joint_type` made from one URDF joint (see [`super::ext_joints`]).
+    pub group: Option<super::ext_joints::JointGroup>,
 }
 
 /// One URDF link; the root has no parent joint.
@@ -331,6 +334,7 @@ fn build(robot: urdf_rs::Robot, text: &str) -> std::result::Result<Tree, String>
             axis,
             q_index,
             limits,
+            group: None,
         });
     }
     Ok(Tree {
