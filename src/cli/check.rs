@@ -28,14 +28,31 @@ pub fn run(sidecar: &Path, robot: Option<&Path>, as_json: bool) -> Outcome {
     let mut data = Data::new(&model);
     let init = assemble_initial(&model, &mut data);
     if !init.converged {
+        let open = paratol::kin::start::open_closures(&model, &data, 1e-10);
+        let list: Vec<String> = open
+            .iter()
+            .take(4)
+            .map(|c| {
+                format!(
+                    "`{}` {:.3e} m, {:.3e} rad",
+                    c.name, c.residual_m, c.residual_rad
+                )
+            })
+            .collect();
+        let more = open.len().saturating_sub(4);
         bail!(
-            "{}: the closures do not meet at the initial configuration: residual {:.3e} m, {:.3e} rad \
-             after {} iterations; check the closure frames and offsets, or give `workspace: initial:` \
-             joint values near an assembled pose",
+            "{}: the closures do not meet at the initial configuration, neither directly nor by \
+             continuation from it: residual {:.3e} m, {:.3e} rad; open: {}{}; check the closure \
+             frames and offsets, or give `workspace: initial:` joint values near an assembled pose",
             sidecar.display(),
             init.residual_m,
             init.residual_rad,
-            init.iterations
+            list.join(", "),
+            if more > 0 {
+                format!(" and {more} more")
+            } else {
+                String::new()
+            }
         );
     }
     let mob = mobility(&model, &data);

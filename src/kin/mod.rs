@@ -6,6 +6,7 @@ pub mod fk;
 pub mod jacobian;
 pub mod mobility;
 pub mod screw;
+pub mod start;
 
 pub use assemble::{assemble, Assembly, AssemblyOptions, Prescribed};
 pub use fk::{forward_kinematics, forward_kinematics_perturbed, Data, Perturbation};

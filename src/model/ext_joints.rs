@@ -134,7 +134,10 @@ pub(super) fn expand(
                 format!(
                     "joint_type of `{name}`: unknown type `{kind}`, expected SPHERICAL, FIXED or \
                      UJOINT_<a><b> with a ≠ b in X, Y, Z (e.g. UJOINT_XY){}",
-                    suggestion(kind, ["SPHERICAL", "FIXED", "UJOINT_XY", "UJOINT_YZ", "UJOINT_ZX"])
+                    suggestion(
+                        kind,
+                        ["SPHERICAL", "FIXED", "UJOINT_XY", "UJOINT_YZ", "UJOINT_ZX"]
+                    )
                 ),
             ));
         };

@@ -46,14 +46,17 @@ pub fn initial_q(model: &Model) -> DVector<f64> {
 }
 
 /// Close the loops at the initial configuration (no prescribed values).
+/// From there, the closure-frame continuation of `kin::start` takes over when
+/// the direct solve fails.
 pub fn assemble_initial(model: &Model, data: &mut Data) -> Assembly {
-    assemble(
+    crate::kin::start::assemble_from(
         model,
         data,
         &initial_q(model),
         &[],
         &AssemblyOptions::default(),
     )
+    .assembly
 }
 
 /// Solve toward `target` from `q0`, splitting the way into more and more
