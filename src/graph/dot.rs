@@ -52,6 +52,8 @@ pub fn dot(model: &Model, graph: &Graph) -> String {
         let kind = match c.kind {
             ClosureKind::Weld => "weld",
             ClosureKind::Point => "point",
+            ClosureKind::Revolute => "revolute",
+            ClosureKind::Prismatic => "prismatic",
         };
         out += &format!(
             "  {} -> {} [style=dashed, dir=none, color=red, constraint=false, label={}];\n",

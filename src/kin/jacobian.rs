@@ -32,36 +32,66 @@ pub fn platform_jacobian(model: &Model, data: &Data, frame: &Frame) -> DMatrix<f
     frame_jacobian(model, data, frame.link, &o)
 }
 
-/// Closure residual, m_c: per closure `pose_difference(T_0b, T_0a)` — rotation
-/// vector and o_a − o_b for a weld, the translation alone for a point closure.
+/// Closure residual, m_c, per closure [angular rows; linear rows] (see
+/// [`crate::model::ClosureKind::rows`]): for a weld `pose_difference(T_0b, T_0a)`
+/// (rotation vector, then o_a − o_b), for a point o_a − o_b; a revolute cut gives
+/// u_i · (z_b × z_a) and o_a − o_b, a prismatic one the rotation vector and
+/// u_i · (o_a − o_b), with z the shared axis of each frame and u_1, u_2 across
+/// z_a (base axes). Zero exactly when the closure holds.
 pub fn closure_residual(model: &Model, data: &Data) -> DVector<f64> {
     let rows: usize = model.closures.iter().map(|c| c.kind.rows()).sum();
     let mut r = DVector::zeros(rows);
     let mut k = 0;
     for c in &model.closures {
-        let d = screw::pose_difference(&data.frame(&c.b), &data.frame(&c.a));
-        let first = c.kind.first_row();
-        r.rows_mut(k, c.kind.rows())
-            .copy_from(&d.rows(first, c.kind.rows()));
+        let (t_0_a, t_0_b) = (data.frame(&c.a), data.frame(&c.b));
+        let d = screw::pose_difference(&t_0_b, &t_0_a);
+        let [u1, u2] = c.across(&t_0_a);
+        let gap = d.fixed_rows::<3>(3).into_owned();
+        let block: Vec<f64> = match c.kind {
+            ClosureKind::Weld => d.iter().copied().collect(),
+            ClosureKind::Point => gap.iter().copied().collect(),
+            ClosureKind::Revolute => {
+                let z_a = t_0_a.rotation * c.axis.into_inner();
+                let z_b = t_0_b.rotation * c.axis.into_inner();
+                let tilt = z_b.cross(&z_a);
+                vec![u1.dot(&tilt), u2.dot(&tilt), gap.x, gap.y, gap.z]
+            }
+            ClosureKind::Prismatic => vec![d[0], d[1], d[2], u1.dot(&gap), u2.dot(&gap)],
+        };
+        r.rows_mut(k, block.len())
+            .copy_from(&DVector::from_vec(block));
         k += c.kind.rows();
     }
     r
 }
 
-/// Closure Jacobian, m_c × n_q: d(residual)/dq = J_a − J_b, rows as in
-/// [`closure_residual`]; exact where the two frames coincide.
+/// Closure Jacobian, m_c × n_q: d(residual)/dq = S (J_a − J_b), rows as in
+/// [`closure_residual`], S the closure's selection at frame `a`
+/// ([`crate::model::Closure::selection`]); exact where the closure holds (for a
+/// prismatic cut the turn of u_i with frame `a` over the gap along the axis is added).
 pub fn closure_jacobian(model: &Model, data: &Data) -> DMatrix<f64> {
     let rows: usize = model.closures.iter().map(|c| c.kind.rows()).sum();
     let mut jac = DMatrix::zeros(rows, model.tree.n_q);
     let mut k = 0;
     for c in &model.closures {
-        let o_a = data.frame(&c.a).translation.vector;
+        let t_0_a = data.frame(&c.a);
+        let o_a = t_0_a.translation.vector;
         let o_b = data.frame(&c.b).translation.vector;
-        let diff = frame_jacobian(model, data, c.a.link, &o_a)
-            - frame_jacobian(model, data, c.b.link, &o_b);
-        let first = c.kind.first_row();
-        jac.rows_mut(k, c.kind.rows())
-            .copy_from(&diff.rows(first, c.kind.rows()));
+        let j_a = frame_jacobian(model, data, c.a.link, &o_a);
+        let diff = &j_a - frame_jacobian(model, data, c.b.link, &o_b);
+        let mut block = c.selection(&t_0_a, &o_b) * &diff;
+        if c.kind == ClosureKind::Prismatic {
+            // The selection's (u_i × d) term is on δθ_a alone: J_b's rotation was
+            // counted in it, taken back (its twist is at o_b, not o_a).
+            let gap = o_a - o_b;
+            for (i, u) in c.across(&t_0_a).iter().enumerate() {
+                let w = u.cross(&gap);
+                let back = w.transpose() * (&j_a - &diff).rows(0, 3);
+                let mut row = block.row_mut(3 + i);
+                row += back;
+            }
+        }
+        jac.rows_mut(k, c.kind.rows()).copy_from(&block);
         k += c.kind.rows();
     }
     jac
@@ -72,12 +102,9 @@ pub fn residual_norms(model: &Model, r: &DVector<f64>) -> (f64, f64) {
     let (mut lin, mut ang) = (0.0f64, 0.0f64);
     let mut k = 0;
     for c in &model.closures {
-        if c.kind == ClosureKind::Weld {
-            ang = ang.max(r.rows(k, 3).norm());
-            lin = lin.max(r.rows(k + 3, 3).norm());
-        } else {
-            lin = lin.max(r.rows(k, 3).norm());
-        }
+        let (na, nl) = (c.kind.angular_rows(), c.kind.linear_rows());
+        ang = ang.max(r.rows(k, na).norm());
+        lin = lin.max(r.rows(k + na, nl).norm());
         k += c.kind.rows();
     }
     (lin, ang)

@@ -205,14 +205,10 @@ pub fn open_closures(model: &Model, data: &Data, tolerance: f64) -> Vec<OpenClos
     let mut k = 0;
     let mut out = Vec::new();
     for c in &model.closures {
-        let rows = c.kind.rows();
-        let block = r.rows(k, rows);
-        k += rows;
-        let (ang, lin) = if rows == 6 {
-            (block.rows(0, 3).norm(), block.rows(3, 3).norm())
-        } else {
-            (0.0, block.norm())
-        };
+        let na = c.kind.angular_rows();
+        let ang = r.rows(k, na).norm();
+        let lin = r.rows(k + na, c.kind.linear_rows()).norm();
+        k += c.kind.rows();
         if lin > tolerance || ang > tolerance {
             out.push(OpenClosure {
                 name: c.name.clone(),

@@ -10,7 +10,7 @@ use nalgebra::{DMatrix, DVector, Vector3, Vector6};
 pub use sources::{sources, Source, SourceKind};
 
 use crate::kin::Data;
-use crate::model::Model;
+use crate::model::{ClosureKind, Model};
 
 /// Where each variable source sits in the variable vector x. Depends only on the model.
 #[derive(Debug, Clone)]
@@ -69,8 +69,8 @@ impl Layout {
 /// `platform · x + platform_geometric` (rotation first, base axes at the platform origin).
 #[derive(Debug, Clone)]
 pub struct LinearModel {
-    /// m_c × n, rows of all closures stacked (weld 6 rows [rot; trans], point 3 rows [trans]),
-    /// base axes at the closure point.
+    /// m_c × n, rows of all closures stacked (weld 6 rows [rot; trans], point 3 rows [trans],
+    /// revolute and prismatic 5: see `closure_selection`), base axes at the closure point.
     pub closure: DMatrix<f64>,
     /// m_c: the geometric errors' contribution to the closure rows.
     pub closure_geometric: DVector<f64>,
@@ -78,6 +78,10 @@ pub struct LinearModel {
     pub closure_offsets: Vec<usize>,
     /// Closure points o_a (base frame), where each closure's rows are expressed.
     pub closure_points: Vec<Vector3<f64>>,
+    /// Per closure, its rows × 6 selection S (base axes at o_a): the rows are S times
+    /// the relative screw [δθ; δp] of frame a against frame b, and S^T times their
+    /// duals is the wrench through the cut.
+    pub closure_selection: Vec<DMatrix<f64>>,
     /// 6 × n, platform displacement per variable, base axes at the platform origin.
     pub platform: DMatrix<f64>,
     /// The geometric errors' contribution to the platform displacement.
@@ -124,22 +128,32 @@ pub fn linear_model(model: &Model, data: &Data, layout: &Layout) -> LinearModel 
     let mut closure_offsets = Vec::new();
     let mut closure_points = Vec::new();
     let mut row = 0;
+    let mut closure_selection = Vec::new();
     for c in &model.closures {
-        let o_a = data.frame(&c.a).translation.vector;
-        let o_b = data.frame(&c.b).translation.vector;
+        let t_0_a = data.frame(&c.a);
+        let o_a = t_0_a.translation.vector;
+        // Side b at its own origin (equal to o_a once assembled), except across a
+        // prismatic cut, whose frames lie apart along the axis: there both sides are
+        // taken at o_a, the point of the selection's relative screw.
+        let o_b_own = data.frame(&c.b).translation.vector;
+        let o_b = match c.kind {
+            ClosureKind::Prismatic => o_a,
+            _ => o_b_own,
+        };
         let shared = |s: &Source| s.moves(model, c.a.link) && s.moves(model, c.b.link);
         let (rows_a, g_a) = frame_rows(model, data, layout, c.a.link, &o_a, &shared);
         let (rows_b, g_b) = frame_rows(model, data, layout, c.b.link, &o_b, &shared);
-        let rows = rows_a - rows_b;
-        let g = g_a - g_b;
-        let first = c.kind.first_row();
+        let sel = c.selection(&t_0_a, &o_b_own);
         let k = c.kind.rows();
-        closure.rows_mut(row, k).copy_from(&rows.rows(first, k));
+        closure
+            .rows_mut(row, k)
+            .copy_from(&(&sel * (rows_a - rows_b)));
         closure_geometric
             .rows_mut(row, k)
-            .copy_from(&g.rows(first, k));
+            .copy_from(&(&sel * (g_a - g_b)));
         closure_offsets.push(row);
         closure_points.push(o_a);
+        closure_selection.push(sel);
         row += k;
     }
     let (mut platform, mut platform_geometric) = (DMatrix::zeros(6, n), Vector6::zeros());
@@ -154,6 +168,7 @@ pub fn linear_model(model: &Model, data: &Data, layout: &Layout) -> LinearModel 
         closure_geometric,
         closure_offsets,
         closure_points,
+        closure_selection,
         platform,
         platform_geometric,
         platform_point,

@@ -71,6 +71,7 @@ fn case_model() -> Model {
         a: m.link_frame(tip),
         b: m.link_frame(tip2),
         kind: ClosureKind::Point,
+        axis: nalgebra::Vector3::z_axis(),
     });
     m
 }
@@ -93,6 +94,7 @@ fn weld_at(m: &mut Model, q: &DVector<f64>) {
             offset,
         },
         kind: ClosureKind::Weld,
+        axis: nalgebra::Vector3::z_axis(),
     });
 }
 

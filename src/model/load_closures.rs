@@ -1,6 +1,6 @@
 //! Frames, the base link and the closures of a tolerance file.
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use super::load::Ctx;
 use super::sidecar::{ClosureType, OffsetSpec, SidecarFile};
@@ -92,7 +92,11 @@ pub(super) fn closures(cx: &Ctx, file: &SidecarFile) -> Result<Vec<Closure>> {
         let a = frame(cx, &c.a, &["closures", &c.a], c.offset_a.as_ref())?;
         let b = frame(cx, &c.b, &["closures", &c.a, &c.b], c.offset_b.as_ref())?;
         let name = c.name.clone().unwrap_or_else(|| format!("{}~{}", c.a, c.b));
-        out.push(closure(cx, name, a, b, c.kind)?);
+        let mut made = closure(cx, name, a, b, c.kind)?;
+        if let Some(v) = c.axis {
+            made.axis = axis(cx, &made, v, &["closures", &c.a, "axis"])?;
+        }
+        out.push(made);
     }
     let types = &file.closed_loop_type;
     if !types.is_empty() && types.len() != file.closed_loop.len() {
@@ -140,6 +144,40 @@ fn closure(cx: &Ctx, name: String, a: Frame, b: Frame, kind: ClosureType) -> Res
     let kind = match kind {
         ClosureType::Weld => ClosureKind::Weld,
         ClosureType::Point => ClosureKind::Point,
+        ClosureType::Revolute => ClosureKind::Revolute,
+        ClosureType::Prismatic => ClosureKind::Prismatic,
     };
-    Ok(Closure { name, a, b, kind })
+    Ok(Closure {
+        name,
+        a,
+        b,
+        kind,
+        axis: Vector3::z_axis(),
+    })
+}
+
+/// The `axis:` of a revolute or prismatic closure, normalised.
+fn axis(cx: &Ctx, c: &Closure, v: [f64; 3], keys: &[&str]) -> Result<Unit<Vector3<f64>>> {
+    if !matches!(c.kind, ClosureKind::Revolute | ClosureKind::Prismatic) {
+        return Err(cx.err(
+            keys,
+            format!(
+                "closure `{}`: `axis` is for `type: revolute` or `prismatic`, not {:?}",
+                c.name, c.kind
+            ),
+        ));
+    }
+    let v = Vector3::from(v);
+    let n = v.norm();
+    if !(n.is_finite() && n > 0.0) {
+        return Err(cx.err(
+            keys,
+            format!(
+                "closure `{}`: axis {:?} is not a direction; give a non-zero vector in frame `a`",
+                c.name,
+                [v.x, v.y, v.z]
+            ),
+        ));
+    }
+    Ok(Unit::new_normalize(v))
 }

@@ -42,21 +42,33 @@ pub enum ClosureKind {
     Weld,
     /// Only the origins coincide (alias `3d`): a spherical joint.
     Point,
+    /// The origins coincide and the frames share an axis (a pin cut open): 5 rows.
+    Revolute,
+    /// The frames keep their orientation and share an axis line (a slider cut open): 5 rows.
+    Prismatic,
 }
 
 impl ClosureKind {
-    /// Rows of the closure equation: 6 or 3.
+    /// Rows of the closure equation: 6, 3, 5 or 5 — the angular rows, then the linear ones.
     pub fn rows(self) -> usize {
+        self.angular_rows() + self.linear_rows()
+    }
+
+    /// Rotation rows: all 3 (weld, prismatic), the 2 across the axis (revolute), none (point).
+    pub fn angular_rows(self) -> usize {
         match self {
-            ClosureKind::Weld => 6,
-            ClosureKind::Point => 3,
+            ClosureKind::Weld | ClosureKind::Prismatic => 3,
+            ClosureKind::Revolute => 2,
+            ClosureKind::Point => 0,
         }
     }
 
-    /// First component of a [rotation; translation] screw that the closure keeps:
-    /// 0 for a weld, 3 (the translation) for a point closure.
-    pub fn first_row(self) -> usize {
-        6 - self.rows()
+    /// Translation rows: all 3, or the 2 across the axis (prismatic).
+    pub fn linear_rows(self) -> usize {
+        match self {
+            ClosureKind::Prismatic => 2,
+            _ => 3,
+        }
     }
 }
 
@@ -68,6 +80,52 @@ pub struct Closure {
     pub a: Frame,
     pub b: Frame,
     pub kind: ClosureKind,
+    /// The shared axis of a revolute or prismatic cut, a unit vector in frame `a`
+    /// (and, once assembled, the same in frame `b`); +z unless the file says.
+    pub axis: nalgebra::Unit<nalgebra::Vector3<f64>>,
+}
+
+impl Closure {
+    /// Two unit vectors across the axis, base axes, for frame `a` at `t_0_a`.
+    pub fn across(&self, t_0_a: &Isometry3<f64>) -> [nalgebra::Vector3<f64>; 2] {
+        let r = t_0_a.rotation * align_z(&self.axis);
+        [r * nalgebra::Vector3::x(), r * nalgebra::Vector3::y()]
+    }
+
+    /// The rows × 6 selection S of the closure: its rows are S · [δθ; δp] of the
+    /// relative displacement of `a` against `b` (base axes at o_a). Identity for a
+    /// weld, [0 I] for a point; a revolute keeps the rotation across the axis and
+    /// the translation, a prismatic the rotation and the translation across it,
+    /// row i = [(u_i × d)ᵀ, u_iᵀ] with d = o_a − o_b the slide along the axis
+    /// (u_i turns with frame a).
+    pub fn selection(
+        &self,
+        t_0_a: &Isometry3<f64>,
+        o_b: &nalgebra::Vector3<f64>,
+    ) -> nalgebra::DMatrix<f64> {
+        let mut s = nalgebra::DMatrix::zeros(self.kind.rows(), 6);
+        let [u1, u2] = self.across(t_0_a);
+        let ang = self.kind.angular_rows();
+        match ang {
+            3 => s.view_mut((0, 0), (3, 3)).fill_with_identity(),
+            2 => {
+                s.view_mut((0, 0), (1, 3)).copy_from(&u1.transpose());
+                s.view_mut((1, 0), (1, 3)).copy_from(&u2.transpose());
+            }
+            _ => {}
+        }
+        if self.kind.linear_rows() == 3 {
+            s.view_mut((ang, 3), (3, 3)).fill_with_identity();
+        } else {
+            let d = t_0_a.translation.vector - o_b;
+            for (i, u) in [u1, u2].iter().enumerate() {
+                s.view_mut((ang + i, 0), (1, 3))
+                    .copy_from(&u.cross(&d).transpose());
+                s.view_mut((ang + i, 3), (1, 3)).copy_from(&u.transpose());
+            }
+        }
+        s
+    }
 }
 
 /// What a moving joint does in the error model.

@@ -49,7 +49,7 @@ pub struct SidecarFile {
     pub requirements: Option<RequirementsSpec>,
 }
 
-/// `weld` (alias `6d`) or `point` (alias `3d`).
+/// `weld` (alias `6d`), `point` (alias `3d`), `revolute` or `prismatic`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ClosureType {
@@ -58,6 +58,10 @@ pub enum ClosureType {
     Weld,
     #[serde(alias = "3d", alias = "3D")]
     Point,
+    /// Shared point and axis (a pin cut open).
+    Revolute,
+    /// Shared orientation and axis line (a slider cut open).
+    Prismatic,
 }
 
 /// One entry of `closures`.
@@ -71,6 +75,8 @@ pub struct ClosureSpec {
     pub offset_a: Option<OffsetSpec>,
     pub offset_b: Option<OffsetSpec>,
     pub name: Option<String>,
+    /// Revolute / prismatic: the shared axis in frame `a` (a direction, any length > 0).
+    pub axis: Option<[f64; 3]>,
 }
 
 /// A placement offset: translation then roll-pitch-yaw (URDF convention).

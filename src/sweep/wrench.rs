@@ -26,14 +26,12 @@ pub fn closure_wrenches(
         .closures
         .iter()
         .zip(&lin.closure_offsets)
-        .map(|(c, &row)| match c.kind {
-            crate::model::ClosureKind::Weld => {
-                Vector6::from_iterator(duals.rows(row, 6).iter().copied())
-            }
-            crate::model::ClosureKind::Point => {
-                let f = duals.rows(row, 3);
-                Vector6::new(0.0, 0.0, 0.0, f[0], f[1], f[2])
-            }
+        .zip(&lin.closure_selection)
+        .map(|((c, &row), sel)| {
+            // Row i of the closure is s_i · [δθ; δp]: its dual z_i is the wrench
+            // component along s_i, so the wrench is Sᵀ z (identity for a weld).
+            let z = duals.rows(row, c.kind.rows());
+            Vector6::from_iterator((sel.transpose() * z).iter().copied())
         })
         .collect()
 }
