@@ -160,3 +160,81 @@ fn cut_rows_match_finite_differences() {
         }
     }
 }
+
+/// Play of the pin, once on the explicit URDF joint and once on the revolute cut
+/// (and on the cut written with frame `a` turned, its axis then y): the same
+/// clearance gives the same t*, energy and certified bounds. Radial and axial
+/// play differ, so reading them in a wrong frame would change the bounds.
+#[test]
+fn a_clearance_on_the_cut_is_the_clearance_of_the_pin() {
+    let play = "{radial_rotation: 0.5 mrad, axial_rotation: 10 rad, radial_translation: 15 um, axial_translation: 2 um}";
+    // `joints:` is in COMMON: the pin's entry goes into it.
+    let with_pin = |closures: &str, pin: &str| {
+        let tmp = tempfile::tempdir().unwrap();
+        let path = tmp.path().join("cut.yaml");
+        let text = COMMON.replace("joints:\n", &format!("joints:\n{pin}"));
+        std::fs::write(&path, format!("{text}{closures}")).unwrap();
+        load(&path, Some(&urdf())).unwrap_or_else(|e| panic!("{e}"))
+    };
+    let models = [
+        with_pin(EXPLICIT, &format!("  pin: {{clearance: {play}}}\n")),
+        with_pin(
+            &REVOLUTE.replace(
+                "type: revolute",
+                &format!("type: revolute, clearance: {play}"),
+            ),
+            "",
+        ),
+        with_pin(
+            &format!(
+                "joint_name: [pin]\njoint_type: [FIXED]\nclosures: [{{a: tip, b: distal_2_end, \
+                 type: revolute, axis: [0, 1, 0], offset_a: {{rpy: [90 deg, 0, 0]}}, \
+                 offset_b: {{rpy: [90 deg, 0, 0]}}, clearance: {play}}}]\n"
+            ),
+            "",
+        ),
+    ];
+    let rel = |p: f64, q: f64| (p - q).abs() / p.abs().max(q.abs()).max(1e-300);
+    let gap = models[0].gaps;
+    for set in [SourceSet::All, SourceSet::Clearances] {
+        let settings = PoseSettings::new(set);
+        let a: Vec<_> = models
+            .iter()
+            .map(|m| {
+                sweep(m, &settings, 1, &|| {}).unwrap().records[0]
+                    .analysis
+                    .clone()
+            })
+            .map(|a| a.expect("reachable"))
+            .collect();
+        for (k, x) in a.iter().enumerate() {
+            assert!(
+                rel(x.assembly_margin, a[0].assembly_margin) < 1e-6,
+                "{k}: t*"
+            );
+            assert!(rel(x.energy, a[0].energy) < 1e-5, "{k}: energy");
+            if set == SourceSet::Clearances {
+                for (p, q, g) in [
+                    (&x.orientation, &a[0].orientation, gap.orientation),
+                    (&x.position, &a[0].position, gap.position),
+                ] {
+                    assert!(p.ub - p.lb <= g * (1.0 + 1e-9), "{k}: {p:?}");
+                    assert!(
+                        p.lb <= q.ub + 1e-12 && q.lb <= p.ub + 1e-12,
+                        "{k}: {p:?} vs {q:?}"
+                    );
+                }
+            }
+        }
+        if set == SourceSet::All {
+            // The pin's play lowers t* below that of the same robot without it.
+            let without = sweep(&variant(REVOLUTE), &settings, 1, &|| {})
+                .unwrap()
+                .records[0]
+                .analysis
+                .clone()
+                .expect("reachable");
+            assert!(a[1].assembly_margin < without.assembly_margin * (1.0 - 1e-3));
+        }
+    }
+}

@@ -32,6 +32,9 @@ pub enum ExtJointType {
     Universal(usize, usize),
     /// Frozen at q = 0.
     Fixed,
+    /// Not a `joint_type`: the fixed joint, made by the loader, that carries the
+    /// clearance of a closure (the cut joint's play) on side `a`.
+    Cut,
 }
 
 impl ExtJointType {
@@ -65,6 +68,7 @@ impl ExtJointType {
             ExtJointType::Spherical => "SPHERICAL".into(),
             ExtJointType::Fixed => "FIXED".into(),
             ExtJointType::Universal(a, b) => format!("UJOINT_{}{}", AXES[a], AXES[b]),
+            ExtJointType::Cut => "a closure's cut joint".into(),
         }
     }
 }
@@ -89,6 +93,47 @@ impl JointGroup {
     pub fn is_last(&self) -> bool {
         self.index + 1 == self.len
     }
+
+    /// Can the tolerance file name this joint under `joints:` / `actuated`?
+    pub fn is_named(&self) -> bool {
+        self.is_last() && self.kind != ExtJointType::Cut
+    }
+}
+
+/// The tree with a fixed joint `name` (and a link of the same name) added under
+/// `parent` at `origin`: the cut joint of closure `name`, which carries its clearance.
+pub(super) fn add_cut(
+    tree: &Tree,
+    name: &str,
+    parent: usize,
+    origin: Isometry3<f64>,
+) -> std::result::Result<Tree, String> {
+    if tree.link_index(name).is_some() || tree.joint_index(name).is_some() {
+        return Err(format!(
+            "the cut joint of a closure with a clearance is named `{name}`, a name the URDF \
+             already uses; give the closure another `name`"
+        ));
+    }
+    let mut names: Vec<String> = tree.links.iter().map(|l| l.name.clone()).collect();
+    names.push(name.to_string());
+    let mut joints = tree.joints.clone();
+    joints.push(Joint {
+        name: name.to_string(),
+        kind: JointKind::Fixed,
+        parent,
+        child: names.len() - 1,
+        origin,
+        axis: Vector3::z_axis(),
+        q_index: None,
+        limits: None,
+        group: Some(JointGroup {
+            of: name.to_string(),
+            kind: ExtJointType::Cut,
+            index: 0,
+            len: 1,
+        }),
+    });
+    Ok(order(tree, names, joints))
 }
 
 /// The tree with the file's `joint_name` / `joint_type` overrides applied, or
@@ -227,7 +272,7 @@ fn rebuild(tree: &Tree, overrides: &[Option<ExtJointType>]) -> std::result::Resu
     let mut joints: Vec<Joint> = Vec::new();
     for (j, joint) in tree.joints.iter().enumerate() {
         let axes: Vec<usize> = match overrides[j] {
-            None => {
+            None | Some(ExtJointType::Cut) => {
                 joints.push(joint.clone());
                 continue;
             }

@@ -170,6 +170,15 @@ fn resolve(file: SidecarFile, text: &str, path: &Path, tree: Tree, urdf: PathBuf
         &mut warnings,
     )?;
     let tree = expanded.unwrap_or(tree);
+    let cut = load_closures::add_cuts(
+        &Ctx {
+            text,
+            path,
+            tree: &tree,
+        },
+        &file,
+    )?;
+    let tree = cut.unwrap_or(tree);
     let cx = Ctx {
         text,
         path,

@@ -1,10 +1,10 @@
 //! Frames, the base link and the closures of a tolerance file.
 
-use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use super::load::Ctx;
-use super::sidecar::{ClosureType, OffsetSpec, SidecarFile};
-use super::{Closure, ClosureKind, Frame};
+use super::sidecar::{ClosureSpec, ClosureType, OffsetSpec, SidecarFile};
+use super::{align_z, Closure, ClosureKind, Frame, Tree};
 use crate::error::{suggestion, Result};
 
 /// Resolve a frame name: a link (its frame), or a joint (its child link's
@@ -85,16 +85,70 @@ pub(super) fn base(cx: &Ctx, name: Option<&str>) -> Result<usize> {
     Ok(l)
 }
 
+/// Suffix of the cut joint (and link) that carries a closure's clearance.
+pub(super) const CUT: &str = "~cut";
+
+/// The name of a `closures:` entry: its `name`, else `a~b`.
+pub(super) fn closure_name(c: &ClosureSpec) -> String {
+    c.name.clone().unwrap_or_else(|| format!("{}~{}", c.a, c.b))
+}
+
+/// One `closures:` entry as a closure (frame `a` as written; `cut` not applied).
+fn closure_entry(cx: &Ctx, c: &ClosureSpec) -> Result<Closure> {
+    let a = frame(cx, &c.a, &["closures", &c.a], c.offset_a.as_ref())?;
+    let b = frame(cx, &c.b, &["closures", &c.a, &c.b], c.offset_b.as_ref())?;
+    let mut made = closure(cx, closure_name(c), a, b, c.kind)?;
+    if let Some(v) = c.axis {
+        made.axis = axis(cx, &made, v, &["closures", &c.a, "axis"])?;
+    }
+    Ok(made)
+}
+
+/// The cut frame of a closure, in frame `a`: z turned onto the shared axis
+/// (revolute, prismatic), else frame `a` itself.
+fn cut_turn(c: &Closure) -> Isometry3<f64> {
+    let r = match c.kind {
+        ClosureKind::Revolute | ClosureKind::Prismatic => align_z(&c.axis),
+        _ => Rotation3::identity(),
+    };
+    Isometry3::from_parts(
+        Translation3::identity(),
+        UnitQuaternion::from_rotation_matrix(&r),
+    )
+}
+
+/// The tree with a cut joint for every closure that has a `clearance`: a fixed
+/// joint under frame `a`'s link, at the cut frame, which carries the play (so the
+/// clearance enters the analyses as a joint clearance does). `None` without any.
+pub(super) fn add_cuts(cx: &Ctx, file: &SidecarFile) -> Result<Option<Tree>> {
+    let mut tree: Option<Tree> = None;
+    for c in file.closures.iter().filter(|c| c.clearance.is_some()) {
+        let current = tree.as_ref().unwrap_or(cx.tree);
+        let here = Ctx {
+            text: cx.text,
+            path: cx.path,
+            tree: current,
+        };
+        let made = closure_entry(&here, c)?;
+        let name = format!("{}{CUT}", made.name);
+        let origin = made.a.offset * cut_turn(&made);
+        let next = super::ext_joints::add_cut(current, &name, made.a.link, origin)
+            .map_err(|m| cx.err(&["closures", &c.a, "clearance"], m))?;
+        tree = Some(next);
+    }
+    Ok(tree)
+}
+
 /// `closures:` followed by the Extended-URDF `closed_loop:` + `type:` pairs.
 pub(super) fn closures(cx: &Ctx, file: &SidecarFile) -> Result<Vec<Closure>> {
     let mut out = Vec::new();
     for c in &file.closures {
-        let a = frame(cx, &c.a, &["closures", &c.a], c.offset_a.as_ref())?;
-        let b = frame(cx, &c.b, &["closures", &c.a, &c.b], c.offset_b.as_ref())?;
-        let name = c.name.clone().unwrap_or_else(|| format!("{}~{}", c.a, c.b));
-        let mut made = closure(cx, name, a, b, c.kind)?;
-        if let Some(v) = c.axis {
-            made.axis = axis(cx, &made, v, &["closures", &c.a, "axis"])?;
+        let mut made = closure_entry(cx, c)?;
+        if c.clearance.is_some() {
+            // Frame a, seen from the cut joint's link (the cut frame).
+            let cut = cx.tree.link_index(&format!("{}{CUT}", made.name));
+            made.a.link = cut.expect("add_cuts made the cut link");
+            made.a.offset = cut_turn(&made).inverse();
         }
         out.push(made);
     }

@@ -35,7 +35,7 @@ pub(super) fn joints(
         .joints
         .iter()
         .map(|j| match &j.group {
-            Some(g) if !g.is_last() => "",
+            Some(g) if !g.is_named() => "",
             _ => j.name.as_str(),
         })
         .collect();
@@ -108,6 +108,13 @@ pub(super) fn joints(
         }
     }
     super::ext_joints::spread(cx, &mut roles, &data.clearance, &mut data.geometric_error)?;
+    for c in &file.closures {
+        if let Some(spec) = c.clearance {
+            let name = super::load_closures::closure_name(c);
+            let j = tree.joint_index(&format!("{name}{}", super::load_closures::CUT));
+            data.clearance[j.expect("the loader made the cut joint")] = Some(clearance(spec));
+        }
+    }
     if sampled && data.seed.is_none() {
         data.seed = Some(0);
     }

@@ -77,6 +77,8 @@ pub struct ClosureSpec {
     pub name: Option<String>,
     /// Revolute / prismatic: the shared axis in frame `a` (a direction, any length > 0).
     pub axis: Option<[f64; 3]>,
+    /// The cut joint's own play, in the cut frame (frame `a` turned so z is the axis).
+    pub clearance: Option<ClearanceSpec>,
 }
 
 /// A placement offset: translation then roll-pitch-yaw (URDF convention).
