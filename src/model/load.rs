@@ -158,7 +158,13 @@ impl Ctx<'_> {
     }
 }
 
-fn resolve(file: SidecarFile, text: &str, path: &Path, tree: Tree, urdf: PathBuf) -> Result<Model> {
+fn resolve(
+    mut file: SidecarFile,
+    text: &str,
+    path: &Path,
+    tree: Tree,
+    urdf: PathBuf,
+) -> Result<Model> {
     let mut warnings = Vec::new();
     let expanded = super::ext_joints::expand(
         &Ctx {
@@ -170,6 +176,14 @@ fn resolve(file: SidecarFile, text: &str, path: &Path, tree: Tree, urdf: PathBuf
         &mut warnings,
     )?;
     let tree = expanded.unwrap_or(tree);
+    file.closures = super::load_patterns::expand(
+        &Ctx {
+            text,
+            path,
+            tree: &tree,
+        },
+        &file,
+    )?;
     let cut = load_closures::add_cuts(
         &Ctx {
             text,

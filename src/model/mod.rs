@@ -10,6 +10,7 @@ mod load_closures;
 mod load_joints;
 mod load_links;
 mod load_match;
+mod load_patterns;
 mod load_workspace;
 pub mod rng;
 mod scale;

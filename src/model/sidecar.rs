@@ -31,6 +31,9 @@ pub struct SidecarFile {
     /// Extended-URDF form: one type per `closed_loop` pair.
     #[serde(default, rename = "type")]
     pub closed_loop_type: Vec<ClosureType>,
+    /// Pair every `closing_<name>_1` frame with `closing_<name>_2` (onshape-to-robot,
+    /// placo), closing them with this type.
+    pub closing_frames: Option<ClosureType>,
     #[serde(default, alias = "name_mot")]
     pub actuated: Vec<String>,
     /// Extended-URDF joint overrides: URDF joint names, one `joint_type` each.
@@ -64,8 +67,8 @@ pub enum ClosureType {
     Prismatic,
 }
 
-/// One entry of `closures`.
-#[derive(Debug, Deserialize)]
+/// One entry of `closures`; `a` may be a pattern (see `load_patterns`).
+#[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ClosureSpec {
     pub a: String,
