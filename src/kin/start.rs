@@ -21,11 +21,13 @@ use crate::model::rng::SplitMix64;
 use crate::model::Model;
 
 /// Smallest continuation step (a fraction of the way) before giving up.
-const MIN_STEP: f64 = 1.0 / 64.0;
+const MIN_STEP: f64 = 1.0 / 32.0;
 /// Largest continuation step.
 const MAX_STEP: f64 = 0.25;
+/// Iterations of one intermediate continuation solve.
+const STEP_ITERATIONS: usize = 40;
 /// Nudged starts tried when the given start fails, and their seed.
-const NUDGED_STARTS: usize = 4;
+const NUDGED_STARTS: usize = 3;
 const START_SEED: u64 = 0x5EED;
 
 /// How an assembly was reached.
@@ -157,6 +159,12 @@ fn continuation(
     options: &AssemblyOptions,
 ) -> Option<(Assembly, usize)> {
     let gaps = gaps(model, data, q0);
+    // A small step converges in a few iterations if it converges at all: the
+    // intermediate solves get fewer, the last one the caller's.
+    let inner = AssemblyOptions {
+        max_iterations: options.max_iterations.min(STEP_ITERATIONS),
+        ..*options
+    };
     let (mut s, mut step, mut q) = (1.0f64, MAX_STEP, q0.clone());
     let mut solves = 0;
     while s > 0.0 {
@@ -164,13 +172,7 @@ fn continuation(
         let a = if next == 0.0 {
             assemble(model, data, &q, prescribed, options)
         } else {
-            assemble(
-                &displaced(model, &gaps, next),
-                data,
-                &q,
-                prescribed,
-                options,
-            )
+            assemble(&displaced(model, &gaps, next), data, &q, prescribed, &inner)
         };
         solves += 1;
         if a.converged {
