@@ -117,6 +117,16 @@ fn every_gepetto_sidecar_loads_unchanged_and_counts_match() {
         }
     }
     assert!(report.is_empty(), "{}", report.join("\n"));
+    // disney_robot's sidecar names a joint its URDF misspells: skipped, and said.
+    let disney = load_robot(&dir, "disney_robot");
+    assert!(
+        disney
+            .warnings
+            .iter()
+            .any(|w| w.contains("`left_spherical_free_foot`") && w.contains("sĥerical")),
+        "{:?}",
+        disney.warnings
+    );
 }
 
 /// The kangaroos load, but no start closes their loops: the outcome says so and
