@@ -42,28 +42,26 @@ pub fn run(
 /// The closures that do not meet after a failed assembly, worst first, as
 /// "closure `name` (kind): residual d m, a rad" (at most five).
 fn not_meeting(model: &Model, data: &Data) -> String {
+    // The closure's own rows (a revolute cut leaves its spin free), largest first.
     let tol = AssemblyOptions::default().tolerance;
-    let mut c = closure_frames(model, data);
-    c.retain(|c| c.distance_m > tol || (c.constrained && c.angle_rad > tol));
-    c.sort_by(|x, y| {
-        let worst = |c: &ClosureFrames| {
-            c.distance_m
-                .max(if c.constrained { c.angle_rad } else { 0.0 })
-        };
-        worst(y).total_cmp(&worst(x))
-    });
+    let c = paratol::kin::start::open_closures(model, data, tol);
+    let kind = |name: &str| {
+        model
+            .closures
+            .iter()
+            .find(|k| k.name == name)
+            .map_or(String::new(), |k| format!(" ({})", format!("{:?}", k.kind).to_lowercase()))
+    };
     let shown: Vec<String> = c
         .iter()
         .take(5)
         .map(|c| {
-            let angle = if c.constrained {
-                format!(", {:.3e} rad", c.angle_rad)
-            } else {
-                String::new()
-            };
             format!(
-                "closure `{}` ({}): residual {:.3e} m{angle}",
-                c.name, c.kind, c.distance_m
+                "closure `{}`{}: residual {:.3e} m, {:.3e} rad",
+                c.name,
+                kind(&c.name),
+                c.residual_m,
+                c.residual_rad
             )
         })
         .collect();
@@ -102,7 +100,8 @@ fn check(
         return Err(paratol::Error::Assembly {
             path: sidecar.to_path_buf(),
             message: format!(
-                "the closures do not meet at the initial configuration after {} iterations: {}; \
+                "the closures do not meet at the initial configuration, neither directly nor by \
+                 continuation from it ({} iterations): {}; \
                  check the closure frames and offsets (`check --frames` shows where they are), \
                  or give `workspace: initial:` joint values near an assembled pose",
                 init.iterations,

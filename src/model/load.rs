@@ -158,7 +158,41 @@ impl Ctx<'_> {
     }
 }
 
-fn resolve(file: SidecarFile, text: &str, path: &Path, tree: Tree, urdf: PathBuf) -> Result<Model> {
+fn resolve(
+    mut file: SidecarFile,
+    text: &str,
+    path: &Path,
+    tree: Tree,
+    urdf: PathBuf,
+) -> Result<Model> {
+    let mut warnings = Vec::new();
+    let expanded = super::ext_joints::expand(
+        &Ctx {
+            text,
+            path,
+            tree: &tree,
+        },
+        &file,
+        &mut warnings,
+    )?;
+    let tree = expanded.unwrap_or(tree);
+    file.closures = super::load_patterns::expand(
+        &Ctx {
+            text,
+            path,
+            tree: &tree,
+        },
+        &file,
+    )?;
+    let cut = load_closures::add_cuts(
+        &Ctx {
+            text,
+            path,
+            tree: &tree,
+        },
+        &file,
+    )?;
+    let tree = cut.unwrap_or(tree);
     let cx = Ctx {
         text,
         path,
@@ -170,7 +204,7 @@ fn resolve(file: SidecarFile, text: &str, path: &Path, tree: Tree, urdf: PathBuf
         None => None,
     };
     let closures = load_closures::closures(&cx, &file)?;
-    let mut warnings = mimic_warnings(&tree);
+    warnings.extend(mimic_warnings(&tree));
     let JointData {
         roles,
         clearance,

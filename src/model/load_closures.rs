@@ -1,10 +1,10 @@
 //! Frames, the base link and the closures of a tolerance file.
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use nalgebra::{Isometry3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use super::load::Ctx;
-use super::sidecar::{ClosureType, OffsetSpec, SidecarFile};
-use super::{Closure, ClosureKind, Frame};
+use super::sidecar::{ClosureSpec, ClosureType, OffsetSpec, SidecarFile};
+use super::{align_z, Closure, ClosureKind, Frame, Tree};
 use crate::error::{suggestion, Result};
 
 /// Resolve a frame name: a link (its frame), or a joint (its child link's
@@ -85,14 +85,72 @@ pub(super) fn base(cx: &Ctx, name: Option<&str>) -> Result<usize> {
     Ok(l)
 }
 
+/// Suffix of the cut joint (and link) that carries a closure's clearance.
+pub(super) const CUT: &str = "~cut";
+
+/// The name of a `closures:` entry: its `name`, else `a~b`.
+pub(super) fn closure_name(c: &ClosureSpec) -> String {
+    c.name.clone().unwrap_or_else(|| format!("{}~{}", c.a, c.b))
+}
+
+/// One `closures:` entry as a closure (frame `a` as written; `cut` not applied).
+fn closure_entry(cx: &Ctx, c: &ClosureSpec) -> Result<Closure> {
+    let a = frame(cx, &c.a, &["closures", &c.a], c.offset_a.as_ref())?;
+    let b = frame(cx, &c.b, &["closures", &c.a, &c.b], c.offset_b.as_ref())?;
+    let mut made = closure(cx, closure_name(c), a, b, c.kind)?;
+    if let Some(v) = c.axis {
+        made.axis = axis(cx, &made, v, &["closures", &c.a, "axis"])?;
+    }
+    Ok(made)
+}
+
+/// The cut frame of a closure, in frame `a`: z turned onto the shared axis
+/// (revolute, prismatic), else frame `a` itself.
+fn cut_turn(c: &Closure) -> Isometry3<f64> {
+    let r = match c.kind {
+        ClosureKind::Revolute | ClosureKind::Prismatic => align_z(&c.axis),
+        _ => Rotation3::identity(),
+    };
+    Isometry3::from_parts(
+        Translation3::identity(),
+        UnitQuaternion::from_rotation_matrix(&r),
+    )
+}
+
+/// The tree with a cut joint for every closure that has a `clearance`: a fixed
+/// joint under frame `a`'s link, at the cut frame, which carries the play (so the
+/// clearance enters the analyses as a joint clearance does). `None` without any.
+pub(super) fn add_cuts(cx: &Ctx, file: &SidecarFile) -> Result<Option<Tree>> {
+    let mut tree: Option<Tree> = None;
+    for c in file.closures.iter().filter(|c| c.clearance.is_some()) {
+        let current = tree.as_ref().unwrap_or(cx.tree);
+        let here = Ctx {
+            text: cx.text,
+            path: cx.path,
+            tree: current,
+        };
+        let made = closure_entry(&here, c)?;
+        let name = format!("{}{CUT}", made.name);
+        let origin = made.a.offset * cut_turn(&made);
+        let next = super::ext_joints::add_cut(current, &name, made.a.link, origin)
+            .map_err(|m| cx.err(&["closures", &c.a, "clearance"], m))?;
+        tree = Some(next);
+    }
+    Ok(tree)
+}
+
 /// `closures:` followed by the Extended-URDF `closed_loop:` + `type:` pairs.
 pub(super) fn closures(cx: &Ctx, file: &SidecarFile) -> Result<Vec<Closure>> {
     let mut out = Vec::new();
     for c in &file.closures {
-        let a = frame(cx, &c.a, &["closures", &c.a], c.offset_a.as_ref())?;
-        let b = frame(cx, &c.b, &["closures", &c.a, &c.b], c.offset_b.as_ref())?;
-        let name = c.name.clone().unwrap_or_else(|| format!("{}~{}", c.a, c.b));
-        out.push(closure(cx, name, a, b, c.kind)?);
+        let mut made = closure_entry(cx, c)?;
+        if c.clearance.is_some() {
+            // Frame a, seen from the cut joint's link (the cut frame).
+            let cut = cx.tree.link_index(&format!("{}{CUT}", made.name));
+            made.a.link = cut.expect("add_cuts made the cut link");
+            made.a.offset = cut_turn(&made).inverse();
+        }
+        out.push(made);
     }
     let types = &file.closed_loop_type;
     if !types.is_empty() && types.len() != file.closed_loop.len() {
@@ -140,6 +198,40 @@ fn closure(cx: &Ctx, name: String, a: Frame, b: Frame, kind: ClosureType) -> Res
     let kind = match kind {
         ClosureType::Weld => ClosureKind::Weld,
         ClosureType::Point => ClosureKind::Point,
+        ClosureType::Revolute => ClosureKind::Revolute,
+        ClosureType::Prismatic => ClosureKind::Prismatic,
     };
-    Ok(Closure { name, a, b, kind })
+    Ok(Closure {
+        name,
+        a,
+        b,
+        kind,
+        axis: Vector3::z_axis(),
+    })
+}
+
+/// The `axis:` of a revolute or prismatic closure, normalised.
+fn axis(cx: &Ctx, c: &Closure, v: [f64; 3], keys: &[&str]) -> Result<Unit<Vector3<f64>>> {
+    if !matches!(c.kind, ClosureKind::Revolute | ClosureKind::Prismatic) {
+        return Err(cx.err(
+            keys,
+            format!(
+                "closure `{}`: `axis` is for `type: revolute` or `prismatic`, not {:?}",
+                c.name, c.kind
+            ),
+        ));
+    }
+    let v = Vector3::from(v);
+    let n = v.norm();
+    if !(n.is_finite() && n > 0.0) {
+        return Err(cx.err(
+            keys,
+            format!(
+                "closure `{}`: axis {:?} is not a direction; give a non-zero vector in frame `a`",
+                c.name,
+                [v.x, v.y, v.z]
+            ),
+        ));
+    }
+    Ok(Unit::new_normalize(v))
 }

@@ -3,7 +3,8 @@
 //! resolved against the robot. [`super::load`](fn@super::load) turns it into a [`super::Model`].
 //!
 //! Keys of the Extended-URDF sidecars are aliases: `closed_loop` + `type`
-//! (`3d` = point, `6d` = weld) for `closures`, `name_mot` for `actuated`.
+//! (`3d` = point, `6d` = weld) for `closures`, `name_mot` for `actuated`;
+//! their `joint_name` + `joint_type` override URDF joint types (`ext_joints`).
 
 use serde::Deserialize;
 
@@ -30,8 +31,17 @@ pub struct SidecarFile {
     /// Extended-URDF form: one type per `closed_loop` pair.
     #[serde(default, rename = "type")]
     pub closed_loop_type: Vec<ClosureType>,
+    /// Pair every `closing_<name>_1` frame with `closing_<name>_2` (onshape-to-robot,
+    /// placo), closing them with this type.
+    pub closing_frames: Option<ClosureType>,
     #[serde(default, alias = "name_mot")]
     pub actuated: Vec<String>,
+    /// Extended-URDF joint overrides: URDF joint names, one `joint_type` each.
+    #[serde(default)]
+    pub joint_name: Vec<String>,
+    /// `SPHERICAL`, `FIXED` or `UJOINT_<a><b>` (a ≠ b in X, Y, Z), one per `joint_name`.
+    #[serde(default)]
+    pub joint_type: Vec<String>,
     #[serde(default)]
     pub joints: Ordered<String, JointSpec>,
     #[serde(default)]
@@ -42,7 +52,7 @@ pub struct SidecarFile {
     pub requirements: Option<RequirementsSpec>,
 }
 
-/// `weld` (alias `6d`) or `point` (alias `3d`).
+/// `weld` (alias `6d`), `point` (alias `3d`), `revolute` or `prismatic`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ClosureType {
@@ -51,10 +61,14 @@ pub enum ClosureType {
     Weld,
     #[serde(alias = "3d", alias = "3D")]
     Point,
+    /// Shared point and axis (a pin cut open).
+    Revolute,
+    /// Shared orientation and axis line (a slider cut open).
+    Prismatic,
 }
 
-/// One entry of `closures`.
-#[derive(Debug, Deserialize)]
+/// One entry of `closures`; `a` may be a pattern (see `load_patterns`).
+#[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ClosureSpec {
     pub a: String,
@@ -64,6 +78,10 @@ pub struct ClosureSpec {
     pub offset_a: Option<OffsetSpec>,
     pub offset_b: Option<OffsetSpec>,
     pub name: Option<String>,
+    /// Revolute / prismatic: the shared axis in frame `a` (a direction, any length > 0).
+    pub axis: Option<[f64; 3]>,
+    /// The cut joint's own play, in the cut frame (frame `a` turned so z is the axis).
+    pub clearance: Option<ClearanceSpec>,
 }
 
 /// A placement offset: translation then roll-pitch-yaw (URDF convention).
