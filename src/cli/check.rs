@@ -8,7 +8,7 @@ use paratol::model::{JointRole, Model};
 use paratol::report::check::{check_report, CheckReport};
 use paratol::report::error_report::ErrorReport;
 use paratol::report::frames::{
-    closure_frames, frames_report, ClosureFrames, FramePose, FramesReport,
+    frames_report, FramePose, FramesReport,
 };
 use paratol::sweep::assemble_initial;
 
@@ -50,7 +50,7 @@ fn not_meeting(model: &Model, data: &Data) -> String {
             .closures
             .iter()
             .find(|k| k.name == name)
-            .map_or(String::new(), |k| format!(" ({})", format!("{:?}", k.kind).to_lowercase()))
+            .map_or(String::new(), |k| format!(" ({})", k.kind.name()))
     };
     let shown: Vec<String> = c
         .iter()
@@ -217,9 +217,11 @@ fn print_frames(r: &FramesReport) {
         out!("{}", pose_line("b", &c.b));
         let o = c.offset_m.map(|v| v * 1e3);
         out!(
-            "  mismatch: o_b − o_a = ({:.6}, {:.6}, {:.6}) mm, distance {:.3e} m, orientations {:.3e} rad apart{}",
+            "  mismatch: o_b − o_a = ({:.6}, {:.6}, {:.6}) mm, distance {:.3e} m, orientations {:.3e} rad apart{}; \
+             closure rows: {:.3e} m, {:.3e} rad",
             o[0], o[1], o[2], c.distance_m, c.angle_rad,
-            if c.constrained { "" } else { " (not constrained by a point closure)" }
+            if c.constrained { "" } else { " (not all constrained by this closure kind)" },
+            c.residual_m, c.residual_rad
         );
     }
     for f in &r.frames {

@@ -374,6 +374,7 @@ fn order(tree: &Tree, names: Vec<String>, mut joints: Vec<Joint>) -> Tree {
         n_q: q_joint.len(),
         q_joint,
         joints,
+        mimics: tree.mimics.clone(),
     }
 }
 

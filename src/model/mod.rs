@@ -51,6 +51,16 @@ pub enum ClosureKind {
 }
 
 impl ClosureKind {
+    /// The name the tolerance file uses for the kind (`type:`).
+    pub fn name(self) -> &'static str {
+        match self {
+            ClosureKind::Weld => "weld",
+            ClosureKind::Point => "point",
+            ClosureKind::Revolute => "revolute",
+            ClosureKind::Prismatic => "prismatic",
+        }
+    }
+
     /// Rows of the closure equation: 6, 3, 5 or 5 — the angular rows, then the linear ones.
     pub fn rows(self) -> usize {
         self.angular_rows() + self.linear_rows()

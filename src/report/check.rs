@@ -9,7 +9,7 @@ use serde::Serialize;
 use crate::graph::Graph;
 use crate::kin::{Assembly, Mobility};
 use crate::linear::{Layout, SourceKind};
-use crate::model::{ClosureKind, JointRole, Model};
+use crate::model::{JointRole, Model};
 
 /// Why a check fails (exit 1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -172,10 +172,7 @@ pub fn check_report(
             name: c.name.clone(),
             a: c.a.name.clone(),
             b: c.b.name.clone(),
-            kind: match c.kind {
-                ClosureKind::Weld => "weld",
-                ClosureKind::Point => "point",
-            },
+            kind: c.kind.name(),
             role: p.role.describe(g),
             path_a: names(model, &p.path_a),
             path_b: names(model, &p.path_b),

@@ -7,7 +7,7 @@ use crate::error::{suggestion, Error, Result};
 use crate::kin::assemble::rpy;
 use crate::kin::screw::pose_difference;
 use crate::kin::Data;
-use crate::model::{ClosureKind, Frame, Model};
+use crate::model::{Frame, Model};
 
 /// A frame's placement in the base frame.
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -28,7 +28,7 @@ pub struct FramePose {
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct ClosureFrames {
     pub name: String,
-    /// `weld` or `point`.
+    /// `weld`, `point`, `revolute` or `prismatic`.
     #[serde(rename = "type")]
     pub kind: &'static str,
     pub a: FramePose,
@@ -39,8 +39,12 @@ pub struct ClosureFrames {
     pub distance_m: f64,
     /// Angle of R_0a⁻¹ R_0b (rad); a point closure does not constrain it.
     pub angle_rad: f64,
-    /// True for a weld (the angle is constrained too), false for a point closure.
+    /// True when the closure constrains the whole relative rotation (weld, prismatic).
     pub constrained: bool,
+    /// The closure's own residual rows (a revolute cut leaves its spin free, a prismatic
+    /// one its slide): the norms of the translation rows (m) and rotation rows (rad).
+    pub residual_m: f64,
+    pub residual_rad: f64,
 }
 
 /// The `check --frames` report.
@@ -73,24 +77,29 @@ pub fn frame_pose(model: &Model, data: &Data, f: &Frame) -> FramePose {
 
 /// Every closure's two frames and mismatch at the pose `data` holds.
 pub fn closure_frames(model: &Model, data: &Data) -> Vec<ClosureFrames> {
+    let r = crate::kin::jacobian::closure_residual(model, data);
+    let mut row = 0;
     model
         .closures
         .iter()
         .map(|c| {
+            let na = c.kind.angular_rows();
+            let residual_rad = r.rows(row, na).norm();
+            let residual_m = r.rows(row + na, c.kind.linear_rows()).norm();
+            row += c.kind.rows();
             let d = pose_difference(&data.frame(&c.a), &data.frame(&c.b));
             let offset = [d[3], d[4], d[5]];
             ClosureFrames {
                 name: c.name.clone(),
-                kind: match c.kind {
-                    ClosureKind::Weld => "weld",
-                    ClosureKind::Point => "point",
-                },
+                kind: c.kind.name(),
                 a: frame_pose(model, data, &c.a),
                 b: frame_pose(model, data, &c.b),
                 offset_m: offset,
                 distance_m: d.fixed_rows::<3>(3).norm(),
                 angle_rad: d.fixed_rows::<3>(0).norm(),
-                constrained: c.kind == ClosureKind::Weld,
+                constrained: c.kind.angular_rows() == 3,
+                residual_m,
+                residual_rad,
             }
         })
         .collect()

@@ -118,6 +118,7 @@ pub fn set_closures(model: &mut Model, cands: &[Candidate], kinds: &[ClosureKind
                 offset: c.offset_b,
             },
             kind,
+            axis: nalgebra::Vector3::z_axis(),
         })
         .collect();
 }

@@ -47,10 +47,7 @@ fn nice(x: f64) -> f64 {
 }
 
 fn kind_name(k: ClosureKind) -> &'static str {
-    match k {
-        ClosureKind::Weld => "weld",
-        ClosureKind::Point => "point",
-    }
+    k.name()
 }
 
 fn why(c: &ProposedClosure) -> String {
@@ -72,7 +69,7 @@ fn why(c: &ProposedClosure) -> String {
         (KindHint::Either, ClosureKind::Weld) => {
             "weld: the frames can coincide in orientation too and welding removes no motion of the platform (or of the links)"
         }
-        (KindHint::Either, ClosureKind::Point) => {
+        (KindHint::Either, _) => {
             "point: a weld would not assemble or would remove a platform motion"
         }
     };
