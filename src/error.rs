@@ -58,14 +58,46 @@ pub enum Error {
 
 pub type Result<T> = std::result::Result<T, Error>;
 
+/// Longest name (in characters) that "did you mean" compares: names are a few dozen
+/// characters; a longer one is a generated mistake and gets no suggestion.
+pub const MAX_SUGGEST_LEN: usize = 256;
+
+/// Cells of edit-distance table one "did you mean" may fill (about 10 ms).
+pub const SUGGEST_WORK: usize = 20_000_000;
+
 /// The name among `candidates` closest to `name` (edit distance), for "did you mean".
+///
+/// Bounded: a candidate is compared only when its length is within the distance
+/// budget (half the longer length, at least 2) of `name`'s, so a 10 MB name meets
+/// no candidate, and names longer than [`MAX_SUGGEST_LEN`] are not compared at all;
+/// and the whole search stops after [`SUGGEST_WORK`] cells of distance table (a few
+/// milliseconds), keeping the best name found so far.
 pub fn nearest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
-    candidates
-        .into_iter()
-        .map(|c| (levenshtein(name, c), c))
-        .min_by_key(|(d, _)| *d)
-        .filter(|(d, c)| *d <= (c.len().max(name.len()) / 2).max(2))
-        .map(|(_, c)| c)
+    let n = name.chars().count();
+    if n > MAX_SUGGEST_LEN {
+        return None;
+    }
+    let mut best: Option<(usize, &str)> = None;
+    let mut work = 0usize;
+    for c in candidates {
+        if work > SUGGEST_WORK {
+            break;
+        }
+        if c.len() > 4 * MAX_SUGGEST_LEN {
+            continue;
+        }
+        let m = c.chars().count();
+        let budget = (m.max(n) / 2).max(2);
+        let budget = best.map_or(budget, |(d, _)| budget.min(d.saturating_sub(1)));
+        if m.abs_diff(n) > budget || m > MAX_SUGGEST_LEN {
+            continue;
+        }
+        work += (n + 1) * (m + 1);
+        if let Some(d) = levenshtein_within(name, c, budget) {
+            best = Some((d, c));
+        }
+    }
+    best.map(|(_, c)| c)
 }
 
 /// `"; did you mean `x`?"` or nothing.
@@ -75,19 +107,34 @@ pub fn suggestion<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>)
         .unwrap_or_default()
 }
 
-fn levenshtein(a: &str, b: &str) -> usize {
+/// `` `text` `` for a message; beyond 40 characters, the first 40, `…` and the length.
+pub fn quoted(text: &str) -> String {
+    const SHOWN: usize = 40;
+    match text.char_indices().nth(SHOWN) {
+        None => format!("`{text}`"),
+        Some((cut, _)) => format!("`{}…` ({} bytes)", &text[..cut], text.len()),
+    }
+}
+
+/// Edit distance between `a` and `b` when it is at most `budget`, else `None`.
+fn levenshtein_within(a: &str, b: &str, budget: usize) -> Option<usize> {
     let b: Vec<char> = b.chars().collect();
     let mut row: Vec<usize> = (0..=b.len()).collect();
     for (i, ca) in a.chars().enumerate() {
         let mut prev = row[0];
         row[0] = i + 1;
+        let mut low = row[0];
         for (j, cb) in b.iter().enumerate() {
             let cur = row[j + 1];
             row[j + 1] = (prev + usize::from(ca != *cb)).min(row[j] + 1).min(cur + 1);
+            low = low.min(row[j + 1]);
             prev = cur;
         }
+        if low > budget {
+            return None;
+        }
     }
-    row[b.len()]
+    Some(row[b.len()]).filter(|&d| d <= budget)
 }
 
 #[cfg(test)]
@@ -100,5 +147,15 @@ mod tests {
         assert_eq!(nearest("leg1_q2", names), Some("leg1_q1"));
         assert_eq!(nearest("platfrom", names), Some("platform"));
         assert_eq!(nearest("zzzzzzzzzzzz", names), None);
+        // Ties keep the first; a huge name is compared with nothing.
+        assert_eq!(nearest("leg3_q1", names), Some("leg1_q1"));
+        assert_eq!(nearest(&"x".repeat(1 << 20), names), None);
+    }
+
+    #[test]
+    fn long_text_is_quoted_short() {
+        assert_eq!(quoted("abc"), "`abc`");
+        let q = quoted(&"é".repeat(100));
+        assert!(q.starts_with(&format!("`{}…`", "é".repeat(40))) && q.ends_with("(200 bytes)"));
     }
 }

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 use super::load_joints::JointData;
 use super::sidecar::SidecarFile;
+use super::text_input::{check_size, read_text, Input};
 use super::{load_closures, load_joints, load_links, load_workspace};
 use super::{Model, Sources, Tree};
 use crate::error::{suggestion, Error, Location, Result};
@@ -16,10 +17,7 @@ use crate::error::{suggestion, Error, Location, Result};
 /// Robot lookup: `robot`, else the file's `robot:` (relative to the file's
 /// folder), else `<stem>.urdf` beside the file, else `robot.urdf` beside it.
 pub fn load(sidecar: &Path, robot: Option<&Path>) -> Result<Model> {
-    let text = std::fs::read_to_string(sidecar).map_err(|source| Error::Io {
-        path: sidecar.to_path_buf(),
-        source,
-    })?;
+    let text = read_text(sidecar, Input::Sidecar)?;
     let file = parse(&text, sidecar)?;
     let urdf = find_robot(&text, sidecar, robot, file.robot.as_deref())?;
     let tree = Tree::from_file(&urdf)?;
@@ -33,6 +31,7 @@ pub fn load_from_str(
     sidecar_path: &Path,
     urdf: Option<(&str, &Path)>,
 ) -> Result<Model> {
+    check_size(sidecar_path, Input::Sidecar, sidecar_text.len() as u64)?;
     let file = parse(sidecar_text, sidecar_path)?;
     let (tree, urdf_path) = match urdf {
         Some((text, path)) => (Tree::from_urdf_str(text, path)?, path.to_path_buf()),
@@ -57,6 +56,7 @@ fn parse(text: &str, path: &Path) -> Result<SidecarFile> {
             line: l.line(),
             column: l.column(),
         });
+        let at = super::yaml_errors::refine(text, at, &e.to_string());
         let mut message = e.to_string();
         if let Some(cut) = message.rfind(" at line ").filter(|_| at.is_some()) {
             if message[cut..].split_whitespace().count() == 5 {
@@ -164,6 +164,7 @@ fn resolve(file: SidecarFile, text: &str, path: &Path, tree: Tree, urdf: PathBuf
         path,
         tree: &tree,
     };
+    super::load_limits::lengths(&cx, &file)?;
     let base = load_closures::base(&cx, file.base.as_deref())?;
     let platform = match file.platform.as_deref() {
         Some(name) => Some(load_closures::frame(&cx, name, &["platform", name], None)?),
@@ -179,6 +180,7 @@ fn resolve(file: SidecarFile, text: &str, path: &Path, tree: Tree, urdf: PathBuf
         seed,
     } = load_joints::joints(&cx, &file, &mut warnings)?;
     let beams = load_links::beams(&cx, &file.links)?;
+    super::load_limits::beams(&cx, &beams)?;
     let workspace = load_workspace::workspace(&cx, file.workspace.as_ref(), &roles, &mut warnings)?;
     if platform.is_none()
         && workspace
@@ -239,17 +241,30 @@ pub fn locate(text: &str, keys: &[&str]) -> Option<Location> {
 }
 
 /// Byte offset of the first whole-name occurrence of `key` at or after `from`.
+/// One forward pass: the start of the current line and whether a comment has
+/// begun on it are carried along, so a long one-line (flow style) file with many
+/// near misses costs no more than a scan.
 fn find_token(text: &str, from: usize, key: &str) -> Option<usize> {
     let is_name = |c: char| c.is_alphanumeric() || matches!(c, '_' | '-' | '.');
     let mut start = from;
+    let mut line_start = text[..from].rfind('\n').map_or(0, |i| i + 1);
+    let (mut scanned, mut comment) = (line_start, false);
     while let Some(rel) = text.get(start..)?.find(key) {
         let pos = start + rel;
         let end = pos + key.len();
+        if let Some(nl) = text[scanned..pos].rfind('\n') {
+            (line_start, scanned, comment) = (scanned + nl + 1, scanned + nl + 1, false);
+        }
+        if !comment {
+            let line = &text[line_start..pos];
+            let lead = line.trim_start_matches([' ', '\t']).starts_with('#');
+            let from = scanned.saturating_sub(1).max(line_start);
+            comment = lead || text[from..pos].contains(" #");
+        }
+        scanned = pos;
         let before = text[..pos].chars().next_back();
         let after = text[end..].chars().next();
-        let line = &text[text[..pos].rfind('\n').map_or(0, |i| i + 1)..pos];
-        let in_comment = line.trim_start().starts_with('#') || line.contains(" #");
-        if !before.is_some_and(is_name) && !after.is_some_and(is_name) && !in_comment {
+        if !before.is_some_and(is_name) && !after.is_some_and(is_name) && !comment {
             return Some(pos);
         }
         start = end;

@@ -112,15 +112,10 @@ pub(super) fn closures(cx: &Ctx, file: &SidecarFile) -> Result<Vec<Closure>> {
         let kind = types.get(i).copied().unwrap_or_default();
         out.push(closure(cx, format!("{na}~{nb}"), a, b, kind)?);
     }
+    let mut names = std::collections::HashSet::new();
     for (i, c) in out.iter().enumerate() {
-        if out[..i].iter().any(|o| o.name == c.name) {
-            return Err(cx.err(
-                &[&c.name],
-                format!(
-                    "two closures are named `{}`; give them different `name`s",
-                    c.name
-                ),
-            ));
+        if !names.insert(c.name.as_str()) {
+            return Err(super::duplicate_closure::error(cx, file, i, &c.name));
         }
     }
     Ok(out)

@@ -3,8 +3,15 @@
 //! name beats a pattern; two patterns giving the same property to one item
 //! are an error naming both; a pattern that matches nothing is an error.
 
+use std::collections::HashMap;
+
 use super::load::Ctx;
-use crate::error::{suggestion, Result};
+use super::urdf_checks::MAX_NAME_LEN;
+use crate::error::{quoted, suggestion, Result};
+
+/// Most glob patterns one section may hold: each is matched against every name,
+/// so this bounds that work at (patterns × names); real files have a handful.
+pub const MAX_PATTERNS: usize = 1000;
 
 /// Does `name` match the glob `pattern` (`*`, `?`)?
 pub fn glob_match(pattern: &str, name: &str) -> bool {
@@ -36,7 +43,8 @@ pub(super) struct Keys<'k> {
     pub section: &'static str,
     pub what: &'static str,
     pub keys: Vec<&'k str>,
-    pub items: Vec<Vec<usize>>,
+    /// For each item, the entries that select it, in file order (the inverse of `items`).
+    by_item: Vec<Vec<usize>>,
 }
 
 impl<'k> Keys<'k> {
@@ -49,18 +57,38 @@ impl<'k> Keys<'k> {
         names: &[&str],
         other: (&str, &[&str]),
     ) -> Result<Keys<'k>> {
-        let mut items = Vec::with_capacity(keys.len());
-        for key in &keys {
+        if let Some(long) = keys.iter().find(|k| k.len() > MAX_NAME_LEN) {
+            return Err(cx.err(
+                &[section],
+                format!(
+                    "{section}: key {} is longer than {MAX_NAME_LEN} bytes, the longest name a URDF may have",
+                    quoted(long)
+                ),
+            ));
+        }
+        let patterns = keys.iter().filter(|k| is_pattern(k)).count();
+        if patterns > MAX_PATTERNS {
+            return Err(cx.err(
+                &[section],
+                format!("{section}: {patterns} patterns, more than {MAX_PATTERNS}; name the {what}s or use fewer patterns"),
+            ));
+        }
+        let index: HashMap<&str, usize> = names.iter().enumerate().map(|(i, n)| (*n, i)).collect();
+        let mut by_item = vec![Vec::new(); names.len()];
+        for (e, key) in keys.iter().enumerate() {
             let hits: Vec<usize> = if is_pattern(key) {
                 (0..names.len())
                     .filter(|&i| glob_match(key, names[i]))
                     .collect()
             } else {
-                names.iter().position(|n| n == key).into_iter().collect()
+                index.get(key).copied().into_iter().collect()
             };
+            for &i in &hits {
+                by_item[i].push(e);
+            }
             if hits.is_empty() {
                 let message = if is_pattern(key) {
-                    format!("{section}: pattern `{key}` matches no {what}")
+                    format!("{section}: pattern {} matches no {what}", quoted(key))
                 } else if other.1.contains(key) {
                     format!(
                         "{section}: `{key}` is a {}, not a {what}; put it under `{}s:`",
@@ -68,17 +96,16 @@ impl<'k> Keys<'k> {
                     )
                 } else {
                     let hint = suggestion(key, names.iter().copied());
-                    format!("{section}: no {what} named `{key}`{hint}")
+                    format!("{section}: no {what} named {}{hint}", quoted(key))
                 };
                 return Err(cx.err(&[section, key], message));
             }
-            items.push(hits);
         }
         Ok(Keys {
             section,
             what,
             keys,
-            items,
+            by_item,
         })
     }
 
@@ -92,8 +119,10 @@ impl<'k> Keys<'k> {
         property: &str,
         has: impl Fn(usize) -> bool,
     ) -> Result<Option<usize>> {
-        let givers: Vec<usize> = (0..self.keys.len())
-            .filter(|&e| self.items[e].contains(&item) && has(e))
+        let givers: Vec<usize> = self.by_item[item]
+            .iter()
+            .copied()
+            .filter(|&e| has(e))
             .collect();
         if let Some(&exact) = givers.iter().find(|&&e| !is_pattern(self.keys[e])) {
             return Ok(Some(exact));

@@ -4,9 +4,11 @@
 //! quantities live in [`crate::kin::Data`].
 
 pub mod beam;
+mod duplicate_closure;
 pub mod load;
 mod load_closures;
 mod load_joints;
+mod load_limits;
 mod load_links;
 mod load_match;
 mod load_workspace;
@@ -15,14 +17,20 @@ mod scale;
 pub mod sidecar;
 mod sidecar_specs;
 pub mod sidecar_values;
+pub mod text_input;
 pub mod tree;
+mod tree_names;
 pub mod units;
+mod urdf_checks;
+mod urdf_lines;
+mod yaml_errors;
 
 use std::path::PathBuf;
 
 use nalgebra::{Isometry3, Matrix6, Rotation3, Vector6};
 
 pub use load::{load, load_from_str};
+pub use load_limits::{extent, EXTENTS};
 pub use tree::{Joint, JointKind, Link, Tree};
 
 /// A frame rigidly attached to a link: `T_0_frame = T_0_link · offset`.

@@ -122,7 +122,7 @@ pub struct GeomSettings {
 }
 
 /// A platform coordinate key of `workspace.prescribe`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum CoordKey {
     X,

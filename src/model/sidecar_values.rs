@@ -3,7 +3,9 @@
 //! column of a wrong value), fixed-length lists with a kind per component,
 //! and maps that keep the file order.
 
+use std::collections::HashMap;
 use std::fmt;
+use std::hash::{Hash, Hasher};
 use std::marker::PhantomData;
 
 use serde::de::{self, DeserializeSeed, Deserializer, MapAccess, SeqAccess, Visitor};
@@ -234,6 +236,17 @@ pub fn screw<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 6], D::Error> {
     .deserialize(d)
 }
 
+/// Most entries one map of the tolerance file may have (joints, links, grid
+/// axes, initial values): ten times the joints of the largest robots described
+/// in URDF, and a bound on the work every later pass does per entry.
+pub const MAX_ENTRIES: usize = 100_000;
+
+fn hash_of<K: Hash>(k: &K) -> u64 {
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    k.hash(&mut h);
+    h.finish()
+}
+
 /// A map kept in file order, each key at most once.
 #[derive(Debug, Clone)]
 pub struct Ordered<K, V>(pub Vec<(K, V)>);
@@ -246,14 +259,14 @@ impl<K, V> Default for Ordered<K, V> {
 
 impl<'de, K, V> Deserialize<'de> for Ordered<K, V>
 where
-    K: Deserialize<'de> + PartialEq + fmt::Debug,
+    K: Deserialize<'de> + PartialEq + Hash + fmt::Debug,
     V: Deserialize<'de>,
 {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         struct V_<K, V>(PhantomData<(K, V)>);
         impl<'de, K, V> Visitor<'de> for V_<K, V>
         where
-            K: Deserialize<'de> + PartialEq + fmt::Debug,
+            K: Deserialize<'de> + PartialEq + Hash + fmt::Debug,
             V: Deserialize<'de>,
         {
             type Value = Ordered<K, V>;
@@ -262,10 +275,19 @@ where
             }
             fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
                 let mut out: Vec<(K, V)> = Vec::new();
+                // Hashes of the keys so far: a repeat is found in O(1), not by a scan.
+                let mut seen: HashMap<u64, Vec<usize>> = HashMap::new();
                 while let Some(k) = map.next_key::<K>()? {
-                    if out.iter().any(|(seen, _)| *seen == k) {
+                    if out.len() >= MAX_ENTRIES {
+                        return Err(de::Error::custom(format!(
+                            "more than {MAX_ENTRIES} entries in one map"
+                        )));
+                    }
+                    let slot = seen.entry(hash_of(&k)).or_default();
+                    if slot.iter().any(|&i| out[i].0 == k) {
                         return Err(de::Error::custom(format!("key {k:?} appears twice")));
                     }
+                    slot.push(out.len());
                     let v = map.next_value()?;
                     out.push((k, v));
                 }

@@ -7,6 +7,9 @@ use std::path::Path;
 
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
+use super::tree_names::TreeNames;
+use super::urdf_checks::{self as checks, parse_error_line};
+use super::urdf_lines::{at, UrdfLines};
 use crate::error::{suggestion, Error, Result};
 
 /// What a joint lets move.
@@ -66,15 +69,14 @@ pub struct Tree {
     pub n_q: usize,
     /// Joint index of each variable in q.
     pub q_joint: Vec<usize>,
+    /// Link and joint indices by name, for lookups in O(1).
+    pub(crate) names: TreeNames,
 }
 
 impl Tree {
     /// Parse and check a URDF file. Mesh paths are never resolved.
     pub fn from_file(path: &Path) -> Result<Tree> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = super::text_input::read_text(path, super::text_input::Input::Urdf)?;
         Tree::from_urdf_str(&text, path)
     }
 
@@ -84,23 +86,29 @@ impl Tree {
             path: path.to_path_buf(),
             message,
         };
+        super::text_input::check_size(path, super::text_input::Input::Urdf, text.len() as u64)?;
         if let Some((line, what)) = find_xacro(text) {
             return Err(fail(format!(
                 "line {line}: xacro left in the file (`{what}`); expand it first, \
                  e.g. `xacro robot.urdf.xacro > robot.urdf`"
             )));
         }
-        let robot = urdf_rs::read_from_string(text)
-            .map_err(|e| fail(format!("not a readable URDF: {e}")))?;
+        let robot = urdf_rs::read_from_string(text).map_err(|e| {
+            let e = e.to_string();
+            fail(format!(
+                "{}not a readable URDF: {e}",
+                at(parse_error_line(text, &e))
+            ))
+        })?;
         build(robot, text).map_err(fail)
     }
 
     pub fn link_index(&self, name: &str) -> Option<usize> {
-        self.links.iter().position(|l| l.name == name)
+        self.names.link(name, &self.links, |l| &l.name)
     }
 
     pub fn joint_index(&self, name: &str) -> Option<usize> {
-        self.joints.iter().position(|j| j.name == name)
+        self.names.joint(name, &self.joints, |j| &j.name)
     }
 
     /// Joints from the root down to `link`, root first.
@@ -175,27 +183,23 @@ fn find_xacro(text: &str) -> Option<(usize, String)> {
     })
 }
 
-/// 1-based line of the first occurrence of `needle` in `text`.
-fn line_of(text: &str, needle: &str) -> String {
-    text.lines()
-        .position(|l| l.contains(needle))
-        .map(|i| format!("line {}: ", i + 1))
-        .unwrap_or_default()
-}
-
 fn build(robot: urdf_rs::Robot, text: &str) -> std::result::Result<Tree, String> {
+    let lines = UrdfLines::new(text);
     let mut link_ids: HashMap<&str, usize> = HashMap::new();
     for (i, l) in robot.links.iter().enumerate() {
+        checks::name_length("link", &l.name, lines.link(&l.name, 0))?;
         if link_ids.insert(l.name.as_str(), i).is_some() {
-            let at = line_of(text, &format!("\"{}\"", l.name));
+            let at = at(lines.link(&l.name, 1));
             return Err(format!("{at}link name `{}` is used twice", l.name));
         }
     }
     let mut seen_joint: HashMap<&str, ()> = HashMap::new();
     let mut parent_of: Vec<Option<usize>> = vec![None; robot.links.len()];
     for (ji, j) in robot.joints.iter().enumerate() {
-        let at = line_of(text, &format!("\"{}\"", j.name));
+        checks::name_length("joint", &j.name, lines.joint(&j.name, 0))?;
+        let at = at(lines.joint(&j.name, 0));
         if seen_joint.insert(j.name.as_str(), ()).is_some() {
+            let at = super::urdf_lines::at(lines.joint(&j.name, 1));
             return Err(format!("{at}joint name `{}` is used twice", j.name));
         }
         for (role, name) in [("parent", &j.parent.link), ("child", &j.child.link)] {
@@ -217,43 +221,43 @@ fn build(robot: urdf_rs::Robot, text: &str) -> std::result::Result<Tree, String>
         }
         parent_of[c] = Some(ji);
     }
-    let roots: Vec<usize> = (0..robot.links.len())
-        .filter(|&i| parent_of[i].is_none())
+    let joint_parent: Vec<usize> = robot
+        .joints
+        .iter()
+        .map(|j| link_ids[j.parent.link.as_str()])
         .collect();
-    let root = match roots.as_slice() {
-        [r] => *r,
-        [] => return Err("no root link: every link has a parent joint (a cycle)".into()),
-        many => {
-            let names: Vec<&str> = many.iter().map(|&i| robot.links[i].name.as_str()).collect();
-            return Err(format!(
-                "{} root links ({}); a URDF must have exactly one link without a parent joint",
-                names.len(),
-                names.join(", ")
-            ));
-        }
+    let tree_error = || {
+        let links: Vec<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
+        let joints: Vec<&str> = robot.joints.iter().map(|j| j.name.as_str()).collect();
+        checks::root_error((&links, &joints), &parent_of, &joint_parent, &lines)
+    };
+    let mut roots = (0..robot.links.len()).filter(|&i| parent_of[i].is_none());
+    let (Some(root), None) = (roots.next(), roots.next()) else {
+        return Err(tree_error());
     };
 
     // Breadth-first from the root: parents get smaller indices than children.
+    // Children by parent link, so the walk is linear in links + joints.
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
+    for (ji, &p) in joint_parent.iter().enumerate() {
+        children[p].push(ji);
+    }
     let mut order = vec![root];
     let mut new_index = vec![usize::MAX; robot.links.len()];
     new_index[root] = 0;
     let mut k = 0;
     while k < order.len() {
-        let l = order[k];
-        for (ji, j) in robot.joints.iter().enumerate() {
-            if link_ids[j.parent.link.as_str()] == l {
-                let c = link_ids[j.child.link.as_str()];
-                if new_index[c] == usize::MAX {
-                    new_index[c] = order.len();
-                    order.push(c);
-                }
-                let _ = ji;
+        for &ji in &children[order[k]] {
+            let c = link_ids[robot.joints[ji].child.link.as_str()];
+            if new_index[c] == usize::MAX {
+                new_index[c] = order.len();
+                order.push(c);
             }
         }
         k += 1;
     }
     if order.len() != robot.links.len() {
-        return Err("some links are not connected to the root (a cycle in the joints)".into());
+        return Err(tree_error());
     }
     let mut links: Vec<Link> = order
         .iter()
@@ -269,7 +273,7 @@ fn build(robot: urdf_rs::Robot, text: &str) -> std::result::Result<Tree, String>
     let mut q_joint = Vec::new();
     for ji in by_child {
         let j = &robot.joints[ji];
-        let at = line_of(text, &format!("\"{}\"", j.name));
+        let at = at(lines.joint(&j.name, 0));
         let kind = match &j.joint_type {
             urdf_rs::JointType::Revolute => JointKind::Revolute,
             urdf_rs::JointType::Continuous => JointKind::Continuous,
@@ -308,9 +312,12 @@ fn build(robot: urdf_rs::Robot, text: &str) -> std::result::Result<Tree, String>
             Vector3::z_axis()
         };
         let limits = match kind {
-            JointKind::Revolute | JointKind::Prismatic if j.limit.upper > j.limit.lower => {
-                Some((j.limit.lower, j.limit.upper))
-            }
+            JointKind::Revolute | JointKind::Prismatic => checks::limits(
+                &j.name,
+                j.limit.lower,
+                j.limit.upper,
+                lines.joint(&j.name, 0),
+            )?,
             _ => None,
         };
         let index = joints.len();
@@ -334,6 +341,7 @@ fn build(robot: urdf_rs::Robot, text: &str) -> std::result::Result<Tree, String>
         });
     }
     Ok(Tree {
+        names: TreeNames::new(&links, &joints),
         name: robot.name,
         links,
         n_q: q_joint.len(),

@@ -41,6 +41,32 @@ impl Kind {
         }
     }
 
+    /// The SI unit, for messages.
+    pub fn si_unit(self) -> &'static str {
+        match self {
+            Kind::Length => "m",
+            Kind::Angle => "rad",
+            Kind::LinearStiffness => "N/m",
+            Kind::AngularStiffness => "N·m/rad",
+            Kind::Force => "N",
+            Kind::Pressure => "Pa",
+            Kind::Energy => "J",
+            Kind::Dimensionless => "",
+        }
+    }
+
+    /// The largest magnitude (SI) a value of this kind may have, where that does
+    /// not depend on the robot: angles [`MAX_ANGLE`], stiffnesses, forces,
+    /// pressures, energies and pure numbers [`MAX_MATERIAL`]. Lengths are judged
+    /// against the robot's size once the URDF is read (`None` here).
+    pub fn limit(self) -> Option<f64> {
+        match self {
+            Kind::Length => None,
+            Kind::Angle => Some(MAX_ANGLE),
+            _ => Some(MAX_MATERIAL),
+        }
+    }
+
     /// The unit names accepted for this kind, for messages.
     pub fn unit_names(self) -> Vec<&'static str> {
         UNITS
@@ -64,6 +90,18 @@ const fn u(name: &'static str, kind: Kind, factor: f64) -> Unit {
 }
 
 const DEG: f64 = PI / 180.0;
+
+/// The largest angle (rad) a value may have: a thousand turns. Joint values of
+/// continuous joints may wind several turns and "10 rad" is the usual spelling of a
+/// free axial rotation; beyond 1000 turns an angle is a typo or a generated
+/// overflow (at 2000π rad a double still resolves 1e-12 rad, far below any gap).
+pub const MAX_ANGLE: f64 = 2000.0 * PI;
+
+/// The largest stiffness, force, pressure or energy (SI) a value may have. The
+/// stiffest material (diamond) has E ≈ 1.2e12 Pa and a steel block of 1 m² over
+/// 1 nm is 2e20 N/m; 1e30 leaves ten orders above that for "rigid" and keeps every
+/// product with the lengths and angles above inside the range of a double.
+pub const MAX_MATERIAL: f64 = 1e30;
 
 /// Every accepted spelling. `u` and `µ` (and the Greek `μ`) both mean micro.
 const UNITS: &[Unit] = &[
@@ -132,29 +170,37 @@ impl Quantity {
         if !number.is_finite() {
             return Err(format!("`{number}` is not a finite number"));
         }
+        // `{:e}` beyond the ordinary range: `1e300` and not its 301 digits.
+        let text = if number != 0.0 && !(1e-5..1e16).contains(&number.abs()) {
+            format!("{number:e}")
+        } else {
+            number.to_string()
+        };
         Ok(Quantity {
             number,
             unit: None,
-            text: number.to_string(),
+            text,
         })
     }
 
     /// Parse `"<number> <unit>"`, `"<number><unit>"` or a bare number.
+    /// One pass over the text: the number is the longest prefix that reads as
+    /// a decimal float (see [`number_len`]), the rest is the unit.
     pub fn parse(text: &str) -> Result<Quantity, String> {
         let t = text.trim();
-        let split = (1..=t.len())
-            .rev()
-            .filter(|&i| t.is_char_boundary(i))
-            .find(|&i| t[..i].trim_end().parse::<f64>().is_ok());
-        let Some(split) = split else {
-            return Err(format!(
-                "`{t}` is not a value: expected a number, optionally followed by a unit \
-                 (e.g. `29 um`, `1 deg`, `60 GPa`)"
-            ));
+        let split = number_len(t);
+        let number: f64 = match t[..split].parse() {
+            Ok(x) if split > 0 => x,
+            _ => {
+                return Err(format!(
+                    "{} is not a value: expected a number, optionally followed by a unit \
+                     (e.g. `29 um`, `1 deg`, `60 GPa`)",
+                    quoted(t)
+                ))
+            }
         };
-        let number: f64 = t[..split].trim_end().parse().unwrap_or(f64::NAN);
         if !number.is_finite() {
-            return Err(format!("`{t}` is not a finite number"));
+            return Err(format!("{} is not a finite number", quoted(t)));
         }
         let name = t[split..].trim();
         if name.is_empty() {
@@ -170,7 +216,7 @@ impl Quantity {
             .copied()
             .ok_or_else(|| {
                 let hint = crate::error::suggestion(name, UNITS.iter().map(|u| u.name));
-                format!("unknown unit `{name}` in `{t}`{hint}")
+                format!("unknown unit {} in {}{hint}", quoted(name), quoted(t))
             })?;
         Ok(Quantity {
             number,
@@ -179,20 +225,91 @@ impl Quantity {
         })
     }
 
-    /// The value in SI units, if the unit is of the `expected` kind (bare numbers always are).
+    /// The value in SI units, if the unit is of the `expected` kind (bare numbers always are),
+    /// finite after the unit's factor and within the kind's [`Kind::limit`].
     pub fn si(&self, expected: Kind) -> Result<f64, String> {
-        match self.unit {
-            None => Ok(self.number),
-            Some(u) if u.kind == expected => Ok(self.number * u.factor),
-            Some(u) => Err(format!(
-                "`{}` is {}, expected {} (units: {})",
-                self.text,
-                u.kind.noun(),
-                expected.noun(),
-                expected.unit_names().join(", ")
+        let v = match self.unit {
+            None => self.number,
+            Some(u) if u.kind == expected => self.number * u.factor,
+            Some(u) => {
+                return Err(format!(
+                    "{} is {}, expected {} (units: {})",
+                    quoted(&self.text),
+                    u.kind.noun(),
+                    expected.noun(),
+                    expected.unit_names().join(", ")
+                ))
+            }
+        };
+        if !v.is_finite() {
+            return Err(format!(
+                "{} overflows: it is beyond the range of a number in SI ({:e} {})",
+                quoted(&self.text),
+                f64::MAX,
+                expected.si_unit()
+            ));
+        }
+        match expected.limit() {
+            Some(limit) if v.abs() > limit => Err(format!(
+                "{} is {}, beyond any sensible {} (at most {limit:e} {} in magnitude)",
+                quoted(&self.text),
+                format_si(v, expected),
+                expected
+                    .noun()
+                    .trim_start_matches("an ")
+                    .trim_start_matches("a "),
+                expected.si_unit()
             )),
+            _ => Ok(v),
         }
     }
+}
+
+/// `v` with its SI unit, for messages.
+fn format_si(v: f64, kind: Kind) -> String {
+    format!("{v:e} {}", kind.si_unit())
+}
+
+/// Byte length of the longest prefix of `t` that is a decimal float as Rust
+/// reads it: sign, digits with an optional point, an optional exponent; or
+/// `inf`, `infinity`, `nan` (any case), which the caller rejects as not finite.
+/// Linear in the prefix: a long run of digits followed by letters costs one pass.
+pub fn number_len(t: &str) -> usize {
+    let b = t.as_bytes();
+    let mut i = usize::from(matches!(b.first(), Some(b'+' | b'-')));
+    for word in ["infinity", "inf", "nan"] {
+        let end = i + word.len();
+        if b.len() >= end && b[i..end].eq_ignore_ascii_case(word.as_bytes()) {
+            return end;
+        }
+    }
+    let digits = |from: usize| b[from..].iter().take_while(|c| c.is_ascii_digit()).count();
+    let int = digits(i);
+    i += int;
+    let mut frac = 0;
+    if b.get(i) == Some(&b'.') {
+        frac = digits(i + 1);
+        if int + frac > 0 {
+            i += 1 + frac;
+        }
+    }
+    if int + frac == 0 {
+        return 0;
+    }
+    if matches!(b.get(i), Some(b'e' | b'E')) {
+        let sign = usize::from(matches!(b.get(i + 1), Some(b'+' | b'-')));
+        let exp = digits(i + 1 + sign);
+        if exp > 0 {
+            i += 1 + sign + exp;
+        }
+    }
+    i
+}
+
+/// `` `text` `` for a message, shortened to its first 40 characters when longer
+/// (a message quoting a 10 MB value is not a message).
+pub fn quoted(text: &str) -> String {
+    crate::error::quoted(text)
 }
 
 /// Parse a value of the given kind to SI: `parse_si("29 um", Kind::Length) = 2.9e-5`.
