@@ -54,6 +54,12 @@ pub fn root_error(
     lines: &UrdfLines,
 ) -> String {
     let (links, joints) = names;
+    if links.is_empty() {
+        return format!(
+            "{}the URDF has no `<link>`: a robot needs at least its base link",
+            at(lines.robot())
+        );
+    }
     let roots: Vec<usize> = (0..links.len())
         .filter(|&l| parent_of[l].is_none())
         .collect();
@@ -142,6 +148,10 @@ fn cycle_from(link: usize, parent_of: &[Option<usize>], joint_parent: &[usize]) 
 /// does not nest, a number attribute that does not read, an unknown joint type,
 /// an element missing a required part. `None` when none is found.
 pub fn parse_error_line(text: &str, message: &str) -> Option<usize> {
+    // The XML reader's own errors give their line ("Parse error; Line: 3, Column: …").
+    if let Some(n) = between(message, "Line: ", ",").and_then(|n| n.trim().parse().ok()) {
+        return Some(n);
+    }
     if let Some(pos) = nesting_error(text) {
         return Some(line_at(text, pos));
     }
@@ -156,6 +166,10 @@ pub fn parse_error_line(text: &str, message: &str) -> Option<usize> {
     }
     if message.contains("missing field") {
         return missing_part(text, named?).map(|p| line_at(text, p));
+    }
+    if message.contains("No elements found") {
+        // Nothing but declarations and comments: the element is missing at the end.
+        return Some(line_at(text, text.trim_end().len()));
     }
     bad_number(text).map(|p| line_at(text, p))
 }
@@ -249,12 +263,24 @@ const NUMERIC: &[&str] = &[
     "soft_upper_limit",
 ];
 
-/// Offset of the first numeric attribute whose value does not read as numbers.
+/// Attributes that are vectors of a fixed length.
+const VECTORS: &[(&str, usize)] = &[
+    ("xyz", 3),
+    ("rpy", 3),
+    ("size", 3),
+    ("scale", 3),
+    ("rgba", 4),
+];
+
+/// Offset of the first numeric attribute whose value does not read as numbers,
+/// or a vector attribute with the wrong number of elements.
 fn bad_number(text: &str) -> Option<usize> {
     for (pos, tag) in tags(text) {
         for key in NUMERIC {
             let Some(v) = attr(tag, key) else { continue };
-            if v.split_whitespace().any(|x| x.parse::<f64>().is_err()) {
+            let count = VECTORS.iter().find(|(k, _)| k == key).map(|(_, n)| *n);
+            let wrong_count = count.is_some_and(|n| v.split_whitespace().count() != n);
+            if wrong_count || v.split_whitespace().any(|x| x.parse::<f64>().is_err()) {
                 return Some(pos);
             }
         }

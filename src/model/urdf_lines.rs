@@ -11,6 +11,7 @@ use std::collections::HashMap;
 pub struct UrdfLines {
     links: HashMap<String, Vec<usize>>,
     joints: HashMap<String, Vec<usize>>,
+    robot: Option<usize>,
 }
 
 impl UrdfLines {
@@ -39,6 +40,9 @@ impl UrdfLines {
             if tag.starts_with("</") {
                 depth = depth.saturating_sub(1);
             } else if !tag.starts_with("<!") && !tag.starts_with("<?") {
+                if depth == 0 && tag_is(tag, "<robot") {
+                    out.robot.get_or_insert(line);
+                }
                 if depth == 1 {
                     let map = if tag_is(tag, "<link") {
                         Some(&mut out.links)
@@ -57,6 +61,11 @@ impl UrdfLines {
             i = end;
         }
         out
+    }
+
+    /// Line of the `<robot>` element.
+    pub fn robot(&self) -> Option<usize> {
+        self.robot
     }
 
     /// Line of the `n`-th (0-based) `<link name="…">` with this name.

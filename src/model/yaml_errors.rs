@@ -34,20 +34,32 @@ fn between<'m>(s: &'m str, open: &str, close: &str) -> Option<&'m str> {
     Some(&s[i..i + n])
 }
 
-/// The first line that starts a second document (`---` or `...` after content).
+/// The first line that starts a second document: a `---` after content or after
+/// an earlier `---`, content after a `...` end marker, or content indented less
+/// than the first line of content (the parser reads it as a new document).
 fn second_document(text: &str) -> Option<Location> {
-    let mut content = false;
+    let (mut started, mut ended) = (false, false);
+    let mut first_indent = None;
     for (i, line) in text.lines().enumerate() {
         let t = line.trim_end();
-        let marker = t == "---" || t.starts_with("--- ") || t == "...";
-        if marker && content {
-            return Some(Location {
-                line: i + 1,
-                column: 1,
-            });
+        let here = Some(Location {
+            line: i + 1,
+            column: 1,
+        });
+        if t == "---" || t.starts_with("--- ") {
+            if started {
+                return here;
+            }
+            started = true;
+        } else if t == "..." {
+            ended = true;
+        } else if !(t.trim().is_empty() || t.trim_start().starts_with('#') || t.starts_with('%')) {
+            let indent = t.len() - t.trim_start().len();
+            if ended || indent < *first_indent.get_or_insert(indent) {
+                return here;
+            }
+            started = true;
         }
-        let blank = t.trim().is_empty() || t.trim_start().starts_with('#') || t.starts_with('%');
-        content |= !blank && !marker;
     }
     None
 }
@@ -203,5 +215,11 @@ mod tests {
         let text = "---\n# c\nplatform: x\n\n--- \nplatform: y\n";
         let l = refine(text, None, "more than one document is not supported").unwrap();
         assert_eq!(l.line, 5);
+        let l = refine("---\n---\nplatform: x\n", None, "more than one document").unwrap();
+        assert_eq!(l.line, 2);
+        let l = refine("a: 1\n...\n# c\nb: 2\n", None, "more than one document").unwrap();
+        assert_eq!(l.line, 4);
+        let l = refine("  a: 1\n  b: 2\nc: 3\n", None, "more than one document").unwrap();
+        assert_eq!(l.line, 3);
     }
 }
