@@ -463,3 +463,236 @@ fn prescribed_platform_coordinates_need_a_platform() {
     .to_string();
     assert!(e.contains("w.yaml:") && e.contains("platform"), "{e}");
 }
+
+// ---- Issue 10, findings 7, 8 and 10: the reproducers, generated here ----
+
+/// The error of `load_from_str` on a URDF text.
+fn urdf_err(urdf: &str) -> String {
+    match paratol::model::Tree::from_urdf_str(urdf, Path::new("r.urdf")) {
+        Ok(_) => panic!("expected an error for:\n{urdf}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+/// A chain robot of `n` links `l0 … l{n-1}` joined by revolute joints 0.1 m apart.
+fn chain_urdf(n: usize) -> String {
+    let mut t = String::from("<robot name=\"chain\">\n");
+    for i in 0..n {
+        t.push_str(&format!("<link name=\"l{i}\"/>\n"));
+    }
+    for i in 1..n {
+        t.push_str(&format!(
+            "<joint name=\"j{i}\" type=\"revolute\"><parent link=\"l{}\"/><child link=\"l{i}\"/>\
+             <origin xyz=\"0.1 0 0\"/><axis xyz=\"0 0 1\"/>\
+             <limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n",
+            i - 1
+        ));
+    }
+    t + "</robot>\n"
+}
+
+#[test]
+fn absurd_initial_values_are_input_errors() {
+    // Finding 7: `initial: {motor: 1e200}` made the mobility SVD spin.
+    let e = err("workspace:\n  initial: {leg1_q1: 1e200}\n");
+    names(&e, &["t.yaml:2:", "leg1_q1", "beyond any sensible angle"]);
+    // A slide's value is a length, judged against the robot's extent (here 1.5 m).
+    let e = err("workspace:\n  initial: {slide: 1e200}\n");
+    names(
+        &e,
+        &[
+            "t.yaml:2:",
+            "workspace.initial.slide",
+            "beyond any sensible length",
+        ],
+    );
+    let e = err("workspace:\n  prescribe:\n    x: {from: 0, to: 1e155, step: 1e150}\n");
+    names(&e, &["t.yaml:3:", "workspace.prescribe.x"]);
+    // Well inside the limits: loads.
+    load_str("workspace:\n  initial: {leg1_q1: 30 deg, slide: 100 mm}\n").unwrap();
+}
+
+#[test]
+fn absurd_clearances_and_offsets_are_input_errors() {
+    // Finding 7: a clearance of 1.7e308 m took 16 s and 2652 SOCPs at one pose.
+    let e = err(&GOOD.replace("29 um", "1.7e308"));
+    names(
+        &e,
+        &[
+            "t.yaml:7:",
+            "radial_translation",
+            "beyond any sensible length",
+        ],
+    );
+    let e = err("closures:\n  - {a: leg2_tip, b: platform, offset_a: {xyz: [0, 1e9 km, 0]}}\n");
+    names(&e, &["t.yaml:2:", "unknown unit `km`"]);
+    let e = err("closures:\n  - {a: leg2_tip, b: platform, offset_a: {xyz: [0, 1e9, 0]}}\n");
+    names(&e, &["t.yaml:2:", "closures.leg2_tip.offset_a.xyz"]);
+    let e = err(&GOOD.replace("1 mrad", "1e9 rad"));
+    names(&e, &["t.yaml:7:", "beyond any sensible angle"]);
+}
+
+#[test]
+fn overflow_after_unit_conversion_is_rejected_at_its_line() {
+    // Finding 8: `young: 1e300 GPa` passed check and failed later as
+    // `conic problem: P.nzval[0]: not finite`, with no file, line or key.
+    let e = err("links:\n  leg1_a:\n    beam: {radius: 1 mm, young: 1e300 GPa, poisson: 0.3}\n");
+    names(
+        &e,
+        &[
+            "t.yaml:3:",
+            "links.leg1_a.beam.young",
+            "`1e300 GPa` overflows",
+        ],
+    );
+    let e = err("joints:\n  slide:\n    stiffness: [1, 1, 1, 1e305 kN/mm, 1, 1]\n");
+    names(&e, &["t.yaml:3:", "overflows"]);
+    // Finite but absurd material values, and section constants that underflow.
+    let e = err("joints:\n  slide:\n    stiffness: [1, 1, 1, 1e40, 1, 1]\n");
+    names(&e, &["t.yaml:3:", "beyond any sensible"]);
+    let e = err("links:\n  leg1_a:\n    beam: {radius: 1e-100 m, young: 60 GPa, poisson: 0.3}\n");
+    names(
+        &e,
+        &["t.yaml:2:", "link `leg1_a`", "not a finite positive matrix"],
+    );
+}
+
+#[test]
+fn urdf_limits_are_validated_with_the_joint_and_its_line() {
+    let bad = URDF.replace(
+        r#"<limit lower="-3" upper="3" effort="0" velocity="0"/></joint>
+  <joint name="leg1_inner_a""#,
+        r#"<limit lower="nan" upper="3" effort="0" velocity="0"/></joint>
+  <joint name="leg1_inner_a""#,
+    );
+    let e = urdf_err(&bad);
+    names(&e, &["r.urdf: line 4:", "joint `leg1_q1`", "finite"]);
+    let bad = URDF.replace(
+        r#"<axis xyz="0 1 0"/><limit lower="-1" upper="1""#,
+        r#"<axis xyz="0 1 0"/><limit lower="1" upper="-1""#,
+    );
+    let e = urdf_err(&bad);
+    names(
+        &e,
+        &[
+            "line 16:",
+            "joint `slide`",
+            "lower limit 1 above its upper limit -1",
+        ],
+    );
+}
+
+#[test]
+fn large_inputs_are_linear() {
+    // Finding 7: each of these was quadratic (seconds to minutes); they must now
+    // load or fail at once. No time is asserted; the scaling is measured by hand
+    // (tests/fuzz_inputs.rs, `scaling_of_large_inputs`).
+    // 1. A quantity of n digits then n letters (a number, then a unit that is not).
+    let n = 200_000;
+    let digits = format!("{}7", "0".repeat(n - 1));
+    let e = err(&GOOD.replace("29 um", &format!("\"{digits}{}\"", "q".repeat(n))));
+    names(&e, &["t.yaml:7:", "unknown unit", "bytes)"]);
+    let e = err(&GOOD.replace("29 um", &format!("\"{}{}\"", "7".repeat(n), "q".repeat(n))));
+    names(&e, &["t.yaml:7:", "not a finite number"]);
+    assert!(
+        e.len() < 1000,
+        "the message quotes the whole value: {} bytes",
+        e.len()
+    );
+    // 2. 99 999 joint keys (the most a map may have is 100 000), the first repeated
+    // at the end: found at the repeat.
+    let mut text = String::from("joints:\n");
+    for i in 0..99_999 {
+        text.push_str(&format!("  \"leg*_{i}\": {{}}\n"));
+    }
+    text.push_str("  \"leg*_0\": {}\n");
+    let e = err(&text);
+    names(&e, &["t.yaml:100001:3:", "appears twice"]);
+    // 3. A tree of 16 000 links.
+    let urdf = chain_urdf(16_000);
+    let t = paratol::model::Tree::from_urdf_str(&urdf, Path::new("c.urdf")).unwrap();
+    assert_eq!(t.links.len(), 16_000);
+    assert_eq!(t.link_index("l15999"), Some(15_999));
+    assert!(t.joints.iter().all(|j| j.parent < j.child));
+    // 4. "Did you mean" with a 10 MB name: refused before any comparison, a short
+    // message; a long name under the limit gets no suggestion either.
+    let e = err(&format!("platform: {}\n", "p".repeat(10 << 20)));
+    names(
+        &e,
+        &["t.yaml:1:", "platform: the name", "longer than 1024 bytes"],
+    );
+    assert!(
+        e.len() < 1000 && !e.contains("did you mean"),
+        "{} bytes",
+        e.len()
+    );
+    let e = err(&format!("platform: {}\n", "p".repeat(1000)));
+    names(&e, &["t.yaml:1:", "no link or joint named"]);
+    assert!(!e.contains("did you mean"), "{e}");
+}
+
+#[test]
+fn every_yaml_error_has_a_line() {
+    // Finding 10: a repeated top-level key was reported at the mapping's start.
+    let e = err(&format!("{GOOD}platform: leg1_b\n"));
+    names(&e, &["t.yaml:8:1:", "duplicate field `platform`"]);
+    let e = err("joints:\n  slide: {}\n  leg1_q1: {}\n  slide: {}\n");
+    names(&e, &["t.yaml:4:3:", "appears twice"]);
+    // A second YAML document.
+    let e = err(&format!("{GOOD}---\nplatform: leg1_b\n"));
+    names(&e, &["t.yaml:8:", "more than one document"]);
+    // Two closures with one name.
+    let e = err("closures:\n  - {a: leg2_tip, b: platform}\n  - {a: leg1_a, b: leg2_a}\n  - {a: leg2_tip, b: platform}\n");
+    names(
+        &e,
+        &["t.yaml:4:", "two closures are named `leg2_tip~platform`"],
+    );
+    // Invalid UTF-8 (from a file).
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("r.urdf"), URDF).unwrap();
+    let sidecar = dir.path().join("r.yaml");
+    std::fs::write(&sidecar, b"platform: platform\nbase: b\xffse\n").unwrap();
+    let e = load(&sidecar, None).unwrap_err().to_string();
+    names(&e, &["r.yaml:2:8:", "invalid UTF-8"]);
+}
+
+#[test]
+fn every_urdf_error_has_a_line() {
+    // Finding 10: parse errors, cycles and two roots came without a line.
+    let e = urdf_err(&URDF.replace(
+        "</joint>\n  <joint name=\"leg1_tool\"",
+        "</jiont>\n  <joint name=\"leg1_tool\"",
+    ));
+    names(&e, &["line 7:", "not a readable URDF"]);
+    let e = urdf_err(&URDF.replace(
+        r#"<origin xyz="0.3 0 0"/>"#,
+        r#"<origin xyz="0.3 zero 0"/>"#,
+    ));
+    names(&e, &["line 7:", "not a readable URDF"]);
+    // A cycle: leg2_a → leg2_b → leg2_tip → leg2_a, beside the root.
+    let cycle = URDF.replace(
+        r#"<parent link="base"/><child link="leg2_a"/>"#,
+        r#"<parent link="leg2_tip"/><child link="leg2_a"/>"#,
+    );
+    let e = urdf_err(&cycle);
+    names(
+        &e,
+        &[
+            "line ",
+            "`leg2_q1`",
+            "`leg2_b`",
+            "`leg2_inner_a`",
+            "form a cycle",
+        ],
+    );
+    let e = urdf_err(&URDF.replace(
+        r#"<link name="slider"/>"#,
+        r#"<link name="slider"/><link name="stray"/>"#,
+    ));
+    names(&e, &["line 3:", "2 root links", "stray"]);
+    let e = urdf_err(&URDF.replace(
+        r#"<child link="leg2_tip"/>"#,
+        r#"<child link="leg2_tipp"/>"#,
+    ));
+    names(&e, &["line 14:", "`leg2_tipp`", "did you mean `leg2_tip`"]);
+}

@@ -9,8 +9,9 @@
 use super::load::Ctx;
 use super::sidecar::{ClearanceSpec, GeomErrorSpec, GridSpec, SidecarFile};
 use super::units::{Kind, Quantity};
+use super::urdf_checks::MAX_NAME_LEN;
 use super::{Beam, Model, Tree};
-use crate::error::Result;
+use crate::error::{quoted, Result};
 
 /// How many robot extents a length may span: a prescribed coordinate, a clearance
 /// or an offset a thousand times the robot's size is a unit mistake or garbage.
@@ -47,8 +48,57 @@ impl Model {
     }
 }
 
-/// Every length of the file against [`EXTENTS`] × the robot's extent.
+/// Every name of the file no longer than a URDF name may be
+/// ([`MAX_NAME_LEN`]), so that no message or lookup works on a 10 MB name.
+fn name_lengths(cx: &Ctx, file: &SidecarFile) -> Result<()> {
+    let mut names: Vec<(&str, &str)> = Vec::new();
+    for (key, v) in [("base", &file.base), ("platform", &file.platform)] {
+        names.extend(v.iter().map(|n| (key, n.as_str())));
+    }
+    for c in &file.closures {
+        let parts = [Some(&c.a), Some(&c.b), c.name.as_ref()];
+        names.extend(
+            parts
+                .into_iter()
+                .flatten()
+                .map(|n| ("closures", n.as_str())),
+        );
+    }
+    for (a, b) in &file.closed_loop {
+        names.extend([("closed_loop", a.as_str()), ("closed_loop", b.as_str())]);
+    }
+    names.extend(file.actuated.iter().map(|n| ("actuated", n.as_str())));
+    for (key, spec) in &file.links.0 {
+        let to = [
+            spec.to.as_ref(),
+            spec.beam.as_ref().and_then(|b| b.to.as_ref()),
+        ];
+        names.extend(to.into_iter().flatten().map(|n| ("links", n.as_str())));
+        names.push(("links", key));
+    }
+    names.extend(file.joints.0.iter().map(|(k, _)| ("joints", k.as_str())));
+    if let Some(w) = &file.workspace {
+        let actuators = w.actuators.iter().flat_map(|a| a.0.iter());
+        names.extend(actuators.map(|(n, _)| ("workspace", n.as_str())));
+        names.extend(w.initial.0.iter().map(|(n, _)| ("workspace", n.as_str())));
+    }
+    match names.iter().find(|(_, n)| n.len() > MAX_NAME_LEN) {
+        Some((section, n)) => Err(cx.err(
+            &[section],
+            format!(
+                "{section}: the name {} is longer than {MAX_NAME_LEN} bytes, the longest a URDF \
+                 link or joint may have",
+                quoted(n)
+            ),
+        )),
+        None => Ok(()),
+    }
+}
+
+/// Every name of the file against [`MAX_NAME_LEN`], every length against
+/// [`EXTENTS`] × the robot's extent.
 pub(super) fn lengths(cx: &Ctx, file: &SidecarFile) -> Result<()> {
+    name_lengths(cx, file)?;
     let limit = EXTENTS * extent(cx.tree);
     let check = |keys: &[&str], v: f64| -> Result<()> {
         if v.abs() <= limit {
