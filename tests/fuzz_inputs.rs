@@ -97,3 +97,94 @@ fn a_case_is_reproducible_from_its_index() {
         check(&case(7, 42), dir.path())
     );
 }
+
+/// Finding 7's input kinds at n and 4n, timed by hand (no time is asserted):
+///
+/// ```text
+/// cargo test --release --test fuzz_inputs scaling -- --ignored --nocapture
+/// ```
+#[test]
+#[ignore]
+fn scaling_of_large_inputs() {
+    use std::path::Path;
+    use std::time::Instant;
+    let urdf = "<robot name=\"r\"><link name=\"base\"/><link name=\"arm\"/>\
+        <joint name=\"motor\" type=\"revolute\"><parent link=\"base\"/><child link=\"arm\"/>\
+        <origin xyz=\"0.5 0 0\"/><axis xyz=\"0 0 1\"/>\
+        <limit lower=\"-3\" upper=\"3\" effort=\"1\" velocity=\"1\"/></joint></robot>";
+    let time = |what: &str, n: usize, sidecar: &str, urdf: &str| {
+        let t = Instant::now();
+        let r = paratol::model::load_from_str(
+            sidecar,
+            Path::new("s.yaml"),
+            Some((urdf, Path::new("s.urdf"))),
+        );
+        let took = t.elapsed();
+        let verdict = match &r {
+            Ok(_) => "loads".to_string(),
+            Err(e) => e.to_string().chars().take(90).collect(),
+        };
+        println!(
+            "{what:<28} n = {n:>9}: {:>9.2} ms  ({verdict})",
+            took.as_secs_f64() * 1e3
+        );
+    };
+    for n in [50_000, 200_000, 800_000] {
+        let q = format!("{}7{}", "0".repeat(n - 1), "q".repeat(n));
+        let s = format!("joints:\n  motor: {{clearance: {{radial_translation: \"{q}\"}}}}\n");
+        time("digits then letters", 2 * n, &s, urdf);
+    }
+    for n in [25_000, 99_999] {
+        let mut s = String::from("joints:\n");
+        for i in 0..n {
+            s.push_str(&format!("  \"mot*{i}\": {{}}\n"));
+        }
+        s.push_str("  \"mot*0\": {}\n");
+        time("joint keys, one repeated", n, &s, urdf);
+    }
+    for n in [5_000, 20_000] {
+        let mut u = String::from("<robot name=\"c\">\n");
+        for i in 0..n {
+            u.push_str(&format!("<link name=\"l{i}\"/>\n"));
+        }
+        for i in 1..n {
+            u.push_str(&format!(
+                "<joint name=\"j{i}\" type=\"fixed\"><parent link=\"l{}\"/><child link=\"l{i}\"/>\
+                 <origin xyz=\"0.01 0 0\"/></joint>\n",
+                (i - 1) / 2
+            ));
+        }
+        u.push_str("</robot>\n");
+        time("links (binary tree)", n, "platform: l1\n", &u);
+        let near = format!("platform: l{}x\n", n - 1);
+        time("did you mean, n names", n, &near, &u);
+        let long = format!("platform: {}\n", "l".repeat(1000));
+        time("1000-char name, n names", n, &long, &u);
+    }
+    for n in [2 << 20, 8 << 20] {
+        time(
+            "n-byte name",
+            n,
+            &format!("platform: {}\n", "p".repeat(n)),
+            urdf,
+        );
+    }
+    time(
+        "initial 1e200",
+        1,
+        "workspace: {initial: {motor: 1e200}}\n",
+        urdf,
+    );
+    time(
+        "clearance 1.7e308 m",
+        1,
+        "joints: {motor: {clearance: [0, 0, 0, 1.7e308, 0, 0]}}\n",
+        urdf,
+    );
+    time(
+        "young 1e300 GPa",
+        1,
+        "links: {base: {beam: {radius: 1 mm, young: 1e300 GPa, poisson: 0.3}}}\n",
+        urdf,
+    );
+}

@@ -93,6 +93,7 @@ impl Tree {
                  e.g. `xacro robot.urdf.xacro > robot.urdf`"
             )));
         }
+        checks::element_counts(&UrdfLines::new(text)).map_err(fail)?;
         let robot = urdf_rs::read_from_string(text).map_err(|e| {
             let e = e.to_string();
             fail(format!(

@@ -9,6 +9,23 @@ use super::urdf_lines::{at, line_at, UrdfLines};
 /// generated mistake, and every message quoting it would be as long.
 pub const MAX_NAME_LEN: usize = 1024;
 
+/// Most `<link>` (and most `<joint>`) elements a URDF may have, counted in one
+/// pass before `urdf-rs` reads it: its parse grows faster than linearly (measured:
+/// 0.56 s at 16 000 links, 3.1 s at 64 000), and the largest robots described in
+/// URDF have a few hundred links.
+pub const MAX_ELEMENTS: usize = 20_000;
+
+/// An error when the text has more than [`MAX_ELEMENTS`] links or joints.
+pub fn element_counts(lines: &UrdfLines) -> Result<(), String> {
+    let (links, joints) = lines.counts();
+    if links.max(joints) <= MAX_ELEMENTS {
+        return Ok(());
+    }
+    Err(format!(
+        "{links} links and {joints} joints; a URDF may have at most {MAX_ELEMENTS} of each"
+    ))
+}
+
 /// A name longer than [`MAX_NAME_LEN`] is an error at its element's line.
 pub fn name_length(what: &str, name: &str, line: Option<usize>) -> Result<(), String> {
     if name.len() <= MAX_NAME_LEN {

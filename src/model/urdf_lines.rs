@@ -63,6 +63,12 @@ impl UrdfLines {
         out
     }
 
+    /// Numbers of `<link>` and `<joint>` elements.
+    pub fn counts(&self) -> (usize, usize) {
+        let n = |m: &HashMap<String, Vec<usize>>| m.values().map(Vec::len).sum();
+        (n(&self.links), n(&self.joints))
+    }
+
     /// Line of the `<robot>` element.
     pub fn robot(&self) -> Option<usize> {
         self.robot

@@ -19,9 +19,9 @@ const WRONG: &[&str] = &[" umm", " GPa", " deg", " N", " %", " m/s", " µ", " é
 /// One of `good`, or now and then one of `bad`.
 fn choose(r: &mut SplitMix64, good: &[&'static str], bad: &[&'static str]) -> &'static str {
     if spoil(r, 3) {
-        *pick(r, bad)
+        pick::<&str>(r, bad)
     } else {
-        *pick(r, good)
+        pick::<&str>(r, good)
     }
 }
 

@@ -29,7 +29,7 @@ fn number(r: &mut SplitMix64) -> String {
         3 => "1.7e308".into(),
         4 => "x".into(),
         5 => "1e-320".into(),
-        6 => format!("{}", "9".repeat(r.below(400) + 1)),
+        6 => "9".repeat(r.below(400) + 1),
         _ => format!("{:.3}", r.uniform(-1.0, 1.0)),
     }
 }
