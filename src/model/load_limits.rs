@@ -67,7 +67,8 @@ fn name_lengths(cx: &Ctx, file: &SidecarFile) -> Result<()> {
     for (a, b) in &file.closed_loop {
         names.extend([("closed_loop", a.as_str()), ("closed_loop", b.as_str())]);
     }
-    names.extend(file.actuated.iter().map(|n| ("actuated", n.as_str())));
+    let actuated = cx.key_used(&["actuated", "name_mot"]);
+    names.extend(file.actuated.iter().map(|n| (actuated, n.as_str())));
     for (key, spec) in &file.links.0 {
         let to = [
             spec.to.as_ref(),
@@ -84,7 +85,7 @@ fn name_lengths(cx: &Ctx, file: &SidecarFile) -> Result<()> {
     }
     match names.iter().find(|(_, n)| n.len() > MAX_NAME_LEN) {
         Some((section, n)) => Err(cx.err(
-            &[section],
+            &[section, n],
             format!(
                 "{section}: the name {} is longer than {MAX_NAME_LEN} bytes, the longest a URDF \
                  link or joint may have",
