@@ -37,6 +37,13 @@ pub fn parse_at(model: &Model, text: &str) -> anyhow::Result<(Vec<f64>, Vec<Pres
             GridAxis::Actuator(..) => Kind::Length,
         };
         let v = parse_si(value.trim(), kind).map_err(|e| anyhow::anyhow!("--at {key}: {e}"))?;
+        // Lengths against the robot's size, as in the tolerance file (angles are bounded by parse_si).
+        if kind == Kind::Length && v.abs() > model.length_limit() {
+            bail!(
+                "--at {key}: {v:e} m is beyond any sensible length for this robot (at most {:.3e} m)",
+                model.length_limit()
+            );
+        }
         if values[k].replace(v).is_some() {
             bail!("--at: `{key}` is given twice");
         }
