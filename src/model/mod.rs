@@ -23,6 +23,7 @@ mod tree_names;
 pub mod units;
 mod urdf_checks;
 mod urdf_lines;
+mod urdf_parse_errors;
 mod yaml_errors;
 
 use std::path::PathBuf;

@@ -8,8 +8,9 @@ use std::path::Path;
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use super::tree_names::TreeNames;
-use super::urdf_checks::{self as checks, parse_error_line};
+use super::urdf_checks as checks;
 use super::urdf_lines::{at, UrdfLines};
+use super::urdf_parse_errors::parse_error_line;
 use crate::error::{suggestion, Error, Result};
 
 /// What a joint lets move.
