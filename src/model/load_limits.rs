@@ -125,8 +125,9 @@ pub(super) fn lengths(cx: &Ctx, file: &SidecarFile) -> Result<()> {
     for (key, spec) in &file.joints.0 {
         match &spec.clearance {
             Some(ClearanceSpec::Axisymmetric(a)) => {
-                check(&["joints", key, "radial_translation"], a.radial_translation)?;
-                check(&["joints", key, "axial_translation"], a.axial_translation)?;
+                let (r, a_) = (a.radial_translation, a.axial_translation);
+                check(&["joints", key, "clearance", "radial_translation"], r)?;
+                check(&["joints", key, "clearance", "axial_translation"], a_)?;
             }
             Some(ClearanceSpec::Box(b)) => {
                 for &v in &b[3..] {

@@ -251,7 +251,7 @@ impl Quantity {
         }
         match expected.limit() {
             Some(limit) if v.abs() > limit => Err(format!(
-                "{} is {}, beyond any sensible {} (at most {limit:e} {} in magnitude)",
+                "{} is {}, beyond any sensible {} (at most {limit:.4e} {} in magnitude)",
                 quoted(&self.text),
                 format_si(v, expected),
                 expected
@@ -353,6 +353,38 @@ mod tests {
         assert!(close(parse_si("3e-3m", Kind::Length).unwrap(), 3e-3));
         assert!(close(parse_si("180 deg", Kind::Angle).unwrap(), PI));
         assert!(close(parse_si("0.5", Kind::Angle).unwrap(), 0.5));
+    }
+
+    #[test]
+    fn the_number_is_the_longest_float_prefix() {
+        assert_eq!(number_len("1.5e3mm"), 5);
+        assert_eq!(number_len("-.5 deg"), 3);
+        assert_eq!(number_len("2e"), 1);
+        assert_eq!(number_len("2e+"), 1);
+        assert_eq!(number_len("7."), 2);
+        assert_eq!(number_len("."), 0);
+        assert_eq!(number_len("+Infinity m"), 9);
+        assert_eq!(number_len("mm"), 0);
+        assert!((parse_si("1.5e3mm", Kind::Length).unwrap() - 1.5).abs() < 1e-15);
+        let e = parse_si("2e", Kind::Length).unwrap_err();
+        assert!(e.contains("unknown unit `e`"), "{e}");
+        assert!(parse_si("1e309 m", Kind::Length)
+            .unwrap_err()
+            .contains("not a finite"));
+    }
+
+    #[test]
+    fn overflow_and_absurd_magnitudes_are_named() {
+        let e = parse_si("1e300 GPa", Kind::Pressure).unwrap_err();
+        assert!(e.contains("`1e300 GPa` overflows"), "{e}");
+        let e = parse_si("1e31", Kind::LinearStiffness).unwrap_err();
+        assert!(e.contains("beyond any sensible linear stiffness"), "{e}");
+        let e = parse_si("1e4 rad", Kind::Angle).unwrap_err();
+        assert!(e.contains("beyond any sensible angle"), "{e}");
+        assert!(parse_si("10 rad", Kind::Angle).is_ok());
+        assert!(parse_si("1e12 N/m", Kind::LinearStiffness).is_ok());
+        // Lengths are judged against the robot once it is known.
+        assert!(parse_si("1e300 m", Kind::Length).is_ok());
     }
 
     #[test]
