@@ -6,7 +6,9 @@ use anyhow::bail;
 use serde_json::json;
 
 use paratol::graph;
-use paratol::kin::{mobility, Data};
+use paratol::kin::jacobian::closure_mismatches;
+use paratol::kin::numeric_zero::ROUNDING;
+use paratol::kin::{mobility, Assembly, Data};
 use paratol::linear::{Layout, SourceKind};
 use paratol::model::{JointRole, Model};
 use paratol::sweep::assemble_initial;
@@ -29,13 +31,9 @@ pub fn run(sidecar: &Path, robot: Option<&Path>, as_json: bool) -> Outcome {
     let init = assemble_initial(&model, &mut data);
     if !init.converged {
         bail!(
-            "{}: the closures do not meet at the initial configuration: residual {:.3e} m, {:.3e} rad \
-             after {} iterations; check the closure frames and offsets, or give `workspace: initial:` \
-             joint values near an assembled pose",
+            "{}: {}",
             sidecar.display(),
-            init.residual_m,
-            init.residual_rad,
-            init.iterations
+            not_closed(&model, &data, &init)
         );
     }
     let mob = mobility(&model, &data);
@@ -48,7 +46,9 @@ pub fn run(sidecar: &Path, robot: Option<&Path>, as_json: bool) -> Outcome {
             .filter(|s| s.kind == k)
             .count()
     };
+    let mismatch = closure_mismatches(&model, &data);
     let mut warnings = model.warnings.clone();
+    warnings.extend(mob.warnings.iter().map(|w| w.describe(&model)));
     if mob.locked_mobility.is_some_and(|m| m > 0) {
         warnings.push(format!(
             "with the actuators locked the platform can still move ({} directions): the robot is not controllable here",
@@ -112,6 +112,9 @@ pub fn run(sidecar: &Path, robot: Option<&Path>, as_json: bool) -> Outcome {
                 "redundant_rows": mob.redundant_rows,
                 "idle_dof": mob.idle_dof,
                 "idle_joints": names(&model, &mob.idle_joints),
+                "closure_mismatch": mismatch,
+                "closure_tolerance": {"length_m": model.closure_tolerance.length, "angle_rad": model.closure_tolerance.angle},
+                "characteristic_length_m": model.length,
                 "q": q,
             },
             "warnings": warnings,
@@ -165,6 +168,17 @@ pub fn run(sidecar: &Path, robot: Option<&Path>, as_json: bool) -> Outcome {
         init.residual_m,
         init.residual_rad
     );
+    for m in mismatch
+        .iter()
+        .filter(|m| m.residual_m > 0.0 || m.residual_rad > 0.0)
+    {
+        if m.residual_m > ROUNDING * model.length || m.residual_rad > ROUNDING {
+            out!(
+                "  closure `{}` meets within the closure tolerance: {:.2e} m, {:.2e} rad left (a measured error at the cut)",
+                m.closure, m.residual_m, m.residual_rad
+            );
+        }
+    }
     let opt = |v: Option<usize>| v.map_or("n/a".to_string(), |v| v.to_string());
     out!(
         "  dof {}, mobility {} (actuators free), {} (locked), redundant closure rows {}, idle motions {}",
@@ -185,4 +199,45 @@ pub fn run(sidecar: &Path, robot: Option<&Path>, as_json: bool) -> Outcome {
     }
     out!("checked in {:.3} s", started.elapsed().as_secs_f64());
     Ok(ok)
+}
+
+/// Why the initial assembly failed: each closure above the tolerance, its residual, and
+/// what to do about it.
+fn not_closed(model: &Model, data: &Data, init: &Assembly) -> String {
+    let t = &model.closure_tolerance;
+    let open: Vec<String> = closure_mismatches(model, data)
+        .iter()
+        .filter(|m| !m.within_tolerance)
+        .map(|m| {
+            format!(
+                "`{}` ({:.3e} m, {:.3e} rad)",
+                m.closure, m.residual_m, m.residual_rad
+            )
+        })
+        .collect();
+    let small = init.residual_m <= 1e-3 * model.length && init.residual_rad <= 1e-3;
+    let what = if small {
+        format!(
+            "the loops are as closed as this geometry allows: if the frames come from CAD, \
+             set `closure_tolerance: {{length: {:.1e} m, angle: {:.1e} rad}}` or more \
+             (now {:.1e} m, {:.1e} rad); otherwise correct the closure frames or offsets",
+            init.residual_m * 2.0,
+            init.residual_rad * 2.0,
+            t.length,
+            t.angle
+        )
+    } else {
+        "check the closure frames and offsets, or give `workspace: initial:` joint values \
+         near an assembled pose"
+            .to_string()
+    };
+    format!(
+        "the closures do not meet at the initial configuration after {} iterations: {}; {what}",
+        init.iterations,
+        if open.is_empty() {
+            "the actuators cannot reach their `workspace.initial` values".to_string()
+        } else {
+            open.join(", ")
+        }
+    )
 }

@@ -5,6 +5,7 @@
 use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 use super::jacobian::{closure_jacobian, closure_residual, platform_jacobian, residual_norms};
+use super::numeric_zero::ROUNDING;
 use super::{forward_kinematics, Data};
 use crate::model::{Model, PlatformCoord};
 
@@ -129,12 +130,13 @@ fn targets(
     (r, jac)
 }
 
-/// Full residual and Jacobian: closures then targets.
+/// Full residual and Jacobian: closures then targets, the targets weighted by `w_t`.
 fn system(
     model: &Model,
     data: &mut Data,
     q: &DVector<f64>,
     prescribed: &[Prescribed],
+    w_t: f64,
 ) -> (DVector<f64>, DMatrix<f64>) {
     forward_kinematics(model, data, q);
     let rc = closure_residual(model, data);
@@ -143,11 +145,29 @@ fn system(
     let m = rc.len() + rt.len();
     let mut r = DVector::zeros(m);
     r.rows_mut(0, rc.len()).copy_from(&rc);
-    r.rows_mut(rc.len(), rt.len()).copy_from(&rt);
+    r.rows_mut(rc.len(), rt.len()).copy_from(&(&rt * w_t));
     let mut jac = DMatrix::zeros(m, model.tree.n_q);
     jac.rows_mut(0, rc.len()).copy_from(&jc);
-    jac.rows_mut(rc.len(), rt.len()).copy_from(&jt);
+    jac.rows_mut(rc.len(), rt.len()).copy_from(&(&jt * w_t));
     (r, jac)
+}
+
+/// Weight of the prescribed rows. Where the closures cannot meet exactly (a CAD export
+/// within `closure_tolerance`), least squares trades the prescribed values against the
+/// mismatch left, by about mismatch / w²: w² = 10 · tolerance.length / options.tolerance
+/// keeps that trade ten times below the target tolerance.
+fn target_weight(model: &Model, options: &AssemblyOptions) -> f64 {
+    (10.0 * model.closure_tolerance.length / options.tolerance)
+        .sqrt()
+        .max(1.0)
+}
+
+/// Every closure within the model's closure tolerance (or `exact`, m and rad).
+pub fn closures_within(model: &Model, rc: &DVector<f64>, exact: f64) -> bool {
+    let t = &model.closure_tolerance;
+    super::jacobian::closure_mismatch(model, rc)
+        .iter()
+        .all(|&(m, rad)| m <= t.length.max(exact) && rad <= t.angle.max(exact))
 }
 
 /// Solve the closures and prescribed values from `q0` (warm start).
@@ -160,7 +180,8 @@ pub fn assemble(
     options: &AssemblyOptions,
 ) -> Assembly {
     let mut q = q0.clone();
-    let (mut r, mut jac) = system(model, data, &q, prescribed);
+    let w_t = target_weight(model, options);
+    let (mut r, mut jac) = system(model, data, &q, prescribed, w_t);
     let mut cost = r.norm_squared();
     let mut mu = 1e-8;
     let mut iterations = 0;
@@ -170,12 +191,22 @@ pub fn assemble(
         let (u, vt) = (svd.u.as_ref().expect("u"), svd.v_t.as_ref().expect("v_t"));
         let s_max = svd.singular_values.max().max(1e-300);
         let ur = u.transpose() * &r;
+        let cut = ROUNDING * s_max;
+        // Stationary: the Gauss–Newton step would lower ‖r‖² by no more than rounding (a
+        // mismatch no joint motion reduces, e.g. a CAD export): stop instead of damping on.
+        let predicted: f64 = (0..svd.singular_values.len())
+            .filter(|&i| svd.singular_values[i] > cut)
+            .map(|i| ur[i] * ur[i])
+            .sum();
+        if predicted <= ROUNDING * cost {
+            break;
+        }
         let mut accepted = false;
         for _ in 0..40 {
             let damp = mu * s_max * s_max;
             let mut step = DVector::zeros(q.len());
             for (i, &s) in svd.singular_values.iter().enumerate() {
-                if s > 1e-12 * s_max {
+                if s > cut {
                     step -= vt.row(i).transpose() * (s / (s * s + damp) * ur[i]);
                 }
             }
@@ -184,7 +215,7 @@ pub fn assemble(
                 step *= options.max_step / big;
             }
             let trial = &q + &step;
-            let (rt, jt) = system(model, data, &trial, prescribed);
+            let (rt, jt) = system(model, data, &trial, prescribed, w_t);
             let c = rt.norm_squared();
             if c.is_finite() && c < cost {
                 q = trial;
@@ -204,15 +235,28 @@ pub fn assemble(
     forward_kinematics(model, data, &q);
     let rc = closure_residual(model, data);
     let (residual_m, residual_rad) = residual_norms(model, &rc);
-    let target_residual = r.rows(rc.len(), prescribed.len()).amax();
+    let target_residual = r.rows(rc.len(), prescribed.len()).amax() / w_t;
+    let closed = rc.amax() <= options.tolerance || closures_within(model, &rc, options.tolerance);
     Assembly {
-        converged: r.amax() <= options.tolerance,
+        converged: closed && target_residual <= options.tolerance,
         q,
         iterations,
         residual_m,
         residual_rad,
         target_residual,
     }
+}
+
+/// The actuated joints that `workspace.initial` names, held at their values: the initial
+/// assembly moves only the other joints (finding 5 of issue 8: 0.2 rad came out as 0.138).
+pub fn held_actuators(model: &Model) -> Vec<Prescribed> {
+    model
+        .workspace
+        .initial
+        .iter()
+        .filter(|(j, _)| model.roles[*j] == crate::model::JointRole::Actuated)
+        .map(|&(j, v)| Prescribed::Joint(j, v))
+        .collect()
 }
 
 /// Rotation matrix of roll, pitch, yaw (for tests and reports).

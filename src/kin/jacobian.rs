@@ -67,6 +67,55 @@ pub fn closure_jacobian(model: &Model, data: &Data) -> DMatrix<f64> {
     jac
 }
 
+/// Per closure, the translation (m) and rotation (rad) norms of its part of a residual
+/// stacked as in [`closure_residual`] (component k ≥ 3 of the screw is a translation).
+pub fn closure_mismatch(model: &Model, r: &DVector<f64>) -> Vec<(f64, f64)> {
+    let mut out = Vec::with_capacity(model.closures.len());
+    let mut k = 0;
+    for c in &model.closures {
+        let first = c.kind.first_row();
+        let (mut lin, mut ang) = (0.0, 0.0);
+        for i in 0..c.kind.rows() {
+            let v = r[k + i] * r[k + i];
+            if first + i < 3 {
+                ang += v;
+            } else {
+                lin += v;
+            }
+        }
+        out.push((f64::sqrt(lin), f64::sqrt(ang)));
+        k += c.kind.rows();
+    }
+    out
+}
+
+/// One closure's mismatch at an assembled pose, for reports.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct ClosureMismatch {
+    pub closure: String,
+    /// ‖o_a − o_b‖ (its closed components), m.
+    pub residual_m: f64,
+    /// Rotation left, rad.
+    pub residual_rad: f64,
+    /// Within `closure_tolerance`.
+    pub within_tolerance: bool,
+}
+
+/// The mismatch of every closure at the pose `data` holds.
+pub fn closure_mismatches(model: &Model, data: &Data) -> Vec<ClosureMismatch> {
+    let t = &model.closure_tolerance;
+    closure_mismatch(model, &closure_residual(model, data))
+        .into_iter()
+        .zip(&model.closures)
+        .map(|((m, rad), c)| ClosureMismatch {
+            closure: c.name.clone(),
+            residual_m: m,
+            residual_rad: rad,
+            within_tolerance: m <= t.length && rad <= t.angle,
+        })
+        .collect()
+}
+
 /// Split a residual into its largest translation (m) and rotation (rad) parts.
 pub fn residual_norms(model: &Model, r: &DVector<f64>) -> (f64, f64) {
     let (mut lin, mut ang) = (0.0f64, 0.0f64);

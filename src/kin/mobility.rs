@@ -1,14 +1,16 @@
 //! Degrees of freedom, platform mobility and idle joints at an assembled pose,
 //! from the null spaces of the closure Jacobian (DESIGN §7 `initial_pose`).
+//!
+//! Every rank is decided by [`super::numeric_zero`] on the weighted closure Jacobian
+//! D_r J D_c (translation rows / L, prismatic columns × L), against its own largest singular
+//! value: never against a block already projected.
 
 use nalgebra::DMatrix;
 
 use super::jacobian::{closure_jacobian, platform_jacobian};
+use super::numeric_zero::{main_components, svd_full, weighted, Spectrum, Zero, ROUNDING};
 use super::Data;
 use crate::model::{JointRole, Model};
-
-/// Relative singular-value threshold for ranks and null spaces.
-const RANK_TOL: f64 = 1e-9;
 
 /// The mobility analysis of one pose.
 #[derive(Debug, Clone, PartialEq)]
@@ -27,79 +29,206 @@ pub struct Mobility {
     pub idle_dof: Option<usize>,
     /// Joints (indices) that take part in those motions.
     pub idle_joints: Vec<usize>,
+    /// Singular values of the closure Jacobian that were neither noise nor signal.
+    pub warnings: Vec<RankWarning>,
 }
 
-/// Rank of a matrix and an orthonormal basis (columns) of its null space.
-pub fn rank_and_null(a: &DMatrix<f64>) -> (usize, DMatrix<f64>) {
+/// A closure-Jacobian singular value between rounding noise and clear signal.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RankWarning {
+    /// σ / σ_max of the weighted closure Jacobian.
+    pub relative: f64,
+    /// The zero line, relative.
+    pub line: f64,
+    /// Counted as a free motion (at or below the line) or as a constraint.
+    pub counted_free: bool,
+    /// Joints that make up the motion (indices into `tree.joints`).
+    pub joints: Vec<usize>,
+    /// Closures whose rows it involves (indices into `model.closures`).
+    pub closures: Vec<usize>,
+}
+
+impl RankWarning {
+    /// The sentence `check` prints.
+    pub fn describe(&self, model: &Model) -> String {
+        let joints: Vec<&str> = self
+            .joints
+            .iter()
+            .map(|&j| model.tree.joints[j].name.as_str())
+            .collect();
+        let closures: Vec<&str> = self
+            .closures
+            .iter()
+            .map(|&c| model.closures[c].name.as_str())
+            .collect();
+        let how = if self.counted_free {
+            "counted as a free motion: the closures block it only within the closure \
+             tolerance (the geometry is taken as the ideal mechanism)"
+        } else {
+            "counted as blocked, but it is within 10× of the zero line: the pose is close to \
+             a singularity, or the closure tolerance is too loose for this geometry"
+        };
+        format!(
+            "the motion of {} is blocked by closure rows of {} only at σ/σ_max = {:.1e} \
+             (zero line {:.1e}): {how}",
+            joints.join(", "),
+            closures.join(", "),
+            self.relative,
+            self.line
+        )
+    }
+}
+
+/// Rank of a matrix and an orthonormal basis (columns) of its null space, singular
+/// values at or below `line` counting as zero.
+pub fn rank_and_null_at(a: &DMatrix<f64>, line: f64) -> (usize, DMatrix<f64>) {
     let n = a.ncols();
     if n == 0 {
         return (0, DMatrix::zeros(0, 0));
     }
-    // Pad to at least n rows so the SVD returns the full right basis.
-    let mut padded = DMatrix::zeros(a.nrows().max(n), n);
-    padded.rows_mut(0, a.nrows()).copy_from(a);
-    let svd = padded.svd(false, true);
-    let vt = svd.v_t.expect("v_t requested");
-    let s_max = svd.singular_values.max();
-    let tol = RANK_TOL * s_max.max(1.0);
-    let keep: Vec<usize> = (0..n).filter(|&i| svd.singular_values[i] <= tol).collect();
-    let mut null = DMatrix::zeros(n, keep.len());
-    for (k, &i) in keep.iter().enumerate() {
-        null.column_mut(k).copy_from(&vt.row(i).transpose());
-    }
-    (n - keep.len(), null)
+    let (s, _, v) = svd_full(a);
+    let rank = s.iter().filter(|&&x| x > line).count();
+    (rank, v.columns(rank, n - rank).into_owned())
 }
 
-fn rank(a: &DMatrix<f64>) -> usize {
-    if a.ncols() == 0 || a.nrows() == 0 {
+/// [`rank_and_null_at`] at the rounding level of `a` (a matrix whose rows and columns are
+/// already commensurate).
+pub fn rank_and_null(a: &DMatrix<f64>) -> (usize, DMatrix<f64>) {
+    rank_and_null_at(a, ROUNDING * largest_singular(a))
+}
+
+fn largest_singular(a: &DMatrix<f64>) -> f64 {
+    if a.is_empty() {
+        0.0
+    } else {
+        a.singular_values().max()
+    }
+}
+
+/// Rank of `a` against the zero line of a reference scale.
+fn rank_at(a: &DMatrix<f64>, line: f64) -> usize {
+    if a.is_empty() {
         return 0;
     }
-    let s = a.singular_values();
-    let tol = RANK_TOL * s.max().max(1.0);
-    s.iter().filter(|&&v| v > tol).count()
+    a.singular_values().iter().filter(|&&v| v > line).count()
 }
 
 /// Analyse the pose whose forward kinematics `data` holds.
 pub fn mobility(model: &Model, data: &Data) -> Mobility {
     let n = model.tree.n_q;
-    let jc = closure_jacobian(model, data);
-    let (rank_c, null_c) = rank_and_null(&jc);
-    let dof = n - rank_c;
+    let zero = Zero::of(model);
+    let cols = zero.joint_columns(model);
+    let jc = weighted(
+        &closure_jacobian(model, data),
+        &zero.closure_rows(model),
+        &cols,
+    );
+    let (s, u, v) = svd_full(&jc);
+    let s_ref = s.first().copied().unwrap_or(0.0);
+    let spectrum = Spectrum::new(&s, zero.line(s_ref, 1.0));
+    let rank_c = spectrum.rank;
+    let null_c = v.columns(rank_c, n - rank_c).into_owned();
+    let warnings = spectrum
+        .between(&s, s_ref)
+        .into_iter()
+        .map(|i| {
+            warning(
+                model,
+                &u,
+                &v,
+                i,
+                s[i] / s_ref,
+                spectrum.line / s_ref,
+                i >= rank_c,
+            )
+        })
+        .collect();
     let mut out = Mobility {
         rank: rank_c,
         redundant_rows: jc.nrows() - rank_c,
-        dof,
+        dof: n - rank_c,
         mobility: None,
         locked_mobility: None,
         idle_dof: None,
         idle_joints: Vec::new(),
+        warnings,
     };
     let Some(p) = &model.platform else {
         return out;
     };
-    let jp = platform_jacobian(model, data, p);
-    out.mobility = Some(rank(&(&jp * &null_c)));
+    let rows6: Vec<f64> = (0..6).map(|k| zero.screw_row(k)).collect();
+    let jp = weighted(&platform_jacobian(model, data, p), &rows6, &cols);
+    // The platform rows are judged against their own unprojected scale.
+    let p_line = zero.line(largest_singular(&jp), 1.0);
+    out.mobility = Some(rank_at(&(&jp * &null_c), p_line));
+    // Actuators locked: unit rows at the closure scale.
     let actuated: Vec<usize> = model
         .actuated()
         .iter()
         .filter_map(|&j| model.tree.joints[j].q_index)
         .collect();
+    let scale = s_ref.max(1.0);
     let mut locked = DMatrix::zeros(jc.nrows() + actuated.len(), n);
     locked.rows_mut(0, jc.nrows()).copy_from(&jc);
     for (k, &i) in actuated.iter().enumerate() {
-        locked[(jc.nrows() + k, i)] = 1.0;
+        locked[(jc.nrows() + k, i)] = scale;
     }
-    let (_, null_l) = rank_and_null(&locked);
-    out.locked_mobility = Some(rank(&(&jp * &null_l)));
+    let (_, null_l) = rank_and_null_at(&locked, zero.line(scale, 1.0));
+    out.locked_mobility = Some(rank_at(&(&jp * &null_l), p_line));
+    // Closures kept and the platform still: the platform rows brought to the closure scale.
+    let jp_scale = largest_singular(&jp);
     let mut still = DMatrix::zeros(jc.nrows() + 6, n);
     still.rows_mut(0, jc.nrows()).copy_from(&jc);
-    still.rows_mut(jc.nrows(), 6).copy_from(&jp);
-    let (_, null_i) = rank_and_null(&still);
+    if jp_scale > 0.0 {
+        still
+            .rows_mut(jc.nrows(), 6)
+            .copy_from(&(&jp * (scale / jp_scale)));
+    }
+    let (_, null_i) = rank_and_null_at(&still, zero.line(scale, 1.0));
     out.idle_dof = Some(null_i.ncols());
+    // A joint takes part when its share of an idle motion is above √relative: noise puts
+    // O(relative / gap) there, a real participant O(1/√n).
+    let share = zero.relative.sqrt();
     out.idle_joints = (0..n)
-        .filter(|&i| null_i.row(i).norm() > 1e-6)
+        .filter(|&i| null_i.row(i).norm() > share)
         .map(|i| model.tree.q_joint[i])
         .filter(|&j| model.roles[j] != JointRole::Fixed)
         .collect();
     out
+}
+
+/// The warning for singular value i: the joints of its right vector, the closures of its
+/// left vector.
+fn warning(
+    model: &Model,
+    u: &DMatrix<f64>,
+    v: &DMatrix<f64>,
+    i: usize,
+    relative: f64,
+    line: f64,
+    counted_free: bool,
+) -> RankWarning {
+    let vi: Vec<f64> = v.column(i).iter().copied().collect();
+    let joints = main_components(&vi)
+        .into_iter()
+        .map(|k| model.tree.q_joint[k])
+        .collect();
+    let ui: Vec<f64> = u.column(i).iter().copied().collect();
+    let mut closures = Vec::new();
+    let mut row = 0;
+    let rows = main_components(&ui);
+    for (c, cl) in model.closures.iter().enumerate() {
+        let k = cl.kind.rows();
+        if rows.iter().any(|&r| (row..row + k).contains(&r)) {
+            closures.push(c);
+        }
+        row += k;
+    }
+    RankWarning {
+        relative,
+        line,
+        counted_free,
+        joints,
+        closures,
+    }
 }

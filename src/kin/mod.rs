@@ -5,6 +5,7 @@ pub mod assemble;
 pub mod fk;
 pub mod jacobian;
 pub mod mobility;
+pub mod numeric_zero;
 pub mod screw;
 
 pub use assemble::{assemble, Assembly, AssemblyOptions, Prescribed};

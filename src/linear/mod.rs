@@ -114,6 +114,25 @@ fn frame_rows(
     (rows, constant)
 }
 
+/// The closure's residual pose_difference(T_0b, T_0a) (rotation, then o_a − o_b) when it
+/// is above rounding (ROUNDING · L, and ROUNDING rad), else zero: exact robots keep an
+/// exactly zero right-hand side (and their symmetric sets).
+fn significant_mismatch(model: &Model, data: &Data, c: &crate::model::Closure) -> Vector6<f64> {
+    use crate::kin::numeric_zero::ROUNDING;
+    let d = crate::kin::screw::pose_difference(&data.frame(&c.b), &data.frame(&c.a));
+    let first = c.kind.first_row();
+    let mut r = Vector6::zeros();
+    r.rows_mut(first, c.kind.rows())
+        .copy_from(&d.rows(first, c.kind.rows()));
+    let lin = r.fixed_rows::<3>(3).norm();
+    let ang = r.fixed_rows::<3>(0).norm();
+    if lin > ROUNDING * model.length || ang > ROUNDING {
+        r
+    } else {
+        Vector6::zeros()
+    }
+}
+
 /// Builds the linear model at the pose held in `data` (forward kinematics done).
 /// `platform`: the model's platform frame, when there is one.
 pub fn linear_model(model: &Model, data: &Data, layout: &Layout) -> LinearModel {
@@ -131,7 +150,9 @@ pub fn linear_model(model: &Model, data: &Data, layout: &Layout) -> LinearModel 
         let (rows_a, g_a) = frame_rows(model, data, layout, c.a.link, &o_a, &shared);
         let (rows_b, g_b) = frame_rows(model, data, layout, c.b.link, &o_b, &shared);
         let rows = rows_a - rows_b;
-        let g = g_a - g_b;
+        // A mismatch left by the assembly (a CAD export within `closure_tolerance`) is a
+        // measured geometric error at the cut: closure k holds when r_k + δa − δb = 0.
+        let g = g_a - g_b + significant_mismatch(model, data, c);
         let first = c.kind.first_row();
         let k = c.kind.rows();
         closure.rows_mut(row, k).copy_from(&rows.rows(first, k));

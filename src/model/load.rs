@@ -194,7 +194,7 @@ fn resolve(file: SidecarFile, text: &str, path: &Path, tree: Tree, urdf: PathBuf
     }
     let gaps = load_workspace::gaps(file.branch_and_bound.as_ref());
     let requirements = load_workspace::requirements(file.requirements.as_ref());
-    Ok(Model {
+    let mut model = Model {
         base,
         platform,
         closures,
@@ -213,7 +213,17 @@ fn resolve(file: SidecarFile, text: &str, path: &Path, tree: Tree, urdf: PathBuf
         },
         warnings,
         tree,
-    })
+        length: 1.0,
+        closure_tolerance: super::ClosureTolerance::default_for(1.0),
+    };
+    model.length = crate::kin::numeric_zero::characteristic_length(&model);
+    let default = super::ClosureTolerance::default_for(model.length);
+    let spec = file.closure_tolerance.unwrap_or_default();
+    model.closure_tolerance = super::ClosureTolerance {
+        length: spec.length.unwrap_or(default.length),
+        angle: spec.angle.unwrap_or(default.angle),
+    };
+    Ok(model)
 }
 
 /// Where `keys` occur one after the other in `text` (each as a whole name,

@@ -63,7 +63,7 @@ pub(super) fn workspace(
                 {
                     warnings.push(format!(
                         "actuated joint `{name}` is neither in workspace.actuators nor in \
-                         workspace.initial: it stays at 0"
+                         workspace.initial: it is held at 0 at every pose"
                     ));
                 }
             }

@@ -237,6 +237,33 @@ pub struct Model {
     pub sources: Sources,
     /// Non-fatal remarks found while loading (printed by `check`).
     pub warnings: Vec<String>,
+    /// Characteristic length L of the robot (m), see `kin::numeric_zero`.
+    pub length: f64,
+    /// How far apart closure frames may stay once assembled (CAD exports).
+    pub closure_tolerance: ClosureTolerance,
+}
+
+/// `closure_tolerance:` — closures that meet to within it assemble; the mismatch left is
+/// reported and enters the analyses as a measured geometric error at the cut.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClosureTolerance {
+    /// m.
+    pub length: f64,
+    /// rad.
+    pub angle: f64,
+}
+
+impl ClosureTolerance {
+    /// The default for a robot of characteristic length `l`: what CAD exports leave
+    /// (mates solved to ~0.1 µm, six to nine printed digits): max(1 µm, 1e-6 L) for lengths
+    /// and the angle that length makes over L, at least 1 µrad.
+    pub fn default_for(l: f64) -> ClosureTolerance {
+        let length = (1e-6 * l).max(1e-6);
+        ClosureTolerance {
+            length,
+            angle: (length / l).max(1e-6),
+        }
+    }
 }
 
 impl Model {
@@ -298,6 +325,8 @@ impl Model {
             seed: None,
             sources: Sources::default(),
             warnings: Vec::new(),
+            length: 1.0,
+            closure_tolerance: ClosureTolerance::default_for(1.0),
         }
     }
 

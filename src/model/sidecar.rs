@@ -40,6 +40,17 @@ pub struct SidecarFile {
     pub workspace: Option<WorkspaceSpec>,
     pub branch_and_bound: Option<GapsSpec>,
     pub requirements: Option<RequirementsSpec>,
+    pub closure_tolerance: Option<ClosureToleranceSpec>,
+}
+
+/// `closure_tolerance: {length: 1 um, angle: 1 urad}`; a missing key keeps its default.
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClosureToleranceSpec {
+    #[serde(default, deserialize_with = "v::opt_nonneg_length")]
+    pub length: Option<f64>,
+    #[serde(default, deserialize_with = "v::opt_nonneg_angle")]
+    pub angle: Option<f64>,
 }
 
 /// `weld` (alias `6d`) or `point` (alias `3d`).

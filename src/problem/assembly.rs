@@ -2,7 +2,9 @@
 //! scale t such that the closures hold with rigid links and joints.
 
 use super::build::Rows;
-use super::select::{closure_system, reduce, select, Columns, Equalities, SourceSet, INCONSISTENT};
+use super::select::{
+    closure_system, reduce, select, Columns, Equalities, SourceSet, Weights, INCONSISTENT,
+};
 use super::{ConicProblem, Csc};
 use crate::linear::{Layout, LinearModel};
 use crate::model::Model;
@@ -28,7 +30,7 @@ pub fn assembly(
 ) -> AssemblyProblem {
     let (mut columns, bounds) = select(model, layout, false);
     let (c, rhs) = closure_system(lin, &columns, sources);
-    let eq = reduce(&c, &rhs);
+    let eq = reduce(&c, &rhs, &Weights::closure(model, layout, &columns));
     let n = columns.layout_col.len() + 1;
     let t = n - 1;
     let mut rows = Rows::new(n);

@@ -5,10 +5,15 @@
 //! the IRSbot-2), far below any useful gap; `tests/sampling.rs` and `tests/nonlinear.rs`
 //! check the recovered full states against the unreduced constraints and the nonlinear
 //! model.
+//!
+//! Both decisions (is A_p of full rank, which rows of the remainder are left) are made in
+//! the canonical scale of [`super::select::reduce`], where the unprojected closure rows
+//! have σ_ref = 1: a remainder made of rounding (the play of an actuator that the passive
+//! motions absorb exactly, 1e-16) is dropped, never counted as constraints of its own scale.
 
 use nalgebra::{DMatrix, DVector};
 
-use super::select::reduce;
+use super::select::{reduce, Weights};
 
 /// The closures `A_p q + A_c y = b` with q eliminated.
 pub struct Elimination {
@@ -22,24 +27,46 @@ pub struct Elimination {
 
 /// None when there is no passive column or A_p is rank deficient (a passive motion the
 /// closures leave free: the support SOCPs then keep q and may find it unbounded).
+/// `a_p`, `a_c`, `b`: rows from [`reduce`] (canonical scale); `w_p`, `w_c`: the column
+/// weights of the passive and clearance columns; `relative`: the model's zero line.
 pub fn eliminate_passive(
     a_p: &DMatrix<f64>,
     a_c: &DMatrix<f64>,
     b: &DVector<f64>,
+    w_p: &[f64],
+    w_c: &[f64],
+    relative: f64,
 ) -> Option<Elimination> {
     let p = a_p.ncols();
     if p == 0 || a_p.nrows() < p {
         return None;
     }
-    let svd = a_p.clone().svd(true, true);
-    let s = &svd.singular_values;
-    if s.min() <= 1e-10 * s.max() {
+    let ones = vec![1.0; a_p.nrows()];
+    let weighted = crate::kin::numeric_zero::weighted(a_p, &ones, w_p);
+    let s = weighted.singular_values();
+    let zero = crate::kin::numeric_zero::Zero {
+        length: 1.0,
+        relative,
+    };
+    // σ_ref = 1 in the canonical scale.
+    if s.min() <= zero.line(1.0, 1.0) {
         return None;
     }
+    let svd = a_p.clone().svd(true, true);
     let pinv = svd.pseudo_inverse(0.0).ok()?;
     // M = I − A_p A_p⁺ projects onto the complement of range(A_p).
     let m = DMatrix::identity(a_p.nrows(), a_p.nrows()) - a_p * &pinv;
-    let rest = reduce(&(&m * a_c), &(&m * b));
+    let rest = reduce(
+        &(&m * a_c),
+        &(&m * b),
+        &Weights {
+            rows: ones,
+            cols: w_c.to_vec(),
+            relative,
+            reference: Some(1.0),
+            amplification: s.max() / s.min(),
+        },
+    );
     Some(Elimination {
         q0: &pinv * b,
         q: -(&pinv * a_c),
@@ -63,7 +90,7 @@ pub fn onto_equalities(
     let fix = a
         .clone()
         .svd(true, true)
-        .solve(&r, 1e-12 * a.amax())
+        .solve(&r, crate::kin::numeric_zero::ROUNDING * a.amax())
         .unwrap_or_else(|_| DVector::zeros(a.ncols()));
     (y + fix).iter().copied().collect()
 }

@@ -5,7 +5,7 @@ use nalgebra::{DMatrix, Matrix6};
 
 use super::build::Rows;
 use super::select::{
-    closure_system, reduce, select, Bound, Columns, Equalities, SourceSet, INCONSISTENT,
+    closure_system, reduce, select, Bound, Columns, Equalities, SourceSet, Weights, INCONSISTENT,
 };
 use super::{ConicProblem, Csc};
 use crate::linear::{Layout, LinearModel, SourceKind};
@@ -67,7 +67,7 @@ pub fn energy(
 ) -> EnergyProblem {
     let (columns, bounds) = select(model, layout, sources == SourceSet::All);
     let (c, rhs) = closure_system(lin, &columns, sources);
-    let eq = reduce(&c, &rhs);
+    let eq = reduce(&c, &rhs, &Weights::closure(model, layout, &columns));
     let n = columns.layout_col.len();
     let mut p = DMatrix::zeros(n, n);
     for (first, k) in elastic_blocks(model, layout, &columns) {

@@ -7,7 +7,9 @@ use nalgebra::{DMatrix, DVector, Vector6};
 use super::build::Rows;
 use super::eliminate::{eliminate_passive, onto_equalities};
 use super::held::Held;
-use super::select::{closure_system, reduce, select, Bound, Columns, SourceSet, INCONSISTENT};
+use super::select::{
+    closure_system, reduce, select, Bound, Columns, SourceSet, Weights, INCONSISTENT,
+};
 use super::{Csc, NormProblem};
 use crate::linear::{Layout, LinearModel};
 use crate::model::Model;
@@ -167,7 +169,8 @@ pub fn max_error(
     let free: Vec<usize> = (0..all.names.len())
         .filter(|&j| held_values[j].is_none())
         .collect();
-    let eq = reduce(&c_all.select_columns(free.iter()), &rhs);
+    let w_free = Weights::closure(model, layout, &all).select(&free);
+    let eq = reduce(&c_all.select_columns(free.iter()), &rhs, &w_free);
     let consistent = eq.inconsistency * rhs.norm() <= INCONSISTENT * magnitude.max(rhs.norm());
     // Free columns split into clearance components (bounded) and passive motions.
     let mut bounded = vec![false; all.names.len()];
@@ -188,7 +191,14 @@ pub fn max_error(
     // free motion with the actuators held): q = A_p⁺(b − A_c y), and what is left of
     // the closures is their part outside the range of A_p. Fewer variables and no
     // unbounded ones for the support SOCPs.
-    let elimination = eliminate_passive(&a_pa, &a_cl, &eq.b);
+    let elimination = eliminate_passive(
+        &a_pa,
+        &a_cl,
+        &eq.b,
+        &w_free.select(&pa).cols,
+        &w_free.select(&cl).cols,
+        w_free.relative,
+    );
     let (vars, a, b, g, passive) = match &elimination {
         Some(e) => {
             offset_add(&mut offset, &g_pa, &e.q0);

@@ -4,6 +4,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use crate::kin::numeric_zero::{weighted, Decision, Spectrum, Zero};
 use crate::linear::{Layout, LinearModel, SourceKind};
 use crate::model::{Clearance, Model};
 
@@ -165,7 +166,11 @@ pub fn select(model: &Model, layout: &Layout, elastic: bool) -> (Columns, Vec<Bo
 }
 
 /// The closure equalities `a x = b` over the selected columns, with linearly
-/// dependent rows removed through an SVD: `a = U_rᵀ C`, `b = U_rᵀ rhs`.
+/// dependent rows removed through an SVD of the weighted rows D_r C D_c
+/// (see [`crate::kin::numeric_zero`]): `a = U_rᵀ D_r C / σ_ref`, `b = U_rᵀ D_r rhs / σ_ref`.
+/// The rows come out in the canonical scale of the data (σ_ref = 1 for the weighted
+/// columns), so later decisions on them (passive elimination, one-point sets) compare with
+/// the unprojected data, not with what a projection left.
 #[derive(Debug, Clone)]
 pub struct Equalities {
     /// r × n_sel.
@@ -175,16 +180,56 @@ pub struct Equalities {
     /// m_c × r: duals of the original closure rows = `map` · duals of the reduced rows
     /// (the minimum-norm choice in hyperstatic directions).
     pub map: DMatrix<f64>,
-    /// ‖U_0ᵀ rhs‖ relative to ‖rhs‖: how far the right-hand side is from what any
+    /// ‖U_0ᵀ D_r rhs‖ relative to ‖D_r rhs‖: how far the right-hand side is from what any
     /// choice of the variables can reach. Above [`INCONSISTENT`] the closures cannot hold.
     pub inconsistency: f64,
+    /// Kept singular values within [`crate::kin::numeric_zero::GAP`] of the zero line
+    /// (relative to σ_ref): directions the closures block only barely.
+    pub near_line: Vec<f64>,
 }
 
 /// Relative threshold for [`Equalities::inconsistency`].
 pub const INCONSISTENT: f64 = 1e-8;
 
+/// What the rank decision of [`reduce`] needs besides the numbers.
+#[derive(Debug, Clone)]
+pub struct Weights {
+    /// D_r (one per row of C) and D_c (one per column).
+    pub rows: Vec<f64>,
+    pub cols: Vec<f64>,
+    /// The model's relative zero line ([`Zero::relative`]).
+    pub relative: f64,
+    /// σ_ref when C is already a projection of weighted data (None: C is the data).
+    pub reference: Option<f64>,
+    /// How much the operations that made C amplify rounding (1 for the data itself).
+    pub amplification: f64,
+}
+
+impl Weights {
+    /// The weights of the closure rows of `model` over the selected columns.
+    pub fn closure(model: &Model, layout: &Layout, cols: &Columns) -> Weights {
+        let zero = Zero::of(model);
+        let all = zero.layout_columns(model, layout);
+        Weights {
+            rows: zero.closure_rows(model),
+            cols: cols.layout_col.iter().map(|&c| all[c]).collect(),
+            relative: zero.relative,
+            reference: None,
+            amplification: 1.0,
+        }
+    }
+
+    /// The same over a subset of the columns.
+    pub fn select(&self, cols: &[usize]) -> Weights {
+        Weights {
+            cols: cols.iter().map(|&c| self.cols[c]).collect(),
+            ..self.clone()
+        }
+    }
+}
+
 /// Reduce `c x = rhs` (c: m_c × n_sel, rows in closure order).
-pub fn reduce(c: &DMatrix<f64>, rhs: &DVector<f64>) -> Equalities {
+pub fn reduce(c: &DMatrix<f64>, rhs: &DVector<f64>, w: &Weights) -> Equalities {
     let (m, n) = c.shape();
     if m == 0 {
         return Equalities {
@@ -192,35 +237,55 @@ pub fn reduce(c: &DMatrix<f64>, rhs: &DVector<f64>) -> Equalities {
             b: DVector::zeros(0),
             map: DMatrix::zeros(0, 0),
             inconsistency: 0.0,
+            near_line: Vec::new(),
         };
     }
-    // Column-scaled copy so that the rank decision does not depend on units.
+    let cw = weighted(c, &w.rows, &w.cols);
     let mut padded = DMatrix::zeros(m, n.max(m));
-    padded.columns_mut(0, n).copy_from(c);
+    padded.columns_mut(0, n).copy_from(&cw);
     let svd = padded.svd(true, false);
     let u = svd.u.expect("u requested");
-    let s_max = svd.singular_values.max();
-    let tol = 1e-10 * s_max.max(1e-300);
-    let keep: Vec<usize> = (0..svd.singular_values.len())
-        .filter(|&i| svd.singular_values[i] > tol)
+    let s = &svd.singular_values;
+    let reference = w.reference.unwrap_or_else(|| s.max());
+    let zero = Zero {
+        length: 1.0,
+        relative: w.relative,
+    };
+    let spectrum = Spectrum::new(s.as_slice(), zero.line(reference, w.amplification));
+    let keep: Vec<usize> = (0..s.len())
+        .filter(|&i| spectrum.decisions[i] != Decision::Zero)
         .collect();
+    let unit = if reference > 0.0 { reference } else { 1.0 };
     let mut map = DMatrix::zeros(m, keep.len());
     for (k, &i) in keep.iter().enumerate() {
-        map.column_mut(k).copy_from(&u.column(i));
+        for r in 0..m {
+            map[(r, k)] = w.rows[r] * u[(r, i)] / unit;
+        }
     }
     let a = map.transpose() * c;
     let b = map.transpose() * rhs;
-    let residual = rhs - &map * &b;
-    let inconsistency = if rhs.norm() > 0.0 {
-        residual.norm() / rhs.norm()
+    let rhs_w = DVector::from_fn(m, |r, _| w.rows[r] * rhs[r]);
+    let mut residual = rhs_w.clone();
+    for &i in &keep {
+        let ui = u.column(i);
+        residual -= ui * ui.dot(&rhs_w);
+    }
+    let inconsistency = if rhs_w.norm() > 0.0 {
+        residual.norm() / rhs_w.norm()
     } else {
         0.0
     };
+    let near_line = keep
+        .iter()
+        .filter(|&&i| spectrum.decisions[i] == Decision::NearLine)
+        .map(|&i| s[i] / unit)
+        .collect();
     Equalities {
         a,
         b,
         map,
         inconsistency,
+        near_line,
     }
 }
 

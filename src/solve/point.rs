@@ -8,6 +8,13 @@ use crate::problem::NormProblem;
 /// forced assembly whose loaded contacts and elastic state are held: no SOCP can do
 /// better than solving them, and an interior-point solver would face a set without
 /// interior.
+///
+/// The rows come from `problem::select::reduce` (and the passive elimination), which keep
+/// only directions above the zero line of the *unprojected* closure rows, in a canonical
+/// scale where those rows have σ_ref = 1: rounding left by a projection never reaches
+/// here. So the rank is the number of rows, and this decides nothing on the rows' own
+/// scale. It only refuses rows too ill-conditioned to solve to the rounding level
+/// (σ_min ≤ ROUNDING σ_max); the point is then checked against every constraint.
 pub fn single_point(problem: &NormProblem) -> Option<Vec<f64>> {
     let f = &problem.feasible;
     let n = f.n();
@@ -38,7 +45,7 @@ pub fn single_point(problem: &NormProblem) -> Option<Vec<f64>> {
     let b = nalgebra::DVector::from_iterator(rows.len(), rows.iter().map(|&r| f.b[r]));
     let svd = a.svd(true, true);
     let s = &svd.singular_values;
-    if s.min() <= 1e-10 * s.max() {
+    if s.min() <= crate::kin::numeric_zero::ROUNDING * s.max() {
         return None;
     }
     let x = svd.solve(&b, 0.0).ok()?;

@@ -23,6 +23,35 @@ pub struct GridPose {
 pub struct Grid {
     pub axes: Vec<GridAxis>,
     pub poses: Vec<GridPose>,
+    /// Actuators held at every pose: those of an actuator grid that are not on it.
+    pub held: Vec<Prescribed>,
+}
+
+/// On a joint-space grid, the actuated joints that are not on it are held at their
+/// `workspace.initial` value, else 0 (they would otherwise move with the passive joints).
+pub fn held_off_grid(model: &Model) -> Vec<Prescribed> {
+    let axes = &model.workspace.axes;
+    if !axes.iter().any(|a| matches!(a, GridAxis::Actuator(..))) {
+        return Vec::new();
+    }
+    model
+        .actuated()
+        .into_iter()
+        .filter(|&j| {
+            !axes
+                .iter()
+                .any(|a| matches!(a, GridAxis::Actuator(k, _) if *k == j))
+        })
+        .map(|j| {
+            let v = model
+                .workspace
+                .initial
+                .iter()
+                .find(|(k, _)| *k == j)
+                .map_or(0.0, |&(_, v)| v);
+            Prescribed::Joint(j, v)
+        })
+        .collect()
 }
 
 fn values(axis: &GridAxis) -> &[f64] {
@@ -51,7 +80,11 @@ impl Grid {
                 coords,
             });
         }
-        Grid { axes, poses }
+        Grid {
+            axes,
+            poses,
+            held: held_off_grid(model),
+        }
     }
 
     /// results.csv coordinate columns: `x_m`, `yaw_rad`, `<joint>_rad`, `<joint>_m`.
@@ -78,7 +111,8 @@ impl Grid {
             .collect()
     }
 
-    /// The prescribed values of one pose, for the assembly solve.
+    /// The prescribed values of one pose, for the assembly solve: the grid coordinates,
+    /// then the [`Grid::held`] actuators.
     pub fn prescribed(&self, pose: &GridPose) -> Vec<Prescribed> {
         self.axes
             .iter()
@@ -87,6 +121,7 @@ impl Grid {
                 GridAxis::Platform(c, _) => Prescribed::Platform(*c, v),
                 GridAxis::Actuator(j, _) => Prescribed::Joint(*j, v),
             })
+            .chain(self.held.iter().copied())
             .collect()
     }
 

@@ -45,15 +45,29 @@ pub fn initial_q(model: &Model) -> DVector<f64> {
     q
 }
 
-/// Close the loops at the initial configuration (no prescribed values).
+/// Close the loops at the initial configuration, the actuators that `workspace.initial`
+/// names held at their values. When that fails from the initial configuration, the loops
+/// are closed freely first and the actuators then brought to their values by continuation.
 pub fn assemble_initial(model: &Model, data: &mut Data) -> Assembly {
-    assemble(
-        model,
-        data,
-        &initial_q(model),
-        &[],
-        &AssemblyOptions::default(),
-    )
+    let held = crate::kin::assemble::held_actuators(model);
+    let opts = AssemblyOptions::default();
+    let q0 = initial_q(model);
+    let direct = assemble(model, data, &q0, &held, &opts);
+    if direct.converged || held.is_empty() {
+        return direct;
+    }
+    let free = assemble(model, data, &q0, &[], &opts);
+    if !free.converged {
+        return direct;
+    }
+    let prev = current(model, data, &free.q, &held);
+    let a = assemble_toward(model, data, &free.q, &prev, &held);
+    forward_kinematics(model, data, &a.q);
+    if a.converged {
+        a
+    } else {
+        direct
+    }
 }
 
 /// Solve toward `target` from `q0`, splitting the way into more and more
@@ -258,6 +272,9 @@ pub fn assemble_at(model: &Model, data: &mut Data, target: &[Prescribed]) -> Ass
     if !init.converged {
         return init;
     }
+    let mut target = target.to_vec();
+    target.extend(super::grid::held_off_grid(model));
+    let target = &target[..];
     forward_kinematics(model, data, &init.q);
     let prev = current(model, data, &init.q, target);
     let a = assemble_toward(model, data, &init.q, &prev, target);

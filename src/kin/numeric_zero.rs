@@ -1,0 +1,231 @@
+//! One notion of "numerically zero" for every rank, null-space and redundancy decision
+//! (mobility, redundant closure rows, passive elimination, one-point sets).
+//!
+//! Decisions are made on the *unprojected* data (the closure Jacobian, or the closure rows
+//! of the linear model before any elimination), made dimensionless by a characteristic
+//! length L of the robot: translation rows are divided by L and length columns (prismatic
+//! motions, translation clearances) multiplied by L, so that every entry is O(1) and a
+//! singular value compares with the largest one, σ_ref, of that weighted matrix. A singular
+//! value is zero when it is at most `relative · σ_ref`, where `relative` is the larger of
+//! the rounding level [`ROUNDING`] and the model's relative closure tolerance (how well the
+//! geometry is known: the stated `closure_tolerance`, lengths over L and angles): a motion
+//! that the closures block only within that tolerance cannot be told from a free one.
+//! Singular values within a factor [`GAP`] of that line are reported, never decided
+//! silently.
+//!
+//! Measured (closure Jacobian at the initial pose, weighted, σ/σ_ref): rounding noise
+//! ≤ 6.5e-16 on the three bundled robots, the Omnid delta and the eleven Gepetto robots that
+//! load; the smallest signal is 4.2e-4 (Gepetto planar delta, L = 0.107 m), then 2.9e-3
+//! (digit_like). [`ROUNDING`] sits 350× above that noise; the default tolerance (about 1e-6 to
+//! 1e-5) sits 40× below that smallest signal.
+
+use nalgebra::{DMatrix, DVector, Vector3};
+
+use super::{forward_kinematics, Data};
+use crate::linear::{Layout, SourceKind};
+use crate::model::{JointKind, Model};
+
+/// Relative rounding level of a weighted closure matrix or of one projection of it:
+/// 1024 ε ≈ 2.3e-13 (measured noise ≤ 6.5e-16 = 3 ε).
+pub const ROUNDING: f64 = 1024.0 * f64::EPSILON;
+
+/// Singular values in (zero, GAP · zero] are near the line: counted as signal, and reported.
+pub const GAP: f64 = 10.0;
+
+/// The characteristic length L (m) of a robot: the diameter of the origins of its joint
+/// frames, link frames, closure frames and platform at the initial configuration
+/// (`workspace.initial`, other joints at 0). It is what a designer calls the size of the
+/// robot, it needs no assembly, and it does not depend on where the base frame is. 1 m
+/// when every frame sits at one point (no length to compare with).
+pub fn characteristic_length(model: &Model) -> f64 {
+    let mut q = DVector::zeros(model.tree.n_q);
+    for &(j, v) in &model.workspace.initial {
+        if let Some(i) = model.tree.joints[j].q_index {
+            q[i] = v;
+        }
+    }
+    let mut data = Data::new(model);
+    forward_kinematics(model, &mut data, &q);
+    let mut points: Vec<Vector3<f64>> = data
+        .t_0_pre
+        .iter()
+        .chain(&data.t_0_link)
+        .map(|t| t.translation.vector)
+        .collect();
+    for c in &model.closures {
+        points.push(data.frame(&c.a).translation.vector);
+        points.push(data.frame(&c.b).translation.vector);
+    }
+    if let Some(p) = &model.platform {
+        points.push(data.frame(p).translation.vector);
+    }
+    let mut d = 0.0f64;
+    for (i, a) in points.iter().enumerate() {
+        for b in &points[i + 1..] {
+            d = d.max((a - b).norm());
+        }
+    }
+    if d.is_finite() && d > 0.0 {
+        d
+    } else {
+        1.0
+    }
+}
+
+/// The zero line of one model: its characteristic length and relative uncertainty.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Zero {
+    /// L, m.
+    pub length: f64,
+    /// max(ROUNDING, closure tolerance in lengths / L, in angles).
+    pub relative: f64,
+}
+
+impl Zero {
+    pub fn of(model: &Model) -> Zero {
+        let t = &model.closure_tolerance;
+        let l = model.length;
+        Zero {
+            length: l,
+            relative: ROUNDING.max(t.length / l).max(t.angle),
+        }
+    }
+
+    /// The absolute line for singular values of a weighted matrix whose largest singular
+    /// value is `reference`, after operations that amplify rounding by `amplification`
+    /// (the condition number of an eliminated block; 1 for raw data).
+    pub fn line(&self, reference: f64, amplification: f64) -> f64 {
+        reference * self.relative.max(ROUNDING * amplification.max(1.0))
+    }
+
+    /// Row weights of the stacked closure rows: 1 for rotation rows, 1/L for translation rows.
+    pub fn closure_rows(&self, model: &Model) -> Vec<f64> {
+        let mut w = Vec::new();
+        for c in &model.closures {
+            let first = c.kind.first_row();
+            w.extend((first..first + c.kind.rows()).map(|k| self.screw_row(k)));
+        }
+        w
+    }
+
+    /// Weight of component k of a [rotation; translation] screw row.
+    pub fn screw_row(&self, k: usize) -> f64 {
+        if k < 3 {
+            1.0
+        } else {
+            1.0 / self.length
+        }
+    }
+
+    /// Column weights over q: 1 for a rotation, L for a prismatic motion.
+    pub fn joint_columns(&self, model: &Model) -> Vec<f64> {
+        model
+            .tree
+            .q_joint
+            .iter()
+            .map(|&j| match model.tree.joints[j].kind {
+                JointKind::Prismatic => self.length,
+                _ => 1.0,
+            })
+            .collect()
+    }
+
+    /// Column weights over the linear model's variables (layout order): components 0..3 of
+    /// a 6-wide source are rotations, 3..6 translations; a passive motion as its joint.
+    pub fn layout_columns(&self, model: &Model, layout: &Layout) -> Vec<f64> {
+        let mut w = Vec::with_capacity(layout.n);
+        for s in &layout.vars {
+            if s.width() == 1 {
+                let prismatic = s.kind == SourceKind::Passive
+                    && model.tree.joints[s.at].kind == JointKind::Prismatic;
+                w.push(if prismatic { self.length } else { 1.0 });
+            } else {
+                w.extend((0..s.width()).map(|k| if k < 3 { 1.0 } else { self.length }));
+            }
+        }
+        w
+    }
+}
+
+/// D_r A D_c.
+pub fn weighted(a: &DMatrix<f64>, rows: &[f64], cols: &[f64]) -> DMatrix<f64> {
+    DMatrix::from_fn(a.nrows(), a.ncols(), |i, j| rows[i] * a[(i, j)] * cols[j])
+}
+
+/// How one singular value was decided.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Decision {
+    /// At or below the zero line: a free direction.
+    Zero,
+    /// Above it but within [`GAP`]: counted as signal, reported.
+    NearLine,
+    Signal,
+}
+
+/// The decision on one spectrum (singular values in decreasing order).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Spectrum {
+    pub rank: usize,
+    pub line: f64,
+    pub decisions: Vec<Decision>,
+}
+
+impl Spectrum {
+    pub fn new(singular: &[f64], line: f64) -> Spectrum {
+        let decisions: Vec<Decision> = singular
+            .iter()
+            .map(|&s| {
+                if s <= line {
+                    Decision::Zero
+                } else if s <= GAP * line {
+                    Decision::NearLine
+                } else {
+                    Decision::Signal
+                }
+            })
+            .collect();
+        Spectrum {
+            rank: decisions.iter().filter(|&&d| d != Decision::Zero).count(),
+            line,
+            decisions,
+        }
+    }
+
+    /// Indices whose singular value lies between the rounding level and GAP · line:
+    /// neither clearly noise nor clearly signal.
+    pub fn between(&self, singular: &[f64], reference: f64) -> Vec<usize> {
+        (0..singular.len())
+            .filter(|&i| singular[i] > ROUNDING * reference && singular[i] <= GAP * self.line)
+            .collect()
+    }
+}
+
+/// Singular values (decreasing) with the matching right singular vectors as columns of
+/// V (n × n; rows of A padded with zeros so that the basis is complete).
+pub fn svd_full(a: &DMatrix<f64>) -> (Vec<f64>, DMatrix<f64>, DMatrix<f64>) {
+    let (m, n) = a.shape();
+    let size = m.max(n);
+    let mut padded = DMatrix::zeros(size, n);
+    padded.rows_mut(0, m).copy_from(a);
+    let svd = padded.svd(true, true);
+    let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
+    order.sort_by(|&i, &j| svd.singular_values[j].total_cmp(&svd.singular_values[i]));
+    let u = svd.u.unwrap_or_else(|| DMatrix::zeros(size, n));
+    let vt = svd.v_t.unwrap_or_else(|| DMatrix::zeros(n, n));
+    let s: Vec<f64> = order.iter().map(|&i| svd.singular_values[i]).collect();
+    let mut v = DMatrix::zeros(n, order.len());
+    let mut uu = DMatrix::zeros(m, order.len());
+    for (k, &i) in order.iter().enumerate() {
+        v.column_mut(k).copy_from(&vt.row(i).transpose());
+        uu.column_mut(k).copy_from(&u.column(i).rows(0, m));
+    }
+    (s, uu, v)
+}
+
+/// Indices of the largest components of a unit vector (above a third of the largest).
+pub fn main_components(v: &[f64]) -> Vec<usize> {
+    let big = v.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
+    (0..v.len())
+        .filter(|&i| big > 0.0 && v[i].abs() >= big / 3.0)
+        .collect()
+}
