@@ -5,7 +5,7 @@
 use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 use super::jacobian::{closure_jacobian, closure_residual, platform_jacobian, residual_norms};
-use super::numeric_zero::ROUNDING;
+use super::numeric_zero::{weighted, Zero, ROUNDING};
 use super::{forward_kinematics, Data};
 use crate::model::{Model, PlatformCoord};
 
@@ -130,13 +130,43 @@ fn targets(
     (r, jac)
 }
 
-/// Full residual and Jacobian: closures then targets, the targets weighted by `w_t`.
+/// Row and column weights of the solve: closure rows as in [`Zero::closure_rows`], target
+/// rows by their unit (lengths / L) times `w_t`, columns by [`Zero::joint_columns`]; the
+/// least squares then weighs metres against radians through L, and its SVD decides which
+/// directions are free with the same zero line as the mobility analysis.
+struct Weighting {
+    rows: Vec<f64>,
+    cols: Vec<f64>,
+    closure_rows: usize,
+}
+
+impl Weighting {
+    fn new(model: &Model, prescribed: &[Prescribed], w_t: f64) -> Weighting {
+        let zero = Zero::of(model);
+        let mut rows = zero.closure_rows(model);
+        let closure_rows = rows.len();
+        for p in prescribed {
+            let length = match *p {
+                Prescribed::Platform(c, _) => !c.is_angle(),
+                Prescribed::Joint(j, _) => !model.tree.joints[j].kind.is_rotational(),
+            };
+            rows.push(w_t * if length { 1.0 / zero.length } else { 1.0 });
+        }
+        Weighting {
+            rows,
+            cols: zero.joint_columns(model),
+            closure_rows,
+        }
+    }
+}
+
+/// Weighted residual and Jacobian (closures then targets), D_r r and D_r J D_c.
 fn system(
     model: &Model,
     data: &mut Data,
     q: &DVector<f64>,
     prescribed: &[Prescribed],
-    w_t: f64,
+    w: &Weighting,
 ) -> (DVector<f64>, DMatrix<f64>) {
     forward_kinematics(model, data, q);
     let rc = closure_residual(model, data);
@@ -145,11 +175,14 @@ fn system(
     let m = rc.len() + rt.len();
     let mut r = DVector::zeros(m);
     r.rows_mut(0, rc.len()).copy_from(&rc);
-    r.rows_mut(rc.len(), rt.len()).copy_from(&(&rt * w_t));
+    r.rows_mut(rc.len(), rt.len()).copy_from(&rt);
     let mut jac = DMatrix::zeros(m, model.tree.n_q);
     jac.rows_mut(0, rc.len()).copy_from(&jc);
-    jac.rows_mut(rc.len(), rt.len()).copy_from(&(&jt * w_t));
-    (r, jac)
+    jac.rows_mut(rc.len(), rt.len()).copy_from(&jt);
+    for i in 0..m {
+        r[i] *= w.rows[i];
+    }
+    (r, weighted(&jac, &w.rows, &w.cols))
 }
 
 /// Weight of the prescribed rows. Where the closures cannot meet exactly (a CAD export
@@ -180,8 +213,9 @@ pub fn assemble(
     options: &AssemblyOptions,
 ) -> Assembly {
     let mut q = q0.clone();
-    let w_t = target_weight(model, options);
-    let (mut r, mut jac) = system(model, data, &q, prescribed, w_t);
+    let w = Weighting::new(model, prescribed, target_weight(model, options));
+    let relative = Zero::of(model).relative;
+    let (mut r, mut jac) = system(model, data, &q, prescribed, &w);
     let mut cost = r.norm_squared();
     let mut mu = 1e-8;
     let mut iterations = 0;
@@ -191,9 +225,17 @@ pub fn assemble(
         let (u, vt) = (svd.u.as_ref().expect("u"), svd.v_t.as_ref().expect("v_t"));
         let s_max = svd.singular_values.max().max(1e-300);
         let ur = u.transpose() * &r;
-        let cut = ROUNDING * s_max;
+        // Directions the closures block only within the zero line of their own scale (a
+        // CAD mechanism's near-free motions) take no step: least squares would otherwise
+        // drift along them to trade the mismatch for a different pose.
+        let s_closures = if w.closure_rows > 0 {
+            jac.rows(0, w.closure_rows).singular_values().max()
+        } else {
+            0.0
+        };
+        let cut = (relative * s_closures).max(ROUNDING * s_max);
         // Stationary: the Gauss–Newton step would lower ‖r‖² by no more than rounding (a
-        // mismatch no joint motion reduces, e.g. a CAD export): stop instead of damping on.
+        // mismatch no joint motion reduces): stop instead of damping on.
         let predicted: f64 = (0..svd.singular_values.len())
             .filter(|&i| svd.singular_values[i] > cut)
             .map(|i| ur[i] * ur[i])
@@ -210,12 +252,15 @@ pub fn assemble(
                     step -= vt.row(i).transpose() * (s / (s * s + damp) * ur[i]);
                 }
             }
+            for (x, c) in step.iter_mut().zip(&w.cols) {
+                *x *= c;
+            }
             let big = step.amax();
             if big > options.max_step {
                 step *= options.max_step / big;
             }
             let trial = &q + &step;
-            let (rt, jt) = system(model, data, &trial, prescribed, w_t);
+            let (rt, jt) = system(model, data, &trial, prescribed, &w);
             let c = rt.norm_squared();
             if c.is_finite() && c < cost {
                 q = trial;
@@ -235,7 +280,8 @@ pub fn assemble(
     forward_kinematics(model, data, &q);
     let rc = closure_residual(model, data);
     let (residual_m, residual_rad) = residual_norms(model, &rc);
-    let target_residual = r.rows(rc.len(), prescribed.len()).amax() / w_t;
+    let (rt, _) = targets(model, data, &q, prescribed);
+    let target_residual = rt.amax();
     let closed = rc.amax() <= options.tolerance || closures_within(model, &rc, options.tolerance);
     Assembly {
         converged: closed && target_residual <= options.tolerance,
