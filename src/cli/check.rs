@@ -210,7 +210,7 @@ fn not_closed(model: &Model, data: &Data, init: &Assembly) -> String {
         .filter(|m| !m.within_tolerance)
         .map(|m| {
             format!(
-                "`{}` ({:.3e} m, {:.3e} rad)",
+                "`{}` residual {:.3e} m, {:.3e} rad",
                 m.closure, m.residual_m, m.residual_rad
             )
         })

@@ -22,7 +22,8 @@ pub enum Prescribed {
 #[derive(Debug, Clone, Copy)]
 pub struct AssemblyOptions {
     pub max_iterations: usize,
-    /// Convergence: every closure and target residual below this (m and rad).
+    /// Convergence: every target residual below this (m and rad), and every closure either
+    /// below it or within the model's `closure_tolerance` (the mismatch of a CAD export).
     pub tolerance: f64,
     /// The iterations go on while they improve, down to this residual: the joint values
     /// then come out to machine precision even where the Jacobian is badly conditioned.
@@ -160,6 +161,13 @@ impl Weighting {
     }
 }
 
+/// The weighted residual `r` unweighted: closures within tolerance and targets met.
+fn within(model: &Model, w: &Weighting, r: &DVector<f64>, exact: f64) -> bool {
+    let rc = DVector::from_fn(w.closure_rows, |i, _| r[i] / w.rows[i]);
+    let targets_met = (w.closure_rows..r.len()).all(|i| (r[i] / w.rows[i]).abs() <= exact);
+    targets_met && closures_within(model, &rc, exact)
+}
+
 /// Weighted residual and Jacobian (closures then targets), D_r r and D_r J D_c.
 fn system(
     model: &Model,
@@ -214,7 +222,6 @@ pub fn assemble(
 ) -> Assembly {
     let mut q = q0.clone();
     let w = Weighting::new(model, prescribed, target_weight(model, options));
-    let relative = Zero::of(model).relative;
     let (mut r, mut jac) = system(model, data, &q, prescribed, &w);
     let mut cost = r.norm_squared();
     let mut mu = 1e-8;
@@ -225,15 +232,7 @@ pub fn assemble(
         let (u, vt) = (svd.u.as_ref().expect("u"), svd.v_t.as_ref().expect("v_t"));
         let s_max = svd.singular_values.max().max(1e-300);
         let ur = u.transpose() * &r;
-        // Directions the closures block only within the zero line of their own scale (a
-        // CAD mechanism's near-free motions) take no step: least squares would otherwise
-        // drift along them to trade the mismatch for a different pose.
-        let s_closures = if w.closure_rows > 0 {
-            jac.rows(0, w.closure_rows).singular_values().max()
-        } else {
-            0.0
-        };
-        let cut = (relative * s_closures).max(ROUNDING * s_max);
+        let cut = ROUNDING * s_max;
         // Stationary: the Gauss–Newton step would lower ‖r‖² by no more than rounding (a
         // mismatch no joint motion reduces): stop instead of damping on.
         let predicted: f64 = (0..svd.singular_values.len())
@@ -244,6 +243,7 @@ pub fn assemble(
             break;
         }
         let mut accepted = false;
+        let mut slow = false;
         for _ in 0..40 {
             let damp = mu * s_max * s_max;
             let mut step = DVector::zeros(q.len());
@@ -263,6 +263,7 @@ pub fn assemble(
             let (rt, jt) = system(model, data, &trial, prescribed, &w);
             let c = rt.norm_squared();
             if c.is_finite() && c < cost {
+                slow = c > 1e-2 * cost;
                 q = trial;
                 r = rt;
                 jac = jt;
@@ -273,7 +274,11 @@ pub fn assemble(
             }
             mu *= 10.0;
         }
-        if !accepted {
+        // Within the closure tolerance and no longer converging fast (‖r‖ down by less than
+        // 10× in a step, where Gauss–Newton near a solution gains orders of magnitude): the
+        // mismatch left is the geometry's (a CAD export), not the solve's; polishing on would
+        // only let least squares drift along the motions the closures barely block.
+        if !accepted || (slow && within(model, &w, &r, options.tolerance)) {
             break;
         }
     }

@@ -6,10 +6,10 @@
 //! check the recovered full states against the unreduced constraints and the nonlinear
 //! model.
 //!
-//! Both decisions (is A_p of full rank, which rows of the remainder are left) are made in
-//! the canonical scale of [`super::select::reduce`], where the unprojected closure rows
-//! have σ_ref = 1: a remainder made of rounding (the play of an actuator that the passive
-//! motions absorb exactly, 1e-16) is dropped, never counted as constraints of its own scale.
+//! Both decisions (is A_p of full rank, which rows of the remainder are left) compare with
+//! σ_ref of the unprojected closure rows, carried by [`super::select::reduce`]: a remainder
+//! made of rounding (the play of an actuator that the passive motions absorb exactly,
+//! 1e-16) is dropped, never counted as constraints of its own scale.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -27,16 +27,18 @@ pub struct Elimination {
 
 /// None when there is no passive column or A_p is rank deficient (a passive motion the
 /// closures leave free: the support SOCPs then keep q and may find it unbounded).
-/// `a_p`, `a_c`, `b`: rows from [`reduce`] (canonical scale); `w_p`, `w_c`: the column
+/// `a_p`, `a_c`, `b`: rows from [`reduce`], whose unprojected weighted scale is
+/// `reference` ([`super::select::Equalities::reference`]); `w_p`, `w_c`: the column
 /// weights of the passive and clearance columns; `relative`: the model's zero line.
 pub fn eliminate_passive(
     a_p: &DMatrix<f64>,
     a_c: &DMatrix<f64>,
     b: &DVector<f64>,
-    w_p: &[f64],
-    w_c: &[f64],
+    w: (&[f64], &[f64]),
+    reference: f64,
     relative: f64,
 ) -> Option<Elimination> {
+    let (w_p, w_c) = w;
     let p = a_p.ncols();
     if p == 0 || a_p.nrows() < p {
         return None;
@@ -48,8 +50,7 @@ pub fn eliminate_passive(
         length: 1.0,
         relative,
     };
-    // σ_ref = 1 in the canonical scale.
-    if s.min() <= zero.line(1.0, 1.0) {
+    if s.min() <= zero.line(reference, 1.0) {
         return None;
     }
     let svd = a_p.clone().svd(true, true);
@@ -63,7 +64,7 @@ pub fn eliminate_passive(
             rows: ones,
             cols: w_c.to_vec(),
             relative,
-            reference: Some(1.0),
+            reference: Some(reference),
             amplification: s.max() / s.min(),
         },
     );

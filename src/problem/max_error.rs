@@ -195,8 +195,8 @@ pub fn max_error(
         &a_pa,
         &a_cl,
         &eq.b,
-        &w_free.select(&pa).cols,
-        &w_free.select(&cl).cols,
+        (&w_free.select(&pa).cols, &w_free.select(&cl).cols),
+        eq.reference,
         w_free.relative,
     );
     let (vars, a, b, g, passive) = match &elimination {

@@ -167,10 +167,10 @@ pub fn select(model: &Model, layout: &Layout, elastic: bool) -> (Columns, Vec<Bo
 
 /// The closure equalities `a x = b` over the selected columns, with linearly
 /// dependent rows removed through an SVD of the weighted rows D_r C D_c
-/// (see [`crate::kin::numeric_zero`]): `a = U_rᵀ D_r C / σ_ref`, `b = U_rᵀ D_r rhs / σ_ref`.
-/// The rows come out in the canonical scale of the data (σ_ref = 1 for the weighted
-/// columns), so later decisions on them (passive elimination, one-point sets) compare with
-/// the unprojected data, not with what a projection left.
+/// (see [`crate::kin::numeric_zero`]): `a = U_rᵀ D_r C / max D_r`, `b` likewise. The
+/// scale σ_ref of the unprojected weighted rows comes along ([`Equalities::reference`]),
+/// so later decisions on these rows (passive elimination) compare with the data, not with
+/// what a projection left.
 #[derive(Debug, Clone)]
 pub struct Equalities {
     /// r × n_sel.
@@ -186,6 +186,9 @@ pub struct Equalities {
     /// Kept singular values within [`crate::kin::numeric_zero::GAP`] of the zero line
     /// (relative to σ_ref): directions the closures block only barely.
     pub near_line: Vec<f64>,
+    /// σ_ref in the scale of `a` (with the column weights): what later decisions on these
+    /// rows compare with.
+    pub reference: f64,
 }
 
 /// Relative threshold for [`Equalities::inconsistency`].
@@ -238,6 +241,7 @@ pub fn reduce(c: &DMatrix<f64>, rhs: &DVector<f64>, w: &Weights) -> Equalities {
             map: DMatrix::zeros(0, 0),
             inconsistency: 0.0,
             near_line: Vec::new(),
+            reference: 0.0,
         };
     }
     let cw = weighted(c, &w.rows, &w.cols);
@@ -255,7 +259,10 @@ pub fn reduce(c: &DMatrix<f64>, rhs: &DVector<f64>, w: &Weights) -> Equalities {
     let keep: Vec<usize> = (0..s.len())
         .filter(|&i| spectrum.decisions[i] != Decision::Zero)
         .collect();
-    let unit = if reference > 0.0 { reference } else { 1.0 };
+    // Output rows U_rᵀ D_r C / max(D_r): the scale of the unweighted rows (up to an
+    // orthogonal change of basis), which the conic solvers are tuned on.
+    let unit = w.rows.iter().copied().fold(0.0f64, f64::max);
+    let unit = if unit > 0.0 { unit } else { 1.0 };
     let mut map = DMatrix::zeros(m, keep.len());
     for (k, &i) in keep.iter().enumerate() {
         for r in 0..m {
@@ -278,7 +285,7 @@ pub fn reduce(c: &DMatrix<f64>, rhs: &DVector<f64>, w: &Weights) -> Equalities {
     let near_line = keep
         .iter()
         .filter(|&&i| spectrum.decisions[i] == Decision::NearLine)
-        .map(|&i| s[i] / unit)
+        .map(|&i| s[i] / reference)
         .collect();
     Equalities {
         a,
@@ -286,6 +293,7 @@ pub fn reduce(c: &DMatrix<f64>, rhs: &DVector<f64>, w: &Weights) -> Equalities {
         map,
         inconsistency,
         near_line,
+        reference: reference / unit,
     }
 }
 

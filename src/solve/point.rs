@@ -10,10 +10,9 @@ use crate::problem::NormProblem;
 /// interior.
 ///
 /// The rows come from `problem::select::reduce` (and the passive elimination), which keep
-/// only directions above the zero line of the *unprojected* closure rows, in a canonical
-/// scale where those rows have σ_ref = 1: rounding left by a projection never reaches
-/// here. So the rank is the number of rows, and this decides nothing on the rows' own
-/// scale. It only refuses rows too ill-conditioned to solve to the rounding level
+/// only directions above the zero line of the *unprojected* closure rows: rounding left by
+/// a projection never reaches here. So the rank is the number of rows, and this decides
+/// nothing on the rows' own scale. It only refuses rows too ill-conditioned to solve to the rounding level
 /// (σ_min ≤ ROUNDING σ_max); the point is then checked against every constraint.
 pub fn single_point(problem: &NormProblem) -> Option<Vec<f64>> {
     let f = &problem.feasible;
