@@ -211,17 +211,19 @@ pub fn closures_within(model: &Model, rc: &DVector<f64>, exact: f64) -> bool {
         .all(|&(m, rad)| m <= t.length.max(exact) && rad <= t.angle.max(exact))
 }
 
-/// Solve the closures and prescribed values from `q0` (warm start).
-/// `data` holds the final pose's placements on return.
-pub fn assemble(
+/// Levenberg–Marquardt on the weighted system from `q0`, the targets weighted by `w_t`:
+/// the final q and the iterations used.
+fn solve(
     model: &Model,
     data: &mut Data,
     q0: &DVector<f64>,
     prescribed: &[Prescribed],
     options: &AssemblyOptions,
-) -> Assembly {
+    w_t: f64,
+) -> (DVector<f64>, usize) {
     let mut q = q0.clone();
-    let w = Weighting::new(model, prescribed, target_weight(model, options));
+    let w = Weighting::new(model, prescribed, w_t);
+    let mut slow_steps = 0;
     let (mut r, mut jac) = system(model, data, &q, prescribed, &w);
     let mut cost = r.norm_squared();
     let mut mu = 1e-8;
@@ -275,11 +277,42 @@ pub fn assemble(
             mu *= 10.0;
         }
         // Within the closure tolerance and no longer converging fast (‖r‖ down by less than
-        // 10× in a step, where Gauss–Newton near a solution gains orders of magnitude): the
-        // mismatch left is the geometry's (a CAD export), not the solve's; polishing on would
-        // only let least squares drift along the motions the closures barely block.
-        if !accepted || (slow && within(model, &w, &r, options.tolerance)) {
+        // 10× in two steps running, where Gauss–Newton near a solution gains orders of
+        // magnitude): the mismatch left is the geometry's (a CAD export), not the solve's;
+        // polishing on would only let least squares drift along the motions the closures
+        // barely block.
+        slow_steps = if slow { slow_steps + 1 } else { 0 };
+        if !accepted || (slow_steps >= 2 && within(model, &w, &r, options.tolerance)) {
             break;
+        }
+    }
+    (q, iterations)
+}
+
+/// Solve the closures and prescribed values from `q0` (warm start).
+/// `data` holds the final pose's placements on return.
+///
+/// The prescribed rows weigh as the closures. When the closures then meet only within the
+/// tolerance and least squares traded the prescribed values against that mismatch, the
+/// solve goes on from there with the prescribed rows weighted by [`target_weight`], which
+/// meets them to the tolerance.
+pub fn assemble(
+    model: &Model,
+    data: &mut Data,
+    q0: &DVector<f64>,
+    prescribed: &[Prescribed],
+    options: &AssemblyOptions,
+) -> Assembly {
+    let (mut q, mut iterations) = solve(model, data, q0, prescribed, options, 1.0);
+    forward_kinematics(model, data, &q);
+    let (rt, _) = targets(model, data, &q, prescribed);
+    if !prescribed.is_empty() && rt.amax() > options.tolerance {
+        let rc = closure_residual(model, data);
+        if closures_within(model, &rc, options.tolerance) {
+            let w_t = target_weight(model, options);
+            let (q2, more) = solve(model, data, &q, prescribed, options, w_t);
+            q = q2;
+            iterations += more;
         }
     }
     forward_kinematics(model, data, &q);
