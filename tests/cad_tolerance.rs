@@ -176,3 +176,73 @@ fn the_characteristic_length_is_the_extent_of_the_frames() {
     // or the tip, between 0.4 and 0.5 m.
     assert!((0.4..0.5).contains(&model.length), "{}", model.length);
 }
+
+/// `xyz="a b c"` (URDF) and `xyz: [a, b, c]` (sidecar) values times `k`.
+fn scaled(text: &str, k: f64) -> String {
+    let mut out = String::new();
+    let mut rest = text;
+    while let Some(i) = rest.find("xyz") {
+        let (head, tail) = rest.split_at(i + 3);
+        out.push_str(head);
+        let open = tail.find(['"', '[']).expect("a value follows xyz");
+        let close_char = if tail.as_bytes()[open] == b'"' {
+            '"'
+        } else {
+            ']'
+        };
+        let close = open + 1 + tail[open + 1..].find(close_char).expect("closed");
+        out.push_str(&tail[..=open]);
+        let sep = if close_char == '"' { " " } else { ", " };
+        let values: Vec<String> = tail[open + 1..close]
+            .split([' ', ','])
+            .filter(|s| !s.trim().is_empty())
+            .map(|v| format!("{:e}", v.trim().parse::<f64>().expect("a number") * k))
+            .collect();
+        out.push_str(&values.join(sep));
+        rest = &tail[close..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// The same robot in millimetres or at 100× the size makes the same rank decisions: rows
+/// and columns are made commensurate by the characteristic length, not by the unit.
+#[test]
+fn rank_decisions_do_not_depend_on_the_size_of_the_robot() {
+    let cases = [
+        (
+            "tests/fixtures/spm_3rrr.yaml",
+            "tests/fixtures/spm_3rrr.urdf",
+            (3, 3, 6),
+        ),
+        (
+            "tests/fixtures/hexapod_ups.yaml",
+            "tests/fixtures/hexapod_ups.urdf",
+            (6, 6, 0),
+        ),
+    ];
+    for (sidecar, urdf, (dof, mob, redundant)) in cases {
+        let yaml = std::fs::read_to_string(root().join(sidecar)).unwrap();
+        let robot = std::fs::read_to_string(root().join(urdf)).unwrap();
+        let mut lengths = Vec::new();
+        for k in [1e-2, 1.0, 1e2] {
+            let model = load_from_str(
+                &scaled(&yaml, k),
+                &root().join(sidecar),
+                Some((&scaled(&robot, k), &root().join(urdf))),
+            )
+            .unwrap();
+            let (m, _) = initial_mobility(&model);
+            assert_eq!(
+                (m.dof, m.mobility, m.locked_mobility, m.redundant_rows),
+                (dof, Some(mob), Some(0), redundant),
+                "{urdf} × {k}"
+            );
+            assert!(m.warnings.is_empty(), "{urdf} × {k}: {:?}", m.warnings);
+            lengths.push(model.length / k);
+        }
+        assert!(lengths
+            .iter()
+            .all(|l| (l - lengths[0]).abs() < 1e-9 * lengths[0]));
+    }
+}
