@@ -13,11 +13,18 @@
 //! Singular values within a factor [`GAP`] of that line are reported, never decided
 //! silently.
 //!
-//! Measured (closure Jacobian at the initial pose, weighted, σ/σ_ref): rounding noise
-//! ≤ 6.5e-16 on the three bundled robots, the Omnid delta and the eleven Gepetto robots that
-//! load; the smallest signal is 4.2e-4 (Gepetto planar delta, L = 0.107 m), then 2.9e-3
-//! (digit_like). [`ROUNDING`] sits 350× above that noise; the default tolerance (about 1e-6 to
-//! 1e-5) sits 40× below that smallest signal.
+//! Measured with `examples/spectra.rs` (weighted closure Jacobian at the initial assembly,
+//! σ/σ_ref): rounding noise ≤ 8e-17 on the three bundled robots, the Omnid delta, the ten
+//! Gepetto robots that load and assemble, and the hexapod and SPM fixtures (≤ 6.5e-16 at
+//! other poses and before the final polish); the smallest signal is 3.2e-4 (Gepetto planar
+//! delta, L = 0.123 m, zero line 8.1e-6), then 3.1e-3 (digit_like). After the passive
+//! elimination of `problem::eliminate` the remainder of exactly absorbed actuator play is
+//! 7.9e-16 of σ_ref (five-bar, issue 8 finding 1). A CAD export of a 3-RRR spherical
+//! manipulator whose axes miss the centre by 0.07–0.34 µm (tests/fixtures/spm_3rrr_cad.urdf,
+//! L = 0.141 m) has three spurious values 1.2e-6, 5.4e-7, 2.3e-7 against a zero line of
+//! 7.1e-6 and a smallest signal of 0.51. [`ROUNDING`] sits 350× above the noise; the
+//! default zero line (1e-6 … 8e-6) sits 40× below the smallest signal and 6× above the
+//! CAD offsets.
 
 use nalgebra::{DMatrix, DVector, Vector3};
 
