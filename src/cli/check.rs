@@ -221,8 +221,8 @@ fn not_closed(model: &Model, data: &Data, init: &Assembly) -> String {
             "the loops are as closed as this geometry allows: if the frames come from CAD, \
              set `closure_tolerance: {{length: {:.1e} m, angle: {:.1e} rad}}` or more \
              (now {:.1e} m, {:.1e} rad); otherwise correct the closure frames or offsets",
-            init.residual_m * 2.0,
-            init.residual_rad * 2.0,
+            (init.residual_m * 2.0).max(t.length),
+            (init.residual_rad * 2.0).max(t.angle),
             t.length,
             t.angle
         )
