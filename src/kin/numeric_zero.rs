@@ -236,3 +236,39 @@ pub fn main_components(v: &[f64]) -> Vec<usize> {
         .filter(|&i| big > 0.0 && v[i].abs() >= big / 3.0)
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn singular_values_are_zero_near_or_signal_against_the_line() {
+        let s = [1.0, 0.5, 5e-6, 1e-7, 1e-17];
+        let sp = Spectrum::new(&s, 1e-6);
+        assert_eq!(sp.rank, 3);
+        use Decision::*;
+        assert_eq!(sp.decisions, vec![Signal, Signal, NearLine, Zero, Zero]);
+        // Reported: the two between rounding and 10 × the line, not the rounding itself.
+        assert_eq!(sp.between(&s, 1.0), vec![2, 3]);
+    }
+
+    #[test]
+    fn weights_make_lengths_commensurate_with_angles() {
+        let z = Zero {
+            length: 0.5,
+            relative: 1e-6,
+        };
+        assert_eq!((z.screw_row(2), z.screw_row(3)), (1.0, 2.0));
+        let a = DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.25, 1.0]);
+        // Row 2 is a translation (× 1/L), column 2 a length (× L).
+        let w = weighted(&a, &[1.0, 2.0], &[1.0, 0.5]);
+        assert_eq!(w, DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.5, 1.0]));
+        // The line never drops below rounding, however well the geometry is known.
+        let exact = Zero {
+            length: 1.0,
+            relative: 0.0,
+        };
+        assert_eq!(exact.line(2.0, 1.0), 2.0 * ROUNDING);
+        assert_eq!(exact.line(2.0, 1e3), 2.0 * ROUNDING * 1e3);
+    }
+}
