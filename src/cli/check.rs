@@ -3,7 +3,9 @@
 use std::path::Path;
 
 use paratol::graph;
-use paratol::kin::{mobility, AssemblyOptions, Data};
+use paratol::kin::jacobian::closure_mismatches;
+use paratol::kin::numeric_zero::ROUNDING;
+use paratol::kin::{mobility, Assembly, Data};
 use paratol::model::{JointRole, Model};
 use paratol::report::check::{check_report, CheckReport};
 use paratol::report::error_report::ErrorReport;
@@ -41,39 +43,6 @@ pub fn run(
 
 /// The closures that do not meet after a failed assembly, worst first, as
 /// "closure `name` (kind): residual d m, a rad" (at most five).
-fn not_meeting(model: &Model, data: &Data) -> String {
-    // The closure's own rows (a revolute cut leaves its spin free), largest first.
-    let tol = AssemblyOptions::default().tolerance;
-    let c = paratol::kin::start::open_closures(model, data, tol);
-    let kind = |name: &str| {
-        model
-            .closures
-            .iter()
-            .find(|k| k.name == name)
-            .map_or(String::new(), |k| format!(" ({})", k.kind.name()))
-    };
-    let shown: Vec<String> = c
-        .iter()
-        .take(5)
-        .map(|c| {
-            format!(
-                "closure `{}`{}: residual {:.3e} m, {:.3e} rad",
-                c.name,
-                kind(&c.name),
-                c.residual_m,
-                c.residual_rad
-            )
-        })
-        .collect();
-    let more = c.len().saturating_sub(5);
-    let tail = if more > 0 {
-        format!(" and {more} more")
-    } else {
-        String::new()
-    };
-    format!("{}{tail}", shown.join("; "))
-}
-
 fn check(
     sidecar: &Path,
     robot: Option<&Path>,
@@ -100,18 +69,14 @@ fn check(
         return Err(paratol::Error::Assembly {
             path: sidecar.to_path_buf(),
             message: format!(
-                "the closures do not meet at the initial configuration, neither directly nor by \
-                 continuation from it ({} iterations): {}; \
-                 check the closure frames and offsets (`check --frames` shows where they are), \
-                 or give `workspace: initial:` joint values near an assembled pose",
-                init.iterations,
-                not_meeting(&model, &data)
+                "{} (`check --frames` shows where the frames are)",
+                not_closed(&model, &data, &init)
             ),
         }
         .into());
     }
     let mob = mobility(&model, &data);
-    let report = check_report(&model, &g, &init, &mob, started.elapsed().as_secs_f64());
+    let report = check_report(&model, &g, &data, &init, &mob, started.elapsed().as_secs_f64());
     let ok = report.failures.is_empty();
     if frames.is_some() {
         return Ok(ok);
@@ -168,6 +133,18 @@ fn print_text(model: &Model, g: &graph::Graph, r: &CheckReport) {
         p.closure_residual_m,
         p.closure_residual_rad
     );
+    for m in p
+        .closure_mismatch
+        .iter()
+        .filter(|m| m.residual_m > 0.0 || m.residual_rad > 0.0)
+    {
+        if m.residual_m > ROUNDING * model.length || m.residual_rad > ROUNDING {
+            out!(
+                "  closure `{}` meets within the closure tolerance: {:.2e} m, {:.2e} rad left (a measured error at the cut)",
+                m.closure, m.residual_m, m.residual_rad
+            );
+        }
+    }
     let opt = |v: Option<usize>| v.map_or("n/a".to_string(), |v| v.to_string());
     out!(
         "  dof {}, mobility {} (actuators free), {} (locked), redundant closure rows {}, idle motions {}",
@@ -227,4 +204,46 @@ fn print_frames(r: &FramesReport) {
     for f in &r.frames {
         out!("{}", pose_line("frame", f));
     }
+}
+
+/// Why the initial assembly failed: each closure above the tolerance, its residual, and
+/// what to do about it.
+fn not_closed(model: &Model, data: &Data, init: &Assembly) -> String {
+    let t = &model.closure_tolerance;
+    let open: Vec<String> = closure_mismatches(model, data)
+        .iter()
+        .filter(|m| !m.within_tolerance)
+        .map(|m| {
+            format!(
+                "`{}` residual {:.3e} m, {:.3e} rad",
+                m.closure, m.residual_m, m.residual_rad
+            )
+        })
+        .collect();
+    let small = init.residual_m <= 1e-3 * model.length && init.residual_rad <= 1e-3;
+    let what = if small {
+        format!(
+            "the loops are as closed as this geometry allows: if the frames come from CAD, \
+             set `closure_tolerance: {{length: {:.1e} m, angle: {:.1e} rad}}` or more \
+             (now {:.1e} m, {:.1e} rad); otherwise correct the closure frames or offsets",
+            (init.residual_m * 2.0).max(t.length),
+            (init.residual_rad * 2.0).max(t.angle),
+            t.length,
+            t.angle
+        )
+    } else {
+        "check the closure frames and offsets, or give `workspace: initial:` joint values \
+         near an assembled pose"
+            .to_string()
+    };
+    format!(
+        "the closures do not meet at the initial configuration, neither directly nor by \
+         continuation from it ({} iterations): {}; {what}",
+        init.iterations,
+        if open.is_empty() {
+            "the actuators cannot reach their `workspace.initial` values".to_string()
+        } else {
+            open.join(", ")
+        }
+    )
 }

@@ -5,6 +5,7 @@
 use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 use super::jacobian::{closure_jacobian, closure_residual, platform_jacobian, residual_norms};
+use super::numeric_zero::{weighted, Zero, ROUNDING};
 use super::{forward_kinematics, Data};
 use crate::model::{Model, PlatformCoord};
 
@@ -21,7 +22,8 @@ pub enum Prescribed {
 #[derive(Debug, Clone, Copy)]
 pub struct AssemblyOptions {
     pub max_iterations: usize,
-    /// Convergence: every closure and target residual below this (m and rad).
+    /// Convergence: every target residual below this (m and rad), and every closure either
+    /// below it or within the model's `closure_tolerance` (the mismatch of a CAD export).
     pub tolerance: f64,
     /// The iterations go on while they improve, down to this residual: the joint values
     /// then come out to machine precision even where the Jacobian is badly conditioned.
@@ -129,12 +131,50 @@ fn targets(
     (r, jac)
 }
 
-/// Full residual and Jacobian: closures then targets.
+/// Row and column weights of the solve: closure rows as in [`Zero::closure_rows`], target
+/// rows by their unit (lengths / L) times `w_t`, columns by [`Zero::joint_columns`]; the
+/// least squares then weighs metres against radians through L, and its SVD decides which
+/// directions are free with the same zero line as the mobility analysis.
+struct Weighting {
+    rows: Vec<f64>,
+    cols: Vec<f64>,
+    closure_rows: usize,
+}
+
+impl Weighting {
+    fn new(model: &Model, prescribed: &[Prescribed], w_t: f64) -> Weighting {
+        let zero = Zero::of(model);
+        let mut rows = zero.closure_rows(model);
+        let closure_rows = rows.len();
+        for p in prescribed {
+            let length = match *p {
+                Prescribed::Platform(c, _) => !c.is_angle(),
+                Prescribed::Joint(j, _) => !model.tree.joints[j].kind.is_rotational(),
+            };
+            rows.push(w_t * if length { 1.0 / zero.length } else { 1.0 });
+        }
+        Weighting {
+            rows,
+            cols: zero.joint_columns(model),
+            closure_rows,
+        }
+    }
+}
+
+/// The weighted residual `r` unweighted: closures within tolerance and targets met.
+fn within(model: &Model, w: &Weighting, r: &DVector<f64>, exact: f64) -> bool {
+    let rc = DVector::from_fn(w.closure_rows, |i, _| r[i] / w.rows[i]);
+    let targets_met = (w.closure_rows..r.len()).all(|i| (r[i] / w.rows[i]).abs() <= exact);
+    targets_met && closures_within(model, &rc, exact)
+}
+
+/// Weighted residual and Jacobian (closures then targets), D_r r and D_r J D_c.
 fn system(
     model: &Model,
     data: &mut Data,
     q: &DVector<f64>,
     prescribed: &[Prescribed],
+    w: &Weighting,
 ) -> (DVector<f64>, DMatrix<f64>) {
     forward_kinematics(model, data, q);
     let rc = closure_residual(model, data);
@@ -147,20 +187,44 @@ fn system(
     let mut jac = DMatrix::zeros(m, model.tree.n_q);
     jac.rows_mut(0, rc.len()).copy_from(&jc);
     jac.rows_mut(rc.len(), rt.len()).copy_from(&jt);
-    (r, jac)
+    for i in 0..m {
+        r[i] *= w.rows[i];
+    }
+    (r, weighted(&jac, &w.rows, &w.cols))
 }
 
-/// Solve the closures and prescribed values from `q0` (warm start).
-/// `data` holds the final pose's placements on return.
-pub fn assemble(
+/// Weight of the prescribed rows. Where the closures cannot meet exactly (a CAD export
+/// within `closure_tolerance`), least squares trades the prescribed values against the
+/// mismatch left, by about mismatch / w²: w² = 10 · tolerance.length / options.tolerance
+/// keeps that trade ten times below the target tolerance.
+fn target_weight(model: &Model, options: &AssemblyOptions) -> f64 {
+    (10.0 * model.closure_tolerance.length / options.tolerance)
+        .sqrt()
+        .max(1.0)
+}
+
+/// Every closure within the model's closure tolerance (or `exact`, m and rad).
+pub fn closures_within(model: &Model, rc: &DVector<f64>, exact: f64) -> bool {
+    let t = &model.closure_tolerance;
+    super::jacobian::closure_mismatch(model, rc)
+        .iter()
+        .all(|&(m, rad)| m <= t.length.max(exact) && rad <= t.angle.max(exact))
+}
+
+/// Levenberg–Marquardt on the weighted system from `q0`, the targets weighted by `w_t`:
+/// the final q and the iterations used.
+fn solve(
     model: &Model,
     data: &mut Data,
     q0: &DVector<f64>,
     prescribed: &[Prescribed],
     options: &AssemblyOptions,
-) -> Assembly {
+    w_t: f64,
+) -> (DVector<f64>, usize) {
     let mut q = q0.clone();
-    let (mut r, mut jac) = system(model, data, &q, prescribed);
+    let w = Weighting::new(model, prescribed, w_t);
+    let mut slow_steps = 0;
+    let (mut r, mut jac) = system(model, data, &q, prescribed, &w);
     let mut cost = r.norm_squared();
     let mut mu = 1e-8;
     let mut iterations = 0;
@@ -170,23 +234,38 @@ pub fn assemble(
         let (u, vt) = (svd.u.as_ref().expect("u"), svd.v_t.as_ref().expect("v_t"));
         let s_max = svd.singular_values.max().max(1e-300);
         let ur = u.transpose() * &r;
+        let cut = ROUNDING * s_max;
+        // Stationary: the Gauss–Newton step would lower ‖r‖² by no more than rounding (a
+        // mismatch no joint motion reduces): stop instead of damping on.
+        let predicted: f64 = (0..svd.singular_values.len())
+            .filter(|&i| svd.singular_values[i] > cut)
+            .map(|i| ur[i] * ur[i])
+            .sum();
+        if predicted <= ROUNDING * cost {
+            break;
+        }
         let mut accepted = false;
+        let mut slow = false;
         for _ in 0..40 {
             let damp = mu * s_max * s_max;
             let mut step = DVector::zeros(q.len());
             for (i, &s) in svd.singular_values.iter().enumerate() {
-                if s > 1e-12 * s_max {
+                if s > cut {
                     step -= vt.row(i).transpose() * (s / (s * s + damp) * ur[i]);
                 }
+            }
+            for (x, c) in step.iter_mut().zip(&w.cols) {
+                *x *= c;
             }
             let big = step.amax();
             if big > options.max_step {
                 step *= options.max_step / big;
             }
             let trial = &q + &step;
-            let (rt, jt) = system(model, data, &trial, prescribed);
+            let (rt, jt) = system(model, data, &trial, prescribed, &w);
             let c = rt.norm_squared();
             if c.is_finite() && c < cost {
+                slow = c > 1e-2 * cost;
                 q = trial;
                 r = rt;
                 jac = jt;
@@ -197,22 +276,71 @@ pub fn assemble(
             }
             mu *= 10.0;
         }
-        if !accepted {
+        // Within the closure tolerance and no longer converging fast (‖r‖ down by less than
+        // 10× in two steps running, where Gauss–Newton near a solution gains orders of
+        // magnitude): the mismatch left is the geometry's (a CAD export), not the solve's;
+        // polishing on would only let least squares drift along the motions the closures
+        // barely block.
+        slow_steps = if slow { slow_steps + 1 } else { 0 };
+        if !accepted || (slow_steps >= 2 && within(model, &w, &r, options.tolerance)) {
             break;
+        }
+    }
+    (q, iterations)
+}
+
+/// Solve the closures and prescribed values from `q0` (warm start).
+/// `data` holds the final pose's placements on return.
+///
+/// The prescribed rows weigh as the closures. When the closures then meet only within the
+/// tolerance and least squares traded the prescribed values against that mismatch, the
+/// solve goes on from there with the prescribed rows weighted by [`target_weight`], which
+/// meets them to the tolerance.
+pub fn assemble(
+    model: &Model,
+    data: &mut Data,
+    q0: &DVector<f64>,
+    prescribed: &[Prescribed],
+    options: &AssemblyOptions,
+) -> Assembly {
+    let (mut q, mut iterations) = solve(model, data, q0, prescribed, options, 1.0);
+    forward_kinematics(model, data, &q);
+    let (rt, _) = targets(model, data, &q, prescribed);
+    if !prescribed.is_empty() && rt.amax() > options.tolerance {
+        let rc = closure_residual(model, data);
+        if closures_within(model, &rc, options.tolerance) {
+            let w_t = target_weight(model, options);
+            let (q2, more) = solve(model, data, &q, prescribed, options, w_t);
+            q = q2;
+            iterations += more;
         }
     }
     forward_kinematics(model, data, &q);
     let rc = closure_residual(model, data);
     let (residual_m, residual_rad) = residual_norms(model, &rc);
-    let target_residual = r.rows(rc.len(), prescribed.len()).amax();
+    let (rt, _) = targets(model, data, &q, prescribed);
+    let target_residual = rt.amax();
+    let closed = rc.amax() <= options.tolerance || closures_within(model, &rc, options.tolerance);
     Assembly {
-        converged: r.amax() <= options.tolerance,
+        converged: closed && target_residual <= options.tolerance,
         q,
         iterations,
         residual_m,
         residual_rad,
         target_residual,
     }
+}
+
+/// The actuated joints that `workspace.initial` names, held at their values: the initial
+/// assembly moves only the other joints (finding 5 of issue 8: 0.2 rad came out as 0.138).
+pub fn held_actuators(model: &Model) -> Vec<Prescribed> {
+    model
+        .workspace
+        .initial
+        .iter()
+        .filter(|(j, _)| model.roles[*j] == crate::model::JointRole::Actuated)
+        .map(|&(j, v)| Prescribed::Joint(j, v))
+        .collect()
 }
 
 /// Rotation matrix of roll, pitch, yaw (for tests and reports).

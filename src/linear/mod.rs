@@ -118,6 +118,29 @@ fn frame_rows(
     (rows, constant)
 }
 
+/// The closure's residual pose_difference(T_0b, T_0a) (rotation, then o_a − o_b) when it
+/// is above rounding (ROUNDING · L, and ROUNDING rad), else zero: exact robots keep an
+/// exactly zero right-hand side (and their symmetric sets).
+fn significant_mismatch(
+    model: &Model,
+    data: &Data,
+    c: &crate::model::Closure,
+    sel: &DMatrix<f64>,
+) -> DVector<f64> {
+    use crate::kin::numeric_zero::ROUNDING;
+    let d = crate::kin::screw::pose_difference(&data.frame(&c.b), &data.frame(&c.a));
+    // The closure's own rows of the mismatch (a revolute cut's spin is not one).
+    let r = sel * d;
+    let na = c.kind.angular_rows();
+    let ang = r.rows(0, na).norm();
+    let lin = r.rows(na, c.kind.linear_rows()).norm();
+    if lin > ROUNDING * model.length || ang > ROUNDING {
+        r
+    } else {
+        DVector::zeros(c.kind.rows())
+    }
+}
+
 /// Builds the linear model at the pose held in `data` (forward kinematics done).
 /// `platform`: the model's platform frame, when there is one.
 pub fn linear_model(model: &Model, data: &Data, layout: &Layout) -> LinearModel {
@@ -144,13 +167,16 @@ pub fn linear_model(model: &Model, data: &Data, layout: &Layout) -> LinearModel 
         let (rows_a, g_a) = frame_rows(model, data, layout, c.a.link, &o_a, &shared);
         let (rows_b, g_b) = frame_rows(model, data, layout, c.b.link, &o_b, &shared);
         let sel = c.selection(&t_0_a, &o_b_own);
+        // A mismatch left by the assembly (a CAD export within `closure_tolerance`) is a
+        // measured geometric error at the cut: closure k holds when r_k + δa − δb = 0.
+        let mismatch = significant_mismatch(model, data, c, &sel);
         let k = c.kind.rows();
         closure
             .rows_mut(row, k)
             .copy_from(&(&sel * (rows_a - rows_b)));
         closure_geometric
             .rows_mut(row, k)
-            .copy_from(&(&sel * (g_a - g_b)));
+            .copy_from(&(&sel * (g_a - g_b) + mismatch));
         closure_offsets.push(row);
         closure_points.push(o_a);
         closure_selection.push(sel);

@@ -5,10 +5,15 @@
 //! the IRSbot-2), far below any useful gap; `tests/sampling.rs` and `tests/nonlinear.rs`
 //! check the recovered full states against the unreduced constraints and the nonlinear
 //! model.
+//!
+//! Both decisions (is A_p of full rank, which rows of the remainder are left) compare with
+//! σ_ref of the unprojected closure rows, carried by [`super::select::reduce`]: a remainder
+//! made of rounding (the play of an actuator that the passive motions absorb exactly,
+//! 1e-16) is dropped, never counted as constraints of its own scale.
 
 use nalgebra::{DMatrix, DVector};
 
-use super::select::reduce;
+use super::select::{reduce, Weights};
 
 /// The closures `A_p q + A_c y = b` with q eliminated.
 pub struct Elimination {
@@ -22,61 +27,53 @@ pub struct Elimination {
 
 /// None when there is no passive column or A_p is rank deficient (a passive motion the
 /// closures leave free: the support SOCPs then keep q and may find it unbounded).
+/// `a_p`, `a_c`, `b`: rows from [`reduce`], whose unprojected weighted scale is
+/// `reference` ([`super::select::Equalities::reference`]); `w_p`, `w_c`: the column
+/// weights of the passive and clearance columns; `relative`: the model's zero line.
 pub fn eliminate_passive(
     a_p: &DMatrix<f64>,
     a_c: &DMatrix<f64>,
     b: &DVector<f64>,
+    w: (&[f64], &[f64]),
+    reference: f64,
+    relative: f64,
 ) -> Option<Elimination> {
+    let (w_p, w_c) = w;
     let p = a_p.ncols();
     if p == 0 || a_p.nrows() < p {
         return None;
     }
-    let svd = a_p.clone().svd(true, true);
-    let s = &svd.singular_values;
-    if s.min() <= 1e-10 * s.max() {
+    let ones = vec![1.0; a_p.nrows()];
+    let weighted = crate::kin::numeric_zero::weighted(a_p, &ones, w_p);
+    let s = weighted.singular_values();
+    let zero = crate::kin::numeric_zero::Zero {
+        length: 1.0,
+        relative,
+    };
+    if s.min() <= zero.line(reference, 1.0) {
         return None;
     }
+    let svd = a_p.clone().svd(true, true);
     let pinv = svd.pseudo_inverse(0.0).ok()?;
     // M = I − A_p A_p⁺ projects onto the complement of range(A_p).
     let m = DMatrix::identity(a_p.nrows(), a_p.nrows()) - a_p * &pinv;
-    let rest = beyond_noise(reduce(&(&m * a_c), &(&m * b)), a_p, a_c, b);
+    let rest = reduce(
+        &(&m * a_c),
+        &(&m * b),
+        &Weights {
+            rows: ones,
+            cols: w_c.to_vec(),
+            relative,
+            reference: Some(reference),
+            amplification: s.max() / s.min(),
+        },
+    );
     Some(Elimination {
         q0: &pinv * b,
         q: -(&pinv * a_c),
         a: rest.a,
         b: rest.b,
     })
-}
-
-/// What is left of the closures once the passive motions are eliminated, without the
-/// rows that are rounding of the projection. `reduce` judges rank against the projected
-/// rows themselves; when the passive motions absorb every closure direction (an
-/// isostatic loop: Gepetto's 5bar_linkage_iso6d) those rows are all noise (~1e-16 of the
-/// closure Jacobian) and were kept as real equalities, a set without interior on which
-/// no support SOCP met the feasibility test. A row is dropped when its coefficients are
-/// below 1e-10 of the unprojected closure rows [A_p A_c] (the same relative level as
-/// `reduce`) and its right-hand side below 1e-10 of b's: it then constrains nothing
-/// beyond rounding. A row with a real right-hand side is kept, so an inconsistent
-/// system stays inconsistent.
-fn beyond_noise(
-    rest: super::select::Equalities,
-    a_p: &DMatrix<f64>,
-    a_c: &DMatrix<f64>,
-    b: &DVector<f64>,
-) -> super::select::Equalities {
-    let reference = a_p.amax().max(a_c.amax());
-    let keep: Vec<usize> = (0..rest.a.nrows())
-        .filter(|&i| rest.a.row(i).amax() > 1e-10 * reference || rest.b[i].abs() > 1e-10 * b.amax())
-        .collect();
-    if keep.len() == rest.a.nrows() {
-        return rest;
-    }
-    super::select::Equalities {
-        a: rest.a.select_rows(keep.iter()),
-        b: rest.b.select_rows(keep.iter()),
-        map: rest.map.select_columns(keep.iter()),
-        inconsistency: rest.inconsistency,
-    }
 }
 
 /// y moved onto {a y = b} by the least-squares correction: the energy solution meets the
@@ -94,7 +91,7 @@ pub fn onto_equalities(
     let fix = a
         .clone()
         .svd(true, true)
-        .solve(&r, 1e-12 * a.amax())
+        .solve(&r, crate::kin::numeric_zero::ROUNDING * a.amax())
         .unwrap_or_else(|_| DVector::zeros(a.ncols()));
     (y + fix).iter().copied().collect()
 }

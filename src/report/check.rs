@@ -7,7 +7,8 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use crate::graph::Graph;
-use crate::kin::{Assembly, Mobility};
+use crate::kin::jacobian::{closure_mismatches, ClosureMismatch};
+use crate::kin::{Assembly, Data, Mobility};
 use crate::linear::{Layout, SourceKind};
 use crate::model::{JointRole, Model};
 
@@ -62,8 +63,22 @@ pub struct InitialPose {
     pub idle_joints: Vec<String>,
     /// Actuated joints among the idle ones (a failure).
     pub idle_actuated: Vec<String>,
+    /// Per closure, what the assembly left within `closure_tolerance` (a CAD export's
+    /// mismatch, carried into the analyses as a measured error at the cut).
+    pub closure_mismatch: Vec<ClosureMismatch>,
+    pub closure_tolerance: ToleranceReport,
+    /// The robot's characteristic length L, m: lengths and angles are made
+    /// commensurate by it in every rank decision.
+    pub characteristic_length_m: f64,
     /// Joint values (rad, or m for prismatic joints), by name.
     pub q: BTreeMap<String, f64>,
+}
+
+/// `closure_tolerance` in SI.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct ToleranceReport {
+    pub length_m: f64,
+    pub angle_rad: f64,
 }
 
 /// The whole report.
@@ -123,6 +138,7 @@ pub fn error_sources(model: &Model) -> ErrorSources {
 fn verdict(model: &Model, mob: &Mobility, idle_actuated: &[usize]) -> (Vec<Failure>, Vec<String>) {
     let mut failures = Vec::new();
     let mut warnings = model.warnings.clone();
+    warnings.extend(mob.warnings.iter().map(|w| w.describe(model)));
     if let Some(m) = mob.locked_mobility.filter(|&m| m > 0) {
         failures.push(Failure::NotControllable);
         warnings.push(format!(
@@ -149,10 +165,12 @@ fn verdict(model: &Model, mob: &Mobility, idle_actuated: &[usize]) -> (Vec<Failu
     (failures, warnings)
 }
 
-/// The report of an assembled initial pose `init` with mobility `mob`.
+/// The report of an assembled initial pose `init` (its placements in `data`) with
+/// mobility `mob`.
 pub fn check_report(
     model: &Model,
     g: &Graph,
+    data: &Data,
     init: &Assembly,
     mob: &Mobility,
     elapsed_s: f64,
@@ -218,6 +236,12 @@ pub fn check_report(
             idle_dof: mob.idle_dof,
             idle_joints: names(model, &mob.idle_joints),
             idle_actuated: names(model, &idle_actuated),
+            closure_mismatch: closure_mismatches(model, data),
+            closure_tolerance: ToleranceReport {
+                length_m: model.closure_tolerance.length,
+                angle_rad: model.closure_tolerance.angle,
+            },
+            characteristic_length_m: model.length,
             q,
         },
         failures,

@@ -45,18 +45,32 @@ pub fn initial_q(model: &Model) -> DVector<f64> {
     q
 }
 
-/// Close the loops at the initial configuration (no prescribed values).
-/// From there, the closure-frame continuation of `kin::start` takes over when
-/// the direct solve fails.
+/// Close the loops at the initial configuration, the actuators that `workspace.initial`
+/// names held at their values; the closure-frame continuation of `kin::start` takes over
+/// when the direct solve fails. When that fails with the actuators held, the loops are
+/// closed freely first and the actuators then brought to their values by continuation.
 pub fn assemble_initial(model: &Model, data: &mut Data) -> Assembly {
-    crate::kin::start::assemble_from(
-        model,
-        data,
-        &initial_q(model),
-        &[],
-        &AssemblyOptions::default(),
-    )
-    .assembly
+    let held = crate::kin::assemble::held_actuators(model);
+    let opts = AssemblyOptions::default();
+    let q0 = initial_q(model);
+    let direct = crate::kin::start::assemble_from(model, data, &q0, &held, &opts).assembly;
+    if direct.converged || held.is_empty() {
+        return direct;
+    }
+    let free = crate::kin::start::assemble_from(model, data, &q0, &[], &opts).assembly;
+    if !free.converged {
+        forward_kinematics(model, data, &direct.q);
+        return direct;
+    }
+    let prev = current(model, data, &free.q, &held);
+    let a = assemble_toward(model, data, &free.q, &prev, &held);
+    forward_kinematics(model, data, &a.q);
+    if a.converged {
+        a
+    } else {
+        forward_kinematics(model, data, &direct.q);
+        direct
+    }
 }
 
 /// Solve toward `target` from `q0`, splitting the way into more and more
@@ -261,6 +275,9 @@ pub fn assemble_at(model: &Model, data: &mut Data, target: &[Prescribed]) -> Ass
     if !init.converged {
         return init;
     }
+    let mut target = target.to_vec();
+    target.extend(super::grid::held_off_grid(model));
+    let target = &target[..];
     forward_kinematics(model, data, &init.q);
     let prev = current(model, data, &init.q, target);
     let a = assemble_toward(model, data, &init.q, &prev, target);
