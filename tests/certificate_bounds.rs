@@ -88,10 +88,9 @@ fn a_cell_bound_is_above_every_admissible_point_on_large_and_tiny_cells() {
 }
 
 #[test]
-#[ignore = "finding: cell_bound is below admissible points by up to 9e-7 relative on cells \
-            of angular radius 3e-3 … 2e-4 (the Gram-matrix vertex enumeration loses the apex); \
-            reported for src/solve/sphere.rs"]
 fn a_cell_bound_is_above_every_admissible_point_on_mid_sized_cells() {
+    // Was 9e-7 relative below a sample at depth 8 (radius 2.9e-3): the Gram-matrix
+    // vertex enumeration lost the apex there.
     for (depth, best, bound) in sampled_against_bound(&[8, 10, 12]) {
         assert!(
             best <= bound * (1.0 + 1e-14),
@@ -283,4 +282,196 @@ fn a_cell_bound_can_be_looser_than_the_centre_support_over_cos_theta() {
             }
         }
     }
+}
+
+/// Double-double numbers (hi + lo, |lo| ≤ ½ ulp(hi)): about 106 bits, enough to place
+/// the polytope's vertices exactly to 1e-18 even on cells of radius 1e-7.
+#[derive(Clone, Copy, Debug)]
+struct Dd(f64, f64);
+
+impl Dd {
+    fn from(x: f64) -> Dd {
+        Dd(x, 0.0)
+    }
+    fn two_sum(a: f64, b: f64) -> Dd {
+        let s = a + b;
+        let bb = s - a;
+        Dd(s, (a - (s - bb)) + (b - bb))
+    }
+    fn add(self, o: Dd) -> Dd {
+        let s = Dd::two_sum(self.0, o.0);
+        let t = Dd::two_sum(self.1, o.1);
+        let s = Dd::two_sum(s.0, s.1 + t.0);
+        Dd::two_sum(s.0, s.1 + t.1)
+    }
+    fn neg(self) -> Dd {
+        Dd(-self.0, -self.1)
+    }
+    fn sub(self, o: Dd) -> Dd {
+        self.add(o.neg())
+    }
+    fn mul(self, o: Dd) -> Dd {
+        let p = self.0 * o.0;
+        let e = self.0.mul_add(o.0, -p);
+        Dd::two_sum(p, e + (self.0 * o.1 + self.1 * o.0))
+    }
+    fn div(self, o: Dd) -> Dd {
+        let q1 = self.0 / o.0;
+        let r = self.sub(o.mul(Dd::from(q1)));
+        let q2 = r.0 / o.0;
+        let r = r.sub(o.mul(Dd::from(q2)));
+        Dd::two_sum(q1, q2).add(Dd::from(r.0 / o.0))
+    }
+    fn sqrt(self) -> Dd {
+        if self.0 <= 0.0 {
+            return Dd::from(0.0);
+        }
+        let x = Dd::from(self.0.sqrt());
+        x.add(self.sub(x.mul(x)).div(x.add(x)))
+    }
+}
+
+type Dd3 = [Dd; 3];
+
+fn dot(a: &Dd3, b: &Dd3) -> Dd {
+    a[0].mul(b[0]).add(a[1].mul(b[1])).add(a[2].mul(b[2]))
+}
+
+fn cross(a: &Dd3, b: &Dd3) -> Dd3 {
+    [
+        a[1].mul(b[2]).sub(a[2].mul(b[1])),
+        a[2].mul(b[0]).sub(a[0].mul(b[2])),
+        a[0].mul(b[1]).sub(a[1].mul(b[0])),
+    ]
+}
+
+/// The vertices of {v in cone(a), aₖ·v ≤ hₖ}, found in v-space (not through the Gram
+/// matrix): every triple of the six planes (faces nᵢ·v = 0 with nᵢ = aⱼ × aₖ, tops
+/// aₖ·v = hₖ) solved by Cramer's rule in double-double, kept when it satisfies all six
+/// to 1e-20 of their scale. An over-accepted point is within 1e-20 of the polytope.
+fn vertices_dd(a: &[[f64; 3]; 3], h: [f64; 3]) -> Vec<Dd3> {
+    let av: [Dd3; 3] = a.map(|d| d.map(Dd::from));
+    let mut planes: Vec<(Dd3, Dd)> = Vec::new();
+    for i in 0..3 {
+        let n = cross(&av[(i + 1) % 3], &av[(i + 2) % 3]);
+        let n = if dot(&n, &av[i]).0 < 0.0 {
+            n.map(Dd::neg)
+        } else {
+            n
+        };
+        planes.push((n.map(Dd::neg), Dd::from(0.0))); // −nᵢ·v ≤ 0
+    }
+    for k in 0..3 {
+        planes.push((av[k], Dd::from(h[k])));
+    }
+    let scale = h.iter().fold(0.0, |m: f64, x| m.max(*x));
+    let mut out = Vec::new();
+    for p in 0..6 {
+        for q in p + 1..6 {
+            for r in q + 1..6 {
+                let (n0, n1, n2) = (&planes[p].0, &planes[q].0, &planes[r].0);
+                let c12 = cross(n1, n2);
+                let det = dot(n0, &c12);
+                if det.0 == 0.0 {
+                    continue;
+                }
+                let (c20, c01) = (cross(n2, n0), cross(n0, n1));
+                let v: Dd3 = [0, 1, 2].map(|i| {
+                    planes[p]
+                        .1
+                        .mul(c12[i])
+                        .add(planes[q].1.mul(c20[i]))
+                        .add(planes[r].1.mul(c01[i]))
+                        .div(det)
+                });
+                let norm = dot(&v, &v).sqrt();
+                let feasible = planes.iter().all(|(n, b)| {
+                    let size = dot(n, n).sqrt().0 * norm.0 + b.0.abs();
+                    dot(n, &v).sub(*b).0 <= 1e-20 * size.max(scale)
+                });
+                if feasible {
+                    out.push(v);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// A triangle of angular radius about `radius` around a random direction, with a
+/// random, not too flat shape.
+fn random_cell(radius: f64, uniform: &mut impl FnMut() -> f64) -> [[f64; 3]; 3] {
+    let z = 2.0 * uniform() - 1.0;
+    let phi = std::f64::consts::TAU * uniform();
+    let c = Vector3::new(
+        (1.0 - z * z).sqrt() * phi.cos(),
+        (1.0 - z * z).sqrt() * phi.sin(),
+        z,
+    );
+    let e1 = c.cross(&Vector3::new(0.3, -0.5, 0.8)).normalize();
+    let e2 = c.cross(&e1);
+    let turn = std::f64::consts::TAU * uniform();
+    [0, 1, 2].map(|k| {
+        let ang = turn + std::f64::consts::TAU * (k as f64 + 0.6 * (uniform() - 0.5)) / 3.0;
+        let r = radius * (0.5 + uniform());
+        let d = (c * r.cos() + (e1 * ang.cos() + e2 * ang.sin()) * r.sin()).normalize();
+        [d.x, d.y, d.z]
+    })
+}
+
+#[test]
+fn a_cell_bound_is_above_every_vertex_and_sample_and_within_1e_13_of_the_largest() {
+    // Random cells from 1e-1 to 1e-7 rad and support values: equal, spread like a
+    // smooth set (θ²), spread like a kink (θ), very unequal (1 : 1e3 : 1e6) and one
+    // near 0. The bound must be ≥ every vertex computed independently in double-double
+    // (compared exactly, no slack) and every sampled boundary point, ≤ the vertex bound
+    // min hₖ/cos dₖ, and within 1e-13 of the largest vertex norm (tight).
+    let mut seed = 0x853c_49e6_748f_ea9bu64;
+    let mut uniform = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut worst_excess: f64 = 0.0;
+    for e in 1..=7 {
+        let radius = 10f64.powi(-e);
+        for trial in 0..24 {
+            let a = random_cell(radius * (1.0 + uniform()), &mut uniform);
+            let h: [f64; 3] = match trial % 6 {
+                0 => [1.0; 3],
+                1 => [0, 1, 2].map(|_| 1.0 + radius * radius * (uniform() - 0.5)),
+                2 => [0, 1, 2].map(|_| 1.0 + radius * (uniform() - 0.5)),
+                3 => [1.0, 1e3, 1e6].map(|x| x * (0.5 + uniform())),
+                4 => [1.0, 1.0 + uniform(), 1e-12 * uniform()],
+                _ => [0, 1, 2].map(|_| 1e-3 * (0.5 + uniform())),
+            };
+            let bound = cell_bound(a, h);
+            let largest = vertices_dd(&a, h)
+                .iter()
+                .map(|v| dot(v, v).sqrt())
+                .fold(Dd::from(0.0), |m, n| if n.sub(m).0 > 0.0 { n } else { m });
+            let ctx = format!("radius {radius:e}, h {h:?}: bound {bound:e}");
+            assert!(
+                Dd::from(bound).sub(largest).0 >= 0.0,
+                "{ctx} below vertex {largest:?}"
+            );
+            let excess = Dd::from(bound).sub(largest).0 / largest.0.max(f64::MIN_POSITIVE);
+            worst_excess = worst_excess.max(excess);
+            assert!(
+                excess <= 1e-13,
+                "{ctx}: {excess:e} above the largest vertex"
+            );
+            assert!(bound <= vertex_bound(&a, h) * (1.0 + 1e-14), "{ctx}");
+            for _ in 0..300 {
+                let mu = [uniform(), uniform(), uniform()];
+                let v: Vector3<f64> = (0..3).map(|i| mu[i] * vec3(&a[i])).sum();
+                let s = (0..3)
+                    .map(|k| h[k] / vec3(&a[k]).dot(&v))
+                    .fold(f64::INFINITY, f64::min);
+                assert!(s * v.norm() <= bound * (1.0 + 1e-14), "{ctx}");
+            }
+        }
+    }
+    eprintln!("largest relative excess over the largest vertex: {worst_excess:e}");
 }

@@ -1,10 +1,13 @@
 //! Spherical triangles for the branch and bound over directions: an icosahedron's 20
 //! faces projected on the unit sphere, split 4-to-1 at normalised edge midpoints
 //! (shared between neighbours), and the bound of ‖v‖ over one cell from the support
-//! values at its vertices.
+//! values at its vertices ([`cell_bound`], proven in its module).
 
-use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+use nalgebra::{Rotation3, Unit, Vector3};
 use std::collections::HashMap;
+
+mod cell;
+pub use cell::cell_bound;
 
 /// A unit direction in the output space of G.
 pub type Dir = [f64; 3];
@@ -117,59 +120,6 @@ impl Mesh {
             .map(|&i| c.dot(&vec3(&self.dirs[i])).clamp(-1.0, 1.0).acos())
             .fold(0.0, f64::max)
     }
-}
-
-/// An upper bound of ‖v‖ over the v whose direction lies in the spherical triangle
-/// with vertices `a` and for which `a[k]·v ≤ h[k]` (k = 0..2): the maximum of ‖v‖ over
-/// the polytope {v = Σ μᵢ aᵢ, μ ≥ 0, aₖ·v ≤ hₖ}, attained at one of its vertices,
-/// which are enumerated (every triple of the six planes). −∞ when the polytope is
-/// empty (no such v). Candidate vertices violating a plane by up to 1e-9 of the
-/// largest |hₖ| are accepted, which can only raise the bound. The triangle must span
-/// less than 90° so that the polytope is bounded.
-pub fn cell_bound(a: [Dir; 3], h: [f64; 3]) -> f64 {
-    if h.iter().any(|&x| x < 0.0) {
-        // aₖ·v ≥ 0 for every v in the cone (the triangle spans < 90°): empty.
-        return f64::NEG_INFINITY;
-    }
-    if h.iter().any(|x| !x.is_finite()) {
-        return f64::INFINITY;
-    }
-    let am = Matrix3::from_columns(&[vec3(&a[0]), vec3(&a[1]), vec3(&a[2])]);
-    let gram = am.transpose() * am;
-    let h_max = h.iter().fold(0.0, |m: f64, x| m.max(x.abs()));
-    let tol = 1e-9 * h_max;
-    // Plane p: for p < 3, μ_p = 0; for p ≥ 3, row (p − 3) of the Gram matrix · μ = h.
-    let row = |p: usize| -> ([f64; 3], f64) {
-        if p < 3 {
-            let mut r = [0.0; 3];
-            r[p] = 1.0;
-            (r, 0.0)
-        } else {
-            let g = gram.row(p - 3);
-            ([g[0], g[1], g[2]], h[p - 3])
-        }
-    };
-    let mut best = f64::NEG_INFINITY;
-    for p in 0..6 {
-        for q in p + 1..6 {
-            for r in q + 1..6 {
-                let planes = [p, q, r].map(row);
-                let m = Matrix3::from_fn(|i, j| planes[i].0[j]);
-                let Some(inv) = m.try_inverse() else { continue };
-                let mu = inv * Vector3::new(planes[0].1, planes[1].1, planes[2].1);
-                if !mu.iter().all(|x| x.is_finite()) {
-                    continue;
-                }
-                let mu_tol = 1e-9 * mu.amax().max(f64::MIN_POSITIVE);
-                let in_cone = mu.iter().all(|&x| x >= -mu_tol);
-                let under = (0..3).all(|k| gram.row(k).dot(&mu.transpose()) <= h[k] + tol);
-                if in_cone && under {
-                    best = best.max((am * mu).norm());
-                }
-            }
-        }
-    }
-    best
 }
 
 #[cfg(test)]

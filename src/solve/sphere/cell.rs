@@ -1,0 +1,204 @@
+//! The bound of ‖v‖ over one cell of the branch and bound, proven whatever the cell's
+//! size.
+//!
+//! # The quantity
+//!
+//! A = [a₀ a₁ a₂] (3 × 3, columns the cell's vertex directions, any frame) and h ∈ R³.
+//! Every v = A μ with μ ≥ 0 and aₖ·v ≤ hₖ (k = 0..2) obeys ‖v‖ ≤ [`cell_bound`]. With
+//! G = AᵀA (3 × 3, Gᵢⱼ = aᵢ·aⱼ), rₖ(μ) = √(μᵀGμ) / (Gμ)ₖ is ‖v‖ / (aₖ·v) at v = Aμ.
+//!
+//! # Why it is a bound
+//!
+//! Assumption: every Gᵢⱼ > 0 (the cell spans less than 90°; otherwise +∞ is returned).
+//!
+//! 1. *One piece, one plane.* Let Q = cone(μ¹ … μᵐ), μᵗ ≥ 0, and k any plane. For
+//!    v = A Σ λₜ μᵗ (λ ≥ 0) with aₖ·v ≤ hₖ: ‖v‖ ≤ Σ λₜ ‖Aμᵗ‖ = Σ λₜ rₖ(μᵗ) (Gμᵗ)ₖ ≤
+//!    maxₜ rₖ(μᵗ) · aₖ·v ≤ hₖ maxₜ rₖ(μᵗ). Every plane holds, so the bound of Q is the
+//!    minimum over k. No μᵗ has to be a vertex of anything: it is exact input.
+//! 2. *Pieces that cover.* In the simplex Σμ = 1 (a ray per point), the cell is the
+//!    triangle e₀e₁e₂. Its boundary points are the eᵢ and points (1 − t, t) on an edge,
+//!    whose third coordinate is exactly 0: they lie exactly on the boundary, and they
+//!    are in exact cyclic order (fl(1 − t) does not increase with t). For ANY point m of
+//!    the simplex, the triangles (m, bᵢ, bᵢ₊₁) over consecutive boundary points cover it
+//!    (the ray from m through x leaves the triangle on some [bᵢ, bᵢ₊₁]). A convex
+//!    polygon cut by a chord between two of its boundary points is exactly the union of
+//!    the two sub-polygons. So the pieces below cover the cell however inexactly their
+//!    points were placed; the placement only decides how tight the bound is.
+//! 3. *Rounding.* Ĝ = fl(aᵢ·aⱼ) is within γ₃ Eᵢⱼ of G, Eᵢⱼ = Σ |aᵢₗ aⱼₗ|, so within
+//!    δ = 4u κ of Ĝ relatively, κ = max Eᵢⱼ / Ĝᵢⱼ (u = 2⁻⁵³; κ ≈ 1 on small cells).
+//!    μ ≥ 0 and Ĝ > 0 make every sum one of non-negative terms: the numerator μᵀĜμ
+//!    carries γ₁₀, the denominator γ₃, the square root, division and product by hₖ one
+//!    u each. So hₖ rₖ ≤ fl(hₖ r̂ₖ)(1 + 11u + 1.5δ + O(u²)); the margin m = 32u + 16uκ
+//!    is twice that, and also covers the rounding of the final product. Max and min are
+//!    exact. A result in the subnormal range may lose 2⁻¹⁰⁷⁴ per operation: 8 of those
+//!    are added.
+//!
+//! # Why it is tight
+//!
+//! The bound is max over u of min over k of hₖ / (aₖ·u) on the triangle, and plane k
+//! is the one that binds in the region where hⱼ aₖ·v ≤ hₖ aⱼ·v for all j. The regions
+//! are cut by three "tie" planes s_ij(μ) = (hⱼ aᵢ − hᵢ aⱼ)·Aμ = 0 through the ray m where
+//! all three tie. When m is inside the cell, the fan from m through every point where a
+//! tie plane meets the boundary puts each piece in one region; when it is outside, the
+//! tie chords do not cross and the pieces between them each lie in one region. A piece
+//! in region k has bound hₖ max rₖ = the largest ‖v‖ over it, so in exact arithmetic the
+//! bound is the maximum itself. The crossing points are off by δμ ~ u/θ² on a cell of
+//! angular radius θ, a lateral angle ~ u/θ, over which hᵢ/aᵢ·u and hⱼ/aⱼ·u differ by
+//! ~θ · u/θ: the excess stays O(u) at every size (tests/certificate_bounds.rs measures
+//! it against vertices computed in double-double arithmetic).
+
+use nalgebra::Vector3;
+
+use super::Dir;
+
+/// Cone coordinates μ of a point Aμ.
+type Mu = [f64; 3];
+
+/// An upper bound of ‖v‖ over the polytope {v = Σ μᵢ aᵢ, μ ≥ 0, aₖ·v ≤ hₖ}, proven as
+/// the module doc says (tight to a few units of rounding). −∞ when some hₖ < 0 (the
+/// polytope is empty: aₖ·v ≥ 0 on the cone); +∞ when an hₖ is not finite or the
+/// triangle spans 90° or more.
+pub fn cell_bound(a: [Dir; 3], h: [f64; 3]) -> f64 {
+    if h.iter().any(|&x| x < 0.0) {
+        return f64::NEG_INFINITY;
+    }
+    if h.iter().any(|x| !x.is_finite()) {
+        return f64::INFINITY;
+    }
+    let av = a.map(Vector3::from);
+    let mut g = [[0.0; 3]; 3];
+    let mut kappa: f64 = 1.0;
+    for i in 0..3 {
+        for j in 0..3 {
+            g[i][j] = av[i].dot(&av[j]);
+            let e = av[i].abs().dot(&av[j].abs());
+            if g[i][j].is_nan() || g[i][j] <= 0.0 {
+                return f64::INFINITY;
+            }
+            kappa = kappa.max(e / g[i][j]);
+        }
+    }
+    if kappa > 1e6 {
+        return f64::INFINITY;
+    }
+    let (points, pieces) = cover(&av, h);
+    let ratios: Vec<[f64; 3]> = points.iter().map(|mu| ratios(&g, mu)).collect();
+    let best = pieces
+        .iter()
+        .map(|piece| {
+            (0..3)
+                .map(|k| h[k] * piece.iter().map(|&p| ratios[p][k]).fold(0.0, f64::max))
+                .fold(f64::INFINITY, f64::min)
+        })
+        .fold(0.0, f64::max);
+    let u = 0.5 * f64::EPSILON;
+    best * (1.0 + (32.0 + 16.0 * kappa) * u) + 8.0 * f64::from_bits(1)
+}
+
+/// fl(rₖ(μ)) = √(μᵀĜμ) / (Ĝμ)ₖ for k = 0..2 (μ ≥ 0, not all zero).
+fn ratios(g: &[[f64; 3]; 3], mu: &Mu) -> [f64; 3] {
+    let gm: [f64; 3] = [0, 1, 2].map(|k| g[k][0] * mu[0] + g[k][1] * mu[1] + g[k][2] * mu[2]);
+    let q = (mu[0] * gm[0] + mu[1] * gm[1] + mu[2] * gm[2]).sqrt();
+    gm.map(|d| q / d)
+}
+
+/// The points (cone coordinates) and the pieces (index lists into them) that cover the
+/// cell, placed along the tie planes.
+fn cover(av: &[Vector3<f64>; 3], h: [f64; 3]) -> (Vec<Mu>, Vec<Vec<usize>>) {
+    const PAIRS: [(usize, usize); 3] = [(0, 1), (0, 2), (1, 2)];
+    // s_ij at the three vertices: (hⱼ aᵢ − hᵢ aⱼ)·a_l.
+    let ties = PAIRS.map(|(i, j)| {
+        let n = av[i] * h[j] - av[j] * h[i];
+        [0, 1, 2].map(|l| n.dot(&av[l]))
+    });
+    let (points, ends) = boundary(&ties);
+    let n_boundary = points.len();
+    let apex = apex(&ties);
+    let inside = apex.iter().all(|&x| x > 0.0);
+    if !inside {
+        let mut pieces = vec![(0..n_boundary).collect::<Vec<_>>()];
+        let placed = ends
+            .iter()
+            .filter(|e| e.len() == 2)
+            .all(|e| split(&mut pieces, e[0], e[1]));
+        if placed {
+            return (points, pieces);
+        }
+    }
+    // The fan from the apex (clamped into the cell when it is just outside).
+    let mut points = points;
+    let m = apex.map(|x| x.max(0.0));
+    points.push(if m.iter().any(|&x| x > 0.0) {
+        m
+    } else {
+        [1.0; 3]
+    });
+    let pieces = (0..n_boundary)
+        .map(|b| vec![n_boundary, b, (b + 1) % n_boundary])
+        .collect();
+    (points, pieces)
+}
+
+/// The boundary points in cyclic order (each vertex eᵢ, then the tie crossings on edge
+/// eᵢ → eᵢ₊₁ by increasing t) and, for each tie, the indices where it meets the boundary.
+fn boundary(ties: &[[f64; 3]; 3]) -> (Vec<Mu>, [Vec<usize>; 3]) {
+    let mut points = Vec::with_capacity(9);
+    let mut ends: [Vec<usize>; 3] = Default::default();
+    for i in 0..3 {
+        let j = (i + 1) % 3;
+        let mut vertex = [0.0; 3];
+        vertex[i] = 1.0;
+        for (t, s) in ties.iter().enumerate() {
+            if s[i] == 0.0 {
+                ends[t].push(points.len());
+            }
+        }
+        points.push(vertex);
+        let mut cross: Vec<(f64, usize)> = ties
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s[i] != 0.0 && s[j] != 0.0 && (s[i] < 0.0) != (s[j] < 0.0))
+            .map(|(t, s)| ((s[i] / (s[i] - s[j])).clamp(0.0, 1.0), t))
+            .collect();
+        cross.sort_by(|x, y| x.0.total_cmp(&y.0));
+        for (t, tie) in cross {
+            let mut mu = [0.0; 3];
+            mu[i] = 1.0 - t;
+            mu[j] = t;
+            ends[tie].push(points.len());
+            points.push(mu);
+        }
+    }
+    (points, ends)
+}
+
+/// The ray where all three ties vanish, as cone coordinates scaled to a largest
+/// component of 1 and a positive sum (NaN when the ties are parallel).
+fn apex(ties: &[[f64; 3]; 3]) -> Mu {
+    let t = ties.map(Vector3::from);
+    let m = [t[0].cross(&t[1]), t[0].cross(&t[2]), t[1].cross(&t[2])]
+        .into_iter()
+        .max_by(|x, y| x.norm().total_cmp(&y.norm()))
+        .unwrap_or_else(Vector3::zeros);
+    let m = if m.sum() < 0.0 { -m } else { m };
+    let s = m.amax();
+    [m.x / s, m.y / s, m.z / s]
+}
+
+/// Splits the piece holding both boundary indices `p` and `q` along the chord p–q;
+/// false when no piece holds both.
+fn split(pieces: &mut Vec<Vec<usize>>, p: usize, q: usize) -> bool {
+    let Some((k, a, b)) = pieces.iter().enumerate().find_map(|(k, piece)| {
+        let a = piece.iter().position(|&x| x == p)?;
+        let b = piece.iter().position(|&x| x == q)?;
+        Some((k, a.min(b), a.max(b)))
+    }) else {
+        return false;
+    };
+    let piece = pieces.swap_remove(k);
+    let mut other = piece[b..].to_vec();
+    other.extend_from_slice(&piece[..=a]);
+    pieces.push(piece[a..=b].to_vec());
+    pieces.push(other);
+    true
+}
