@@ -91,6 +91,11 @@ pub fn cell_bound(a: [Dir; 3], h: [f64; 3]) -> f64 {
                 .fold(f64::INFINITY, f64::min)
         })
         .fold(0.0, f64::max);
+    if best == 0.0 {
+        // Some hₖ = 0 (r̂ ≥ ~1 cannot underflow a positive hₖ to 0): aₖ·v ≤ 0 on the
+        // cone, where G > 0, leaves v = 0 only.
+        return 0.0;
+    }
     let u = 0.5 * f64::EPSILON;
     best * (1.0 + (32.0 + 16.0 * kappa) * u) + 8.0 * f64::from_bits(1)
 }
@@ -201,4 +206,97 @@ fn split(pieces: &mut Vec<Vec<usize>>, p: usize, q: usize) -> bool {
     pieces.push(piece[a..=b].to_vec());
     pieces.push(other);
     true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Whether the simplex point x (Σ = 1) is in the hull of the piece, up to `tol` in
+    /// barycentric terms (fan triangles from the piece's first point).
+    fn in_piece(points: &[Mu], piece: &[usize], x: [f64; 2], tol: f64) -> bool {
+        let p = |i: usize| {
+            let m = points[piece[i]];
+            let s = m[0] + m[1] + m[2];
+            [m[1] / s, m[2] / s]
+        };
+        (1..piece.len().saturating_sub(1)).any(|k| {
+            let (a, b, c) = (p(0), p(k), p(k + 1));
+            let det = (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
+            if det.abs() < 1e-15 {
+                return false;
+            }
+            let l1 = ((x[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (x[1] - a[1])) / det;
+            let l2 = ((b[0] - a[0]) * (x[1] - a[1]) - (x[0] - a[0]) * (b[1] - a[1])) / det;
+            l1 >= -tol && l2 >= -tol && l1 + l2 <= 1.0 + tol
+        })
+    }
+
+    #[test]
+    fn the_pieces_cover_the_cell_and_each_lies_on_one_side_of_every_tie() {
+        // Cells of 0.3 and 1e-4 rad with support values that put the apex inside (equal
+        // h), outside (one hₖ much larger) and on an edge: every point of the simplex is
+        // in some piece, and no piece has points strictly on both sides of a tie by more
+        // than rounding (that is what makes the bound tight).
+        let mut seed = 0x1234_5678_9abc_def1u64;
+        let mut uniform = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut seen = [0usize; 2];
+        for radius in [0.3f64, 1e-4] {
+            let c = Vector3::new(0.3, -0.4, 0.8).normalize();
+            let e1 = c.cross(&Vector3::x()).normalize();
+            let e2 = c.cross(&e1);
+            let av = [0.0, 2.1, 4.0].map(|ang: f64| {
+                (c * radius.cos() + (e1 * ang.cos() + e2 * ang.sin()) * radius.sin()).normalize()
+            });
+            let r2 = radius * radius;
+            for h in [
+                [1.0; 3],
+                [1.0, 1.0 + 0.3 * r2, 1.0 - 0.2 * r2],
+                [1.0, 1.2, 1.1],
+            ] {
+                let (points, pieces) = cover(&av, h);
+                let fan = pieces
+                    .iter()
+                    .all(|p| p.len() == 3 && p[0] == points.len() - 1);
+                seen[usize::from(fan)] += 1;
+                for _ in 0..2000 {
+                    let (x, y) = (uniform(), uniform());
+                    let (x, y) = if x + y > 1.0 {
+                        (1.0 - x, 1.0 - y)
+                    } else {
+                        (x, y)
+                    };
+                    assert!(
+                        pieces.iter().any(|p| in_piece(&points, p, [x, y], 1e-12)),
+                        "radius {radius}, h {h:?}: ({x}, {y}) in no piece {pieces:?}"
+                    );
+                }
+                for (i, j) in [(0, 1), (0, 2), (1, 2)] {
+                    let n = av[i] * h[j] - av[j] * h[i];
+                    let s = |m: &Mu| n.dot(&(av[0] * m[0] + av[1] * m[1] + av[2] * m[2]));
+                    // s is known to ~u·h at a point placed to ~u/θ² in μ.
+                    let tol = 16.0 * f64::EPSILON * h.iter().fold(0.0, |m: f64, x| m.max(*x));
+                    for piece in &pieces {
+                        let (lo, hi) = piece.iter().fold((0.0, 0.0), |(lo, hi): (f64, f64), &p| {
+                            (lo.min(s(&points[p])), hi.max(s(&points[p])))
+                        });
+                        assert!(
+                            lo.abs().min(hi) <= tol,
+                            "radius {radius}, h {h:?}: piece {piece:?} straddles tie {i}{j} \
+                             ({lo:e}, {hi:e})"
+                        );
+                    }
+                }
+            }
+        }
+        assert!(
+            seen[0] > 0 && seen[1] > 0,
+            "fan and chord covers both tried: {seen:?}"
+        );
+    }
 }
