@@ -9,7 +9,9 @@
 //!
 //! # Why it is a bound
 //!
-//! Assumption: every Gᵢⱼ > 0 (the cell spans less than 90°; otherwise +∞ is returned).
+//! Assumption: every Gᵢⱼ > 0 (the cell spans less than 90°). It is checked: Ĝᵢⱼ > 0
+//! and κ ≤ 1e6 (below) imply it; otherwise +∞ is returned. Then aₖ·v > 0 on the cone
+//! but at 0, so some hₖ < 0 means an empty polytope (−∞) and some hₖ = 0 means {0}.
 //!
 //! 1. *One piece, one plane.* Let Q = cone(μ¹ … μᵐ), μᵗ ≥ 0, and k any plane. For
 //!    v = A Σ λₜ μᵗ (λ ≥ 0) with aₖ·v ≤ hₖ: ‖v‖ ≤ Σ λₜ ‖Aμᵗ‖ = Σ λₜ rₖ(μᵗ) (Gμᵗ)ₖ ≤
@@ -22,8 +24,11 @@
 //!    the simplex, the triangles (m, bᵢ, bᵢ₊₁) over consecutive boundary points cover it
 //!    (the ray from m through x leaves the triangle on some [bᵢ, bᵢ₊₁]). A convex
 //!    polygon cut by a chord between two of its boundary points is exactly the union of
-//!    the two sub-polygons. So the pieces below cover the cell however inexactly their
-//!    points were placed; the placement only decides how tight the bound is.
+//!    the two sub-polygons. μ ↦ Aμ is linear, so pieces covering the simplex cover the
+//!    cell's cone, however inexactly their points were placed: the placement only
+//!    decides how tight the bound is. With the whole cell as its only piece, item 1 is
+//!    the vertex bound min hₖ / cos dₖ (dₖ the largest angle from aₖ to a vertex); a
+//!    piece inside the cell can only lower it.
 //! 3. *Rounding.* Ĝ = fl(aᵢ·aⱼ) is within γ₃ Eᵢⱼ of G, Eᵢⱼ = Σ |aᵢₗ aⱼₗ|, so within
 //!    δ = 4u κ of Ĝ relatively, κ = max Eᵢⱼ / Ĝᵢⱼ (u = 2⁻⁵³; κ ≈ 1 on small cells).
 //!    μ ≥ 0 and Ĝ > 0 make every sum one of non-negative terms: the numerator μᵀĜμ
@@ -59,12 +64,6 @@ type Mu = [f64; 3];
 /// polytope is empty: aₖ·v ≥ 0 on the cone); +∞ when an hₖ is not finite or the
 /// triangle spans 90° or more.
 pub fn cell_bound(a: [Dir; 3], h: [f64; 3]) -> f64 {
-    if h.iter().any(|&x| x < 0.0) {
-        return f64::NEG_INFINITY;
-    }
-    if h.iter().any(|x| !x.is_finite()) {
-        return f64::INFINITY;
-    }
     let av = a.map(Vector3::from);
     let mut g = [[0.0; 3]; 3];
     let mut kappa: f64 = 1.0;
@@ -79,6 +78,13 @@ pub fn cell_bound(a: [Dir; 3], h: [f64; 3]) -> f64 {
         }
     }
     if kappa > 1e6 {
+        return f64::INFINITY;
+    }
+    // From here G > 0 (|Ĝ − G| ≤ 4uκĜ < Ĝ): aₖ·v > 0 on the cone but at v = 0.
+    if h.iter().any(|&x| x < 0.0) {
+        return f64::NEG_INFINITY;
+    }
+    if h.iter().any(|x| !x.is_finite()) {
         return f64::INFINITY;
     }
     let (points, pieces) = cover(&av, h);
