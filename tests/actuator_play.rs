@@ -33,7 +33,7 @@ struct Case {
 
 fn case_data(name: &str) -> Case {
     let model = load(&fixture(name), None).unwrap_or_else(|e| panic!("{name}: {e}"));
-    let grid = Grid::new(&model);
+    let grid = Grid::new(&model).expect("the grid fits");
     assert_eq!(grid.poses.len(), 1, "{name}: one pose");
     let q = assemble_grid(&model, &grid)[0]
         .as_ref()

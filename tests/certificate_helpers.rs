@@ -9,12 +9,39 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use paratol::problem::eliminate::{eliminate_passive, onto_equalities};
-use paratol::problem::select::reduce;
+use paratol::kin::numeric_zero::ROUNDING;
+use paratol::problem::eliminate::{eliminate_passive, onto_equalities, Elimination};
+use paratol::problem::select::{reduce, Equalities, Weights};
 use paratol::problem::{Cone, ConicProblem, Csc, NormProblem};
 use paratol::solve::point::{at_single_point, single_point};
 use paratol::solve::support::project_dual;
 use paratol::solve::BoundStatus;
+
+/// `reduce` on raw data: unit weights, the strictest zero line (rounding only).
+fn reduce_raw(c: &DMatrix<f64>, rhs: &DVector<f64>) -> Equalities {
+    let w = Weights {
+        rows: vec![1.0; c.nrows()],
+        cols: vec![1.0; c.ncols()],
+        relative: ROUNDING,
+        reference: None,
+        amplification: 1.0,
+    };
+    reduce(c, rhs, &w)
+}
+
+/// `eliminate_passive` on raw data: unit weights, the scale of [A_p A_c] as reference.
+fn eliminate_raw(a_p: &DMatrix<f64>, a_c: &DMatrix<f64>, b: &DVector<f64>) -> Option<Elimination> {
+    let mut both = DMatrix::zeros(a_p.nrows(), a_p.ncols() + a_c.ncols());
+    both.columns_mut(0, a_p.ncols()).copy_from(a_p);
+    both.columns_mut(a_p.ncols(), a_c.ncols()).copy_from(a_c);
+    let reference = if both.is_empty() {
+        0.0
+    } else {
+        both.singular_values().max()
+    };
+    let (w_p, w_c) = (vec![1.0; a_p.ncols()], vec![1.0; a_c.ncols()]);
+    eliminate_passive(a_p, a_c, b, (&w_p, &w_c), reference, ROUNDING)
+}
 
 /// A reproducible SplitMix64 with uniform deviates in [−1, 1).
 struct Rng(u64);
@@ -79,7 +106,7 @@ fn reduce_keeps_the_independent_rows_of_a_rank_deficient_system_and_its_set() {
         let c = dependent_rows(&mut rng, noise);
         let x_true = rng.vector(5);
         let rhs = &c * &x_true;
-        let e = reduce(&c, &rhs);
+        let e = reduce_raw(&c, &rhs);
         assert_eq!(
             e.a.nrows(),
             3,
@@ -113,7 +140,7 @@ fn reduce_measures_how_far_the_right_hand_side_is_from_the_range() {
     let inside = &c * rng.vector(5);
     let inside = inside.clone() / inside.norm();
     let rhs = &inside + &outside * 0.3;
-    let e = reduce(&c, &rhs);
+    let e = reduce_raw(&c, &rhs);
     let want = 0.3 / rhs.norm();
     assert!(
         (e.inconsistency - want).abs() < 1e-12,
@@ -127,7 +154,7 @@ fn reduce_keeps_every_row_of_a_well_conditioned_system() {
     let mut rng = Rng(3);
     let c = rng.matrix(4, 7);
     let rhs = rng.vector(4);
-    let e = reduce(&c, &rhs);
+    let e = reduce_raw(&c, &rhs);
     assert_eq!(e.a.nrows(), 4);
     // U_r is square orthogonal: the residuals have equal norms at any x.
     for _ in 0..10 {
@@ -140,7 +167,7 @@ fn reduce_keeps_every_row_of_a_well_conditioned_system() {
         );
     }
     // No rows: nothing to reduce, nothing inconsistent.
-    let none = reduce(&DMatrix::zeros(0, 3), &DVector::zeros(0));
+    let none = reduce_raw(&DMatrix::zeros(0, 3), &DVector::zeros(0));
     assert_eq!(
         (none.a.nrows(), none.a.ncols(), none.inconsistency),
         (0, 3, 0.0)
@@ -157,7 +184,7 @@ fn passive_elimination_gives_back_the_full_closures() {
     let a_c = rng.matrix(6, 5);
     let (q_true, y_true) = (rng.vector(2), rng.vector(5));
     let b = &a_p * &q_true + &a_c * &y_true;
-    let el = eliminate_passive(&a_p, &a_c, &b).expect("A_p has full column rank");
+    let el = eliminate_raw(&a_p, &a_c, &b).expect("A_p has full column rank");
     assert_eq!(el.a.nrows(), 4, "6 rows − 2 used by q");
     assert!((&el.a * &y_true - &el.b).norm() < 1e-13);
     assert!((&el.q0 + &el.q * &y_true - &q_true).norm() < 1e-13);
@@ -181,14 +208,14 @@ fn passive_elimination_declines_a_free_passive_motion() {
         let twin = &col + e * (noise * col.norm());
         let a_p = DMatrix::from_columns(&[col.clone(), twin]);
         assert!(
-            eliminate_passive(&a_p, &a_c, &b).is_none(),
+            eliminate_raw(&a_p, &a_c, &b).is_none(),
             "noise {noise}: a rank-deficient A_p was eliminated"
         );
     }
     let a_p = DMatrix::from_columns(&[col, other]);
-    assert!(eliminate_passive(&a_p, &a_c, &b).is_some());
-    assert!(eliminate_passive(&DMatrix::zeros(6, 0), &a_c, &b).is_none());
-    assert!(eliminate_passive(&rng.matrix(2, 3), &rng.matrix(2, 3), &rng.vector(2)).is_none());
+    assert!(eliminate_raw(&a_p, &a_c, &b).is_some());
+    assert!(eliminate_raw(&DMatrix::zeros(6, 0), &a_c, &b).is_none());
+    assert!(eliminate_raw(&rng.matrix(2, 3), &rng.matrix(2, 3), &rng.vector(2)).is_none());
 }
 
 #[test]

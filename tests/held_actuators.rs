@@ -55,7 +55,7 @@ fn actuators_off_a_joint_grid_are_held_at_their_initial_value_else_at_zero() {
         set.warnings
     );
     for (model, mot2) in [(&unset, 0.0), (&set, 0.05)] {
-        let g = Grid::new(model);
+        let g = Grid::new(model).expect("the grid fits");
         let assemblies = assemble_grid(model, &g);
         assert_eq!(assemblies.len(), 3);
         for (pose, a) in g.poses.iter().zip(&assemblies) {

@@ -9,9 +9,7 @@ use paratol::kin::{mobility, Assembly, Data};
 use paratol::model::{JointRole, Model};
 use paratol::report::check::{check_report, CheckReport};
 use paratol::report::error_report::ErrorReport;
-use paratol::report::frames::{
-    frames_report, FramePose, FramesReport,
-};
+use paratol::report::frames::{frames_report, FramePose, FramesReport};
 use paratol::sweep::assemble_initial;
 
 use super::graph::{describe, path_text};
@@ -76,7 +74,14 @@ fn check(
         .into());
     }
     let mob = mobility(&model, &data);
-    let report = check_report(&model, &g, &data, &init, &mob, started.elapsed().as_secs_f64());
+    let report = check_report(
+        &model,
+        &g,
+        &data,
+        &init,
+        &mob,
+        started.elapsed().as_secs_f64(),
+    );
     let ok = report.failures.is_empty();
     if frames.is_some() {
         return Ok(ok);

@@ -114,10 +114,7 @@ impl Tree {
             let e = e.to_string();
             fail(match super::urdf_xml::first_error(text) {
                 Some((line, what)) => format!("line {line}: not a readable URDF: {what}"),
-                None => format!(
-                    "{}not a readable URDF: {e}",
-                    at(parse_error_line(text, &e))
-                ),
+                None => format!("{}not a readable URDF: {e}", at(parse_error_line(text, &e))),
             })
         })?;
         build(robot, text).map_err(fail)
