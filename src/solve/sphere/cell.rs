@@ -10,7 +10,8 @@
 //! # Why it is a bound
 //!
 //! Assumption: every Gᵢⱼ > 0 (the cell spans less than 90°). It is checked: Ĝᵢⱼ > 0
-//! and κ ≤ 1e6 (below) imply it; otherwise +∞ is returned. Then aₖ·v > 0 on the cone
+//! and κ ≤ 1e6 (below) imply it; otherwise the cell takes the orthant bound of
+//! [`orthant_bound`] (an octant of the octahedron start has Gᵢⱼ = 0). Then aₖ·v > 0 on the cone
 //! but at 0, so some hₖ < 0 means an empty polytope (−∞) and some hₖ = 0 means {0}.
 //!
 //! 1. *One piece, one plane.* Let Q = cone(μ¹ … μᵐ), μᵗ ≥ 0, and k any plane. For
@@ -61,8 +62,8 @@ type Mu = [f64; 3];
 
 /// An upper bound of ‖v‖ over the polytope {v = Σ μᵢ aᵢ, μ ≥ 0, aₖ·v ≤ hₖ}, proven as
 /// the module doc says (tight to a few units of rounding). −∞ when some hₖ < 0 (the
-/// polytope is empty: aₖ·v ≥ 0 on the cone); +∞ when an hₖ is not finite or the
-/// triangle spans 90° or more.
+/// polytope is empty: aₖ·v ≥ 0 on the cone); +∞ when an hₖ is not finite. A triangle
+/// that spans 90° or more (to rounding) gets [`orthant_bound`].
 pub fn cell_bound(a: [Dir; 3], h: [f64; 3]) -> f64 {
     let av = a.map(Vector3::from);
     let mut g = [[0.0; 3]; 3];
@@ -71,14 +72,17 @@ pub fn cell_bound(a: [Dir; 3], h: [f64; 3]) -> f64 {
         for j in 0..3 {
             g[i][j] = av[i].dot(&av[j]);
             let e = av[i].abs().dot(&av[j].abs());
-            if g[i][j].is_nan() || g[i][j] <= 0.0 {
+            if g[i][j].is_nan() {
                 return f64::INFINITY;
+            }
+            if g[i][j] <= 0.0 {
+                return orthant_bound(&av, h);
             }
             kappa = kappa.max(e / g[i][j]);
         }
     }
     if kappa > 1e6 {
-        return f64::INFINITY;
+        return orthant_bound(&av, h);
     }
     // From here G > 0 (|Ĝ − G| ≤ 4uκĜ < Ĝ): aₖ·v > 0 on the cone but at v = 0.
     if h.iter().any(|&x| x < 0.0) {
@@ -104,6 +108,46 @@ pub fn cell_bound(a: [Dir; 3], h: [f64; 3]) -> f64 {
     }
     let u = 0.5 * f64::EPSILON;
     best * (1.0 + (32.0 + 16.0 * kappa) * u) + 8.0 * f64::from_bits(1)
+}
+
+/// The bound of a cell whose vertex directions are (nearly) orthogonal, where the
+/// ratios of the module doc lose their proof (some Gᵢⱼ ≤ 0): an octant of the
+/// octahedron start, or a cell just over 90°.
+///
+/// For v = Aμ, μ ≥ 0, (Gμ)ₖ ≤ hₖ, with d ≤ min Gₖₖ and δ ≥ the largest negative part
+/// of an off-diagonal Gᵢⱼ: d μₖ − δ (S − μₖ) ≤ (Gμ)ₖ ≤ hₖ⁺ with S = Σ μ, so summing,
+/// S ≤ Σ hₖ⁺ / (d − 3δ) =: S̄ and μₖ ≤ (hₖ⁺ + δ S̄) / d =: μ̄ₖ. Then
+/// ‖v‖² = μᵀGμ = Σ μₖ (Gμ)ₖ ≤ Σ μₖ hₖ⁺ ≤ Σ μ̄ₖ hₖ⁺. For orthonormal directions this is
+/// the box corner √Σ hₖ⁺², the exact maximum. Rounding: Ĝ is within 3.01u Eᵢⱼ of G
+/// (Eᵢⱼ = Σ |aᵢₗ aⱼₗ|), which d and δ take in; every later operation is on non-negative
+/// terms (at most ~20, each within u), covered by the factor 1 + 64u. +∞ when
+/// d ≤ 3δ (a cell far over 90°, never made by the meshes).
+pub fn orthant_bound(av: &[Vector3<f64>; 3], h: [f64; 3]) -> f64 {
+    if h.iter().any(|x| !x.is_finite()) {
+        return f64::INFINITY;
+    }
+    let u = 0.5 * f64::EPSILON;
+    let err = |i: usize, j: usize| 3.01 * u * av[i].abs().dot(&av[j].abs());
+    let d = (0..3)
+        .map(|k| av[k].dot(&av[k]) - err(k, k))
+        .fold(f64::INFINITY, f64::min)
+        * (1.0 - 8.0 * u);
+    let mut delta: f64 = 0.0;
+    for i in 0..3 {
+        for j in 0..3 {
+            if i != j {
+                delta = delta.max(-av[i].dot(&av[j]) + err(i, j));
+            }
+        }
+    }
+    let delta = delta.max(0.0) * (1.0 + 8.0 * u);
+    if d.is_nan() || d <= 3.0 * delta {
+        return f64::INFINITY;
+    }
+    let hp = h.map(|x| x.max(0.0));
+    let s_bar = (hp[0] + hp[1] + hp[2]) / (d - 3.0 * delta);
+    let sq: f64 = (0..3).map(|k| hp[k] * (hp[k] + delta * s_bar) / d).sum();
+    sq.sqrt() * (1.0 + 64.0 * u) + 8.0 * f64::from_bits(1)
 }
 
 /// fl(rₖ(μ)) = √(μᵀĜμ) / (Ĝμ)ₖ for k = 0..2 (μ ≥ 0, not all zero).
@@ -217,6 +261,66 @@ fn split(pieces: &mut Vec<Vec<usize>>, p: usize, q: usize) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_orthant_bound_is_the_box_corner_and_above_every_admissible_point() {
+        // Rotated octants (Gᵢⱼ ≈ 0, either sign to rounding) and cells a little over 90°:
+        // never below a point v = Aμ (μ ≥ 0) scaled onto the polytope's boundary.
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut uniform = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..60 {
+            let r = nalgebra::Rotation3::from_euler_angles(
+                6.0 * uniform(),
+                6.0 * uniform(),
+                6.0 * uniform(),
+            );
+            let spread = if case % 2 == 0 { 0.0 } else { 0.05 * uniform() };
+            let a: [Vector3<f64>; 3] = [0, 1, 2].map(|i| {
+                let mut e = Vector3::zeros();
+                e[i] = 1.0;
+                // A little over 90°: tilt each direction away from the others.
+                e -= spread * Vector3::repeat(1.0);
+                e[i] += spread * 3.0;
+                r * e.normalize()
+            });
+            let h = [0, 1, 2].map(|k| {
+                if case % 7 == k {
+                    -0.1
+                } else {
+                    0.1 + 3.0 * uniform()
+                }
+            });
+            let bound = orthant_bound(&a, h);
+            assert!(bound.is_finite(), "case {case}");
+            if spread == 0.0 {
+                let corner = h.iter().map(|x| x.max(0.0).powi(2)).sum::<f64>().sqrt();
+                assert!(
+                    bound >= corner && bound <= corner * (1.0 + 1e-13),
+                    "case {case}"
+                );
+            }
+            for _ in 0..2000 {
+                let mu = [uniform(), uniform(), uniform()];
+                let v: Vector3<f64> = (0..3).map(|i| mu[i] * a[i]).sum();
+                let s = (0..3)
+                    .filter(|&k| a[k].dot(&v) > 0.0)
+                    .map(|k| h[k].max(0.0) / a[k].dot(&v))
+                    .fold(f64::INFINITY, f64::min);
+                if s.is_finite() && (0..3).all(|k| s * a[k].dot(&v) <= h[k]) {
+                    assert!(
+                        s * v.norm() <= bound,
+                        "case {case}: {} > {bound}",
+                        s * v.norm()
+                    );
+                }
+            }
+        }
+    }
 
     /// Whether the simplex point x (Σ = 1) is in the hull of the piece, up to `tol` in
     /// barycentric terms (fan triangles from the piece's first point).
