@@ -47,6 +47,17 @@ fn variant(closures: &str) -> Model {
     load(&path, Some(&urdf())).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// The same with no `initial:` actuator values: a cut that locks the pin leaves one
+/// motion, which two actuators held at arbitrary values could not both reach.
+fn variant_at_zero(closures: &str) -> Model {
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("cut.yaml");
+    let common = COMMON.replace(", initial: {mot1: 0.05 rad, mot2: -0.03 rad}", "");
+    assert_ne!(common, COMMON);
+    std::fs::write(&path, format!("{common}{closures}")).unwrap();
+    load(&path, Some(&urdf())).unwrap_or_else(|e| panic!("{e}"))
+}
+
 /// (dof, mobility, locked) at the assembled initial pose.
 fn counts(model: &Model) -> (usize, Option<usize>, Option<usize>) {
     let mut data = Data::new(model);
@@ -125,14 +136,20 @@ fn a_revolute_cut_is_the_pin_it_replaces() {
 #[test]
 fn the_axis_is_read_in_frame_a() {
     // Across the pin, the frames may only share z: an x axis locks the pin.
-    let x = variant(&REVOLUTE.replace("type: revolute", "type: revolute, axis: [1, 0, 0]"));
+    let x = variant_at_zero(&REVOLUTE.replace("type: revolute", "type: revolute, axis: [1, 0, 0]"));
     assert_eq!(counts(&x).0, 1);
     // Frame a turned a quarter turn about x: its y is the pin axis.
     let turned = "joint_name: [pin]\njoint_type: [FIXED]\n\
         closures: [{a: tip, b: distal_2_end, type: revolute, axis: AXIS, \
         offset_a: {rpy: [90 deg, 0, 0]}, offset_b: {rpy: [90 deg, 0, 0]}}]\n";
-    assert_eq!(counts(&variant(&turned.replace("AXIS", "[0, 1, 0]"))).0, 2);
-    assert_eq!(counts(&variant(&turned.replace("AXIS", "[0, 0, 1]"))).0, 1);
+    assert_eq!(
+        counts(&variant_at_zero(&turned.replace("AXIS", "[0, 1, 0]"))).0,
+        2
+    );
+    assert_eq!(
+        counts(&variant_at_zero(&turned.replace("AXIS", "[0, 0, 1]"))).0,
+        1
+    );
 }
 
 /// The closure rows of revolute and prismatic cuts against central differences of

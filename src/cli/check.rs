@@ -219,8 +219,13 @@ fn not_closed(model: &Model, data: &Data, init: &Assembly) -> String {
         .iter()
         .filter(|m| !m.within_tolerance)
         .map(|m| {
+            let kind = model
+                .closures
+                .iter()
+                .find(|c| c.name == m.closure)
+                .map_or("", |c| c.kind.name());
             format!(
-                "`{}` residual {:.3e} m, {:.3e} rad",
+                "closure `{}` ({kind}): residual {:.3e} m, {:.3e} rad",
                 m.closure, m.residual_m, m.residual_rad
             )
         })

@@ -212,6 +212,10 @@ impl Spectrum {
 /// V (n × n; rows of A padded with zeros so that the basis is complete).
 pub fn svd_full(a: &DMatrix<f64>) -> (Vec<f64>, DMatrix<f64>, DMatrix<f64>) {
     let (m, n) = a.shape();
+    if n == 0 {
+        // No joint variable: nothing to decompose (nalgebra refuses an empty matrix).
+        return (Vec::new(), DMatrix::zeros(m, 0), DMatrix::zeros(0, 0));
+    }
     let size = m.max(n);
     let mut padded = DMatrix::zeros(size, n);
     padded.rows_mut(0, m).copy_from(a);
