@@ -294,7 +294,7 @@ fn solve(
 ///
 /// The prescribed rows weigh as the closures. When the closures then meet only within the
 /// tolerance and least squares traded the prescribed values against that mismatch, the
-/// solve goes on from there with the prescribed rows weighted by [`target_weight`], which
+/// solve goes on from there with the prescribed rows weighted by `target_weight`, which
 /// meets them to the tolerance.
 pub fn assemble(
     model: &Model,

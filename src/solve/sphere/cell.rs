@@ -11,7 +11,7 @@
 //!
 //! Assumption: every Gᵢⱼ > 0 (the cell spans less than 90°). It is checked: Ĝᵢⱼ > 0
 //! and κ ≤ 1e6 (below) imply it; otherwise the cell takes the orthant bound of
-//! [`orthant_bound`] (an octant of the octahedron start has Gᵢⱼ = 0). Then aₖ·v > 0 on the cone
+//! `orthant_bound` (an octant of the octahedron start has Gᵢⱼ = 0). Then aₖ·v > 0 on the cone
 //! but at 0, so some hₖ < 0 means an empty polytope (−∞) and some hₖ = 0 means {0}.
 //!
 //! 1. *One piece, one plane.* Let Q = cone(μ¹ … μᵐ), μᵗ ≥ 0, and k any plane. For
@@ -63,7 +63,7 @@ type Mu = [f64; 3];
 /// An upper bound of ‖v‖ over the polytope {v = Σ μᵢ aᵢ, μ ≥ 0, aₖ·v ≤ hₖ}, proven as
 /// the module doc says (tight to a few units of rounding). −∞ when some hₖ < 0 (the
 /// polytope is empty: aₖ·v ≥ 0 on the cone); +∞ when an hₖ is not finite. A triangle
-/// that spans 90° or more (to rounding) gets [`orthant_bound`].
+/// that spans 90° or more (to rounding) gets `orthant_bound` (below).
 pub fn cell_bound(a: [Dir; 3], h: [f64; 3]) -> f64 {
     let av = a.map(Vector3::from);
     let mut g = [[0.0; 3]; 3];
