@@ -40,6 +40,9 @@ struct Expected {
     dof: u64,
     mobility: u64,
     types: &'static [&'static str],
+    /// The actuated joints the robot's own sidecar names (`name_mot`), when it has one:
+    /// init must propose the same set. Empty: not checked.
+    motors: &'static [&'static str],
 }
 
 /// init, then check --json; returns the check object and the written text.
@@ -82,6 +85,16 @@ fn check_case(root: &Path, e: &Expected) {
     // The proposed actuators lock the platform and none of them is idle.
     let actuated = v["actuated"].as_array().expect("actuated").len() as u64;
     assert!(actuated >= e.mobility, "{}: {actuated} actuators", e.urdf);
+    if !e.motors.is_empty() {
+        let mut names: Vec<&str> = v["actuated"]
+            .as_array()
+            .expect("actuated")
+            .iter()
+            .filter_map(|a| a.as_str())
+            .collect();
+        names.sort_unstable();
+        assert_eq!(names, e.motors, "{}: the joints named as motors", e.urdf);
+    }
     // Every template uncommented still loads.
     let live: String = body
         .lines()
@@ -118,6 +131,7 @@ fn init_files_load_in_check_with_the_counted_mobility() {
             dof: 2,
             mobility: 2,
             types: &["point"],
+            motors: &["mot1", "mot2"],
         },
         // 14 revolute − 3 planar loops × 3 = 5 dof: 2 real, 3 idle spins of the
         // welded sphere copies (SOURCES.md); the welds tie only those spins.
@@ -126,12 +140,14 @@ fn init_files_load_in_check_with_the_counted_mobility() {
             dof: 5,
             mobility: 2,
             types: &["weld", "weld", "weld"],
+            motors: &[],
         },
         Expected {
             urdf: "gepetto/robot_delta/robot.urdf",
             dof: 5,
             mobility: 2,
             types: &["weld", "weld", "weld"],
+            motors: &["mot1_rod1", "mot1_rod2"],
         },
         // The URDF+ <constraint> (dropped by urdf-rs) read from the raw XML: link3
         // at 0.3 m meets link2 at 0.2 m. Both base pivots are at the origin and
@@ -142,6 +158,7 @@ fn init_files_load_in_check_with_the_counted_mobility() {
             dof: 2,
             mobility: 2,
             types: &["point"],
+            motors: &[],
         },
     ];
     for e in &cases {

@@ -211,7 +211,15 @@ pub fn kinds(
 pub fn actuated(model: &mut Model, data: &Data) -> (Vec<usize>, Mobility) {
     let tree = &model.tree;
     let mut order: Vec<usize> = tree.q_joint.clone();
-    order.sort_by_key(|&j| (depth(tree, tree.joints[j].child), j));
+    // Joints whose names say they are driven (Gepetto's `mot1`, `motor_…`, `act…`,
+    // `drive…`, `servo…`) are tried first; then nearest the root.
+    order.sort_by_key(|&j| {
+        (
+            !named_as_driven(&tree.joints[j].name),
+            depth(tree, tree.joints[j].child),
+            j,
+        )
+    });
     let mut chosen = Vec::new();
     let mut current = mobility(model, data);
     let done = |m: &Mobility| m.locked_mobility.is_none_or(|v| v == 0);
@@ -236,6 +244,15 @@ pub fn actuated(model: &mut Model, data: &Data) -> (Vec<usize>, Mobility) {
     }
     chosen.sort_by_key(|&j| order.iter().position(|&o| o == j));
     (chosen, current)
+}
+
+/// Whether a joint's name reads as a driven joint.
+fn named_as_driven(name: &str) -> bool {
+    let n = name.to_ascii_lowercase();
+    ["mot", "act", "drive", "servo"].iter().any(|k| {
+        n.split(|c: char| !c.is_ascii_alphanumeric())
+            .any(|w| w.starts_with(k))
+    })
 }
 
 /// Platform coordinates to prescribe: as many as the platform mobility, chosen

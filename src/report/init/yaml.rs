@@ -183,7 +183,7 @@ fn platform_and_actuators(out: &mut String, p: &Proposal) {
             );
         }
     }
-    let _ = writeln!(out, "# actuated: joints nearest the root whose locking lowers the platform mobility, until it is 0.");
+    let _ = writeln!(out, "# actuated: joints named as motors first, then those nearest the root, whose locking lowers the platform mobility, until it is 0.");
     let names: Vec<String> = p
         .actuated
         .iter()
