@@ -21,12 +21,18 @@
 //! state, in a set whose loaded contacts only touch their cones) starts from the
 //! octahedron instead (8 octants, 6 SOCPs; an octant's bound is a box corner): on the
 //! IRSbot-2 grid that halves the support SOCPs of those bounds (14 590 → 7 858), every
-//! bound still certified. An `AlmostPrimalInfeasible` support SOCP, or any
-//! infeasibility claim after a feasible point was accepted, leaves the search
-//! `NotConverged` (the cell stays open), never `Infeasible`.
+//! bound still certified.
+//!
+//! `Infeasible` is a proof, never a solver status: it needs a support SOCP whose dual
+//! passes the Farkas check of [`SupportOracle::proves_empty`] (weak duality evaluated
+//! directly) while no feasible point is known. Before any SOCP the search offers the
+//! known point, the origin and the least-norm closing state ([`seed`](mod@super::seed)),
+//! so a clearance-only set (which holds the origin) has a finite LB from the start. Any
+//! other infeasibility claim leaves the search `NotConverged` with the bounds proven so
+//! far (the cell stays open).
 
 use super::sphere::{cell_bound, Mesh};
-use super::{SolveSettings, Status, SupportOracle};
+use super::{SolveSettings, SupportOracle};
 use crate::error::{Error, Result};
 use crate::problem::{ConicProblem, NormProblem};
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
@@ -158,20 +164,21 @@ impl Search {
             .eval(u)
             .map_err(|e| Stop::NotConverged(e.to_string()))?;
         if s.status.is_primal_infeasible() {
-            // Only a full certificate on a set where no point was accepted proves it
-            // empty. An `AlmostPrimalInfeasible` SOCP, or any infeasibility claim after a
-            // feasible point was accepted, is the solver failing on a thin set: the cell
-            // stays open and the bound is not certified.
-            if s.status == Status::PrimalInfeasible && self.lb == f64::NEG_INFINITY {
+            // A status is not a proof: on badly scaled data Clarabel ends
+            // `PrimalInfeasible` on sets that hold the origin. Only a dual that passes the
+            // Farkas check of `proves_empty` on a set where no point was accepted makes
+            // the set empty; anything else leaves the cell open, not certified.
+            let proven = self.oracle.proves_empty();
+            if proven && self.lb == f64::NEG_INFINITY {
                 return Err(Stop::Infeasible);
             }
             return Err(Stop::NotConverged(format!(
-                "the support SOCP along {u:?} ended {}{}",
+                "the support SOCP along {u:?} ended {} {}",
                 s.status,
                 if self.lb > f64::NEG_INFINITY {
-                    " after a feasible point was accepted"
+                    "although a feasible point is known"
                 } else {
-                    ""
+                    "without a certificate of emptiness"
                 }
             )));
         }
@@ -310,6 +317,20 @@ pub fn max_norm_from(
     settings: &SolveSettings,
     known: Option<&[f64]>,
 ) -> Result<NormBound> {
+    max_norm_seeded(problem, gap, symmetric, settings, known, &[])
+}
+
+/// [`max_norm_from`] with further candidate points (e.g. the assembly solution inside the
+/// assembly zone), each kept for the lower bound only if it meets every constraint to
+/// [`FEASIBLE_TOL`]; unlike `known` they leave the starting mesh as it is.
+pub fn max_norm_seeded(
+    problem: &NormProblem,
+    gap: f64,
+    symmetric: bool,
+    settings: &SolveSettings,
+    known: Option<&[f64]>,
+    seeds: &[Vec<f64>],
+) -> Result<NormBound> {
     if !(gap.is_finite() && gap > 0.0) {
         return Err(Error::Usage(format!(
             "max_norm: the gap must be > 0, found {gap}"
@@ -353,6 +374,15 @@ pub fn max_norm_from(
     };
     if let Some(x) = known.filter(|x| x.len() == problem.feasible.n()) {
         search.offer(x, problem);
+    }
+    // The origin and the least-norm closing state (checked like any point): LB is finite
+    // whenever one of them is feasible, so no solver status can call the set empty.
+    let n = problem.feasible.n();
+    for x in seeds.iter().filter(|x| x.len() == n) {
+        search.offer(x, problem);
+    }
+    for x in super::seed::candidates(&problem.feasible) {
+        search.offer(&x, problem);
     }
     let mut heap = BinaryHeap::new();
     let mut ub_dropped = f64::NEG_INFINITY;

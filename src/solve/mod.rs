@@ -32,11 +32,12 @@ pub mod clarabel_backend;
 pub mod energy_state;
 pub mod point;
 pub mod scaling;
+pub mod seed;
 pub mod settings;
 pub mod sphere;
 pub mod support;
 
-pub use bnb::{max_norm, max_norm_from, BoundStatus, NormBound};
+pub use bnb::{max_norm, max_norm_from, max_norm_seeded, BoundStatus, NormBound};
 pub use clarabel_backend::{solve, Session};
 pub use settings::SolveSettings;
 pub use support::{support, Support, SupportOracle};

@@ -115,7 +115,7 @@ impl SupportOracle {
         } else if status.is_dual_infeasible() {
             f64::INFINITY
         } else {
-            let b = ug + self.dual_bound_scaled() / self.session.scaling().alpha;
+            let b = ug + self.dual_bound_scaled(true) / self.session.scaling().alpha;
             if b.is_finite() {
                 b
             } else {
@@ -136,17 +136,30 @@ impl SupportOracle {
         &self.sol.x
     }
 
-    /// b'ᵀz + Σ|r'ⱼ|X'ⱼ + rounding margin, in scaled units (see the module doc).
-    /// X'ⱼ is the proven bound of the problem where there is one; the residual of the
-    /// unbounded variables is first removed by moving z along the zero-cone rows (free
-    /// in K*), so the assumed size R only multiplies what rounding leaves of it.
-    fn dual_bound_scaled(&mut self) -> f64 {
+    /// Whether the last SOCP's dual proves F empty (a Farkas certificate checked by weak
+    /// duality, whatever the solver's status): with z ∈ K* (projected) and r = Aᵀz, every
+    /// feasible x obeys 0 ≤ sᵀz = bᵀz − rᵀx ≤ bᵀz + Σⱼ|rⱼ|Xⱼ, so a negative right-hand
+    /// side (rounding margin included) leaves no feasible x. Xⱼ as for the upper bound:
+    /// the proven bound, else R typical magnitudes (the one assumption of the module doc);
+    /// the residual of the unbounded variables is removed first. A status alone
+    /// (`PrimalInfeasible` on badly scaled data) proves nothing.
+    pub fn proves_empty(&mut self) -> bool {
+        self.dual_bound_scaled(false) < 0.0
+    }
+
+    /// b'ᵀz + Σ|r'ⱼ|X'ⱼ + rounding margin, in scaled units (see the module doc), with
+    /// r' = q' + A'ᵀz (`with_q`, the support's bound) or r' = A'ᵀz (a Farkas check, where
+    /// no primal point exists to size X'ⱼ). X'ⱼ is the proven bound of the problem where
+    /// there is one; the residual of the unbounded variables is first removed by moving z
+    /// along the zero-cone rows (free in K*), so the assumed size R only multiplies what
+    /// rounding leaves of it.
+    fn dual_bound_scaled(&mut self, with_q: bool) -> f64 {
         let raw = self.session.scaled_solution();
         self.z.copy_from_slice(&raw.z);
         let (_, _, cones) = self.session.scaled_constraints();
         project_dual(cones, &mut self.z);
         if let Some((rows, free, c)) = &self.correction {
-            let r = self.residual();
+            let r = self.residual(with_q);
             let r_free = nalgebra::DVector::from_iterator(free.len(), free.iter().map(|&j| r[j]));
             let dz = c * r_free;
             for (k, &i) in rows.iter().enumerate() {
@@ -162,13 +175,14 @@ impl SupportOracle {
             abs_sum += (bi * zi).abs();
         }
         for (j, (&qj, yj)) in q.iter().zip(&raw.x).enumerate() {
+            let qj = if with_q { qj } else { 0.0 };
             let (mut r, mut r_abs) = (qj, qj.abs());
             for k in a.colptr[j]..a.colptr[j + 1] {
                 let t = a.nzval[k] * self.z[a.rowval[k]];
                 r += t;
                 r_abs += t.abs();
             }
-            let y = yj.abs();
+            let y = if with_q { yj.abs() } else { 1.0 };
             let assumed = self.variable_bound * if y.is_finite() { y.max(1.0) } else { 1.0 };
             let x_bound = if self.bound_scaled[j].is_finite() {
                 self.bound_scaled[j]
@@ -181,13 +195,14 @@ impl SupportOracle {
         bound + 4.0 * f64::EPSILON * abs_sum
     }
 
-    /// r = q' + A'ᵀz (scaled) at the current z.
-    fn residual(&self) -> Vec<f64> {
+    /// r = q' + A'ᵀz (scaled) at the current z (A'ᵀz without `with_q`).
+    fn residual(&self, with_q: bool) -> Vec<f64> {
         let (a, _, _) = self.session.scaled_constraints();
         let q = self.session.scaled_q();
         (0..q.len())
             .map(|j| {
-                q[j] + (a.colptr[j]..a.colptr[j + 1])
+                let qj = if with_q { q[j] } else { 0.0 };
+                qj + (a.colptr[j]..a.colptr[j + 1])
                     .map(|k| a.nzval[k] * self.z[a.rowval[k]])
                     .sum::<f64>()
             })

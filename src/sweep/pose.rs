@@ -12,7 +12,7 @@ use crate::kin::Data;
 use crate::linear::{linear_model, Layout, LinearModel, SourceKind};
 use crate::model::Model;
 use crate::problem::{self, ErrorPart, SourceSet};
-use crate::solve::{self, max_norm_from, BoundStatus, SolveSettings, Status};
+use crate::solve::{self, max_norm_seeded, BoundStatus, SolveSettings, Status};
 use crate::Result;
 
 /// What the pose analysis needs besides the model.
@@ -197,7 +197,8 @@ pub fn analyse_pose(
         } else if !me.consistent {
             no_bound(BoundStatus::Infeasible, &me)
         } else {
-            bound_of(certified_bound(&me, gap, &settings.solve)?, &me)
+            let seeds: Vec<Vec<f64>> = assembly_seed(&margin, &me).into_iter().collect();
+            bound_of(certified_bound(&me, gap, &settings.solve, &seeds)?, &me)
         };
         socps += b.socps;
         let t = clock.elapsed().as_secs_f64();
@@ -264,6 +265,11 @@ pub struct Margin {
     pub value: f64,
     pub status: MarginStatus,
     pub socps: usize,
+    /// The verified solution at t* (the assembly problem's columns, clearance scale
+    /// last; empty when none): with t* ≤ 1 a feasible point of the max-error set.
+    pub point: Vec<f64>,
+    /// The layout column of each entry of `point` but the last.
+    pub layout_col: Vec<usize>,
 }
 
 impl Margin {
@@ -285,6 +291,8 @@ pub fn assembly_margin(
             value: f64::INFINITY,
             status: MarginStatus::ClosuresUnreachable,
             socps: 0,
+            point: Vec::new(),
+            layout_col: Vec::new(),
         });
     }
     if asm.problem.b.iter().all(|&v| v == 0.0) {
@@ -294,14 +302,24 @@ pub fn assembly_margin(
             value: 0.0,
             status: MarginStatus::NothingToClose,
             socps: 0,
+            point: Vec::new(),
+            layout_col: Vec::new(),
         });
     }
     let mut sol = solve::solve(&asm.problem, &settings.solve)?;
     let mut socps = 1;
     // A stall (insufficient progress) is retried with shorter interior-point steps, then
     // also looser: t* is a margin, not a certificate, and 1e-8 of it decides `assembles`.
+    // A "solved" point is taken only if it meets the constraints: on badly scaled data
+    // (a clearance of 6283 rad beside one of 20 µm) Clarabel ends `AlmostSolved` at
+    // t* = 3.8e-7 with closures violated by 100 %, which would call a pose that needs
+    // t* = 1.3 assembled.
+    let verified = |sol: &solve::Solution| {
+        sol.status.is_solved()
+            && solve::check::violation(&asm.problem, &sol.x) <= ASSEMBLY_TOLERANCE
+    };
     for (tol, step) in ASSEMBLY_RETRIES {
-        if sol.status.is_solved() || sol.status.is_primal_infeasible() {
+        if verified(&sol) || sol.status.is_primal_infeasible() {
             break;
         }
         let looser = SolveSettings {
@@ -314,18 +332,42 @@ pub fn assembly_margin(
         sol = solve::solve(&asm.problem, &looser)?;
         socps += 1;
     }
-    let value = if sol.status.is_solved() {
-        sol.x[sol.x.len() - 1].max(0.0)
+    let (value, status, point) = if verified(&sol) {
+        let t = sol.x[sol.x.len() - 1].max(0.0);
+        (t, MarginStatus::Solver(sol.status), sol.x)
+    } else if sol.status.is_solved() {
+        (f64::NAN, MarginStatus::Unverified(sol.status), Vec::new())
     } else if sol.status.is_primal_infeasible() {
-        f64::INFINITY
+        (f64::INFINITY, MarginStatus::Solver(sol.status), Vec::new())
     } else {
-        f64::NAN
+        (f64::NAN, MarginStatus::Solver(sol.status), Vec::new())
     };
     Ok(Margin {
         value,
-        status: MarginStatus::Solver(sol.status),
+        status,
         socps,
+        point,
+        layout_col: asm.columns.layout_col,
     })
+}
+
+/// The assembly solution as a point of the max-error problem `me` (inside the assembly
+/// zone, t* ≤ 1: the clearances at t* lie in their full sets), matched by layout column;
+/// None when there is none or a column of `me` is missing from it.
+fn assembly_seed(margin: &Margin, me: &problem::MaxErrorProblem) -> Option<Vec<f64>> {
+    if margin.point.is_empty() || !margin.assembles() {
+        return None;
+    }
+    let full: Option<Vec<f64>> = me
+        .all
+        .layout_col
+        .iter()
+        .map(|c| {
+            let k = margin.layout_col.iter().position(|l| l == c)?;
+            Some(margin.point[k])
+        })
+        .collect();
+    Some(me.restrict(&full?))
 }
 
 /// The minimum-energy elastic state of one pose.
@@ -445,13 +487,15 @@ const RETRIES: [(f64, f64); 3] = [(1e-10, 0.3), (1e-8, 0.0), (1e-10, 0.7)];
 /// it stops short of the gap: the support SOCPs of thin feasible sets sometimes stall at
 /// one direction or tolerance and not at another. Every run's LB is attained and every
 /// UB is valid, so the best of each is kept and the pair is certified once UB − LB ≤ gap.
+/// `seeds`: further points believed feasible (the assembly solution), checked before use.
 fn certified_bound(
     me: &problem::MaxErrorProblem,
     gap: f64,
     settings: &SolveSettings,
+    seeds: &[Vec<f64>],
 ) -> Result<solve::NormBound> {
     let known = me.known_feasible.as_deref();
-    let mut best = max_norm_from(&me.problem, gap, me.symmetric, settings, known)?;
+    let mut best = max_norm_seeded(&me.problem, gap, me.symmetric, settings, known, seeds)?;
     for (tol, turn) in RETRIES {
         if !matches!(best.status, BoundStatus::NotConverged(_)) {
             break;
@@ -463,7 +507,14 @@ fn certified_bound(
             mesh_turn: turn,
             ..settings.clone()
         };
-        let retry = max_norm_from(&me.problem, gap, me.symmetric, &retry_settings, known)?;
+        let retry = max_norm_seeded(
+            &me.problem,
+            gap,
+            me.symmetric,
+            &retry_settings,
+            known,
+            seeds,
+        )?;
         best.socps += retry.socps;
         best.cells += retry.cells;
         if !matches!(

@@ -14,6 +14,9 @@ pub enum MarginStatus {
     NothingToClose,
     /// The solver's final status.
     Solver(Status),
+    /// The solver reported an optimum whose point violates the constraints (t* = NaN,
+    /// the pose is not taken as assembling).
+    Unverified(Status),
 }
 
 /// How the minimum-energy solve ended.
@@ -97,6 +100,7 @@ impl std::fmt::Display for MarginStatus {
             MarginStatus::ClosuresUnreachable => f.write_str("closures_unreachable"),
             MarginStatus::NothingToClose => f.write_str("nothing_to_close"),
             MarginStatus::Solver(s) => s.fmt(f),
+            MarginStatus::Unverified(s) => write!(f, "unverified_{s}"),
         }
     }
 }
