@@ -162,12 +162,38 @@ pub fn check_norm_problem(p: &NormProblem) -> Result<()> {
 /// relative to max(|bᵢ|, Σⱼ|Aᵢⱼxⱼ|), cone rows relative to the largest magnitude in
 /// the cone block. 0 for a point that is exactly feasible.
 pub fn violation(p: &ConicProblem, x: &[f64]) -> f64 {
+    violation_with(p, x, false)
+}
+
+/// [`violation`] with each cone row's magnitude also counting Σⱼ|Aᵢⱼ| scaleⱼ, the row at
+/// the variables' typical magnitudes: a cone row near its apex (an assembly scale
+/// t* = −2e-12 where the clearances are 1e-5 m) is judged against the problem's scale,
+/// not against its own rounding. Equality rows keep the relative measure: a closure
+/// residual is judged against the closure's own error and terms.
+pub fn violation_at_scale(p: &ConicProblem, x: &[f64]) -> f64 {
+    violation_with(p, x, true)
+}
+
+fn violation_with(p: &ConicProblem, x: &[f64], at_scale: bool) -> f64 {
     let ax = p.a.mul_vec(x);
     let mut mag = vec![0.0f64; p.m()];
+    let mut typical = vec![0.0f64; p.m()];
     for (c, &xc) in x.iter().enumerate().take(p.n()) {
+        let d = if at_scale { p.scale[c] } else { 0.0 };
         for k in p.a.colptr[c]..p.a.colptr[c + 1] {
             mag[p.a.rowval[k]] += (p.a.nzval[k] * xc).abs();
+            typical[p.a.rowval[k]] += p.a.nzval[k].abs() * d;
         }
+    }
+    let mut row = 0;
+    for cone in &p.cones {
+        if !matches!(cone, Cone::Zero(_)) {
+            let block = row..row + cone.dim();
+            for (m, t) in mag[block.clone()].iter_mut().zip(&typical[block]) {
+                *m = m.max(*t);
+            }
+        }
+        row += cone.dim();
     }
     let s: Vec<f64> = p.b.iter().zip(&ax).map(|(b, a)| b - a).collect();
     let scale = |i: usize| mag[i].max(p.b[i].abs()).max(f64::MIN_POSITIVE);

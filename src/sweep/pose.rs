@@ -310,13 +310,15 @@ pub fn assembly_margin(
     let mut socps = 1;
     // A stall (insufficient progress) is retried with shorter interior-point steps, then
     // also looser: t* is a margin, not a certificate, and 1e-8 of it decides `assembles`.
-    // A "solved" point is taken only if it meets the constraints: on badly scaled data
+    // A "solved" point is taken only if it meets the constraints (relative to the rows'
+    // magnitudes at the variables' scale) to the accuracy that decides `assembles`: on
+    // badly scaled data
     // (a clearance of 6283 rad beside one of 20 µm) Clarabel ends `AlmostSolved` at
     // t* = 3.8e-7 with closures violated by 100 %, which would call a pose that needs
     // t* = 1.3 assembled.
     let verified = |sol: &solve::Solution| {
         sol.status.is_solved()
-            && solve::check::violation(&asm.problem, &sol.x) <= ASSEMBLY_TOLERANCE
+            && solve::check::violation_at_scale(&asm.problem, &sol.x) <= ASSEMBLY_TOLERANCE
     };
     for (tol, step) in ASSEMBLY_RETRIES {
         if verified(&sol) || sol.status.is_primal_infeasible() {
