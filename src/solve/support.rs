@@ -18,6 +18,12 @@
 //! the default tolerances the whole slack ub − h(u) measures 4e-12 (box) and 2e-11
 //! (ball) of h with R = 1e3 (tests/solve.rs `figures`), ≪ any useful gap. The bound is computed in the scaled units, where every term is O(1),
 //! and a floating-point margin of 4ε times the sum of the absolute terms is added.
+//!
+//! The same evaluation with q = 0 checks a claim that F is empty
+//! ([`SupportOracle::proves_empty`]): 0 ≤ sᵀz = bᵀz − rᵀx ≤ bᵀz + Σⱼ |rⱼ| Xⱼ for every
+//! feasible x, so a negative right-hand side is a Farkas certificate. The solver's
+//! `PrimalInfeasible` is only the reason to look: on a five-bar with a 6283 rad
+//! clearance beside 20 µm ones it is returned for sets that hold the origin.
 
 use super::check::check_norm_problem;
 use super::scaling::Scaling;
