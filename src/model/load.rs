@@ -166,32 +166,15 @@ fn resolve(
     urdf: PathBuf,
 ) -> Result<Model> {
     let mut warnings = Vec::new();
-    let expanded = super::ext_joints::expand(
-        &Ctx {
-            text,
-            path,
-            tree: &tree,
-        },
-        &file,
-        &mut warnings,
-    )?;
+    // The tree grows twice (Extended-URDF joint types, then cut joints): each stage reads
+    // the file against the tree as it is so far.
+    fn at<'a>(text: &'a str, path: &'a Path, tree: &'a Tree) -> Ctx<'a> {
+        Ctx { text, path, tree }
+    }
+    let expanded = super::ext_joints::expand(&at(text, path, &tree), &file, &mut warnings)?;
     let tree = expanded.unwrap_or(tree);
-    file.closures = super::load_patterns::expand(
-        &Ctx {
-            text,
-            path,
-            tree: &tree,
-        },
-        &file,
-    )?;
-    let cut = load_closures::add_cuts(
-        &Ctx {
-            text,
-            path,
-            tree: &tree,
-        },
-        &file,
-    )?;
+    file.closures = super::load_patterns::expand(&at(text, path, &tree), &file)?;
+    let cut = load_closures::add_cuts(&at(text, path, &tree), &file)?;
     let tree = cut.unwrap_or(tree);
     let cx = Ctx {
         text,

@@ -266,13 +266,8 @@ mod tests {
     fn an_orthant_bound_is_the_box_corner_and_above_every_admissible_point() {
         // Rotated octants (Gᵢⱼ ≈ 0, either sign to rounding) and cells a little over 90°:
         // never below a point v = Aμ (μ ≥ 0) scaled onto the polytope's boundary.
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut uniform = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::model::rng::SplitMix64::new(0x9e37_79b9_7f4a_7c15);
+        let mut uniform = move || rng.next_f64();
         for case in 0..60 {
             let r = nalgebra::Rotation3::from_euler_angles(
                 6.0 * uniform(),
