@@ -204,21 +204,17 @@ pub struct OpenClosure {
 /// rad), largest first: what a failed assembly message names.
 pub fn open_closures(model: &Model, data: &Data, tolerance: f64) -> Vec<OpenClosure> {
     let r = closure_residual(model, data);
-    let mut k = 0;
-    let mut out = Vec::new();
-    for c in &model.closures {
-        let na = c.kind.angular_rows();
-        let ang = r.rows(k, na).norm();
-        let lin = r.rows(k + na, c.kind.linear_rows()).norm();
-        k += c.kind.rows();
-        if lin > tolerance || ang > tolerance {
-            out.push(OpenClosure {
-                name: c.name.clone(),
-                residual_m: lin,
-                residual_rad: ang,
-            });
-        }
-    }
+    let mut out: Vec<OpenClosure> = model
+        .closures
+        .iter()
+        .zip(super::jacobian::closure_mismatch(model, &r))
+        .filter(|(_, (lin, ang))| *lin > tolerance || *ang > tolerance)
+        .map(|(c, (lin, ang))| OpenClosure {
+            name: c.name.clone(),
+            residual_m: lin,
+            residual_rad: ang,
+        })
+        .collect();
     out.sort_by(|x, y| y.residual_m.total_cmp(&x.residual_m));
     out
 }

@@ -26,6 +26,15 @@ pub struct Layout {
 }
 
 impl Layout {
+    /// How many error sources of `kind` the layout holds (variables and geometric data).
+    pub fn count(&self, kind: SourceKind) -> usize {
+        self.vars
+            .iter()
+            .chain(&self.geometric)
+            .filter(|s| s.kind == kind)
+            .count()
+    }
+
     pub fn new(model: &Model) -> Layout {
         let (geometric, vars): (Vec<Source>, Vec<Source>) = sources(model)
             .into_iter()

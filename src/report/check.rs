@@ -116,14 +116,7 @@ pub fn names(model: &Model, joints: &[usize]) -> Vec<String> {
 /// Counts of each source kind in the model's linear layout.
 pub fn error_sources(model: &Model) -> ErrorSources {
     let layout = Layout::new(model);
-    let count = |k: SourceKind| {
-        layout
-            .vars
-            .iter()
-            .chain(&layout.geometric)
-            .filter(|s| s.kind == k)
-            .count()
-    };
+    let count = |k: SourceKind| layout.count(k);
     ErrorSources {
         geometric: count(SourceKind::Geometric),
         clearance: count(SourceKind::Clearance),

@@ -78,15 +78,11 @@ pub fn frame_pose(model: &Model, data: &Data, f: &Frame) -> FramePose {
 /// Every closure's two frames and mismatch at the pose `data` holds.
 pub fn closure_frames(model: &Model, data: &Data) -> Vec<ClosureFrames> {
     let r = crate::kin::jacobian::closure_residual(model, data);
-    let mut row = 0;
     model
         .closures
         .iter()
-        .map(|c| {
-            let na = c.kind.angular_rows();
-            let residual_rad = r.rows(row, na).norm();
-            let residual_m = r.rows(row + na, c.kind.linear_rows()).norm();
-            row += c.kind.rows();
+        .zip(crate::kin::jacobian::closure_mismatch(model, &r))
+        .map(|(c, (residual_m, residual_rad))| {
             let d = pose_difference(&data.frame(&c.a), &data.frame(&c.b));
             let offset = [d[3], d[4], d[5]];
             ClosureFrames {
