@@ -13,23 +13,15 @@ use paratol::problem::{self, ErrorPart, SourceSet};
 use paratol::solve::{max_norm, BoundStatus, SolveSettings};
 use paratol::sweep::{assemble_grid, Grid};
 
-fn project(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+mod common;
+
+/// The shared robots, or None when absent (fails under CI): see `common::shared`.
+fn shared() -> Option<PathBuf> {
+    common::shared("", "the iso6d five-bar test")
 }
 
-/// The shared third-party folder, or None (with a message) when absent; fails under CI.
-fn shared() -> Option<PathBuf> {
-    let dir = project("../shared/third_party_urdf");
-    if dir.is_dir() {
-        return Some(dir);
-    }
-    assert!(
-        std::env::var_os("CI").is_none(),
-        "../shared/third_party_urdf is required under CI"
-    );
-    let message = "../shared/third_party_urdf not found: skipping the iso6d five-bar test\n";
-    let _ = std::io::Write::write_all(&mut std::io::stderr(), message.as_bytes());
-    None
+fn project(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
 }
 
 /// Gepetto's 5bar_linkage_iso6d: the six passive motions absorb every closure direction,

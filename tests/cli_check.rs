@@ -3,11 +3,14 @@
 //! exit codes (0 success, 2 bad input or usage, with a message naming the file).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 use serde_json::Value;
 
 use paratol::model::Tree;
+
+mod common;
+use common::{run, text};
 
 fn project(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
@@ -22,18 +25,6 @@ fn workdir(files: &[&str]) -> tempfile::TempDir {
         std::fs::copy(project(f), &to).unwrap_or_else(|e| panic!("copy {f}: {e}"));
     }
     tmp
-}
-
-fn run(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_paratol"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the binary runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
 }
 
 fn strings(v: &Value) -> Vec<String> {

@@ -13,6 +13,13 @@ use paratol::kin::{mobility, AssemblyOptions, Data};
 use paratol::model::{load, Model};
 use paratol::sweep::initial_q;
 
+mod common;
+
+/// The shared robots, or None when absent (fails under CI): see `common::shared`.
+fn folder() -> Option<PathBuf> {
+    common::shared("gepetto", "the Gepetto robots")
+}
+
 /// What robots/EXPECTED.md records for one robot.
 struct Expected {
     name: &'static str,
@@ -52,24 +59,6 @@ const ROBOTS: [Expected; 13] = [
 
 /// Robots whose loops do not close (robots/EXPECTED.md says why).
 const OPEN: [&str; 2] = ["kangaroo_like", "kangaroo_like_2legs"];
-
-fn folder() -> Option<PathBuf> {
-    let dir = PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../shared/third_party_urdf/gepetto"
-    ));
-    if dir.is_dir() {
-        return Some(dir);
-    }
-    assert!(
-        std::env::var_os("CI").is_none(),
-        "{} is missing, and CI is set: the Gepetto robots must be tested",
-        dir.display()
-    );
-    let message = "../shared/third_party_urdf/gepetto not found: skipping the Gepetto robots\n";
-    let _ = std::io::Write::write_all(&mut std::io::stderr(), message.as_bytes());
-    None
-}
 
 fn load_robot(dir: &std::path::Path, name: &str) -> Model {
     let sidecar = dir.join(name).join("robot.yaml");

@@ -6,7 +6,7 @@
 //! `robot.yaml` and the shared URDF is passed as the `robot` argument (the URDFs
 //! are never copied into the project). The Omnid delta uses our
 //! tests/third_party/omnid_delta_ruu.yaml. When the shared folder is absent the
-//! tests say so and return.
+//! tests say so and return; with `CI` set they fail (tests/common).
 
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
@@ -19,6 +19,13 @@ use paratol::kin::{assemble, forward_kinematics, mobility, AssemblyOptions, Data
 use paratol::linear::{Layout, SourceKind};
 use paratol::model::{load, ClosureKind, JointKind, JointRole, Model};
 use paratol::sweep::{assemble_grid, assemble_initial, Grid};
+
+mod common;
+
+/// The shared robots, or None when absent (fails under CI): see `common::shared`.
+fn shared() -> Option<PathBuf> {
+    common::shared("", "the third-party robot tests")
+}
 
 /// Closure residual of an assembled pose (m and rad).
 const RESIDUAL_TOL: f64 = 1e-10;
@@ -44,24 +51,6 @@ const PLANAR_DELTA_YAML: &str = "closed_loop: [['closedloop1_A', 'closedloop1_B'
 type: ['6d', '6d', '6d']
 name_mot: ['mot1_rod1', 'mot1_rod2']
 ";
-
-/// The shared folder, or None (with a message) when this checkout has none.
-fn shared() -> Option<PathBuf> {
-    let dir = PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../shared/third_party_urdf"
-    ));
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        // Written to the process's stderr directly, past the test harness's
-        // capture, so that a normal `cargo test` run shows the skip.
-        let message =
-            "../shared/third_party_urdf not found: skipping the third-party robot tests\n";
-        let _ = std::io::Write::write_all(&mut std::io::stderr(), message.as_bytes());
-        None
-    }
-}
 
 /// Load a quoted sidecar (checked to be verbatim in SOURCES.md) on a shared URDF.
 fn load_quoted(dir: &Path, yaml: &str, urdf: &str) -> Model {
@@ -412,14 +401,7 @@ fn omnid_delta_ruu() {
         model.closures.len() == 3 && model.closures.iter().all(|c| c.kind == ClosureKind::Point)
     );
     let layout = Layout::new(&model);
-    let count = |k: SourceKind| {
-        layout
-            .vars
-            .iter()
-            .chain(&layout.geometric)
-            .filter(|s| s.kind == k)
-            .count()
-    };
+    let count = |k: SourceKind| layout.count(k);
     let kinds = [
         SourceKind::Clearance,
         SourceKind::Geometric,
