@@ -44,7 +44,9 @@ pub struct WorstPose {
 pub struct RequirementVerdict {
     pub sources: String,
     pub name: String,
+    #[serde(with = "super::number")]
     pub limit: f64,
+    #[serde(with = "super::number::option")]
     pub value: Option<f64>,
     pub met: bool,
 }
@@ -57,6 +59,7 @@ pub struct TopContributor {
     /// The figure it contributes most to: `orientation`, `position` or `assembly_margin`.
     pub figure: String,
     /// Its contribution divided by the figure (1 = all of it).
+    #[serde(with = "super::number")]
     pub share: f64,
 }
 
@@ -73,13 +76,19 @@ pub struct DesignRow {
     /// The input error (empty otherwise).
     pub message: String,
     pub requirements_met: Option<bool>,
+    #[serde(with = "super::number::option")]
     pub assemble_fraction: Option<f64>,
+    #[serde(with = "super::number::option")]
     pub max_assembly_margin: Option<f64>,
     #[serde(rename = "max_energy_J")]
+    #[serde(with = "super::number::option")]
     pub max_energy_j: Option<f64>,
+    #[serde(with = "super::number::option")]
     pub max_orientation_error_ub_rad: Option<f64>,
+    #[serde(with = "super::number::option")]
     pub max_position_error_ub_m: Option<f64>,
     /// Certified reachable poses over reachable poses, all source sets together.
+    #[serde(with = "super::number::option")]
     pub certified_fraction: Option<f64>,
     pub worst_assembly_margin_at: Option<WorstPose>,
     pub worst_energy_at: Option<WorstPose>,
@@ -105,4 +114,60 @@ pub struct BatchReport {
     pub input_error: usize,
     /// Rows in the batch's stable design order (command-line files, then table rows).
     pub rows: Vec<DesignRow>,
+    /// Which shard of a batch this is (absent for a whole batch and a merge of shards).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<ShardInfo>,
+}
+
+/// A shard's place in its batch: `merge` checks that the folders it joins are the `n`
+/// shards of one batch (same `batch_id`, every `k` once).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ShardInfo {
+    /// 1-based shard number, `--shard K/N`.
+    pub k: usize,
+    pub n: usize,
+    /// Designs of the whole batch.
+    pub designs_total: usize,
+    /// Hash of the whole batch's design list (names, files, rows) and its options.
+    pub batch_id: String,
+}
+
+impl BatchReport {
+    /// The report of `rows` with the counts of each status.
+    pub fn new(sources: Vec<String>, rows: Vec<DesignRow>, shard: Option<ShardInfo>) -> Self {
+        let count = |s: DesignStatus| rows.iter().filter(|r| r.status == s).count();
+        BatchReport {
+            sources,
+            designs: rows.len(),
+            ok: count(DesignStatus::Ok),
+            requirements_failed: count(DesignStatus::RequirementsFailed),
+            not_certified: count(DesignStatus::NotCertified),
+            input_error: count(DesignStatus::InputError),
+            rows,
+            shard,
+        }
+    }
+
+    /// How the batch ended, for the exit code: input errors first, then any design that
+    /// is not `ok`.
+    pub fn verdict(&self) -> BatchVerdict {
+        if self.input_error > 0 {
+            BatchVerdict::InputErrors
+        } else if self.ok < self.designs {
+            BatchVerdict::SomeFailed
+        } else {
+            BatchVerdict::AllOk
+        }
+    }
+}
+
+/// The outcome of a whole batch (exit codes 0, 1, 2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BatchVerdict {
+    /// Every design meets its requirements with certified bounds.
+    AllOk,
+    /// Some design fails a requirement or is not certified.
+    SomeFailed,
+    /// Some design could not be loaded or analysed.
+    InputErrors,
 }

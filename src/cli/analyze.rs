@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 use paratol::kin::Data;
 use paratol::model::Model;
 use paratol::problem::SourceSet;
-use paratol::report::{results, write_atomic};
+use paratol::report::results;
+use paratol::report::study_files::{met, write_tables, Studies};
 use paratol::sweep::{
     analyse_pose, assemble_at, assemble_grid, sweep_assembled, PoseRecord, PoseSettings,
     SweepResult,
@@ -26,21 +27,22 @@ pub struct Args {
     pub quiet: bool,
 }
 
-fn source_sets(s: Sources) -> Vec<SourceSet> {
+/// The library's name for the `--sources` choice.
+pub fn studies(s: Sources) -> Studies {
     match s {
-        Sources::All => vec![SourceSet::All],
-        Sources::Clearances => vec![SourceSet::Clearances],
-        Sources::Both => vec![SourceSet::All, SourceSet::Clearances],
+        Sources::All => Studies::All,
+        Sources::Clearances => Studies::Clearances,
+        Sources::Both => Studies::Both,
     }
+}
+
+fn source_sets(s: Sources) -> Vec<SourceSet> {
+    studies(s).sets()
 }
 
 /// Where one source set's files go: DIR, or DIR/clearances for the second study of `both`.
 fn folder(out: &Path, sources: Sources, set: SourceSet) -> PathBuf {
-    if sources == Sources::Both && set == SourceSet::Clearances {
-        out.join("clearances")
-    } else {
-        out.to_path_buf()
-    }
+    studies(sources).folder(out, set)
 }
 
 fn write_outputs(
@@ -49,22 +51,7 @@ fn write_outputs(
     set: SourceSet,
     dir: &Path,
 ) -> anyhow::Result<results::Summary> {
-    write_atomic(
-        &dir.join("results.csv"),
-        results::results_csv(model, result)?.as_bytes(),
-    )?;
-    let summary = results::summary(model, result, set.name());
-    write_atomic(
-        &dir.join("summary.json"),
-        (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),
-    )?;
-    Ok(summary)
-}
-
-/// Every requirement of the tolerance file is met and every reachable pose (at least
-/// one) is certified: otherwise `analyze` exits 1.
-fn met(summary: &results::Summary) -> bool {
-    summary.all_certified && summary.requirements.iter().all(|r| r.met)
+    Ok(write_tables(model, result, set, dir)?)
 }
 
 pub fn run(args: Args) -> Outcome {
@@ -103,8 +90,25 @@ pub fn run(args: Args) -> Outcome {
         ))?;
     }
     let written = if args.plots {
-        super::plots::write_study(&model, &studies, output.root(), &stem)
-            .map_err(|e| super::output::shown(&output, e))?
+        // A signal while drawing stops after the panel; the set's temporary folder is removed.
+        let mut between = || {
+            super::interrupt::checkpoint(
+                "while drawing the pictures; the output folder is left as it was",
+            )
+            .map_err(anyhow::Error::from)
+        };
+        let pictures = paratol::report::study_plots::write_study(
+            &model,
+            &studies,
+            output.root(),
+            &stem,
+            &mut between,
+        )
+        .map_err(|e| super::output::shown(&output, e))?;
+        if let Some(note) = pictures.note {
+            eprintln!("note: {note}");
+        }
+        pictures.written
     } else {
         Vec::new()
     };

@@ -14,14 +14,15 @@ macro_rules! out {
 }
 
 pub mod analyze;
+pub mod batch;
 pub mod check;
 pub mod coords;
 pub mod export;
 pub mod graph;
 pub mod init;
 pub mod interrupt;
+pub mod merge;
 pub mod output;
-pub mod plots;
 pub mod report;
 pub mod study;
 
@@ -134,6 +135,47 @@ pub enum Command {
         #[arg(long)]
         threads: Option<usize>,
     },
+    /// Check many designs against their requirements: one row each in DIR/batch.csv and
+    /// batch.json, one folder each as `analyze` writes it. Exit 0 when every design is ok,
+    /// 1 when some fail a requirement or are not certified, 2 when some had input errors.
+    Batch {
+        /// Tolerance files, one design each (the folder of each is named by its stem).
+        #[arg(required = true)]
+        designs: Vec<PathBuf>,
+        /// A variant table: one design per row.
+        #[arg(long, value_name = "TABLE.csv")]
+        variants: Option<PathBuf>,
+        /// Output folder (default out/batch).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[arg(long, value_enum, default_value = "all")]
+        sources: Sources,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Only the designs i (0-based, batch order) with i mod N = K − 1, e.g. `2/8`.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+        /// Skip designs whose folder holds a complete set with the same input hash.
+        #[arg(long)]
+        resume: bool,
+        /// Draw each design's pictures.
+        #[arg(long)]
+        plots: bool,
+        /// No progress bar, no summary.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Join the folders of `batch --shard K/N` runs into one batch.csv / batch.json.
+    Merge {
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
+        /// No summary.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// One pose's conic problem as JSON (Clarabel's convention) on stdout.
     Export {
         sidecar: PathBuf,
@@ -199,6 +241,28 @@ pub fn run(cli: Cli) -> Outcome {
             accuracy,
             threads,
         }),
+        Command::Batch {
+            designs,
+            variants,
+            out,
+            sources,
+            jobs,
+            shard,
+            resume,
+            plots,
+            quiet,
+        } => batch::run(batch::Args {
+            designs,
+            variants,
+            out,
+            sources,
+            jobs,
+            shard,
+            resume,
+            plots,
+            quiet,
+        }),
+        Command::Merge { shards, out, quiet } => merge::run(&shards, &out, quiet),
         Command::Export {
             sidecar,
             robot,

@@ -50,7 +50,9 @@ fn classify(name: &str) -> Entry {
     let ours = ["results.csv", "summary.json", "panels", "clearances"];
     let picture = name.ends_with("_fig5.svg") || name.ends_with("_fig5.png");
     let stray = name.starts_with('.') && name.contains(".tmp");
-    if ours.contains(&name) || picture || stray {
+    // A design folder of `paratol batch` also holds its row and input hash.
+    let batch = crate::batch::files::DESIGN_FILES.contains(&name);
+    if ours.contains(&name) || picture || stray || batch {
         Entry::Replaced
     } else if name == "study.json" {
         Entry::Carried

@@ -6,5 +6,7 @@ pub mod frames;
 pub mod init;
 pub mod plot;
 pub mod results;
+pub mod study_files;
+pub mod study_plots;
 
 pub use atomic::write_atomic;

@@ -1,11 +1,20 @@
-//! The pictures of a study: the paper's Fig. 5 panels over a two-axis grid.
+//! The pictures of a study: the paper's Fig. 5 panels over a two-axis grid (`analyze`
+//! and each design folder of `batch` draw them with this).
 
 use std::path::{Path, PathBuf};
 
-use paratol::model::{GridAxis, Model};
-use paratol::problem::SourceSet;
-use paratol::report::plot::{write_figure, write_panel, Panel};
-use paratol::sweep::{PoseAnalysis, SweepResult};
+use super::plot::{write_figure, write_panel, Panel};
+use crate::model::{GridAxis, Model};
+use crate::problem::SourceSet;
+use crate::sweep::{PoseAnalysis, SweepResult};
+
+/// What [`write_study`] drew: the files, or why none.
+#[derive(Debug, Clone, Default)]
+pub struct Pictures {
+    pub written: Vec<PathBuf>,
+    /// Set when nothing was drawn, saying why.
+    pub note: Option<&'static str>,
+}
 
 fn axis_values(model: &Model, a: &GridAxis) -> (Vec<f64>, String, f64) {
     match a {
@@ -51,13 +60,15 @@ struct Field<'a> {
 }
 
 /// Write the panels of the studies (one figure + one file per panel). Only for
-/// grids with exactly two axes of more than one value; otherwise nothing.
-pub fn write_study(
+/// grids with exactly two axes of more than one value; otherwise nothing, with a note.
+/// `between` runs after each panel (a front end stops there on a signal).
+pub fn write_study<E: From<crate::Error>>(
     model: &Model,
     studies: &[(SourceSet, SweepResult)],
     out: &Path,
     stem: &str,
-) -> anyhow::Result<Vec<PathBuf>> {
+    between: &mut dyn FnMut() -> Result<(), E>,
+) -> Result<Pictures, E> {
     let axes: Vec<&GridAxis> = model.workspace.axes.iter().collect();
     let long: Vec<usize> = (0..axes.len())
         .filter(|&k| match axes[k] {
@@ -65,8 +76,10 @@ pub fn write_study(
         })
         .collect();
     if long.len() != 2 || axes.len() != 2 {
-        eprintln!("note: pictures need a grid over exactly two coordinates; none drawn");
-        return Ok(Vec::new());
+        return Ok(Pictures {
+            written: Vec::new(),
+            note: Some("pictures need a grid over exactly two coordinates; none drawn"),
+        });
     }
     let (xs, x_label, _) = axis_values(model, axes[0]);
     let (ys, y_label, _) = axis_values(model, axes[1]);
@@ -169,7 +182,7 @@ pub fn write_study(
         }
     }
     let panels_dir = out.join("panels");
-    std::fs::create_dir_all(&panels_dir).map_err(|reason| paratol::Error::Write {
+    std::fs::create_dir_all(&panels_dir).map_err(|reason| crate::Error::Write {
         path: panels_dir.clone(),
         reason,
     })?;
@@ -190,10 +203,7 @@ pub fn write_study(
             names[k]
         };
         written.extend(write_panel(p, &panels_dir.join(name))?);
-        // A signal while drawing stops here; the set's temporary folder is removed.
-        super::interrupt::checkpoint(
-            "while drawing the pictures; the output folder is left as it was",
-        )?;
+        between()?;
     }
     written.extend(write_figure(
         &panels,
@@ -201,5 +211,8 @@ pub fn write_study(
         &format!("{stem}: tolerance study"),
         &out.join(format!("{stem}_fig5")),
     )?);
-    Ok(written)
+    Ok(Pictures {
+        written,
+        note: None,
+    })
 }

@@ -1,0 +1,218 @@
+//! The files of a batch: `batch.csv` (the rows flattened, numbers as in results.csv),
+//! `batch.json` (the [`BatchReport`]), `timings.csv` (wall time, not deterministic), and
+//! in each design folder `row.json` and `input_hash`, from which `--resume` and `merge`
+//! read a finished design back.
+
+use std::path::Path;
+
+use super::record::{BatchReport, DesignRow, TopContributor, WorstPose};
+use crate::error::{Error, Result};
+use crate::report::results::num;
+use crate::report::study_files::{pretty, Studies};
+
+/// The columns of batch.csv, in order.
+pub const COLUMNS: [&str; 19] = [
+    "design",
+    "file",
+    "variant_row",
+    "status",
+    "message",
+    "requirements_met",
+    "assemble_fraction",
+    "max_assembly_margin",
+    "max_energy_J",
+    "max_orientation_error_ub_rad",
+    "max_position_error_ub_m",
+    "certified_fraction",
+    "worst_assembly_margin_at",
+    "worst_energy_at",
+    "worst_orientation_at",
+    "worst_position_at",
+    "top_contributor",
+    "failed_requirements",
+    "input_hash",
+];
+
+/// The files a design folder of a batch holds besides the study's tables.
+pub const ROW_FILE: &str = "row.json";
+pub const HASH_FILE: &str = "input_hash";
+/// Every file a design folder of a batch holds besides what `analyze` writes (so the
+/// folder can be replaced as paratol's own): the row, the input hash, the contributors.
+pub const DESIGN_FILES: [&str; 4] = [ROW_FILE, HASH_FILE, "contributors.csv", "contributors.svg"];
+
+fn opt(v: Option<f64>) -> String {
+    v.map_or(String::new(), num)
+}
+
+/// `x_m=-0.1;z_m=-0.5`: the grid coordinates of a worst pose (SI, column names).
+pub fn pose_text(p: &Option<WorstPose>) -> String {
+    p.as_ref().map_or(String::new(), |p| {
+        let parts: Vec<String> =
+            p.at.iter()
+                .map(|(k, v)| format!("{k}={}", num(*v)))
+                .collect();
+        parts.join(";")
+    })
+}
+
+/// `group=…;figure=…;share=…`.
+pub fn contributor_text(t: &Option<TopContributor>) -> String {
+    t.as_ref().map_or(String::new(), |t| {
+        format!(
+            "group={};figure={};share={}",
+            t.group,
+            t.figure,
+            num(t.share)
+        )
+    })
+}
+
+/// `name@sources` of each requirement not met, `;`-separated.
+fn failed(row: &DesignRow) -> String {
+    let names: Vec<String> = row
+        .requirements
+        .iter()
+        .filter(|r| !r.met)
+        .map(|r| format!("{}@{}", r.name, r.sources))
+        .collect();
+    names.join(";")
+}
+
+/// One batch.csv row (same length as [`COLUMNS`]).
+pub fn csv_row(r: &DesignRow) -> Vec<String> {
+    vec![
+        r.design.clone(),
+        r.file.clone(),
+        r.variant_row.map_or(String::new(), |v| v.to_string()),
+        r.status.name().to_string(),
+        r.message.clone(),
+        r.requirements_met.map_or(String::new(), |m| m.to_string()),
+        opt(r.assemble_fraction),
+        opt(r.max_assembly_margin),
+        opt(r.max_energy_j),
+        opt(r.max_orientation_error_ub_rad),
+        opt(r.max_position_error_ub_m),
+        opt(r.certified_fraction),
+        pose_text(&r.worst_assembly_margin_at),
+        pose_text(&r.worst_energy_at),
+        pose_text(&r.worst_orientation_at),
+        pose_text(&r.worst_position_at),
+        contributor_text(&r.top_contributor),
+        failed(r),
+        r.input_hash.clone(),
+    ]
+}
+
+fn csv_error(e: impl std::fmt::Display) -> Error {
+    Error::Usage(format!("cannot format batch.csv: {e}"))
+}
+
+/// batch.csv as text.
+pub fn batch_csv(report: &BatchReport) -> Result<String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(COLUMNS).map_err(csv_error)?;
+    for r in &report.rows {
+        w.write_record(csv_row(r)).map_err(csv_error)?;
+    }
+    let bytes = w.into_inner().map_err(csv_error)?;
+    String::from_utf8(bytes).map_err(csv_error)
+}
+
+/// Write batch.csv and batch.json into `dir` (each atomically).
+pub fn write_report(dir: &Path, report: &BatchReport) -> Result<()> {
+    crate::report::write_atomic(&dir.join("batch.csv"), batch_csv(report)?.as_bytes())?;
+    crate::report::write_atomic(&dir.join("batch.json"), &pretty(report)?)
+}
+
+fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    serde_json::from_str(&text).map_err(|e| Error::Sidecar {
+        path: path.to_path_buf(),
+        at: Some(crate::error::Location {
+            line: e.line(),
+            column: e.column(),
+        }),
+        message: format!("not a paratol batch file: {e}"),
+    })
+}
+
+/// batch.json of a batch or shard folder.
+pub fn read_report(dir: &Path) -> Result<BatchReport> {
+    read_json(&dir.join("batch.json"))
+}
+
+/// One line of timings.csv.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Timing {
+    pub design: String,
+    /// Wall time of the design in this run (0 when resumed).
+    pub elapsed_s: f64,
+    pub socps: usize,
+    /// False when `--resume` took the design from its folder.
+    pub computed: bool,
+}
+
+/// timings.csv as text.
+pub fn timings_csv(timings: &[Timing]) -> Result<String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(["design", "elapsed_s", "socps", "computed"])
+        .map_err(csv_error)?;
+    for t in timings {
+        let rec = [
+            t.design.clone(),
+            format!("{:.3}", t.elapsed_s),
+            t.socps.to_string(),
+            t.computed.to_string(),
+        ];
+        w.write_record(rec).map_err(csv_error)?;
+    }
+    let bytes = w.into_inner().map_err(csv_error)?;
+    String::from_utf8(bytes).map_err(csv_error)
+}
+
+/// The lines of a timings.csv (for `merge`), header dropped; none when it is absent.
+pub fn timings_lines(dir: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(dir.join("timings.csv")).unwrap_or_default();
+    text.lines().skip(1).map(str::to_string).collect()
+}
+
+/// Write `row.json` and `input_hash` into a design folder being written.
+pub fn write_design_files(dir: &Path, row: &DesignRow) -> Result<()> {
+    crate::report::write_atomic(&dir.join(ROW_FILE), &pretty(row)?)?;
+    crate::report::write_atomic(
+        &dir.join(HASH_FILE),
+        format!("{}\n", row.input_hash).as_bytes(),
+    )
+}
+
+/// The row of a design folder that holds a complete set for `hash`: its row.json and
+/// input_hash agree with it, the row is not an input error (those are always retried),
+/// and every table of `studies` is there (and the pictures' folder when `plots`).
+pub fn complete_row(dir: &Path, hash: &str, studies: Studies, plots: bool) -> Option<DesignRow> {
+    let recorded = std::fs::read_to_string(dir.join(HASH_FILE)).ok()?;
+    if recorded.trim() != hash {
+        return None;
+    }
+    let row: DesignRow = read_json(&dir.join(ROW_FILE)).ok()?;
+    if row.input_hash != hash || row.status == super::DesignStatus::InputError {
+        return None;
+    }
+    if !studies.table_files().iter().all(|f| dir.join(f).is_file()) {
+        return None;
+    }
+    if plots && !dir.join("panels").is_dir() && two_axes(&row) {
+        return None;
+    }
+    Some(row)
+}
+
+/// Whether a design's grid has two coordinates (pictures are drawn only then).
+fn two_axes(row: &DesignRow) -> bool {
+    row.worst_position_at
+        .as_ref()
+        .or(row.worst_energy_at.as_ref())
+        .is_some_and(|p| p.at.len() == 2)
+}

@@ -1,0 +1,166 @@
+//! The ranked summary printed at the end of a batch: best first — `ok` designs by their
+//! margin to their requirements, then those failing a requirement (closest first), then
+//! those not certified, then input errors; failing requirements marked.
+
+use super::record::{BatchReport, DesignRow, DesignStatus, RequirementVerdict};
+use crate::report::results::num;
+
+/// One line of the ranked table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ranked {
+    pub rank: usize,
+    pub design: String,
+    pub status: DesignStatus,
+    /// The smallest relative margin over the design's requirements (negative when one
+    /// fails); None without requirements.
+    pub margin: Option<f64>,
+    /// `name@sources` of each failing requirement.
+    pub failing: Vec<String>,
+    pub max_position_error_ub_m: Option<f64>,
+    pub max_orientation_error_ub_rad: Option<f64>,
+    pub assemble_fraction: Option<f64>,
+    pub certified_fraction: Option<f64>,
+    pub message: String,
+}
+
+/// How far a requirement's value is inside its limit, relative: (limit − value) / limit
+/// for a maximum, value − limit for the assembled fraction (already relative); −∞ when
+/// no pose gives a value.
+pub fn relative_margin(r: &RequirementVerdict) -> f64 {
+    let Some(v) = r.value else {
+        return f64::NEG_INFINITY;
+    };
+    if r.name == "assemble" {
+        v - r.limit
+    } else if r.limit > 0.0 {
+        (r.limit - v) / r.limit
+    } else if v <= r.limit {
+        0.0
+    } else {
+        f64::NEG_INFINITY
+    }
+}
+
+fn margin(row: &DesignRow) -> Option<f64> {
+    row.requirements
+        .iter()
+        .map(relative_margin)
+        .min_by(|a, b| a.total_cmp(b))
+}
+
+fn group(s: DesignStatus) -> u8 {
+    match s {
+        DesignStatus::Ok => 0,
+        DesignStatus::RequirementsFailed => 1,
+        DesignStatus::NotCertified => 2,
+        DesignStatus::InputError => 3,
+    }
+}
+
+/// The rows ranked; ties keep the batch order.
+pub fn ranked(report: &BatchReport) -> Vec<Ranked> {
+    let mut order: Vec<(usize, &DesignRow)> = report.rows.iter().enumerate().collect();
+    let key = |r: &DesignRow| match r.status {
+        DesignStatus::Ok | DesignStatus::RequirementsFailed => margin(r),
+        DesignStatus::NotCertified => r.certified_fraction,
+        DesignStatus::InputError => None,
+    };
+    order.sort_by(|(i, a), (j, b)| {
+        group(a.status)
+            .cmp(&group(b.status))
+            // Larger first; a design without the figure after those with one.
+            .then_with(|| match (key(a), key(b)) {
+                (Some(x), Some(y)) => y.total_cmp(&x),
+                (Some(_), None) => std::cmp::Ordering::Less,
+                (None, Some(_)) => std::cmp::Ordering::Greater,
+                (None, None) => std::cmp::Ordering::Equal,
+            })
+            .then(i.cmp(j))
+    });
+    order
+        .into_iter()
+        .enumerate()
+        .map(|(k, (_, r))| Ranked {
+            rank: k + 1,
+            design: r.design.clone(),
+            status: r.status,
+            margin: margin(r),
+            failing: r
+                .requirements
+                .iter()
+                .filter(|v| !v.met)
+                .map(|v| format!("{}@{}", v.name, v.sources))
+                .collect(),
+            max_position_error_ub_m: r.max_position_error_ub_m,
+            max_orientation_error_ub_rad: r.max_orientation_error_ub_rad,
+            assemble_fraction: r.assemble_fraction,
+            certified_fraction: r.certified_fraction,
+            message: r.message.clone(),
+        })
+        .collect()
+}
+
+fn fixed(v: Option<f64>, scale: f64, digits: usize) -> String {
+    match v {
+        Some(v) if v.is_finite() => format!("{:.*}", digits, v * scale),
+        Some(v) => num(v),
+        None => "-".into(),
+    }
+}
+
+/// The table as text, at most `lines` designs (the rest counted), then the totals.
+pub fn render(report: &BatchReport, lines: usize) -> String {
+    let rows = ranked(report);
+    let width = rows
+        .iter()
+        .map(|r| r.design.chars().count())
+        .max()
+        .unwrap_or(6)
+        .max(6);
+    let mut out = format!(
+        "{:>4}  {:<width$}  {:<19}  {:>8}  {:>10}  {:>11}  {:>8}  failing / message\n",
+        "rank", "design", "status", "margin%", "pos_ub_um", "orient_urad", "assem%"
+    );
+    for r in rows.iter().take(lines) {
+        let note = if r.status == DesignStatus::InputError {
+            first_line(&r.message)
+        } else {
+            r.failing
+                .iter()
+                .map(|f| format!("✗ {f}"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        out.push_str(&format!(
+            "{:>4}  {:<width$}  {:<19}  {:>8}  {:>10}  {:>11}  {:>8}  {note}\n",
+            r.rank,
+            r.design,
+            r.status.name(),
+            fixed(r.margin, 100.0, 1),
+            fixed(r.max_position_error_ub_m, 1e6, 3),
+            fixed(r.max_orientation_error_ub_rad, 1e6, 2),
+            fixed(r.assemble_fraction, 100.0, 1),
+        ));
+    }
+    if rows.len() > lines {
+        out.push_str(&format!("   … {} more in batch.csv\n", rows.len() - lines));
+    }
+    out.push_str(&format!(
+        "{} designs: {} ok, {} failing requirements, {} not certified, {} input errors\n",
+        report.designs,
+        report.ok,
+        report.requirements_failed,
+        report.not_certified,
+        report.input_error
+    ));
+    out
+}
+
+/// The first line of a message, at most 100 characters.
+fn first_line(m: &str) -> String {
+    let line = m.lines().next().unwrap_or("");
+    match line.char_indices().nth(100) {
+        Some((cut, _)) => format!("{}…", &line[..cut]),
+        None => line.to_string(),
+    }
+}

@@ -1,0 +1,133 @@
+//! `paratol batch`: the designs checked against their requirements into one folder,
+//! with a progress bar over designs and poses and the ranked summary at the end.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+
+use paratol::batch::{
+    design_inputs, ranked, run_batch, BatchOptions, BatchReport, BatchVerdict, DesignRow, Progress,
+    Shard,
+};
+
+use super::{Outcome, Sources};
+
+pub struct Args {
+    pub designs: Vec<PathBuf>,
+    pub variants: Option<PathBuf>,
+    pub out: Option<PathBuf>,
+    pub sources: Sources,
+    pub jobs: Option<usize>,
+    pub shard: Option<String>,
+    pub resume: bool,
+    pub plots: bool,
+    pub quiet: bool,
+}
+
+/// Designs the ranked summary lists before "… N more".
+const SHOWN: usize = 20;
+
+/// The bar over every pose of the designs to compute; `designs k/n` in its message.
+struct Bar {
+    bar: Option<indicatif::ProgressBar>,
+    total: std::sync::atomic::AtomicUsize,
+    done: std::sync::atomic::AtomicUsize,
+}
+
+impl Bar {
+    fn new(quiet: bool) -> Bar {
+        let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
+            let bar = indicatif::ProgressBar::new(0);
+            let style = indicatif::ProgressStyle::with_template(
+                "{msg} [{bar:30}] {pos}/{len} poses, {per_sec}, {eta} left",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+            bar.set_style(style.progress_chars("=> "));
+            bar
+        });
+        Bar {
+            bar,
+            total: 0.into(),
+            done: 0.into(),
+        }
+    }
+
+    fn message(&self) {
+        use std::sync::atomic::Ordering::SeqCst;
+        if let Some(b) = &self.bar {
+            let (d, t) = (self.done.load(SeqCst), self.total.load(SeqCst));
+            b.set_message(format!("designs {d}/{t}"));
+        }
+    }
+}
+
+impl Progress for Bar {
+    fn begin(&self, designs: usize, poses: u64) {
+        self.total
+            .store(designs, std::sync::atomic::Ordering::SeqCst);
+        if let Some(b) = &self.bar {
+            b.set_length(poses);
+        }
+        self.message();
+    }
+
+    fn pose(&self) {
+        if let Some(b) = &self.bar {
+            b.inc(1);
+        }
+    }
+
+    fn design(&self, _row: &DesignRow, computed: bool) {
+        if computed {
+            self.done.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+            self.message();
+        }
+    }
+}
+
+pub fn run(args: Args) -> Outcome {
+    // Usage errors before any work: the shard, the designs' names, the table.
+    let shard = args.shard.as_deref().map(str::parse::<Shard>).transpose()?;
+    let inputs = design_inputs(&args.designs, args.variants.as_deref())?;
+    let out = args.out.unwrap_or_else(|| PathBuf::from("out/batch"));
+    let options = BatchOptions {
+        studies: super::analyze::studies(args.sources),
+        jobs: super::worker_threads(args.jobs),
+        shard,
+        resume: args.resume,
+        plots: args.plots,
+    };
+    let bar = Bar::new(args.quiet);
+    let outcome = run_batch(&inputs, &options, &out, &bar)?;
+    if let Some(b) = &bar.bar {
+        b.finish_and_clear();
+    }
+    for note in &outcome.notes {
+        eprintln!("note: {note}");
+    }
+    if !args.quiet {
+        out!("{}", ranked::render(&outcome.report, SHOWN).trim_end());
+        let (computed, reused) = outcome.assemblies;
+        let resumed = outcome.timings.iter().filter(|t| !t.computed).count();
+        out!(
+            "grid assemblies: {computed} computed, {reused} shared; {resumed} designs resumed \
+             → {}",
+            out.display()
+        );
+    }
+    verdict(&outcome.report, &out)
+}
+
+/// Exit 0 when every design is ok, 1 when some fail or are not certified, 2 (an error)
+/// when some had input errors.
+pub fn verdict(report: &BatchReport, out: &std::path::Path) -> Outcome {
+    match report.verdict() {
+        BatchVerdict::AllOk => Ok(true),
+        BatchVerdict::SomeFailed => Ok(false),
+        BatchVerdict::InputErrors => anyhow::bail!(
+            "{} of {} designs had input errors; their rows in {} say why",
+            report.input_error,
+            report.designs,
+            out.join("batch.csv").display()
+        ),
+    }
+}
