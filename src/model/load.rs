@@ -16,12 +16,25 @@ use crate::error::{suggestion, Error, Location, Result};
 ///
 /// Robot lookup: `robot`, else the file's `robot:` (relative to the file's
 /// folder), else `<stem>.urdf` beside the file, else `robot.urdf` beside it.
+///
+/// A file that says `extends: other.yaml` is merged over its base first (see
+/// [`super::extends`]); errors then name the file and line each value was written in.
 pub fn load(sidecar: &Path, robot: Option<&Path>) -> Result<Model> {
     let text = read_text(sidecar, Input::Sidecar)?;
-    let file = parse(&text, sidecar)?;
-    let urdf = find_robot(&text, sidecar, robot, file.robot.as_deref())?;
+    if super::extends::has_extends(&text) {
+        let doc = super::extends::read_chain(sidecar, text)?;
+        return super::merged::load_doc(&doc, &[], robot);
+    }
+    load_text(&text, sidecar, robot)
+}
+
+/// [`load`] of a file already read, without `extends`.
+pub(super) fn load_text(text: &str, sidecar: &Path, robot: Option<&Path>) -> Result<Model> {
+    let file = parse(text, sidecar)?;
+    let dir = sidecar.parent().unwrap_or(Path::new(""));
+    let urdf = find_robot(text, sidecar, robot, file.robot.as_deref(), dir)?;
     let tree = Tree::from_file(&urdf)?;
-    resolve(file, &text, sidecar, tree, urdf)
+    resolve(file, text, sidecar, tree, urdf)
 }
 
 /// Same as [`load`], from texts (for tests). `sidecar_path` is used in
@@ -36,7 +49,8 @@ pub fn load_from_str(
     let (tree, urdf_path) = match urdf {
         Some((text, path)) => (Tree::from_urdf_str(text, path)?, path.to_path_buf()),
         None => {
-            let path = find_robot(sidecar_text, sidecar_path, None, file.robot.as_deref())?;
+            let dir = sidecar_path.parent().unwrap_or(Path::new(""));
+            let path = find_robot(sidecar_text, sidecar_path, None, file.robot.as_deref(), dir)?;
             (Tree::from_file(&path)?, path)
         }
     };
@@ -44,32 +58,36 @@ pub fn load_from_str(
 }
 
 /// Parse the YAML; an empty file (or only comments) is an empty tolerance file.
-fn parse(text: &str, path: &Path) -> Result<SidecarFile> {
+pub(super) fn parse(text: &str, path: &Path) -> Result<SidecarFile> {
     let blank = text
         .lines()
         .all(|l| l.trim().is_empty() || l.trim_start().starts_with('#') || l.trim() == "---");
     if blank {
         return Ok(SidecarFile::default());
     }
-    serde_yaml::from_str(text).map_err(|e| {
-        let at = e.location().map(|l| Location {
-            line: l.line(),
-            column: l.column(),
-        });
-        let at = super::yaml_errors::refine(text, at, &e.to_string());
-        let mut message = e.to_string();
-        if let Some(cut) = message.rfind(" at line ").filter(|_| at.is_some()) {
-            if message[cut..].split_whitespace().count() == 5 {
-                message.truncate(cut);
-            }
+    serde_yaml::from_str(text).map_err(|e| yaml_error(text, path, &e))
+}
+
+/// A parser error as the loader reports it: at its (refined) position, without
+/// the parser's own "at line … column …", with a "did you mean" for a misspelt key.
+pub(super) fn yaml_error(text: &str, path: &Path, e: &serde_yaml::Error) -> Error {
+    let at = e.location().map(|l| Location {
+        line: l.line(),
+        column: l.column(),
+    });
+    let at = super::yaml_errors::refine(text, at, &e.to_string());
+    let mut message = e.to_string();
+    if let Some(cut) = message.rfind(" at line ").filter(|_| at.is_some()) {
+        if message[cut..].split_whitespace().count() == 5 {
+            message.truncate(cut);
         }
-        message.push_str(&unknown_name_hint(&message));
-        Error::Sidecar {
-            path: path.to_path_buf(),
-            at,
-            message,
-        }
-    })
+    }
+    message.push_str(&unknown_name_hint(&message));
+    Error::Sidecar {
+        path: path.to_path_buf(),
+        at,
+        message,
+    }
 }
 
 /// "; did you mean `x`?" for serde's "unknown field/variant `y`, expected one of `x`, …".
@@ -89,17 +107,19 @@ fn unknown_name_hint(message: &str) -> String {
     suggestion(name, expected)
 }
 
-/// The URDF path, or an error naming every path tried.
-fn find_robot(
+/// The URDF path, or an error naming every path tried. `key` (the `robot:`
+/// value) is relative to `key_dir`, the folder of the file that wrote it.
+pub(super) fn find_robot(
     text: &str,
     sidecar: &Path,
     robot: Option<&Path>,
     key: Option<&str>,
+    key_dir: &Path,
 ) -> Result<PathBuf> {
     let dir = sidecar.parent().unwrap_or(Path::new(""));
     let tried: Vec<PathBuf> = match (robot, key) {
         (Some(r), _) => vec![r.to_path_buf()],
-        (None, Some(k)) => vec![dir.join(k)],
+        (None, Some(k)) => vec![key_dir.join(k)],
         (None, None) => {
             let stem = sidecar
                 .file_stem()
@@ -158,7 +178,7 @@ impl Ctx<'_> {
     }
 }
 
-fn resolve(
+pub(super) fn resolve(
     mut file: SidecarFile,
     text: &str,
     path: &Path,

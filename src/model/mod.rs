@@ -4,8 +4,10 @@
 //! quantities live in [`crate::kin::Data`].
 
 pub mod beam;
+pub mod design;
 mod duplicate_closure;
 pub mod ext_joints;
+mod extends;
 pub mod load;
 mod load_closures;
 mod load_joints;
@@ -14,6 +16,7 @@ mod load_links;
 mod load_match;
 mod load_patterns;
 mod load_workspace;
+mod merged;
 pub mod rng;
 mod scale;
 pub mod sidecar;
@@ -27,7 +30,12 @@ mod urdf_checks;
 mod urdf_lines;
 mod urdf_parse_errors;
 pub mod urdf_xml;
+mod var_path;
+mod variants;
+mod yaml_emit;
 mod yaml_errors;
+mod yaml_seek;
+mod yaml_tree;
 
 use std::path::PathBuf;
 

@@ -1,0 +1,306 @@
+//! Designs for a batch: tolerance files, and the rows of a variant table, each
+//! a [`DesignSpec`] that loads into a [`Model`] and hashes its inputs.
+//!
+//! ```no_run
+//! use std::path::{Path, PathBuf};
+//! # fn main() -> paratol::Result<()> {
+//! let files = [PathBuf::from("tolerances/irsbot2.yaml")];
+//! let specs = paratol::model::design::design_specs(&files, Some(Path::new("variants.csv")))?;
+//! for spec in &specs {
+//!     // A bad row is that design's error only: report it and go on.
+//!     match spec.load() {
+//!         Ok(model) => println!("{}: {} joints, inputs {}", spec.name, model.tree.joints.len(), spec.input_hash()?),
+//!         Err(e) => println!("{}: {e}", spec.name),
+//!     }
+//! }
+//! # Ok(())
+//! # }
+//! ```
+
+use std::path::{Path, PathBuf};
+
+use super::extends::{self, Doc};
+use super::merged::{self, CellRef};
+use super::text_input::{read_text, Input};
+use super::variants::{read_table, Table};
+use super::yaml_tree::{self, Origin};
+use super::{var_path, yaml_emit, Model};
+use crate::error::{quoted, Error, Location, Result};
+
+/// One design: a name (its folder in a batch), the tolerance file it is
+/// read from and, for a variant-table row, the row's overrides.
+#[derive(Debug, Clone)]
+pub struct DesignSpec {
+    /// Unique in a batch and usable as a folder name (see [`check_name`]).
+    pub name: String,
+    /// The design file, or the base file of a variant row.
+    pub file: PathBuf,
+    /// For a variant row: its line in the table (1-based; the header is line 1).
+    pub variant_row: Option<usize>,
+    variant: Option<Variant>,
+}
+
+/// What a variant row adds to its base file.
+#[derive(Debug, Clone)]
+struct Variant {
+    table: PathBuf,
+    /// Where the row starts (its `design` cell).
+    at: Location,
+    /// The non-empty cells of path columns, left to right: (header, text, position).
+    cells: Vec<(String, String, Location)>,
+    /// A problem of the row found while listing the designs (no base to use).
+    problem: Option<String>,
+}
+
+/// The designs of a batch: the design files first (name = file stem), then the
+/// rows of `variants` (each based on its `base` cell, relative to the table's
+/// folder, or else on the single design file given).
+///
+/// Errors (for the whole batch, not one design): a table that cannot be read or
+/// is not a well-formed table (see `variants`), a design name that is empty, not
+/// usable as a folder name, or given twice, and a table without a `base`
+/// column given with other than exactly one design file. Everything about a
+/// row's values is that design's error, from [`DesignSpec::load`].
+pub fn design_specs(files: &[PathBuf], variants: Option<&Path>) -> Result<Vec<DesignSpec>> {
+    let mut specs: Vec<DesignSpec> = Vec::new();
+    for file in files {
+        let name = file
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        check_name(&name).map_err(|m| {
+            Error::Usage(format!("design file `{}`: {m}", file.display()))
+        })?;
+        if let Some(other) = specs.iter().find(|s| s.name == name) {
+            return Err(Error::Usage(format!(
+                "two designs are named `{name}`: `{}` and `{}` (a design file's name is its stem); rename one",
+                other.file.display(),
+                file.display()
+            )));
+        }
+        specs.push(DesignSpec {
+            name,
+            file: file.clone(),
+            variant_row: None,
+            variant: None,
+        });
+    }
+    if let Some(path) = variants {
+        let table = read_table(path)?;
+        rows(&table, files, &mut specs)?;
+    }
+    Ok(specs)
+}
+
+/// The designs of a table's rows, appended to `specs`.
+fn rows(table: &Table, files: &[PathBuf], specs: &mut Vec<DesignSpec>) -> Result<()> {
+    let design = table.column("design").unwrap_or(0);
+    let base = table.column("base");
+    if base.is_none() && files.len() != 1 {
+        return Err(Error::Usage(format!(
+            "{}: the table has no `base` column, so its rows change the design file given with it; \
+             give exactly one design file ({} given), or add a `base` column",
+            table.path.display(),
+            files.len()
+        )));
+    }
+    let dir = table.path.parent().unwrap_or(Path::new(""));
+    for row in &table.rows {
+        let cell = &row.cells[design];
+        let err = |m: String| Error::Sidecar {
+            path: table.path.clone(),
+            at: Some(cell.at),
+            message: m,
+        };
+        check_name(&cell.text).map_err(|m| err(format!("design: {m}")))?;
+        if let Some(other) = specs.iter().find(|s| s.name == cell.text) {
+            let first = match other.variant_row {
+                Some(line) => format!("line {line}"),
+                None => format!("the design file `{}`", other.file.display()),
+            };
+            return Err(err(format!(
+                "design {} is already the name of {first}; names must be unique",
+                quoted(&cell.text)
+            )));
+        }
+        let (file, problem) = match base.map(|b| &row.cells[b].text).filter(|t| !t.is_empty()) {
+            Some(b) => (dir.join(b), None),
+            None if files.len() == 1 => (files[0].clone(), None),
+            None => (
+                PathBuf::new(),
+                Some(format!(
+                    "the `base` cell is empty and {} design files were given; name the base file",
+                    files.len()
+                )),
+            ),
+        };
+        let cells = (0..table.headers.len())
+            .filter(|&c| c != design && Some(c) != base && !row.cells[c].text.is_empty())
+            .map(|c| {
+                let cell = &row.cells[c];
+                (table.headers[c].text.clone(), cell.text.clone(), cell.at)
+            })
+            .collect();
+        specs.push(DesignSpec {
+            name: cell.text.clone(),
+            file,
+            variant_row: Some(row.line()),
+            variant: Some(Variant {
+                table: table.path.clone(),
+                at: cell.at,
+                cells,
+                problem,
+            }),
+        });
+    }
+    Ok(())
+}
+
+/// Longest design name (bytes): a folder name, with room for the suffixes
+/// the writers add (file systems allow 255).
+pub const MAX_NAME_BYTES: usize = 200;
+
+/// A design name must be a plain folder name: not empty, not `.`-led (no `.`,
+/// `..` or hidden names, which the output writers use for their temporary
+/// folders), no `/` or `\`, no control characters, at most [`MAX_NAME_BYTES`].
+pub fn check_name(name: &str) -> std::result::Result<(), String> {
+    let why = if name.is_empty() {
+        "is empty"
+    } else if name.starts_with('.') {
+        "starts with `.` (`.`, `..` and hidden names are not design folders)"
+    } else if name.contains(['/', '\\']) {
+        "contains `/` or `\\`; it names a folder, not a path"
+    } else if name.chars().any(char::is_control) {
+        "contains a control character"
+    } else if name.len() > MAX_NAME_BYTES {
+        "is longer than 200 bytes"
+    } else if name != name.trim() {
+        "starts or ends with white space"
+    } else {
+        return Ok(());
+    };
+    Err(format!(
+        "the design name {} {why}; a name must be usable as a folder name",
+        quoted(name)
+    ))
+}
+
+impl DesignSpec {
+    /// The model: `extends` chain merged, the row's overrides applied, read by the
+    /// loader every command uses. Errors name the file and line a bad value was
+    /// written in, or the table, line and column of a bad override.
+    pub fn load(&self) -> Result<Model> {
+        if self.variant.is_none() {
+            return super::load(&self.file, None);
+        }
+        let (doc, cells) = self.document()?;
+        merged::load_doc(&doc, &cells, None)
+    }
+
+    /// Canonical bytes of every input the results depend on: the URDF's bytes,
+    /// the merged tolerance document in canonical form (keys sorted except the
+    /// grid's axes, whose order is the grid's; comments, layout, quoting and
+    /// the split between files do not count, any value does), and the row's
+    /// override cells. Paths are not part of it: a design moved keeps its hash.
+    pub fn input_text(&self) -> Result<Vec<u8>> {
+        let (doc, cells) = self.document()?;
+        let urdf_path = merged::urdf_of(&doc, &cells)?;
+        let urdf = std::fs::read(&urdf_path).map_err(|source| Error::Io {
+            path: urdf_path.clone(),
+            source,
+        })?;
+        let tolerances = yaml_emit::canonical(&doc.root);
+        let mut out = b"paratol design inputs v1\n".to_vec();
+        out.extend(format!("urdf {}\n", urdf.len()).as_bytes());
+        out.extend(&urdf);
+        out.extend(format!("\ntolerances {}\n", tolerances.len()).as_bytes());
+        out.extend(tolerances.as_bytes());
+        let overrides = self.variant.as_ref().map_or(&[][..], |v| &v.cells[..]);
+        out.extend(format!("overrides {}\n", overrides.len()).as_bytes());
+        for (header, text, _) in overrides {
+            let line = format!("{} = {}\n", yaml_emit::quote(header), yaml_emit::quote(text));
+            out.extend(line.as_bytes());
+        }
+        Ok(out)
+    }
+
+    /// [`Self::input_text`] hashed: 32 hex digits of its 128-bit FNV-1a, the
+    /// same on every platform and Rust version.
+    pub fn input_hash(&self) -> Result<String> {
+        Ok(format!("{:032x}", fnv1a_128(&self.input_text()?)))
+    }
+
+    /// The merged document with the row's overrides, and the cells they came from.
+    fn document(&self) -> Result<(Doc, Vec<CellRef>)> {
+        let text = match read_text(&self.file, Input::Sidecar) {
+            Ok(t) => t,
+            Err(Error::Io { source, .. }) if self.variant.is_some() => {
+                return Err(self.row_error(format!(
+                    "cannot read the base file `{}`: {source}",
+                    self.file.display()
+                )))
+            }
+            Err(e) => return Err(e),
+        };
+        let mut doc = extends::read_chain(&self.file, text)?;
+        let Some(v) = &self.variant else {
+            return Ok((doc, Vec::new()));
+        };
+        if let Some(p) = &v.problem {
+            return Err(self.row_error(p.clone()));
+        }
+        let mut refs = Vec::new();
+        for (header, text, at) in &v.cells {
+            let cell = CellRef {
+                table: v.table.clone(),
+                at: *at,
+                header: header.clone(),
+                design: self.name.clone(),
+            };
+            let origin = Origin::Cell(refs.len());
+            let path = var_path::parse(header).map_err(|m| cell.error(m))?;
+            let value = yaml_tree::parse(text, origin)
+                .map_err(|e| cell.error(format!("{} is not a value: {e}", quoted(text))))?;
+            var_path::apply(&mut doc.root, &path, &value, origin).map_err(|m| cell.error(m))?;
+            refs.push(cell);
+        }
+        Ok((doc, refs))
+    }
+
+    fn row_error(&self, message: String) -> Error {
+        let v = self.variant.as_ref();
+        Error::Sidecar {
+            path: v.map_or_else(|| self.file.clone(), |v| v.table.clone()),
+            at: v.map(|v| v.at),
+            message: format!("design `{}`: {message}", self.name),
+        }
+    }
+}
+
+/// 128-bit FNV-1a (offset basis and prime from the FNV specification).
+pub fn fnv1a_128(bytes: &[u8]) -> u128 {
+    const OFFSET: u128 = 0x6c62272e07bb014262b821756295c58d;
+    const PRIME: u128 = 0x0000000001000000000000000000013b;
+    bytes
+        .iter()
+        .fold(OFFSET, |h, &b| (h ^ b as u128).wrapping_mul(PRIME))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fnv1a_128_matches_the_reference_vectors() {
+        assert_eq!(fnv1a_128(b""), 0x6c62272e07bb014262b821756295c58d);
+        assert_eq!(fnv1a_128(b"a"), 0xd228cb696f1a8caf78912b704e4a8964);
+    }
+
+    #[test]
+    fn names_must_be_folder_names() {
+        for bad in ["", ".", "..", ".hidden", "a/b", "a\\b", "a\u{7}b", " a"] {
+            assert!(check_name(bad).is_err(), "{bad:?}");
+        }
+        assert!(check_name("bearing P4 × flexure-2").is_ok());
+    }
+}
