@@ -5,6 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
+use crate::model::design::DesignSpec;
 use crate::model::Model;
 
 /// One design of a batch.
@@ -14,7 +15,8 @@ pub struct DesignInput {
     pub name: String,
     /// The design file, or the variant table's base file, as given on the command line.
     pub file: String,
-    /// 1-based data row of the variant table (None for a design file).
+    /// The row's line in the variant table, 1-based, the header being line 1 (None for
+    /// a design file).
     pub variant_row: Option<usize>,
     /// The loaded model, or why it could not be loaded.
     pub model: std::result::Result<Model, Error>,
@@ -23,45 +25,29 @@ pub struct DesignInput {
     pub input: Vec<u8>,
 }
 
-/// The designs of `paratol batch FILES… [--variants TABLE]`, in batch order.
-///
-/// The one place where design files become [`DesignInput`]s: plain tolerance files,
-/// each loaded by [`crate::model::load()`] with its own robot. Variant tables need the
-/// design specs of `model::design`; until they are wired here a table is a usage error.
+/// The designs of `paratol batch FILES… [--variants TABLE]`, in batch order: the design
+/// files (`extends:` chains merged), then the table's rows
+/// ([`crate::model::design::design_specs`]). A problem of the command line (a table that
+/// cannot be read, two designs of one name) is an error for the whole batch; a problem of
+/// one design is that design's [`DesignInput::model`] error.
 pub fn design_inputs(files: &[PathBuf], variants: Option<&Path>) -> Result<Vec<DesignInput>> {
-    if let Some(table) = variants {
-        return Err(Error::Usage(format!(
-            "{}: variant tables are not supported by this build of paratol batch",
-            table.display()
-        )));
-    }
-    let inputs: Vec<DesignInput> = files.iter().map(|f| plain_design(f)).collect();
+    let specs = crate::model::design::design_specs(files, variants)?;
+    let inputs: Vec<DesignInput> = specs.iter().map(from_spec).collect();
     check_names(&inputs)?;
     Ok(inputs)
 }
 
-/// A design file as it is: named by its file stem, its input the file's bytes and its
-/// robot's (both length-prefixed, so the pair is unambiguous).
-pub fn plain_design(file: &Path) -> DesignInput {
-    let name = file
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let model = crate::model::load(file, None);
-    let mut input = Vec::new();
-    let mut part = |label: &str, bytes: &[u8]| {
-        input.extend_from_slice(label.as_bytes());
-        input.extend_from_slice(&(bytes.len() as u64).to_le_bytes());
-        input.extend_from_slice(bytes);
-    };
-    part("sidecar", &std::fs::read(file).unwrap_or_default());
-    if let Ok(m) = &model {
-        part("urdf", &std::fs::read(&m.sources.urdf).unwrap_or_default());
-    }
+/// One design spec loaded; its input the spec's canonical input text (the file's raw
+/// bytes when that cannot be built: the design is then an input error anyway).
+pub fn from_spec(spec: &DesignSpec) -> DesignInput {
+    let model = spec.load();
+    let input = spec
+        .input_text()
+        .unwrap_or_else(|_| std::fs::read(&spec.file).unwrap_or_default());
     DesignInput {
-        name,
-        file: file.display().to_string(),
-        variant_row: None,
+        name: spec.name.clone(),
+        file: spec.file.display().to_string(),
+        variant_row: spec.variant_row,
         model,
         input,
     }
@@ -104,7 +90,7 @@ pub fn check_names(inputs: &[DesignInput]) -> Result<()> {
 /// `file` or `file, row N`, for messages.
 pub fn place(d: &DesignInput) -> String {
     match d.variant_row {
-        Some(r) => format!("{}, row {r}", d.file),
+        Some(r) => format!("{}, table line {r}", d.file),
         None => d.file.clone(),
     }
 }

@@ -70,7 +70,8 @@ pub struct DesignRow {
     pub design: String,
     /// The design file, or the variant table's base file, as given on the command line.
     pub file: String,
-    /// 1-based data row of the variant table (None for a design file).
+    /// The row's line in the variant table, 1-based, the header being line 1 (None for
+    /// a design file).
     pub variant_row: Option<usize>,
     pub status: DesignStatus,
     /// The input error (empty otherwise).

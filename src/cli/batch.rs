@@ -88,6 +88,9 @@ pub fn run(args: Args) -> Outcome {
     // Usage errors before any work: the shard, the designs' names, the table.
     let shard = args.shard.as_deref().map(str::parse::<Shard>).transpose()?;
     let inputs = design_inputs(&args.designs, args.variants.as_deref())?;
+    if inputs.is_empty() {
+        anyhow::bail!("no designs: give tolerance files, or --variants TABLE.csv");
+    }
     let out = args.out.unwrap_or_else(|| PathBuf::from("out/batch"));
     let options = BatchOptions {
         studies: super::analyze::studies(args.sources),

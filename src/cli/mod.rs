@@ -139,8 +139,8 @@ pub enum Command {
     /// batch.json, one folder each as `analyze` writes it. Exit 0 when every design is ok,
     /// 1 when some fail a requirement or are not certified, 2 when some had input errors.
     Batch {
-        /// Tolerance files, one design each (the folder of each is named by its stem).
-        #[arg(required = true)]
+        /// Tolerance files, one design each (the folder of each is named by its stem); the
+        /// base file of a variant table without a `base` column.
         designs: Vec<PathBuf>,
         /// A variant table: one design per row.
         #[arg(long, value_name = "TABLE.csv")]

@@ -68,9 +68,8 @@ pub fn design_specs(files: &[PathBuf], variants: Option<&Path>) -> Result<Vec<De
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
-        check_name(&name).map_err(|m| {
-            Error::Usage(format!("design file `{}`: {m}", file.display()))
-        })?;
+        check_name(&name)
+            .map_err(|m| Error::Usage(format!("design file `{}`: {m}", file.display())))?;
         if let Some(other) = specs.iter().find(|s| s.name == name) {
             return Err(Error::Usage(format!(
                 "two designs are named `{name}`: `{}` and `{}` (a design file's name is its stem); rename one",
@@ -218,7 +217,11 @@ impl DesignSpec {
         let overrides = self.variant.as_ref().map_or(&[][..], |v| &v.cells[..]);
         out.extend(format!("overrides {}\n", overrides.len()).as_bytes());
         for (header, text, _) in overrides {
-            let line = format!("{} = {}\n", yaml_emit::quote(header), yaml_emit::quote(text));
+            let line = format!(
+                "{} = {}\n",
+                yaml_emit::quote(header),
+                yaml_emit::quote(text)
+            );
             out.extend(line.as_bytes());
         }
         Ok(out)
