@@ -195,8 +195,14 @@ fn resolve(
         stiffness,
         geometric_error,
         seed,
+        groups: joint_groups,
     } = load_joints::joints(&cx, &file, &mut warnings)?;
-    let beams = load_links::beams(&cx, &file.links)?;
+    let (beams, link_groups) = load_links::beams(&cx, &file.links)?;
+    // Joint entries, then link entries, then closure clearances (file order in each).
+    let (closure_groups, joint_groups): (Vec<_>, Vec<_>) = joint_groups
+        .into_iter()
+        .partition(|g| g.kind == super::groups::GroupKind::Closure);
+    let groups = [joint_groups, link_groups, closure_groups].concat();
     super::load_limits::beams(&cx, &beams)?;
     let workspace = load_workspace::workspace(&cx, file.workspace.as_ref(), &roles, &mut warnings)?;
     if platform.is_none()
@@ -222,6 +228,7 @@ fn resolve(
         joint_stiffness: stiffness,
         geometric_error,
         beams,
+        groups,
         workspace,
         gaps,
         requirements,

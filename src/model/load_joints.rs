@@ -7,6 +7,7 @@ use super::load::Ctx;
 use super::load_match::Keys;
 use super::rng::SplitMix64;
 use super::sidecar::{ClearanceSpec, GeomErrorSpec, JointSpec, SidecarFile, StiffnessSpec};
+use super::groups::{EntryPicks, GroupKind, ToleranceGroup};
 use super::{align_z, Clearance, JointRole};
 use crate::error::Result;
 
@@ -19,6 +20,8 @@ pub(super) struct JointData {
     /// Screws in the URDF joint frame.
     pub geometric_error: Vec<Option<Vector6<f64>>>,
     pub seed: Option<u64>,
+    /// One group per `joints:` entry (file order), then one per closure clearance.
+    pub groups: Vec<ToleranceGroup>,
 }
 
 pub(super) fn joints(
@@ -60,13 +63,16 @@ pub(super) fn joints(
         stiffness: vec![None; n],
         geometric_error: vec![None; n],
         seed,
+        groups: Vec::new(),
     };
+    let mut picks = vec![EntryPicks::default(); entries.len()];
     for j in 0..n {
         let name = joint_names[j];
         if name.is_empty() {
             continue;
         }
         if let Some(e) = pick(j, "compliant", &|s| s.compliant.is_some())? {
+            picks[e].touch(j);
             if entries[e].1.compliant == Some(true) {
                 let why = match roles[j] {
                     JointRole::Actuated => Some("is actuated"),
@@ -83,9 +89,12 @@ pub(super) fn joints(
             }
         }
         if let Some(e) = pick(j, "clearance", &|s| s.clearance.is_some())? {
+            picks[e].touch(j);
+            picks[e].clearance.push(j);
             data.clearance[j] = entries[e].1.clearance.map(clearance);
         }
         if let Some(e) = pick(j, "stiffness", &|s| s.stiffness.is_some())? {
+            picks[e].touch(j);
             data.stiffness[j] = entries[e]
                 .1
                 .stiffness
@@ -93,6 +102,9 @@ pub(super) fn joints(
                 .map(|k| aligned_stiffness(cx, j, k));
         }
         if let Some(e) = pick(j, "geometric_error", &|s| s.geometric_error.is_some())? {
+            picks[e].touch(j);
+            // Where `spread` puts a multi-axis joint's mounting error.
+            picks[e].geometric_error.push(first_axis(tree, j));
             data.geometric_error[j] = entries[e].1.geometric_error.map(|g| match g {
                 GeomErrorSpec::Fixed(v) => Vector6::from(v),
                 GeomErrorSpec::Bounds { min, max } => {
@@ -108,11 +120,23 @@ pub(super) fn joints(
         }
     }
     super::ext_joints::spread(cx, &mut roles, &data.clearance, &mut data.geometric_error)?;
+    let names: Vec<&str> = tree.joints.iter().map(|j| j.name.as_str()).collect();
+    for (p, (key, _)) in picks.into_iter().zip(entries) {
+        data.groups.push(p.group(key, GroupKind::Joint, &names));
+    }
     for c in &file.closures {
         if let Some(spec) = c.clearance {
             let name = super::load_closures::closure_name(c);
             let j = tree.joint_index(&format!("{name}{}", super::load_closures::CUT));
-            data.clearance[j.expect("the loader made the cut joint")] = Some(clearance(spec));
+            let j = j.expect("the loader made the cut joint");
+            data.clearance[j] = Some(clearance(spec));
+            data.groups.push(ToleranceGroup {
+                name: format!("closure:{name}"),
+                kind: GroupKind::Closure,
+                members: vec![name],
+                clearance: vec![j],
+                geometric_error: Vec::new(),
+            });
         }
     }
     if sampled && data.seed.is_none() {
@@ -120,6 +144,22 @@ pub(super) fn joints(
     }
     data.roles = roles;
     Ok(data)
+}
+
+/// The first axis of the multi-axis chain that joint `j` ends (`j` itself otherwise):
+/// where [`super::ext_joints::spread`] moves the geometric error the file gives `j`.
+fn first_axis(tree: &super::Tree, j: usize) -> usize {
+    let Some(g) = tree.joints[j].group.as_ref().filter(|g| g.is_last()) else {
+        return j;
+    };
+    let mut first = j;
+    for _ in 1..g.len {
+        match tree.links[tree.joints[first].parent].parent_joint {
+            Some(up) => first = up,
+            None => break,
+        }
+    }
+    first
 }
 
 /// Roles from the URDF kinds and the `actuated` (alias `name_mot`) list.

@@ -8,10 +8,15 @@ use super::load::Ctx;
 use super::load_match::Keys;
 use super::sidecar::{LinkSpec, StiffnessSpec};
 use super::sidecar_values::Ordered;
+use super::groups::{EntryPicks, GroupKind, ToleranceGroup};
 use super::{Beam, Section};
 use crate::error::Result;
 
-pub(super) fn beams(cx: &Ctx, links: &Ordered<String, LinkSpec>) -> Result<Vec<Option<Beam>>> {
+/// The beams, indexed like `tree.links`, and one (tolerance-free) group per entry.
+pub(super) fn beams(
+    cx: &Ctx,
+    links: &Ordered<String, LinkSpec>,
+) -> Result<(Vec<Option<Beam>>, Vec<ToleranceGroup>)> {
     let tree = cx.tree;
     let link_names: Vec<&str> = tree.links.iter().map(|l| l.name.as_str()).collect();
     let joint_names: Vec<&str> = tree.joints.iter().map(|j| j.name.as_str()).collect();
@@ -24,13 +29,20 @@ pub(super) fn beams(cx: &Ctx, links: &Ordered<String, LinkSpec>) -> Result<Vec<O
         ("joint", &joint_names),
     )?;
     let mut out = vec![None; tree.links.len()];
+    let mut picks = vec![EntryPicks::default(); entries.len()];
     for (l, slot) in out.iter_mut().enumerate() {
         let Some(e) = keys.pick(cx, l, link_names[l], "a beam or stiffness", |_| true)? else {
             continue;
         };
+        picks[e].touch(l);
         *slot = Some(beam(cx, l, keys.keys[e], &entries[e].1)?);
     }
-    Ok(out)
+    let groups = picks
+        .into_iter()
+        .zip(entries)
+        .map(|(p, (key, _))| p.group(key, GroupKind::Link, &link_names))
+        .collect();
+    Ok((out, groups))
 }
 
 fn beam(cx: &Ctx, l: usize, key: &str, spec: &LinkSpec) -> Result<Beam> {

@@ -6,6 +6,7 @@
 pub mod beam;
 mod duplicate_closure;
 pub mod ext_joints;
+pub mod groups;
 pub mod load;
 mod load_closures;
 mod load_joints;
@@ -33,6 +34,7 @@ use std::path::PathBuf;
 
 use nalgebra::{Isometry3, Matrix6, Rotation3, Vector6};
 
+pub use groups::{scaled, GroupKind, ToleranceGroup};
 pub use load::{load, load_from_str};
 pub use load_limits::{extent, EXTENTS};
 pub use tree::{Joint, JointKind, Link, Tree};
@@ -309,6 +311,9 @@ pub struct Model {
     /// Geometric error screw in the URDF joint frame, before the joint's motion.
     pub geometric_error: Vec<Option<Vector6<f64>>>,
     pub beams: Vec<Option<Beam>>,
+    /// The tolerance groups of the file: `joints:` entries, `links:` entries, then
+    /// closure clearances, each in file order (see [`groups`]).
+    pub groups: Vec<ToleranceGroup>,
     pub workspace: Workspace,
     pub gaps: Gaps,
     pub requirements: Requirements,
@@ -399,6 +404,7 @@ impl Model {
             joint_stiffness: vec![None; nj],
             geometric_error: vec![None; nj],
             beams: vec![None; nl],
+            groups: Vec::new(),
             workspace: Workspace::default(),
             gaps: Gaps::default(),
             requirements: Requirements::default(),
