@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 
 pub mod batch;
+pub mod contributors;
 pub mod error;
 pub mod graph;
 pub mod kin;

@@ -3,11 +3,11 @@
 
 use nalgebra::{Matrix3, Matrix6, Vector6};
 
+use super::groups::{EntryPicks, GroupKind, ToleranceGroup};
 use super::load::Ctx;
 use super::load_match::Keys;
 use super::rng::SplitMix64;
 use super::sidecar::{ClearanceSpec, GeomErrorSpec, JointSpec, SidecarFile, StiffnessSpec};
-use super::groups::{EntryPicks, GroupKind, ToleranceGroup};
 use super::{align_z, Clearance, JointRole};
 use crate::error::Result;
 

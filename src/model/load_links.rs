@@ -4,11 +4,11 @@
 use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 use super::beam::cantilever_stiffness;
+use super::groups::{EntryPicks, GroupKind, ToleranceGroup};
 use super::load::Ctx;
 use super::load_match::Keys;
 use super::sidecar::{LinkSpec, StiffnessSpec};
 use super::sidecar_values::Ordered;
-use super::groups::{EntryPicks, GroupKind, ToleranceGroup};
 use super::{Beam, Section};
 use crate::error::Result;
 
