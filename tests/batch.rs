@@ -139,6 +139,13 @@ fn three_shards_merged_equal_the_whole_batch_and_a_broken_design_is_its_own_row(
         ];
         assert_eq!(ub, both[0].max(both[1]), "{r:?}");
         assert!(r["worst_position_at"].starts_with("x_m="), "{r:?}");
+        // The top contributor is one of the file's tolerance groups, its table beside.
+        let top = &r["top_contributor"];
+        assert!(
+            top.starts_with("group=pass") || top.starts_with("group=distal"),
+            "{r:?}"
+        );
+        assert!(folder.join("contributors.csv").is_file());
         assert!(read(&folder.join("input_hash")).trim() == r["input_hash"]);
     }
     // More play, larger bound (same grid).

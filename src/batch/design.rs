@@ -67,6 +67,26 @@ fn analyse<'i>(cx: &Context<'_>, input: &'i DesignInput) -> Analysed<'i> {
     Ok((model, studies))
 }
 
+/// The contributions of each tolerance group to each study's figures, written to
+/// `contributors.csv` in `root` (on the batch's pool: they re-solve the worst poses).
+fn contributors(
+    cx: &Context<'_>,
+    model: &Model,
+    studies: &[(SourceSet, SweepResult)],
+    root: &Path,
+) -> Result<Vec<crate::contributors::Contributions>> {
+    let sets = cx.pool.install(|| {
+        studies
+            .iter()
+            .map(|(set, result)| {
+                crate::contributors::contributions(model, result, &PoseSettings::new(*set))
+            })
+            .collect::<Result<Vec<_>>>()
+    })?;
+    crate::contributors::write_csv(&root.join("contributors.csv"), &sets)?;
+    Ok(sets)
+}
+
 /// Run one design and commit its folder. An error here is the output's (a folder that
 /// cannot be written), never the design's: those become its `input_error` row.
 pub fn run_design(cx: &Context<'_>, input: &DesignInput, hash: &str) -> Result<Done> {
@@ -98,6 +118,14 @@ pub fn run_design(cx: &Context<'_>, input: &DesignInput, hash: &str) -> Result<D
                     Err(e) => notes.push(format!("{}: {}", input.name, set.explain(e))),
                 }
             }
+            let contributors = contributors(cx, model, done, root);
+            let top = match contributors {
+                Ok(sets) => crate::contributors::top_contributor(&sets, &model.requirements),
+                Err(e) => {
+                    notes.push(format!("{}: contributors: {}", input.name, set.explain(e)));
+                    None
+                }
+            };
             let parts: Vec<Study<'_>> = done
                 .iter()
                 .zip(&summaries)
@@ -108,7 +136,9 @@ pub fn run_design(cx: &Context<'_>, input: &DesignInput, hash: &str) -> Result<D
                 })
                 .collect();
             let socps = done.iter().map(|(_, r)| r.socps).sum();
-            (design_row(input, &parts, hash), socps)
+            let mut row = design_row(input, &parts, hash);
+            row.top_contributor = top;
+            (row, socps)
         }
     };
     write_design_files(root, &row).map_err(|e| set.explain(e))?;
