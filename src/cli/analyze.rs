@@ -4,14 +4,12 @@
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
-use paratol::kin::Data;
+use paratol::analysis::{analyse_pose, sweep_assembled, PoseSettings, Robot};
+use paratol::kin::assemble_grid;
 use paratol::model::Model;
 use paratol::problem::SourceSet;
 use paratol::report::{results, write_atomic};
-use paratol::sweep::{
-    analyse_pose, assemble_at, assemble_grid, sweep_assembled, PoseRecord, PoseSettings,
-    SweepResult,
-};
+use paratol::sweep::{PoseRecord, SweepResult};
 
 use super::{coords::parse_at, Outcome, Sources};
 
@@ -68,10 +66,14 @@ fn met(summary: &results::Summary) -> bool {
 }
 
 pub fn run(args: Args) -> Outcome {
-    let model = super::load_with_platform(&args.sidecar, args.robot.as_deref())?;
+    let robot = Robot::new(super::load_with_platform(
+        &args.sidecar,
+        args.robot.as_deref(),
+    )?);
+    let model = &robot.model;
     let (stem, out) = super::output_folder(&args.sidecar, args.out.as_deref());
     if let Some(at) = &args.at {
-        return run_at(&model, &args, at, &out);
+        return run_at(&robot, &args, at, &out);
     }
     // The whole set (tables, summaries, pictures) is written into a temporary folder
     // that replaces `out` at the end: a run stopped anywhere leaves the old set.
@@ -79,13 +81,13 @@ pub fn run(args: Args) -> Outcome {
     let threads = super::worker_threads(args.threads);
     let mut studies = Vec::new();
     // One warm-started assembly of the grid serves both source sets.
-    let grid = paratol::sweep::Grid::new(&model)?;
-    let assemblies = assemble_grid(&model, &grid);
+    let grid = paratol::kin::Grid::new(model)?;
+    let assemblies = assemble_grid(model, &grid);
     for set in source_sets(args.sources) {
         let settings = PoseSettings::new(set);
         let bar = progress_bar(grid.poses.len() as u64, args.quiet, set);
         let tick = || bar.as_ref().map_or((), |b| b.inc(1));
-        let result = sweep_assembled(&model, &assemblies, &settings, threads, &tick)?;
+        let result = sweep_assembled(&robot, &assemblies, &settings, threads, &tick)?;
         if let Some(b) = bar {
             b.finish_and_clear();
         }
@@ -95,7 +97,7 @@ pub fn run(args: Args) -> Outcome {
     let mut summaries = Vec::new();
     for (set, result) in &studies {
         let dir = folder(output.root(), args.sources, *set);
-        let written = write_outputs(&model, result, *set, &dir);
+        let written = write_outputs(model, result, *set, &dir);
         summaries.push((*set, written.map_err(|e| super::output::shown(&output, e))?));
         super::interrupt::checkpoint(&format!(
             "while writing; {} is left as it was",
@@ -103,7 +105,7 @@ pub fn run(args: Args) -> Outcome {
         ))?;
     }
     let written = if args.plots {
-        super::plots::write_study(&model, &studies, output.root(), &stem)
+        super::plots::write_study(model, &studies, output.root(), &stem)
             .map_err(|e| super::output::shown(&output, e))?
     } else {
         Vec::new()
@@ -194,14 +196,13 @@ fn print_summary(s: &results::Summary, dir: &Path) {
 }
 
 /// One pose: a readable report of every figure; the one-row files with --out.
-fn run_at(model: &Model, args: &Args, at: &str, out: &Path) -> Outcome {
+fn run_at(robot: &Robot, args: &Args, at: &str, out: &Path) -> Outcome {
+    let model = &robot.model;
     let (coords, prescribed) = parse_at(model, at)?;
-    let graph = paratol::graph::build(model);
-    let layout = paratol::linear::Layout::new(model);
-    let mut data = Data::new(model);
-    let assembly = assemble_at(model, &mut data, &prescribed);
+    let pose = robot.pose_at(&prescribed);
+    let assembly = &pose.assembly;
     // One pose: the column names only, not the whole grid.
-    let columns = paratol::sweep::grid::column_names(model);
+    let columns = paratol::kin::grid::column_names(model);
     let output = match args.out {
         Some(_) => Some(super::output::begin(out)?),
         None => None,
@@ -211,7 +212,7 @@ fn run_at(model: &Model, args: &Args, at: &str, out: &Path) -> Outcome {
         let settings = PoseSettings::new(set);
         let clock = std::time::Instant::now();
         let analysis = if assembly.converged {
-            Some(analyse_pose(model, &graph, &layout, &data, &settings)?)
+            Some(analyse_pose(robot, &pose, &settings)?)
         } else {
             None
         };

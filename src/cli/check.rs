@@ -3,6 +3,7 @@
 use std::path::Path;
 
 use paratol::graph;
+use paratol::kin::assemble_initial;
 use paratol::kin::jacobian::closure_mismatches;
 use paratol::kin::numeric_zero::ROUNDING;
 use paratol::kin::{mobility, Assembly, Data};
@@ -10,7 +11,6 @@ use paratol::model::{JointRole, Model};
 use paratol::report::check::{check_report, CheckReport};
 use paratol::report::error_report::ErrorReport;
 use paratol::report::frames::{frames_report, FramePose, FramesReport};
-use paratol::sweep::assemble_initial;
 
 use super::graph::{describe, path_text};
 use super::Outcome;

@@ -5,10 +5,11 @@ use std::path::Path;
 
 use anyhow::{bail, Context};
 
+use paratol::analysis::parts::{assembly_margin, elastic_state, ElasticState, PoseSettings};
+use paratol::kin::assemble_at;
 use paratol::kin::Data;
 use paratol::linear::{linear_model, Layout};
 use paratol::problem::{self, ErrorPart, SourceSet};
-use paratol::sweep::{assemble_at, assembly_margin, elastic_state, ElasticState, PoseSettings};
 
 use super::{coords::parse_at, Outcome, ProblemKind, Sources};
 

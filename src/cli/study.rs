@@ -6,9 +6,9 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context};
 
+use paratol::kin::grid::column_names;
 use paratol::model::units::{parse_si, Kind};
 use paratol::report::write_atomic;
-use paratol::sweep::grid::column_names;
 use paratol::sweep::study::{study, StudyResult, Worst};
 
 use super::Outcome;

@@ -1,19 +1,20 @@
-//! The workspace sweep: grid, warm-started assembly, the analyses at every pose.
+//! The workspace sweep: the analyses at every assembled pose of the grid, spread over
+//! threads, and the tolerance-scale study. The analyses themselves are in
+//! [`crate::analysis`], the nominal assembly in [`crate::kin`]; their old paths here are
+//! re-exported.
 
-pub mod grid;
-pub mod pose;
 pub mod run;
 pub mod status;
 pub mod study;
 pub mod wrench;
 
-pub use grid::{Grid, GridPose};
-pub use pose::{
+pub use crate::analysis::parts as pose;
+pub use crate::analysis::parts::{
     analyse_pose, assembly_margin, elastic_state, ElasticState, ErrorBound, Margin, PoseAnalysis,
     PoseSettings, Timings,
 };
-pub use run::{
-    assemble_at, assemble_grid, assemble_initial, initial_q, sweep, sweep_assembled, PoseRecord,
-    SweepResult,
-};
+pub use crate::kin::grid;
+pub use crate::kin::grid::{Grid, GridPose};
+pub use crate::kin::poses::{assemble_at, assemble_grid, assemble_initial, initial_q};
+pub use run::{sweep, sweep_assembled, sweep_with, worker_pool, PoseRecord, SweepResult};
 pub use status::{EnergyStatus, MarginStatus, PoseStatus};

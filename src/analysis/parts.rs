@@ -1,18 +1,20 @@
-//! The three analyses at one assembled pose: assembly margin, minimum assembly
-//! energy with the closure wrenches and link stress, certified maximum pose error.
+//! The three analyses at one assembled pose, on the model's parts (model, layout, the
+//! pose's linear model): assembly margin, minimum assembly energy with the closure
+//! wrenches and link stress, certified maximum pose error. [`crate::analysis`] gives
+//! the same on a [`crate::analysis::Robot`].
 
 use std::time::Instant;
 
 use nalgebra::{DVector, Vector6};
 
-use super::status::{EnergyStatus, MarginStatus, PoseStatus};
-use super::wrench::{beam_stress, closure_wrenches, paper_wrench, platform_wrench};
 use crate::graph::Graph;
 use crate::kin::Data;
 use crate::linear::{linear_model, Layout, LinearModel, SourceKind};
 use crate::model::Model;
 use crate::problem::{self, ErrorPart, SourceSet};
 use crate::solve::{self, max_norm_seeded, BoundStatus, SolveSettings, Status};
+use crate::sweep::status::{EnergyStatus, MarginStatus, PoseStatus};
+use crate::sweep::wrench::{beam_stress, closure_wrenches, paper_wrench, platform_wrench};
 use crate::Result;
 
 /// What the pose analysis needs besides the model.
@@ -166,11 +168,7 @@ pub fn analyse_pose(
 
     // Minimum assembly energy and what follows from it.
     let clock = Instant::now();
-    let state = if assembles {
-        ElasticState::rigid(layout, lin.closure.nrows())
-    } else {
-        elastic_state(model, layout, &lin, settings)?
-    };
+    let state = min_energy(model, layout, &lin, &margin, settings)?;
     socps += state.socps;
     let (assembly_margin, assembly_status) = (margin.value, margin.status);
     let (energy, energy_status) = (state.energy, state.status);
@@ -182,34 +180,30 @@ pub fn analyse_pose(
     timings.energy = clock.elapsed().as_secs_f64();
 
     // Maximum orientation and position error.
+    let clock = Instant::now();
+    let orientation = max_error(
+        model,
+        layout,
+        &lin,
+        ErrorPart::Orientation,
+        &margin,
+        &state,
+        settings,
+    )?;
+    timings.orientation = clock.elapsed().as_secs_f64();
+    let clock = Instant::now();
+    let position = max_error(
+        model,
+        layout,
+        &lin,
+        ErrorPart::Position,
+        &margin,
+        &state,
+        settings,
+    )?;
+    timings.position = clock.elapsed().as_secs_f64();
+    socps += orientation.socps + position.socps;
     let held = state.held.clone();
-    let mut bounds = Vec::new();
-    for (part, gap) in [
-        (ErrorPart::Orientation, model.gaps.orientation),
-        (ErrorPart::Position, model.gaps.position),
-    ] {
-        let clock = Instant::now();
-        let me = problem::max_error(model, layout, &lin, settings.sources, part, held.as_ref());
-        // A problem without variables (everything held, or fixed by the closures) is the
-        // one-point case of `max_norm`.
-        let b = if let Some(status) = without_state(assembles, settings.sources, &state) {
-            no_bound(status, &me)
-        } else if !me.consistent {
-            no_bound(BoundStatus::Infeasible, &me)
-        } else {
-            let seeds: Vec<Vec<f64>> = assembly_seed(&margin, &me).into_iter().collect();
-            bound_of(certified_bound(&me, gap, &settings.solve, &seeds)?, &me)
-        };
-        socps += b.socps;
-        let t = clock.elapsed().as_secs_f64();
-        match part {
-            ErrorPart::Orientation => timings.orientation = t,
-            ErrorPart::Position => timings.position = t,
-        }
-        bounds.push(b);
-    }
-    let position = bounds.pop().expect("two bounds");
-    let orientation = bounds.pop().expect("two bounds");
     Ok(PoseAnalysis {
         assembly_margin,
         assembles,
@@ -226,6 +220,42 @@ pub fn analyse_pose(
         held,
         timings,
     })
+}
+
+/// The certified bound on the maximum orientation or position error of the pose, over
+/// the set the paper's Eq. (27) gives: inside the assembly zone (`margin` assembles) the
+/// clearances and passive motions, outside it the same with the elastic state of
+/// `state` held. The branch and bound is retried from a turned mesh and at other
+/// solver tolerances when it stops short of the model's gap (see [`RETRIES`]); the
+/// assembly solution seeds the lower bound (checked before use).
+pub fn max_error(
+    model: &Model,
+    layout: &Layout,
+    lin: &LinearModel,
+    part: ErrorPart,
+    margin: &Margin,
+    state: &ElasticState,
+    settings: &PoseSettings,
+) -> Result<ErrorBound> {
+    let gap = match part {
+        ErrorPart::Orientation => model.gaps.orientation,
+        ErrorPart::Position => model.gaps.position,
+    };
+    let assembles = margin.assembles();
+    let held = state.held.as_ref();
+    let me = problem::max_error(model, layout, lin, settings.sources, part, held);
+    // A problem without variables (everything held, or fixed by the closures) is the
+    // one-point case of `max_norm`.
+    Ok(
+        if let Some(status) = without_state(assembles, settings.sources, state) {
+            no_bound(status, &me)
+        } else if !me.consistent {
+            no_bound(BoundStatus::Infeasible, &me)
+        } else {
+            let seeds: Vec<Vec<f64>> = assembly_seed(margin, &me).into_iter().collect();
+            bound_of(certified_bound(&me, gap, &settings.solve, &seeds)?, &me)
+        },
+    )
 }
 
 /// Outside the assembly zone, the bound's status when there is no elastic state to hold:
@@ -399,6 +429,23 @@ impl ElasticState {
             held: None,
             socps: 0,
         }
+    }
+}
+
+/// The minimum-energy elastic state of the pose: E* = 0 with no deformation when
+/// `margin` says it assembles with rigid links, else the energy problem's solution
+/// ([`elastic_state`], retried until it ends `Solved`).
+pub fn min_energy(
+    model: &Model,
+    layout: &Layout,
+    lin: &LinearModel,
+    margin: &Margin,
+    settings: &PoseSettings,
+) -> Result<ElasticState> {
+    if margin.assembles() {
+        Ok(ElasticState::rigid(layout, lin.closure.nrows()))
+    } else {
+        elastic_state(model, layout, lin, settings)
     }
 }
 
