@@ -11,12 +11,14 @@ use super::input::DesignInput;
 use super::record::DesignRow;
 use super::row::{design_row, error_row, Study};
 use super::sweep::{sweep_in, Prepared};
+use crate::analysis::PoseSettings;
 use crate::error::Result;
+use crate::kin::Grid;
 use crate::model::Model;
 use crate::problem::SourceSet;
 use crate::report::atomic::OutputSet;
 use crate::report::study_files::{write_tables, Studies};
-use crate::sweep::{Grid, PoseSettings, SweepResult};
+use crate::sweep::SweepResult;
 
 /// What every design of a run shares.
 pub struct Context<'a> {

@@ -10,8 +10,8 @@ use std::sync::{Arc, Mutex, OnceLock};
 
 use super::hash::sha256_hex;
 use crate::kin::Assembly;
+use crate::kin::{assemble_grid, Grid};
 use crate::model::Model;
-use crate::sweep::{assemble_grid, Grid};
 
 /// The nominal assembly of every grid pose, in grid order.
 pub type Assemblies = Arc<Vec<Option<Assembly>>>;
