@@ -1,9 +1,26 @@
 //! Batch checking of robot designs: many tolerance files or variant-table rows, one
 //! verdict row each, shards for a cluster, resumable.
 //!
-//! [`run_batch`] takes the designs ([`design_inputs`]) and writes `DIR/batch.csv`,
-//! `DIR/batch.json` ([`BatchReport`]), `DIR/timings.csv` and one folder per design;
-//! [`merge()`] joins shard folders; [`ranked::render`] is the summary the CLI prints.
+//! [`run_batch`] takes the designs ([`design_inputs`]: design files, `extends:` merged,
+//! then the variant table's rows) and writes into `DIR`:
+//!
+//! - `batch.csv` and `batch.json` ([`BatchReport`]): one [`DesignRow`] per design, in
+//!   batch order. Deterministic: the same designs give the same bytes whether run at once,
+//!   as shards joined by [`merge()`], or resumed; no wall-clock figure is in them.
+//! - `timings.csv`: wall time and SOCPs per design (not deterministic; not compared).
+//! - `DIR/<design>/`, written as one atomic set ([`crate::report::atomic::OutputSet`]):
+//!   `results.csv` and `summary.json` as `analyze` writes them (`clearances/` for
+//!   `--sources both`), the pictures with `--plots`, `contributors.csv`, `row.json` (the
+//!   row, read back by `--resume` and `merge`) and `input_hash`. A design with an input
+//!   error gets a folder holding only its row and hash, so no earlier results survive
+//!   beside its error.
+//!
+//! Designs with the same geometry (see [`geometry`]) share the nominal grid assembly;
+//! each design's poses run on one pool of `--jobs` threads shared by a few designs in
+//! flight. Nothing written depends on the order designs finish in, on `--jobs`, or on
+//! the shard. A run stopped anywhere (a signal, a kill) leaves every design folder either
+//! as it was or complete, and no batch.csv half written; hidden temporary folders it
+//! leaves are removed when the next run writes that design.
 
 pub mod design;
 pub mod files;

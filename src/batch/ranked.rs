@@ -24,14 +24,18 @@ pub struct Ranked {
 }
 
 /// How far a requirement's value is inside its limit, relative: (limit − value) / limit
-/// for a maximum, value − limit for the assembled fraction (already relative); −∞ when
-/// no pose gives a value.
-pub fn relative_margin(r: &RequirementVerdict) -> f64 {
+/// for a maximum; for "assemble everywhere" 1 − t*, t* the design's largest assembly
+/// margin (met exactly, the fraction 1 says nothing of how close it came); for a
+/// fraction below 1, value − limit (already relative). −∞ when no pose gives a value.
+pub fn relative_margin(row: &DesignRow, r: &RequirementVerdict) -> f64 {
     let Some(v) = r.value else {
         return f64::NEG_INFINITY;
     };
     if r.name == "assemble" {
-        v - r.limit
+        match row.max_assembly_margin {
+            Some(t) if r.limit >= 1.0 && r.sources == "all" => 1.0 - t,
+            _ => v - r.limit,
+        }
     } else if r.limit > 0.0 {
         (r.limit - v) / r.limit
     } else if v <= r.limit {
@@ -44,7 +48,7 @@ pub fn relative_margin(r: &RequirementVerdict) -> f64 {
 fn margin(row: &DesignRow) -> Option<f64> {
     row.requirements
         .iter()
-        .map(relative_margin)
+        .map(|r| relative_margin(row, r))
         .min_by(|a, b| a.total_cmp(b))
 }
 
@@ -162,5 +166,80 @@ fn first_line(m: &str) -> String {
     match line.char_indices().nth(100) {
         Some((cut, _)) => format!("{}…", &line[..cut]),
         None => line.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::batch::row::error_row;
+
+    fn row(name: &str, status: DesignStatus, reqs: &[(&str, f64, f64)]) -> DesignRow {
+        let input = crate::batch::DesignInput {
+            name: name.into(),
+            file: format!("{name}.yaml"),
+            variant_row: None,
+            model: Err(crate::Error::Usage("unused".into())),
+            input: Vec::new(),
+        };
+        let mut r = error_row(&input, String::new(), "h");
+        r.status = status;
+        r.requirements = reqs
+            .iter()
+            .map(|&(n, limit, v)| RequirementVerdict {
+                sources: "all".into(),
+                name: n.into(),
+                limit,
+                value: Some(v),
+                met: if n == "assemble" {
+                    v >= limit
+                } else {
+                    v <= limit
+                },
+            })
+            .collect();
+        r
+    }
+
+    #[test]
+    fn best_margin_first_then_failing_then_uncertified_then_errors() {
+        use DesignStatus::*;
+        let rows = vec![
+            row("err", InputError, &[]),
+            row("tight", Ok, &[("max_position_error", 20e-6, 19e-6)]),
+            row("uncertified", NotCertified, &[]),
+            row(
+                "far_off",
+                RequirementsFailed,
+                &[("max_position_error", 20e-6, 40e-6)],
+            ),
+            row(
+                "roomy",
+                Ok,
+                &[("max_position_error", 20e-6, 5e-6), ("assemble", 1.0, 1.0)],
+            ),
+            row(
+                "close",
+                RequirementsFailed,
+                &[("max_position_error", 20e-6, 21e-6)],
+            ),
+        ];
+        let mut rows = rows;
+        rows[4].max_assembly_margin = Some(0.5);
+        let report = BatchReport::new(vec!["all".into()], rows, None);
+        let order: Vec<String> = ranked(&report).into_iter().map(|r| r.design).collect();
+        assert_eq!(
+            order,
+            ["roomy", "tight", "close", "far_off", "uncertified", "err"]
+        );
+        let r = ranked(&report);
+        // roomy: assembles everywhere with t* ≤ 0.5 (margin 0.5), the tighter of its two.
+        assert_eq!(r[0].margin, Some(0.5));
+        assert!((r[1].margin.unwrap() - 0.05).abs() < 1e-12);
+        assert!((r[2].margin.unwrap() + 0.05).abs() < 1e-12);
+        assert_eq!(r[2].failing, ["max_position_error@all"]);
+        let text = render(&report, 3);
+        assert!(text.contains("✗ max_position_error@all"), "{text}");
+        assert!(text.contains("… 3 more in batch.csv"), "{text}");
     }
 }
