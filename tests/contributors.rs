@@ -6,7 +6,7 @@
 
 use std::path::Path;
 
-use paratol::contributors::{contributions, Contributions, Figure, FigureOutcome};
+use paratol::contributors::{contributions, top_contributor, Contributions, Figure, FigureOutcome};
 use paratol::kin::{forward_kinematics, Data};
 use paratol::linear::Layout;
 use paratol::model::{load, scaled, Model};
@@ -154,6 +154,7 @@ fn five_bar_contributions_match_reruns() {
         let sweep = one_pose(&model, &[(X, 0.05), (Y, 0.45)], sources);
         let c = contributions(&model, &sweep, &PoseSettings::new(sources)).expect("contributions");
         failures.extend(check_against_reruns(&model, &sweep, &c, sources));
+        failures.extend(euler(&c));
     }
     assert!(failures.is_empty(), "{failures:#?}");
 }
@@ -163,10 +164,137 @@ fn irsbot2_contributions_match_reruns() {
     use paratol::model::PlatformCoord::{X, Z};
     let model = tolerances("irsbot2.yaml");
     let mut failures = Vec::new();
+    let mut sets = Vec::new();
     for sources in [SourceSet::All, SourceSet::Clearances] {
         let sweep = one_pose(&model, &[(X, 0.375), (Z, -0.515)], sources);
         let c = contributions(&model, &sweep, &PoseSettings::new(sources)).expect("contributions");
         failures.extend(check_against_reruns(&model, &sweep, &c, sources));
+        failures.extend(euler(&c));
+        sets.push((c, sweep));
     }
     assert!(failures.is_empty(), "{failures:#?}");
+    // Every figure of this pose is computed (outside the assembly zone: the energy state
+    // moves with the tolerances), and the clearance-only one has t* = 0.
+    let (all, sweep) = &sets[0];
+    for f in Figure::ALL {
+        assert_eq!(all.figure(f).outcome, FigureOutcome::Computed, "{f:?}");
+    }
+    assert_eq!(
+        sets[1].0.figure(Figure::AssemblyMargin).outcome,
+        FigureOutcome::Zero
+    );
+    // Sign: the top contributor of the most violated requirement (the position error,
+    // 2.1 mm against 20 µm), tightened by 10 %, lowers the certified bound by about 10 %
+    // of its contribution (first order; the bound is not linear in the scale).
+    let sets: Vec<Contributions> = sets.iter().map(|(c, _)| c.clone()).collect();
+    let top = top_contributor(&sets, &model.requirements).expect("a top contributor");
+    assert_eq!(top.figure, "position");
+    let g = model
+        .groups
+        .iter()
+        .position(|g| g.name == top.group)
+        .expect("its group");
+    let record = &sweep.records[0];
+    let f = all.figure(Figure::Position).value.expect("value");
+    let tightened = rerun(&model, record, SourceSet::All, g, 0.9, Figure::Position, f);
+    let predicted = 0.1 * top.share * f;
+    eprintln!(
+        "tightening {} by 10 %: {f:e} -> {tightened:e} m (predicted drop {predicted:e})",
+        top.group
+    );
+    assert!(tightened < f - 0.5 * predicted && tightened > f - 1.5 * predicted);
+}
+
+/// The homogeneity sums: the error contributions sum to h(û) (degree 1 in every
+/// tolerance, each in a group), the t* contributions to 0 (degree 0).
+fn euler(c: &Contributions) -> Vec<String> {
+    let mut failures = Vec::new();
+    for fig in c
+        .figures
+        .iter()
+        .filter(|f| f.outcome == FigureOutcome::Computed)
+    {
+        let (sum, value) = (fig.sum.expect("sum"), fig.value.expect("value"));
+        let expected = match fig.figure {
+            Figure::AssemblyMargin => 0.0,
+            _ => fig.support.expect("support"),
+        };
+        eprintln!(
+            "{} {}: Σ = {sum:e}, expected {expected:e} (F = {value:e})",
+            c.sources,
+            fig.figure.name()
+        );
+        if (sum - expected).abs() > 1e-4 * value {
+            failures.push(format!(
+                "{} {}: Σ = {sum:e} ≠ {expected:e}",
+                c.sources,
+                fig.figure.name()
+            ));
+        }
+    }
+    failures
+}
+
+/// The whole path on a sweep: the worst poses of the five-bar's grid, the groups of its
+/// file in order (a link entry without tolerances, contributing 0), `contributors.csv` and
+/// the chart written, the clearance-only set summing to its certified bound.
+#[test]
+fn five_bar_sweep_writes_the_table_and_the_chart() {
+    let model = tolerances("five_bar.yaml");
+    let names: Vec<&str> = model.groups.iter().map(|g| g.name.as_str()).collect();
+    assert_eq!(
+        names,
+        ["pass1", "pass2", "pin", "distal_2_end_fix", "distal_1"]
+    );
+    let mut sets = Vec::new();
+    for sources in [SourceSet::All, SourceSet::Clearances] {
+        let settings = PoseSettings::new(sources);
+        let sweep = paratol::sweep::sweep(&model, &settings, 2, &|| {}).expect("sweep");
+        let c = contributions(&model, &sweep, &settings).expect("contributions");
+        // The worst pose is the sweep's maximum.
+        let best = sweep
+            .records
+            .iter()
+            .filter_map(|r| r.analysis.as_ref().map(|a| a.position.ub))
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert_eq!(c.figure(Figure::Position).value, Some(best));
+        for g in c.groups.iter().filter(|g| !g.has_tolerances) {
+            assert_eq!(
+                g.of(Figure::Position).map(|c| c.value),
+                Some(0.0),
+                "{}",
+                g.group
+            );
+        }
+        assert!(euler(&c).is_empty());
+        sets.push(c);
+    }
+    let clearances = &sets[1];
+    for f in [Figure::Orientation, Figure::Position] {
+        let fig = clearances.figure(f);
+        let gap = if f == Figure::Orientation {
+            model.gaps.orientation
+        } else {
+            model.gaps.position
+        };
+        let (sum, value) = (fig.sum.expect("sum"), fig.value.expect("value"));
+        assert!(
+            (sum - value).abs() <= gap + 1e-6 * value,
+            "{f:?}: Σ = {sum:e}, F = {value:e}"
+        );
+    }
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("contributors_five_bar");
+    std::fs::create_dir_all(&dir).expect("folder");
+    paratol::contributors::write_csv(&dir.join("contributors.csv"), &sets).expect("csv");
+    paratol::report::contributors_chart::write_chart(&dir.join("contributors"), &sets)
+        .expect("chart");
+    let csv = std::fs::read_to_string(dir.join("contributors.csv")).expect("csv");
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some(paratol::contributors::CSV_HEADER.join(",").as_str())
+    );
+    assert_eq!(lines.count(), 2 * model.groups.len());
+    let svg = std::fs::read_to_string(dir.join("contributors.svg")).expect("svg");
+    assert!(svg.contains("pass1") && svg.contains("sources: clearances"));
 }

@@ -1,6 +1,7 @@
 //! Outputs: CSV rows, JSON summaries, pictures.
 pub mod atomic;
 pub mod check;
+pub mod contributors_chart;
 pub mod error_report;
 pub mod frames;
 pub mod init;

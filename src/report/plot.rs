@@ -17,7 +17,7 @@ mod draw;
 #[path = "plot_legend.rs"]
 mod legend;
 #[path = "plot_text.rs"]
-mod text;
+pub(crate) mod text;
 
 use crate::error::{Error, Result};
 use ab_glyph::FontRef;
@@ -107,6 +107,53 @@ fn check(panel: &Panel) -> Option<String> {
         ));
     }
     None
+}
+
+/// The SVG text of a picture of `size` pixels that `draw` makes, its text measured with
+/// the embedded font as in every picture of the tool (for charts other than the heat
+/// maps, e.g. `contributors.svg`). `draw` gets the white root area.
+pub(crate) fn svg_string<F>(size: (u32, u32), draw: F) -> std::result::Result<String, String>
+where
+    F: for<'a> FnOnce(
+        &DrawingArea<Typeset<SVGBackend<'a>>, Shift>,
+    ) -> std::result::Result<(), String>,
+{
+    let font = register_font()?;
+    let mut text = String::new();
+    {
+        let svg = Typeset::new(SVGBackend::with_string(&mut text, size), font, false);
+        let root = svg.into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        draw(&root)?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(text)
+}
+
+/// The PNG bytes of the picture [`svg_string`] would make, drawn in memory with the
+/// embedded font rasterised.
+pub(crate) fn png_bytes<F>(size: (u32, u32), draw: F) -> std::result::Result<Vec<u8>, String>
+where
+    F: for<'a> FnOnce(
+        &DrawingArea<Typeset<BitMapBackend<'a>>, Shift>,
+    ) -> std::result::Result<(), String>,
+{
+    let font = register_font()?;
+    let mut rgb = vec![0u8; 3 * size.0 as usize * size.1 as usize];
+    {
+        let png = Typeset::new(BitMapBackend::with_buffer(&mut rgb, size), font, true);
+        let root = png.into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        draw(&root)?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    let image = image::RgbImage::from_raw(size.0, size.1, rgb)
+        .ok_or_else(|| "the picture buffer has the wrong size".to_string())?;
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    image
+        .write_to(&mut bytes, image::ImageFormat::Png)
+        .map_err(|e| format!("cannot encode the picture: {e}"))?;
+    Ok(bytes.into_inner())
 }
 
 /// Write `panel` to `stem.svg` and `stem.png` (800 × 600 px); returns both paths.
