@@ -298,3 +298,93 @@ fn five_bar_sweep_writes_the_table_and_the_chart() {
     let svg = std::fs::read_to_string(dir.join("contributors.svg")).expect("svg");
     assert!(svg.contains("pass1") && svg.contains("sources: clearances"));
 }
+
+/// Groups as the file writes them: a pattern loses, per property, the joints an exact key
+/// names; an entry of stiffness only has no tolerance; a closure clearance is a group of
+/// its own (on its cut joint); `scaled` changes exactly the group's values.
+#[test]
+fn groups_follow_the_file_and_scaled_changes_only_the_group() {
+    use paratol::model::{Clearance, GroupKind};
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tolerances");
+    let base = std::fs::read_to_string(dir.join("irsbot2.yaml")).expect("irsbot2.yaml");
+    let text = base
+        .replace(
+            "  - {a: leg2_platform, b: platform, type: weld}",
+            "  - {a: leg2_platform, b: platform, type: weld, clearance: {radial_rotation: 1e-4 rad, \
+             axial_rotation: 1e-4 rad, radial_translation: 5 um, axial_translation: 5 um}}",
+        )
+        .replace(
+            "links:",
+            "  leg1_inner_e1:\n    clearance: {radial_rotation: 1e-3 rad, axial_rotation: 10 rad, \
+             radial_translation: 40 um, axial_translation: 40 um}\n\nlinks:",
+        );
+    let model =
+        paratol::model::load_from_str(&text, &dir.join("variant.yaml"), None).expect("loads");
+    let names: Vec<&str> = model.groups.iter().map(|g| g.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "leg?_inner_e?",
+            "leg?_inner_p?",
+            "leg?_outer_*",
+            "leg?_elbow_offset_?",
+            "leg?_platform_offset_?",
+            "leg1_inner_e1",
+            "leg?_distal_?",
+            "closure:leg2_platform~platform",
+        ]
+    );
+    let group = |n: &str| {
+        model
+            .groups
+            .iter()
+            .position(|g| g.name == n)
+            .expect("group")
+    };
+    let joint = |j: usize| model.tree.joints[j].name.as_str();
+    let pattern = &model.groups[group("leg?_inner_e?")];
+    let cl: Vec<&str> = pattern.clearance.iter().map(|&j| joint(j)).collect();
+    assert_eq!(cl, ["leg1_inner_e2", "leg2_inner_e1", "leg2_inner_e2"]);
+    let p = &model.groups[group("leg?_inner_p?")];
+    assert_eq!((p.clearance.len(), p.geometric_error.len()), (4, 4));
+    let outer = &model.groups[group("leg?_outer_*")];
+    assert!(!outer.has_tolerances() && outer.members.len() == 8);
+    let links = &model.groups[group("leg?_distal_?")];
+    assert_eq!(
+        (links.kind, links.has_tolerances()),
+        (GroupKind::Link, false)
+    );
+    let closure = &model.groups[group("closure:leg2_platform~platform")];
+    assert_eq!(closure.kind, GroupKind::Closure);
+    assert_eq!(joint(closure.clearance[0]), "leg2_platform~platform~cut");
+
+    let exact = group("leg1_inner_e1");
+    let j = model.groups[exact].clearance[0];
+    let twice = scaled(&model, exact, 2.0);
+    let radial = |c: Option<Clearance>| match c {
+        Some(Clearance::Axisymmetric {
+            radial_translation, ..
+        }) => radial_translation,
+        _ => f64::NAN,
+    };
+    assert_eq!(radial(twice.clearance[j]), 2.0 * radial(model.clearance[j]));
+    assert!(
+        (radial(model.clearance[j]) - 40e-6).abs() < 1e-18,
+        "the exact key's value"
+    );
+    for k in (0..model.tree.joints.len()).filter(|&k| k != j) {
+        assert_eq!(twice.clearance[k], model.clearance[k], "{}", joint(k));
+        assert_eq!(
+            twice.geometric_error[k],
+            model.geometric_error[k],
+            "{}",
+            joint(k)
+        );
+    }
+    let doubled = scaled(&model, group("leg?_elbow_offset_?"), 2.0);
+    let g = model.groups[group("leg?_elbow_offset_?")].geometric_error[0];
+    assert_eq!(
+        doubled.geometric_error[g],
+        model.geometric_error[g].map(|l| 2.0 * l)
+    );
+}

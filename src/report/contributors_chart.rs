@@ -92,6 +92,7 @@ fn legend(set: &Contributions, f: Figure) -> String {
     let value = match (f, fig.value) {
         (_, None) => String::new(),
         (Figure::Orientation, Some(v)) => format!(" {:.4} mrad", v * 1e3),
+        (Figure::Position, Some(v)) if v.abs() >= 1e-3 => format!(" {:.4} mm", v * 1e3),
         (Figure::Position, Some(v)) => format!(" {:.4} µm", v * 1e6),
         (Figure::AssemblyMargin, Some(v)) => format!(" {v:.4}"),
     };
