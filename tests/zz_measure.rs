@@ -1,8 +1,8 @@
-use std::path::Path;
-use std::time::Instant;
 use paratol::contributors::{contributions, top_contributor, Figure};
 use paratol::problem::SourceSet;
 use paratol::sweep::PoseSettings;
+use std::path::Path;
+use std::time::Instant;
 
 #[test]
 #[ignore]
@@ -18,10 +18,24 @@ fn measure() {
         let t = Instant::now();
         let c = contributions(&model, &sweep, &settings).unwrap();
         let tc = t.elapsed().as_secs_f64();
-        eprintln!("{}: sweep {ts:.2} s ({} socps), contributions {tc:.3} s ({} socps)", sources.name(), sweep.socps, c.socps);
-        for f in &c.figures { eprintln!("  {:?} {:?} at {:?} {:?} sum {:?} support {:?}", f.figure, f.value, f.at, f.outcome, f.sum, f.support); }
+        eprintln!(
+            "{}: sweep {ts:.2} s ({} socps), contributions {tc:.3} s ({} socps)",
+            sources.name(),
+            sweep.socps,
+            c.socps
+        );
+        for f in &c.figures {
+            eprintln!(
+                "  {:?} {:?} at {:?} {:?} sum {:?} support {:?}",
+                f.figure, f.value, f.at, f.outcome, f.sum, f.support
+            );
+        }
         for g in &c.groups {
-            eprintln!("  {:24} {:?}", g.group, Figure::ALL.map(|f| g.of(f).map(|c| (c.value, c.share, c.backward, c.forward))));
+            eprintln!(
+                "  {:24} {:?}",
+                g.group,
+                Figure::ALL.map(|f| g.of(f).map(|c| (c.value, c.share, c.backward, c.forward)))
+            );
         }
         sets.push(c);
     }

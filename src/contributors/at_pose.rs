@@ -244,7 +244,8 @@ pub fn refine_direction(
         };
         best = Some((u, dot(&u, &v)));
         let norm = dot(&v, &v).sqrt();
-        if !(norm > 0.0) {
+        let positive = norm > 0.0;
+        if !positive {
             break;
         }
         let next = v.map(|c| c / norm);
