@@ -6,6 +6,7 @@
 
 use std::path::Path;
 
+use paratol::analysis::Robot;
 use paratol::contributors::{contributions, top_contributor, Contributions, Figure, FigureOutcome};
 use paratol::kin::{forward_kinematics, Data};
 use paratol::linear::Layout;
@@ -152,7 +153,12 @@ fn five_bar_contributions_match_reruns() {
     let mut failures = Vec::new();
     for sources in [SourceSet::All, SourceSet::Clearances] {
         let sweep = one_pose(&model, &[(X, 0.05), (Y, 0.45)], sources);
-        let c = contributions(&model, &sweep, &PoseSettings::new(sources)).expect("contributions");
+        let c = contributions(
+            &Robot::new(model.clone()),
+            &sweep,
+            &PoseSettings::new(sources),
+        )
+        .expect("contributions");
         failures.extend(check_against_reruns(&model, &sweep, &c, sources));
         failures.extend(euler(&c));
     }
@@ -167,7 +173,12 @@ fn irsbot2_contributions_match_reruns() {
     let mut sets = Vec::new();
     for sources in [SourceSet::All, SourceSet::Clearances] {
         let sweep = one_pose(&model, &[(X, 0.375), (Z, -0.515)], sources);
-        let c = contributions(&model, &sweep, &PoseSettings::new(sources)).expect("contributions");
+        let c = contributions(
+            &Robot::new(model.clone()),
+            &sweep,
+            &PoseSettings::new(sources),
+        )
+        .expect("contributions");
         failures.extend(check_against_reruns(&model, &sweep, &c, sources));
         failures.extend(euler(&c));
         sets.push((c, sweep));
@@ -241,6 +252,7 @@ fn euler(c: &Contributions) -> Vec<String> {
 #[test]
 fn five_bar_sweep_writes_the_table_and_the_chart() {
     let model = tolerances("five_bar.yaml");
+    let robot = Robot::new(model.clone());
     let names: Vec<&str> = model.groups.iter().map(|g| g.name.as_str()).collect();
     assert_eq!(
         names,
@@ -249,8 +261,8 @@ fn five_bar_sweep_writes_the_table_and_the_chart() {
     let mut sets = Vec::new();
     for sources in [SourceSet::All, SourceSet::Clearances] {
         let settings = PoseSettings::new(sources);
-        let sweep = paratol::sweep::sweep(&model, &settings, 2, &|| {}).expect("sweep");
-        let c = contributions(&model, &sweep, &settings).expect("contributions");
+        let sweep = paratol::analysis::sweep(&robot, &settings, 2, &|| {}).expect("sweep");
+        let c = contributions(&robot, &sweep, &settings).expect("contributions");
         // The worst pose is the sweep's maximum.
         let best = sweep
             .records

@@ -8,12 +8,13 @@
 //! the certified bound is made of, row reduction, passive elimination and solver scaling
 //! included.
 
+use crate::analysis::parts::{assembly_margin, elastic_state};
+use crate::analysis::PoseSettings;
 use crate::kin::Data;
 use crate::linear::{linear_model, Layout};
 use crate::model::Model;
 use crate::problem::{self, ErrorPart, Held, SourceSet};
 use crate::solve::{SolveSettings, SupportOracle};
-use crate::sweep::{assembly_margin, elastic_state, PoseSettings};
 use crate::Result;
 
 /// Gap and feasibility tolerance of the solves differentiated (scaled units): the

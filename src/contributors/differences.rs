@@ -5,10 +5,10 @@ use rayon::prelude::*;
 
 use super::at_pose::{scaled_pose, support_value, Failure};
 use super::{Contribution, Figure, FigureOutcome, FigureSensitivity, GroupContribution, STEP};
+use crate::analysis::PoseSettings;
 use crate::kin::Data;
 use crate::linear::Layout;
 use crate::model::{scaled, Model};
-use crate::sweep::PoseSettings;
 use crate::Result;
 
 /// The value of each asked figure at one scaling, or why there is none.

@@ -60,10 +60,10 @@ pub mod table;
 mod types;
 mod worst;
 
+use crate::analysis::PoseSettings;
+use crate::analysis::Robot;
 use crate::kin::{forward_kinematics, Data};
-use crate::linear::Layout;
-use crate::model::Model;
-use crate::sweep::{PoseSettings, SweepResult};
+use crate::sweep::SweepResult;
 use crate::Result;
 
 pub use table::{csv_text, top_contributor, write_csv, CSV_HEADER};
@@ -74,14 +74,17 @@ pub use types::{
 /// Relative step ε of the central differences: s = 1 ± ε.
 pub const STEP: f64 = 1e-3;
 
-/// The contributions of every tolerance group of `model` to the figures of `sweep` (run
+/// The contributions of every tolerance group of `robot.model` to the figures of `sweep`
+/// (run
 /// with `settings`, whose source set is used). Only the worst poses are re-solved: per
 /// group with tolerances and per distinct worst pose, two scaled re-solves.
 pub fn contributions(
-    model: &Model,
+    robot: &Robot,
     sweep: &SweepResult,
     settings: &PoseSettings,
 ) -> Result<Contributions> {
+    // The scaled models share the layout: scaling changes values, not which sources exist.
+    let (model, layout) = (&robot.model, &robot.layout);
     let mut figures: Vec<FigureSensitivity> = Figure::ALL
         .iter()
         .map(|&f| worst::worst(f, sweep, model))
@@ -99,7 +102,6 @@ pub fn contributions(
             assembly_margin: None,
         })
         .collect();
-    let layout = Layout::new(model);
     let tight = at_pose::tight(settings);
     let mut socps = 0;
     let mut poses: Vec<usize> = figures.iter().filter_map(|f| f.pose).collect();
@@ -119,7 +121,7 @@ pub fn contributions(
         };
         let mut data = Data::new(model);
         forward_kinematics(model, &mut data, &assembly.q);
-        worst::sharpen(model, &layout, &data, &tight, &mut figures, &at, &mut socps)?;
+        worst::sharpen(model, layout, &data, &tight, &mut figures, &at, &mut socps)?;
         let at: Vec<usize> = at
             .into_iter()
             .filter(|&k| figures[k].outcome == FigureOutcome::Computed)
@@ -128,7 +130,7 @@ pub fn contributions(
             .iter()
             .map(|&k| (figures[k].figure, figures[k].direction))
             .collect();
-        let values = differences::scaled_values(model, &layout, &data, &tight, &asked, &mut socps)?;
+        let values = differences::scaled_values(model, layout, &data, &tight, &asked, &mut socps)?;
         for (i, &k) in at.iter().enumerate() {
             differences::finish(&mut figures[k], &mut groups, &values, i);
         }

@@ -2,11 +2,12 @@
 
 use super::at_pose::{self, scaled_pose};
 use super::{Figure, FigureOutcome, FigureSensitivity};
+use crate::analysis::{PoseAnalysis, PoseSettings};
 use crate::kin::Data;
 use crate::linear::Layout;
 use crate::model::Model;
 use crate::solve::BoundStatus;
-use crate::sweep::{PoseAnalysis, PoseSettings, SweepResult};
+use crate::sweep::SweepResult;
 use crate::Result;
 
 /// The figure's worst pose in the sweep and whether its contributions can be computed.
