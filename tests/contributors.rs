@@ -10,7 +10,7 @@ use paratol::analysis::Robot;
 use paratol::contributors::{contributions, top_contributor, Contributions, Figure, FigureOutcome};
 use paratol::kin::{forward_kinematics, Data};
 use paratol::linear::Layout;
-use paratol::model::{load, scaled, Model};
+use paratol::model::{load, scaled, scaled_tolerances, Model};
 use paratol::problem::SourceSet;
 use paratol::sweep::{analyse_pose, assemble_at, PoseRecord, PoseSettings, SweepResult};
 
@@ -76,7 +76,20 @@ fn rerun(
     f: Figure,
     value: f64,
 ) -> f64 {
-    let mut m = scaled(model, g, factor);
+    rerun_parts(model, record, sources, g, (factor, factor), f, value)
+}
+
+/// [`rerun`] with the group's clearances and geometric errors scaled by `factors`.
+fn rerun_parts(
+    model: &Model,
+    record: &PoseRecord,
+    sources: SourceSet,
+    g: usize,
+    factors: (f64, f64),
+    f: Figure,
+    value: f64,
+) -> f64 {
+    let mut m = scaled_tolerances(model, g, factors.0, factors.1);
     m.gaps.orientation = 1e-7 * value.max(1e-12);
     m.gaps.position = 1e-7 * value.max(1e-12);
     let a = analyse(&m, &record.assembly.as_ref().expect("assembled").q, sources);
@@ -140,6 +153,23 @@ fn check_against_reruns(
                     fig.figure.name(),
                     gc.group
                 ));
+            }
+            let g_model = &model.groups[g];
+            if !g_model.clearance.is_empty() && !g_model.geometric_error.is_empty() {
+                // The clearance part of a group with both kinds.
+                let part = gc.of(fig.figure).expect("computed").from_clearances;
+                let lo = rerun_parts(model, record, sources, g, (0.99, 1.0), fig.figure, value);
+                let hi = rerun_parts(model, record, sources, g, (1.01, 1.0), fig.figure, value);
+                let fd = (hi - lo) / 0.02;
+                eprintln!("    of which clearances {part:.6e}, re-runs {fd:.6e}");
+                if (part - fd).abs() > 0.01 * fd.abs().max(1e-3 * value) {
+                    failures.push(format!(
+                        "{} {} {} clearances: {part:e} vs {fd:e}",
+                        c.sources,
+                        fig.figure.name(),
+                        gc.group
+                    ));
+                }
             }
         }
     }

@@ -8,17 +8,30 @@ use super::{Contribution, Figure, FigureOutcome, FigureSensitivity, GroupContrib
 use crate::analysis::PoseSettings;
 use crate::kin::Data;
 use crate::linear::Layout;
-use crate::model::{scaled, Model};
+use crate::model::{scaled, scaled_tolerances, Model};
 use crate::Result;
 
 /// The value of each asked figure at one scaling, or why there is none.
 type Figures = Vec<std::result::Result<f64, Failure>>;
 
+/// The figures at 1 − ε and at 1 + ε.
+type Ends = [Figures; 2];
+
+/// Which tolerances of a group a job scales.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Scope {
+    /// Clearances and geometric errors.
+    Whole,
+    /// The clearances only (for a group that has both kinds).
+    Clearances,
+}
+
 /// Per job (base, then group × (1 − ε, 1 + ε)), the value of each asked figure.
 pub(super) struct Values {
     base: Figures,
-    /// Per model group: None without tolerances, else (at 1 − ε, at 1 + ε).
-    scaled: Vec<Option<[Figures; 2]>>,
+    /// Per model group: None without tolerances, else (at 1 − ε, at 1 + ε) with the
+    /// whole group scaled, and with its clearances only when it also has geometric errors.
+    scaled: Vec<Option<(Ends, Option<Ends>)>>,
 }
 
 /// Re-solves the asked figures at s = 1 and with each group scaled by 1 ± [`STEP`].
@@ -30,34 +43,26 @@ pub(super) fn scaled_values(
     asked: &[(Figure, Option<[f64; 3]>)],
     socps: &mut usize,
 ) -> Result<Values> {
-    let mut jobs: Vec<(usize, f64)> = vec![(usize::MAX, 1.0)];
+    let mut jobs: Vec<(usize, f64, Scope)> = vec![(usize::MAX, 1.0, Scope::Whole)];
     for (g, group) in model.groups.iter().enumerate() {
         if group.has_tolerances() {
-            jobs.push((g, 1.0 - STEP));
-            jobs.push((g, 1.0 + STEP));
+            jobs.push((g, 1.0 - STEP, Scope::Whole));
+            jobs.push((g, 1.0 + STEP, Scope::Whole));
+        }
+        if mixed(group) {
+            jobs.push((g, 1.0 - STEP, Scope::Clearances));
+            jobs.push((g, 1.0 + STEP, Scope::Clearances));
         }
     }
     let out: Vec<Result<(Figures, usize)>> = jobs
         .par_iter()
-        .map(|&(g, factor)| {
-            let m = scaled(model, g, factor);
-            let mut n = 0;
-            let values = match scaled_pose(m, layout, data, settings, &mut n)? {
-                Err(f) => vec![Err(f); asked.len()],
-                Ok(s) => {
-                    let mut v = Vec::with_capacity(asked.len());
-                    for &(figure, dir) in asked {
-                        v.push(match (figure.part(), dir) {
-                            (Some(part), Some(u)) => {
-                                support_value(&s, layout, settings, part, u, &mut n)?
-                            }
-                            _ if s.margin.is_finite() => Ok(s.margin),
-                            _ => Err(Failure::Margin(format!("t* = {}", s.margin))),
-                        });
-                    }
-                    v
-                }
+        .map(|&(g, factor, scope)| {
+            let m = match scope {
+                Scope::Whole => scaled(model, g, factor),
+                Scope::Clearances => scaled_tolerances(model, g, factor, 1.0),
             };
+            let mut n = 0;
+            let values = figures(m, layout, data, settings, asked, &mut n)?;
             Ok((values, n))
         })
         .collect();
@@ -69,18 +74,54 @@ pub(super) fn scaled_values(
     }
     let mut it = results.into_iter();
     let base = it.next().unwrap_or_default();
+    let mut pair = || [it.next().unwrap_or_default(), it.next().unwrap_or_default()];
     let scaled = model
         .groups
         .iter()
         .map(|group| {
-            group.has_tolerances().then(|| {
-                let lo = it.next().unwrap_or_default();
-                let hi = it.next().unwrap_or_default();
-                [lo, hi]
-            })
+            group
+                .has_tolerances()
+                .then(|| (pair(), mixed(group).then(&mut pair)))
         })
         .collect();
     Ok(Values { base, scaled })
+}
+
+/// A group with both clearances and geometric errors: its contribution is split.
+fn mixed(g: &crate::model::ToleranceGroup) -> bool {
+    !g.clearance.is_empty() && !g.geometric_error.is_empty()
+}
+
+/// The asked figures of the scaled model `m`.
+fn figures(
+    m: Model,
+    layout: &Layout,
+    data: &Data,
+    settings: &PoseSettings,
+    asked: &[(Figure, Option<[f64; 3]>)],
+    n: &mut usize,
+) -> Result<Figures> {
+    let s = match scaled_pose(m, layout, data, settings, n)? {
+        Err(f) => return Ok(vec![Err(f); asked.len()]),
+        Ok(s) => s,
+    };
+    let mut v = Vec::with_capacity(asked.len());
+    for &(figure, dir) in asked {
+        v.push(match (figure.part(), dir) {
+            (Some(part), Some(u)) => support_value(&s, layout, settings, part, u, n)?,
+            _ if s.margin.is_finite() => Ok(s.margin),
+            _ => Err(Failure::Margin(format!("t* = {}", s.margin))),
+        });
+    }
+    Ok(v)
+}
+
+/// (F(1 − ε), F(1 + ε)) of figure `i`, or the failure.
+fn ends(pair: &Ends, i: usize) -> std::result::Result<(f64, f64), String> {
+    match (&pair[0][i], &pair[1][i]) {
+        (Ok(a), Ok(b)) => Ok((*a, *b)),
+        (Err(e), _) | (_, Err(e)) => Err(e.to_string()),
+    }
 }
 
 /// Fills the contributions of figure `f` (the `i`-th asked at its pose).
@@ -99,29 +140,28 @@ pub(super) fn finish(
         }
     };
     let mut made = Vec::with_capacity(groups.len());
-    for s in &values.scaled {
-        let Some([lo, hi]) = s else {
-            made.push(Contribution {
-                value: 0.0,
-                share: 0.0,
-                backward: 0.0,
-                forward: 0.0,
-            });
+    for (s, group) in values.scaled.iter().zip(groups.iter()) {
+        let Some((whole, clearances)) = s else {
+            made.push(Contribution::ZERO);
             continue;
         };
-        let (lo, hi) = match (&lo[i], &hi[i]) {
-            (Ok(a), Ok(b)) => (*a, *b),
-            (Err(e), _) | (_, Err(e)) => {
+        let ((lo, hi), part) = match (ends(whole, i), clearances.as_ref().map(|c| ends(c, i))) {
+            (Ok(w), None) => (w, None),
+            (Ok(w), Some(Ok((a, b)))) => (w, Some((b - a) / (2.0 * STEP))),
+            (Err(e), _) | (_, Some(Err(e))) => {
                 f.outcome = FigureOutcome::Failed(format!("with a group scaled: {e}"));
                 return;
             }
         };
         let c = (hi - lo) / (2.0 * STEP);
+        // A group of one kind: all of it, or none of it, is clearance.
+        let from_clearances = part.unwrap_or(if group.clearances { c } else { 0.0 });
         made.push(Contribution {
             value: c,
             share: if value != 0.0 { c / value } else { 0.0 },
             backward: (h0 - lo) / STEP,
             forward: (hi - h0) / STEP,
+            from_clearances,
         });
     }
     f.support = Some(h0);

@@ -97,6 +97,7 @@ pub fn contributions(
             kind: g.kind,
             members: g.members.clone(),
             has_tolerances: g.has_tolerances(),
+            clearances: !g.clearance.is_empty(),
             orientation: None,
             position: None,
             assembly_margin: None,
@@ -137,13 +138,9 @@ pub fn contributions(
     }
     for f in &figures {
         if f.outcome == FigureOutcome::Zero {
-            let zero = Contribution {
-                value: 0.0,
-                share: 0.0,
-                backward: 0.0,
-                forward: 0.0,
-            };
-            groups.iter_mut().for_each(|g| g.set(f.figure, Some(zero)));
+            groups
+                .iter_mut()
+                .for_each(|g| g.set(f.figure, Some(Contribution::ZERO)));
         }
     }
     Ok(Contributions {

@@ -9,7 +9,7 @@ use crate::report::results::num;
 use crate::Result;
 
 /// The columns of `contributors.csv`, in order.
-pub const CSV_HEADER: [&str; 10] = [
+pub const CSV_HEADER: [&str; 13] = [
     "sources",
     "group",
     "kind",
@@ -20,11 +20,16 @@ pub const CSV_HEADER: [&str; 10] = [
     "position_share",
     "assembly_margin",
     "assembly_margin_share",
+    "orientation_from_clearances_rad",
+    "position_from_clearances_m",
+    "assembly_margin_from_clearances",
 ];
 
 /// The text of `contributors.csv`: one row per source set and group (groups in the
 /// file's order), members separated by spaces; a contribution that could not be computed
-/// (see each figure's [`FigureOutcome`]) is empty.
+/// (see each figure's [`FigureOutcome`]) is empty. The last three columns are the part of
+/// each contribution that comes from the group's clearances (the rest is from its
+/// geometric errors).
 pub fn csv_text(sets: &[Contributions]) -> String {
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut rows: Vec<Vec<String>> = vec![CSV_HEADER.iter().map(|s| s.to_string()).collect()];
@@ -41,6 +46,9 @@ pub fn csv_text(sets: &[Contributions]) -> String {
                     Some(c) => row.extend([num(c.value), num(c.share)]),
                     None => row.extend([String::new(), String::new()]),
                 }
+            }
+            for f in Figure::ALL {
+                row.push(g.of(f).map_or(String::new(), |c| num(c.from_clearances)));
             }
             rows.push(row);
         }

@@ -93,6 +93,21 @@ pub struct Contribution {
     /// `value` where F is smooth in the group, apart at a kink.
     pub backward: f64,
     pub forward: f64,
+    /// The part of `value` that comes from the group's clearances (the rest, `value −
+    /// from_clearances`, from its geometric errors): for a group with both, from a
+    /// second central difference with its clearances only scaled (derivatives add).
+    pub from_clearances: f64,
+}
+
+impl Contribution {
+    /// The contribution of a group without tolerances.
+    pub const ZERO: Contribution = Contribution {
+        value: 0.0,
+        share: 0.0,
+        backward: 0.0,
+        forward: 0.0,
+        from_clearances: 0.0,
+    };
 }
 
 /// One group's contributions.
@@ -104,6 +119,8 @@ pub struct GroupContribution {
     /// False for a group without clearance or geometric error (stiffness only): its
     /// contributions are 0 by definition.
     pub has_tolerances: bool,
+    /// Whether the group gives any clearance.
+    pub clearances: bool,
     pub orientation: Option<Contribution>,
     pub position: Option<Contribution>,
     pub assembly_margin: Option<Contribution>,

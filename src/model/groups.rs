@@ -60,18 +60,23 @@ impl ToleranceGroup {
 /// The structure (variables, layout, roles) is unchanged. An index out of range returns
 /// the model unchanged.
 pub fn scaled(model: &Model, group: usize, factor: f64) -> Model {
+    scaled_tolerances(model, group, factor, factor)
+}
+
+/// [`scaled`] with separate factors for the group's clearances and its geometric errors.
+pub fn scaled_tolerances(model: &Model, group: usize, clearance: f64, geometric: f64) -> Model {
     let mut out = model.clone();
     let Some(g) = model.groups.get(group) else {
         return out;
     };
     for &j in &g.clearance {
         if let Some(c) = out.clearance[j].as_mut() {
-            *c = scale_clearance(*c, factor);
+            *c = scale_clearance(*c, clearance);
         }
     }
     for &j in &g.geometric_error {
         if let Some(l) = out.geometric_error[j].as_mut() {
-            *l *= factor;
+            *l *= geometric;
         }
     }
     out

@@ -34,7 +34,7 @@ use std::path::PathBuf;
 
 use nalgebra::{Isometry3, Matrix6, Rotation3, Vector6};
 
-pub use groups::{scaled, GroupKind, ToleranceGroup};
+pub use groups::{scaled, scaled_tolerances, GroupKind, ToleranceGroup};
 pub use load::{load, load_from_str};
 pub use load_limits::{extent, EXTENTS};
 pub use tree::{Joint, JointKind, Link, Tree};
