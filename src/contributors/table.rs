@@ -120,3 +120,89 @@ pub fn top_contributor(
             })
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contributors::{Contribution, FigureSensitivity, GroupContribution};
+    use crate::model::GroupKind;
+
+    /// A set whose figures have `values` and whose groups `a`, `b` have `shares`.
+    fn set(values: [f64; 3], shares: [[f64; 3]; 2]) -> Contributions {
+        let figures = Figure::ALL
+            .iter()
+            .zip(values)
+            .map(|(&figure, v)| FigureSensitivity {
+                figure,
+                value: Some(v),
+                pose: Some(0),
+                at: Vec::new(),
+                direction: None,
+                support: None,
+                sum: None,
+                outcome: FigureOutcome::Computed,
+            })
+            .collect();
+        let c = |s: f64| {
+            Some(Contribution {
+                share: s,
+                ..Contribution::ZERO
+            })
+        };
+        let groups = ["a", "b"]
+            .iter()
+            .zip(shares)
+            .map(|(name, s)| GroupContribution {
+                group: name.to_string(),
+                kind: GroupKind::Joint,
+                members: vec![name.to_string()],
+                has_tolerances: true,
+                clearances: true,
+                orientation: c(s[0]),
+                position: c(s[1]),
+                assembly_margin: c(s[2]),
+            })
+            .collect();
+        Contributions {
+            sources: "all".into(),
+            step: 1e-3,
+            figures,
+            groups,
+            socps: 0,
+        }
+    }
+
+    #[test]
+    fn the_most_violated_requirement_picks_the_figure() {
+        // Orientation 2 mrad against 1 mrad (×2), position 30 µm against 20 µm (×1.5).
+        let sets = [set([2e-3, 30e-6, 0.5], [[0.3, 0.9, 1.0], [0.7, 0.1, -1.0]])];
+        let mut r = Requirements {
+            max_orientation_error: Some(1e-3),
+            max_position_error: Some(20e-6),
+            ..Requirements::default()
+        };
+        let top = top_contributor(&sets, &r).expect("top");
+        assert_eq!(
+            (top.group.as_str(), top.figure.as_str()),
+            ("b", "orientation")
+        );
+        // Must assemble everywhere and t* = 3: the margin is the most violated.
+        let sets = [set([2e-3, 30e-6, 3.0], [[0.3, 0.9, 1.0], [0.7, 0.1, -1.0]])];
+        r.assemble_fraction = Some(1.0);
+        let top = top_contributor(&sets, &r).expect("top");
+        assert_eq!(
+            (top.group.as_str(), top.figure.as_str()),
+            ("a", "assembly_margin")
+        );
+        // No requirement: the position error of the set where it is largest.
+        let sets = [
+            set([2e-3, 30e-6, 0.5], [[0.3, 0.9, 1.0], [0.7, 0.1, -1.0]]),
+            set([2e-3, 40e-6, 0.5], [[0.3, 0.2, 1.0], [0.7, 0.8, -1.0]]),
+        ];
+        let top = top_contributor(&sets, &Requirements::default()).expect("top");
+        assert_eq!((top.group.as_str(), top.figure.as_str()), ("b", "position"));
+        // No positive share: none.
+        let sets = [set([2e-3, 30e-6, 0.5], [[0.0; 3], [-0.1; 3]])];
+        assert_eq!(top_contributor(&sets, &Requirements::default()), None);
+    }
+}
