@@ -430,3 +430,42 @@ fn groups_follow_the_file_and_scaled_changes_only_the_group() {
         model.geometric_error[g].map(|l| 2.0 * l)
     );
 }
+
+/// A multi-axis (Extended-URDF SPHERICAL) joint: its group holds the clearance on the
+/// chain's last axis and the mounting error on the first, where the loader puts them, so
+/// `scaled` reaches both.
+#[test]
+fn a_multi_axis_joint_group_scales_where_the_loader_put_its_values() {
+    let urdf = r#"<robot name="r">
+  <link name="base"/><link name="arm"/><link name="tip"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="arm"/>
+    <origin xyz="0.1 0.2 0.3" rpy="0.3 -0.2 0.5"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="0" velocity="0"/></joint>
+  <joint name="tip_fix" type="fixed"><parent link="arm"/><child link="tip"/>
+    <origin xyz="0.5 0 0"/></joint>
+</robot>"#;
+    let sidecar = "joint_name: [j1]\njoint_type: [SPHERICAL]\n\
+         joints: {j1: {clearance: {radial_translation: 10 um, axial_translation: 5 um},\n\
+           geometric_error: {value: [0, 0, 0, 1 um, 0, 0]}}}\n";
+    let model = paratol::model::load_from_str(
+        sidecar,
+        Path::new("t.yaml"),
+        Some((urdf, Path::new("t.urdf"))),
+    )
+    .expect("loads");
+    let (last, first) = (
+        model.tree.joint_index("j1").expect("j1"),
+        model.tree.joint_index("j1_X").expect("j1_X"),
+    );
+    let g = &model.groups[0];
+    assert_eq!(
+        (g.clearance.as_slice(), g.geometric_error.as_slice()),
+        ([last].as_slice(), [first].as_slice())
+    );
+    let m = scaled(&model, 0, 3.0);
+    assert_eq!(
+        m.geometric_error[first],
+        model.geometric_error[first].map(|l| 3.0 * l)
+    );
+    assert_ne!(m.clearance[last], model.clearance[last]);
+}
