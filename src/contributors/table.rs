@@ -9,7 +9,7 @@ use crate::report::results::num;
 use crate::Result;
 
 /// The columns of `contributors.csv`, in order.
-pub const CSV_HEADER: [&str; 10] = [
+pub const CSV_HEADER: [&str; 13] = [
     "sources",
     "group",
     "kind",
@@ -20,11 +20,16 @@ pub const CSV_HEADER: [&str; 10] = [
     "position_share",
     "assembly_margin",
     "assembly_margin_share",
+    "orientation_from_clearances_rad",
+    "position_from_clearances_m",
+    "assembly_margin_from_clearances",
 ];
 
 /// The text of `contributors.csv`: one row per source set and group (groups in the
 /// file's order), members separated by spaces; a contribution that could not be computed
-/// (see each figure's [`FigureOutcome`]) is empty.
+/// (see each figure's [`FigureOutcome`]) is empty. The last three columns are the part of
+/// each contribution that comes from the group's clearances (the rest is from its
+/// geometric errors).
 pub fn csv_text(sets: &[Contributions]) -> String {
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut rows: Vec<Vec<String>> = vec![CSV_HEADER.iter().map(|s| s.to_string()).collect()];
@@ -41,6 +46,9 @@ pub fn csv_text(sets: &[Contributions]) -> String {
                     Some(c) => row.extend([num(c.value), num(c.share)]),
                     None => row.extend([String::new(), String::new()]),
                 }
+            }
+            for f in Figure::ALL {
+                row.push(g.of(f).map_or(String::new(), |c| num(c.from_clearances)));
             }
             rows.push(row);
         }
@@ -111,4 +119,90 @@ pub fn top_contributor(
                 share,
             })
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contributors::{Contribution, FigureSensitivity, GroupContribution};
+    use crate::model::GroupKind;
+
+    /// A set whose figures have `values` and whose groups `a`, `b` have `shares`.
+    fn set(values: [f64; 3], shares: [[f64; 3]; 2]) -> Contributions {
+        let figures = Figure::ALL
+            .iter()
+            .zip(values)
+            .map(|(&figure, v)| FigureSensitivity {
+                figure,
+                value: Some(v),
+                pose: Some(0),
+                at: Vec::new(),
+                direction: None,
+                support: None,
+                sum: None,
+                outcome: FigureOutcome::Computed,
+            })
+            .collect();
+        let c = |s: f64| {
+            Some(Contribution {
+                share: s,
+                ..Contribution::ZERO
+            })
+        };
+        let groups = ["a", "b"]
+            .iter()
+            .zip(shares)
+            .map(|(name, s)| GroupContribution {
+                group: name.to_string(),
+                kind: GroupKind::Joint,
+                members: vec![name.to_string()],
+                has_tolerances: true,
+                clearances: true,
+                orientation: c(s[0]),
+                position: c(s[1]),
+                assembly_margin: c(s[2]),
+            })
+            .collect();
+        Contributions {
+            sources: "all".into(),
+            step: 1e-3,
+            figures,
+            groups,
+            socps: 0,
+        }
+    }
+
+    #[test]
+    fn the_most_violated_requirement_picks_the_figure() {
+        // Orientation 2 mrad against 1 mrad (×2), position 30 µm against 20 µm (×1.5).
+        let sets = [set([2e-3, 30e-6, 0.5], [[0.3, 0.9, 1.0], [0.7, 0.1, -1.0]])];
+        let mut r = Requirements {
+            max_orientation_error: Some(1e-3),
+            max_position_error: Some(20e-6),
+            ..Requirements::default()
+        };
+        let top = top_contributor(&sets, &r).expect("top");
+        assert_eq!(
+            (top.group.as_str(), top.figure.as_str()),
+            ("b", "orientation")
+        );
+        // Must assemble everywhere and t* = 3: the margin is the most violated.
+        let sets = [set([2e-3, 30e-6, 3.0], [[0.3, 0.9, 1.0], [0.7, 0.1, -1.0]])];
+        r.assemble_fraction = Some(1.0);
+        let top = top_contributor(&sets, &r).expect("top");
+        assert_eq!(
+            (top.group.as_str(), top.figure.as_str()),
+            ("a", "assembly_margin")
+        );
+        // No requirement: the position error of the set where it is largest.
+        let sets = [
+            set([2e-3, 30e-6, 0.5], [[0.3, 0.9, 1.0], [0.7, 0.1, -1.0]]),
+            set([2e-3, 40e-6, 0.5], [[0.3, 0.2, 1.0], [0.7, 0.8, -1.0]]),
+        ];
+        let top = top_contributor(&sets, &Requirements::default()).expect("top");
+        assert_eq!((top.group.as_str(), top.figure.as_str()), ("b", "position"));
+        // No positive share: none.
+        let sets = [set([2e-3, 30e-6, 0.5], [[0.0; 3], [-0.1; 3]])];
+        assert_eq!(top_contributor(&sets, &Requirements::default()), None);
+    }
 }
