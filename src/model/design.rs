@@ -68,9 +68,8 @@ pub fn design_specs(files: &[PathBuf], variants: Option<&Path>) -> Result<Vec<De
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
-        check_name(&name).map_err(|m| {
-            Error::Usage(format!("design file `{}`: {m}", file.display()))
-        })?;
+        check_name(&name)
+            .map_err(|m| Error::Usage(format!("design file `{}`: {m}", file.display())))?;
         if let Some(other) = specs.iter().find(|s| s.name == name) {
             return Err(Error::Usage(format!(
                 "two designs are named `{name}`: `{}` and `{}` (a design file's name is its stem); rename one",
@@ -218,7 +217,11 @@ impl DesignSpec {
         let overrides = self.variant.as_ref().map_or(&[][..], |v| &v.cells[..]);
         out.extend(format!("overrides {}\n", overrides.len()).as_bytes());
         for (header, text, _) in overrides {
-            let line = format!("{} = {}\n", yaml_emit::quote(header), yaml_emit::quote(text));
+            let line = format!(
+                "{} = {}\n",
+                yaml_emit::quote(header),
+                yaml_emit::quote(text)
+            );
             out.extend(line.as_bytes());
         }
         Ok(out)
@@ -232,6 +235,9 @@ impl DesignSpec {
 
     /// The merged document with the row's overrides, and the cells they came from.
     fn document(&self) -> Result<(Doc, Vec<CellRef>)> {
+        if let Some(p) = self.variant.as_ref().and_then(|v| v.problem.as_ref()) {
+            return Err(self.row_error(p.clone()));
+        }
         let text = match read_text(&self.file, Input::Sidecar) {
             Ok(t) => t,
             Err(Error::Io { source, .. }) if self.variant.is_some() => {
@@ -246,9 +252,6 @@ impl DesignSpec {
         let Some(v) = &self.variant else {
             return Ok((doc, Vec::new()));
         };
-        if let Some(p) = &v.problem {
-            return Err(self.row_error(p.clone()));
-        }
         let mut refs = Vec::new();
         for (header, text, at) in &v.cells {
             let cell = CellRef {

@@ -168,11 +168,8 @@ mod tests {
 
     #[test]
     fn maps_merge_key_by_key_and_the_rest_is_replaced() {
-        let base = yaml_tree::parse(
-            "a: {x: 1, y: [1, 2], z: {p: 1}}\nb: 2\n",
-            Origin::File(1),
-        )
-        .unwrap();
+        let base =
+            yaml_tree::parse("a: {x: 1, y: [1, 2], z: {p: 1}}\nb: 2\n", Origin::File(1)).unwrap();
         let over = yaml_tree::parse("a: {y: [3], z: {q: 2}, w: 4}\n", Origin::File(0)).unwrap();
         let m = merge(base, over);
         let want = yaml_tree::parse(
@@ -185,7 +182,10 @@ mod tests {
         let a = m.get("a").unwrap();
         assert_eq!(a.get("x").unwrap().origin, Origin::File(1));
         assert_eq!(a.get("y").unwrap().origin, Origin::File(0));
-        assert_eq!(a.get("z").unwrap().get("p").unwrap().origin, Origin::File(1));
+        assert_eq!(
+            a.get("z").unwrap().get("p").unwrap().origin,
+            Origin::File(1)
+        );
         assert_eq!(m.get("b").unwrap().origin, Origin::File(1));
     }
 }

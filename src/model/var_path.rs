@@ -61,10 +61,12 @@ pub fn parse(header: &str) -> Result<Vec<Segment>, String> {
                     escaped_glob = true;
                     text.push(e);
                 }
-                _ => return Err(format!(
-                    "path {}: `\\` escapes only `/`, `\\`, `*` and `?`",
-                    quoted(header)
-                )),
+                _ => {
+                    return Err(format!(
+                        "path {}: `\\` escapes only `/`, `\\`, `*` and `?`",
+                        quoted(header)
+                    ))
+                }
             },
             '*' | '?' => {
                 glob = true;
@@ -82,7 +84,12 @@ pub fn parse(header: &str) -> Result<Vec<Segment>, String> {
 
 /// Set `value` at every place `path` selects in `node`; how many places.
 /// `origin` marks the maps the path adds. An error says what the path met.
-pub fn apply(node: &mut Node, path: &[Segment], value: &Node, origin: Origin) -> Result<usize, String> {
+pub fn apply(
+    node: &mut Node,
+    path: &[Segment],
+    value: &Node,
+    origin: Origin,
+) -> Result<usize, String> {
     apply_at(node, path, value, origin, &mut Vec::new())
 }
 
@@ -114,11 +121,16 @@ fn apply_at(
                     .filter(|&i| glob_match(&seg.text, &entries[i].0))
                     .collect();
                 if hits.is_empty() {
-                    let keys: Vec<&str> = entries.iter().map(|(k, _)| k.as_str()).take(12).collect();
+                    let keys: Vec<&str> =
+                        entries.iter().map(|(k, _)| k.as_str()).take(12).collect();
                     return Err(format!(
                         "pattern {} matches no key of {here} (keys: {})",
                         quoted(&seg.text),
-                        if keys.is_empty() { "none".into() } else { keys.join(", ") }
+                        if keys.is_empty() {
+                            "none".into()
+                        } else {
+                            keys.join(", ")
+                        }
                     ));
                 }
                 hits
@@ -130,9 +142,16 @@ fn apply_at(
         Value::Seq(items) => {
             let n = items.len();
             let hits: Vec<usize> = if seg.glob {
-                (0..n).filter(|i| glob_match(&seg.text, &i.to_string())).collect()
+                (0..n)
+                    .filter(|i| glob_match(&seg.text, &i.to_string()))
+                    .collect()
             } else {
-                seg.text.parse::<usize>().ok().filter(|&i| i < n).into_iter().collect()
+                seg.text
+                    .parse::<usize>()
+                    .ok()
+                    .filter(|&i| i < n)
+                    .into_iter()
+                    .collect()
             };
             if hits.is_empty() {
                 return Err(format!(
@@ -190,18 +209,33 @@ mod tests {
     fn every_path_form_sets_what_it_names() {
         let doc = "j:\n  \"a?\": {c: 1}\n  ab: {c: 2}\n  x: {s: [1, 2, 3]}\n";
         let got = set(doc, "j/a?/c", "5").unwrap();
-        assert_eq!(got, same("j: {\"a?\": {c: 5}, ab: {c: 2}, x: {s: [1, 2, 3]}}"));
+        assert_eq!(
+            got,
+            same("j: {\"a?\": {c: 5}, ab: {c: 2}, x: {s: [1, 2, 3]}}")
+        );
         let got = set(doc, "j/a*/c", "5").unwrap();
-        assert_eq!(got, same("j: {\"a?\": {c: 5}, ab: {c: 5}, x: {s: [1, 2, 3]}}"));
+        assert_eq!(
+            got,
+            same("j: {\"a?\": {c: 5}, ab: {c: 5}, x: {s: [1, 2, 3]}}")
+        );
         let got = set(doc, "j/x/s/1", "9 um").unwrap();
-        assert_eq!(got, same("j: {\"a?\": {c: 1}, ab: {c: 2}, x: {s: [1, 9 um, 3]}}"));
+        assert_eq!(
+            got,
+            same("j: {\"a?\": {c: 1}, ab: {c: 2}, x: {s: [1, 9 um, 3]}}")
+        );
         let got = set(doc, "j/x/s", "[4]").unwrap();
         assert_eq!(got, same("j: {\"a?\": {c: 1}, ab: {c: 2}, x: {s: [4]}}"));
         let got = set(doc, "j/n\\/m/k/c", "1").unwrap();
         assert!(got.contains("\"n/m\":"), "{got}");
-        assert!(set(doc, "j/z*/c", "1").unwrap_err().contains("matches no key of `j`"));
-        assert!(set(doc, "j/x/s/3", "1").unwrap_err().contains("list of 3 items"));
-        assert!(set(doc, "j/ab/c/d", "1").unwrap_err().contains("single value"));
+        assert!(set(doc, "j/z*/c", "1")
+            .unwrap_err()
+            .contains("matches no key of `j`"));
+        assert!(set(doc, "j/x/s/3", "1")
+            .unwrap_err()
+            .contains("list of 3 items"));
+        assert!(set(doc, "j/ab/c/d", "1")
+            .unwrap_err()
+            .contains("single value"));
         assert!(parse("j//c").is_err() && parse("extends").is_err() && parse("a\\b").is_err());
     }
 }

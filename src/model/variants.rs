@@ -182,8 +182,14 @@ fn parse_csv(text: &str) -> std::result::Result<Vec<Vec<Cell>>, (Location, Strin
             chars.next();
             column += 1;
             if quoted_cell && !c.is_whitespace() {
-                let here = Location { line, column: column - 1 };
-                return Err((here, format!("`{c}` after a closing quote; expected `,` or the end of the line")));
+                let here = Location {
+                    line,
+                    column: column - 1,
+                };
+                return Err((
+                    here,
+                    format!("`{c}` after a closing quote; expected `,` or the end of the line"),
+                ));
             }
             cell.push(c);
         }

@@ -119,7 +119,10 @@ impl Emitter {
     fn ordered(&self) -> bool {
         let keys: Vec<String> = self.path.iter().map(|s| s.to_string()).collect();
         matches!(
-            keys.iter().map(String::as_str).collect::<Vec<_>>().as_slice(),
+            keys.iter()
+                .map(String::as_str)
+                .collect::<Vec<_>>()
+                .as_slice(),
             ["workspace", "prescribe"] | ["workspace", "actuators"]
         )
     }
@@ -223,7 +226,10 @@ pub fn quote(s: &str) -> String {
             '"' => out.push_str("\\\""),
             '\\' => out.push_str("\\\\"),
             c if c.is_control()
-                || matches!(c, '\u{2028}' | '\u{2029}' | '\u{feff}' | '\u{fffe}' | '\u{ffff}') =>
+                || matches!(
+                    c,
+                    '\u{2028}' | '\u{2029}' | '\u{feff}' | '\u{fffe}' | '\u{ffff}'
+                ) =>
             {
                 out.push_str(&format!("\\u{:04X}", c as u32))
             }
@@ -239,7 +245,8 @@ mod tests {
     use super::super::yaml_tree::{parse, Origin};
     use super::*;
 
-    const DOC: &str = "b: {y: [1, [2, 3]], x: []}\na: 'q\"\\\\ \u{2028}'\nc:\n  - {k: 1e-5}\n  - .inf\nd: {}\n";
+    const DOC: &str =
+        "b: {y: [1, [2, 3]], x: []}\na: 'q\"\\\\ \u{2028}'\nc:\n  - {k: 1e-5}\n  - .inf\nd: {}\n";
 
     #[test]
     fn emitted_text_reads_back_to_the_same_tree() {
@@ -259,7 +266,11 @@ mod tests {
         let e = emit(&n);
         let mut seen = std::collections::HashSet::new();
         for t in &e.tokens {
-            assert!(seen.insert((t.line, t.column)), "{t:?} twice in\n{}", e.text);
+            assert!(
+                seen.insert((t.line, t.column)),
+                "{t:?} twice in\n{}",
+                e.text
+            );
         }
         let y1 = [Seg::Key("b".into()), Seg::Key("y".into()), Seg::Index(1)];
         let t = e.tokens.iter().find(|t| t.path == y1).unwrap();

@@ -221,7 +221,10 @@ mod tests {
                 &Value::Scalar(Scalar::Int(-3)),
             ]
         );
-        assert_eq!(parse("# only\n", Origin::File(0)).unwrap(), Node::map(Origin::File(0)));
+        assert_eq!(
+            parse("# only\n", Origin::File(0)).unwrap(),
+            Node::map(Origin::File(0))
+        );
     }
 
     #[test]
