@@ -653,3 +653,100 @@ fn the_input_hash_follows_values_not_layout() {
     let moved = spec("m", &format!("robot: {}\nplatform: tip\njoints:\n  pass1: {{clearance: {{radial_translation: 20 um, axial_translation: 1e-5}}}}\n", copy.display()));
     assert_ne!(a, moved);
 }
+
+/// Broken copies of the five-bar's file (the error catalogue of docs/tolerance-file.md).
+const MUTATIONS: &[(&str, &str)] = &[
+    (
+        "radial_rotation: 1e-3 rad, axial",
+        "radial_rotaton: 1e-3 rad, axial",
+    ),
+    ("radial_translation: 20 um", "radial_translation: 20 umm"),
+    ("radial_translation: 20 um", "radial_translation: -20 um"),
+    ("radial_translation: 20 um", "radial_translation: abc"),
+    ("radial_rotation: 1e-3 rad", "radial_rotation: 29 um"),
+    ("  pass1:", "  pas1:"),
+    ("  pass2:", "  \"pas?\":"),
+    ("platform: tip", "platform: tp"),
+    ("1e5 N*m/rad, axial", "0, axial"),
+    ("15 um, -5 um, 0 um]", "15 um, -5 um]"),
+    ("min: [-1e-4 rad,", "min: [1e-3 rad,"),
+    ("type: weld", "type: hinge"),
+    (
+        "actuated: [mot1, mot2]",
+        "actuated: [mot1, mot2, distal_2_end_fix]",
+    ),
+    ("step: 25 mm}", "step: 0 mm}"),
+    ("x: {from", "w: {from"),
+    ("poisson: 0.33", "poisson: 0.5"),
+    ("seed: 7", "seed: -7"),
+    ("  pin: ", "  pass1:\n    compliant: true\n  pin: "),
+    (
+        "links:\n",
+        "links:\n  tip: {beam: {radius: 1 mm, young: 1 GPa, poisson: 0.3}}\n",
+    ),
+    ("  pin:", "  mot1: {compliant: true}\n  pin:"),
+    ("initial: {mot1: 0 rad", "initial: {mot1: 0 m"),
+    (
+        "requirements: {max_position_error: 0.2 mm}",
+        "requirements: {assemble: 1.5}",
+    ),
+    (
+        "{a: tip, b: distal_2_end, type: weld}",
+        "{a: tip, b: distal_2_end, axis: [0, 0, 1]}",
+    ),
+];
+
+#[test]
+fn an_error_reads_the_same_through_extends_as_in_the_file_itself() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = robot("five_bar.urdf");
+    let good = std::fs::read_to_string(tolerances("five_bar.yaml"))
+        .unwrap()
+        .replace("../robots/five_bar.urdf", &urdf.display().to_string());
+    write(dir.path(), "empty.yaml", "# nothing\n");
+    let mut same = 0;
+    for (i, (from, to)) in MUTATIONS.iter().enumerate() {
+        assert!(good.contains(from), "{from}");
+        let bad = good.replacen(from, to, 1);
+        let direct = write(dir.path(), &format!("{i}/d.yaml"), &bad);
+        let want = err(&direct);
+        // The values written in the extending file, over an empty base.
+        let over = write(
+            dir.path(),
+            &format!("{i}/o.yaml"),
+            &format!("{bad}extends: ../empty.yaml\n"),
+        );
+        let got = err(&over).replace("/o.yaml", "/d.yaml");
+        // The values inherited: the same error, in the base file.
+        let top = write(dir.path(), &format!("{i}/t.yaml"), "extends: d.yaml\n");
+        let inherited = err(&top);
+        // File, line and message alike; the column may differ for a quoted key (the
+        // loader's text search gives the name, the parser the opening quote).
+        assert_eq!(
+            no_column(&got),
+            no_column(&want),
+            "case {i}: written in the extending file"
+        );
+        assert_eq!(
+            no_column(&inherited),
+            no_column(&want),
+            "case {i}: inherited from the base"
+        );
+        same += usize::from(got == want && inherited == want);
+    }
+    println!(
+        "{same} of {} errors identical to the column",
+        MUTATIONS.len()
+    );
+    assert!(same + 2 >= MUTATIONS.len(), "{same}");
+}
+
+/// `file:line:column: message` without its column.
+fn no_column(e: &str) -> String {
+    let mut parts = e.splitn(4, ':');
+    let (f, l, _c, m) = (parts.next(), parts.next(), parts.next(), parts.next());
+    match (f, l, m) {
+        (Some(f), Some(l), Some(m)) if l.parse::<usize>().is_ok() => format!("{f}:{l}:{m}"),
+        _ => e.to_string(),
+    }
+}
