@@ -121,16 +121,10 @@ fn apply_at(
                     .filter(|&i| glob_match(&seg.text, &entries[i].0))
                     .collect();
                 if hits.is_empty() {
-                    let keys: Vec<&str> =
-                        entries.iter().map(|(k, _)| k.as_str()).take(12).collect();
                     return Err(format!(
                         "pattern {} matches no key of {here} (keys: {})",
                         quoted(&seg.text),
-                        if keys.is_empty() {
-                            "none".into()
-                        } else {
-                            keys.join(", ")
-                        }
+                        key_list(entries)
                     ));
                 }
                 hits
@@ -181,6 +175,23 @@ fn apply_at(
         done.pop();
     }
     Ok(count)
+}
+
+/// The first keys of a map, for a message.
+fn key_list(entries: &[(String, Node)]) -> String {
+    const SHOWN: usize = 12;
+    let mut list: Vec<String> = entries
+        .iter()
+        .take(SHOWN)
+        .map(|(k, _)| k.chars().take(40).collect())
+        .collect();
+    if entries.len() > SHOWN {
+        list.push(format!("… and {} more", entries.len() - SHOWN));
+    }
+    if list.is_empty() {
+        return "none".into();
+    }
+    list.join(", ")
 }
 
 /// A scalar has no children (matched above); kept as an error, not a panic.
