@@ -486,7 +486,7 @@ fn a_bad_cell_is_its_rows_error_named_by_table_line_and_column() {
          sign,,-1 GPa\n\
          nomatch,,\n",
     );
-    let specs = design_specs(&[base.clone()], Some(&table)).unwrap();
+    let specs = design_specs(std::slice::from_ref(&base), Some(&table)).unwrap();
     let names: Vec<&str> = specs.iter().map(|s| s.name.as_str()).collect();
     assert_eq!(names, ["five_bar", "good", "unit", "sign", "nomatch"]);
     assert!(specs[1].load().is_ok());
@@ -551,7 +551,7 @@ fn table_level_mistakes_stop_the_batch() {
         ("design,x\n\"a,1\n", "not closed"),
     ] {
         let t = write(dir.path(), "t.csv", text);
-        let e = design_specs(&[base.clone()], Some(&t))
+        let e = design_specs(std::slice::from_ref(&base), Some(&t))
             .unwrap_err()
             .to_string();
         assert!(e.contains(says), "{text:?}: {e}");
