@@ -18,7 +18,7 @@ use crate::error::{suggestion, Error, Location, Result};
 /// folder), else `<stem>.urdf` beside the file, else `robot.urdf` beside it.
 ///
 /// A file that says `extends: other.yaml` is merged over its base first (see
-/// [`super::extends`]); errors then name the file and line each value was written in.
+/// `docs/tolerance-file.md`, "Designs"); errors then name the file and line each value was written in.
 pub fn load(sidecar: &Path, robot: Option<&Path>) -> Result<Model> {
     let text = read_text(sidecar, Input::Sidecar)?;
     if super::extends::has_extends(&text) {
