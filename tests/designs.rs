@@ -6,6 +6,8 @@
 //! not their layout.
 
 mod common;
+#[allow(dead_code)]
+mod fuzz_support;
 
 use std::path::{Path, PathBuf};
 
@@ -720,8 +722,7 @@ fn an_error_reads_the_same_through_extends_as_in_the_file_itself() {
         // The values inherited: the same error, in the base file.
         let top = write(dir.path(), &format!("{i}/t.yaml"), "extends: d.yaml\n");
         let inherited = err(&top);
-        // File, line and message alike; the column may differ for a quoted key (the
-        // loader's text search gives the name, the parser the opening quote).
+        // Compared without the column first, for a message that says which part differs.
         assert_eq!(
             no_column(&got),
             no_column(&want),
@@ -738,7 +739,7 @@ fn an_error_reads_the_same_through_extends_as_in_the_file_itself() {
         "{same} of {} errors identical to the column",
         MUTATIONS.len()
     );
-    assert!(same + 2 >= MUTATIONS.len(), "{same}");
+    assert_eq!(same, MUTATIONS.len());
 }
 
 /// `file:line:column: message` without its column.
@@ -749,4 +750,43 @@ fn no_column(e: &str) -> String {
         (Some(f), Some(l), Some(m)) if l.parse::<usize>().is_ok() => format!("{f}:{l}:{m}"),
         _ => e.to_string(),
     }
+}
+
+/// Generated tolerance files (the fuzz harness's, half of them broken) read
+/// directly and as the base of a one-line `extends:` file: the same model, or
+/// the same error in the same file and line.
+#[test]
+fn generated_files_read_the_same_through_extends() {
+    let dir = tempfile::tempdir().unwrap();
+    let (d, u, t) = (
+        dir.path().join("d.yaml"),
+        dir.path().join("r.urdf"),
+        dir.path().join("t.yaml"),
+    );
+    std::fs::write(&t, "extends: d.yaml\n").unwrap();
+    let (mut loaded, mut rejected, mut same_column) = (0, 0, 0);
+    for i in 0..400 {
+        let case = fuzz_support::case(0xDE5, i);
+        match &case.raw_bytes {
+            Some(b) => std::fs::write(&d, b).unwrap(),
+            None => std::fs::write(&d, &case.sidecar).unwrap(),
+        }
+        std::fs::write(&u, &case.urdf).unwrap();
+        match (load(&d, Some(&u)), load(&t, Some(&u))) {
+            (Ok(a), Ok(b)) => {
+                assert_eq!(differing(&a, &b), Vec::<&str>::new(), "case {i}");
+                loaded += 1;
+            }
+            (Err(a), Err(b)) => {
+                let (a, b) = (a.to_string(), b.to_string());
+                assert_eq!(no_column(&a), no_column(&b), "case {i}:\n{}", case.sidecar);
+                rejected += 1;
+                same_column += usize::from(a == b);
+            }
+            (a, b) => panic!("case {i}: {:?} vs {:?}\n{}", a.err(), b.err(), case.sidecar),
+        }
+    }
+    println!("{loaded} loaded alike, {rejected} rejected alike ({same_column} to the column)");
+    assert!(loaded > 40 && rejected > 100, "{loaded} {rejected}");
+    assert_eq!(same_column, rejected);
 }

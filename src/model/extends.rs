@@ -76,8 +76,8 @@ pub fn read_chain(path: &Path, text: String) -> Result<Doc> {
             })?,
         };
         let i = sources.len();
-        let mut root = yaml_tree::parse(&text, Origin::File(i))
-            .map_err(|e| super::load::yaml_error(&text, &file, &e))?;
+        let mut root =
+            yaml_tree::parse(&text, Origin::File(i)).map_err(|e| unreadable(&text, &file, &e))?;
         let source = Source { path: file, text };
         let parent = take_extends(&mut root, &source)?;
         next = parent.map(|rel| {
@@ -93,6 +93,33 @@ pub fn read_chain(path: &Path, text: String) -> Result<Doc> {
         root = merge(root, over);
     }
     Ok(Doc { root, sources })
+}
+
+/// The error of a file that is not a YAML document: the one the loader gives
+/// the file alone (it reads in order and may stop at a wrong key before the
+/// syntax error), unless that is a missing key, which a base may leave to the
+/// file extending it.
+fn unreadable(text: &str, path: &Path, e: &serde_yaml::Error) -> Error {
+    let tree = super::load::yaml_error(text, path, e);
+    let Err(alone) = super::load::parse(text, path) else {
+        return tree;
+    };
+    let (
+        Error::Sidecar {
+            at: Some(a),
+            message,
+            ..
+        },
+        Error::Sidecar { at: Some(t), .. },
+    ) = (&alone, &tree)
+    else {
+        return tree;
+    };
+    if (a.line, a.column) <= (t.line, t.column) && !message.contains("missing field") {
+        alone
+    } else {
+        tree
+    }
 }
 
 /// An error at the `extends:` value of `source` (the file that named the culprit).

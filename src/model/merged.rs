@@ -128,9 +128,18 @@ impl Trace<'_> {
             Origin::Cell(c) => self.cells[c].error(message),
             Origin::File(i) => {
                 let source = &self.doc.sources[i];
+                let mut written = where_written(&source.text, &token.path, token.role);
+                // A name check locates the name's text, inside its quotes (every string
+                // of the emitted text is quoted); do the same in the file.
+                let inside = (at.line, at.column) == (token.line, token.column + 1);
+                if let Some(w) = written.as_mut().filter(|_| inside) {
+                    if matches!(char_at(&source.text, *w), Some('"' | '\'')) {
+                        w.column += 1;
+                    }
+                }
                 Error::Sidecar {
                     path: source.path.clone(),
-                    at: where_written(&source.text, &token.path, token.role),
+                    at: written,
                     message,
                 }
             }
@@ -146,4 +155,10 @@ fn where_written(text: &str, path: &[Seg], role: Role) -> Option<Location> {
         let role = if n == path.len() { role } else { Role::Key };
         position(text, &path[..n], role)
     })
+}
+
+/// The character at a 1-based line and column of `text`.
+fn char_at(text: &str, at: Location) -> Option<char> {
+    let line = text.split('\n').nth(at.line.checked_sub(1)?)?;
+    line.chars().nth(at.column.checked_sub(1)?)
 }

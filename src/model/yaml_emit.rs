@@ -139,17 +139,18 @@ impl Emitter {
             self.mark(Role::Key);
             self.out.push_str(&quote(k));
             self.out.push(':');
-            if let Value::Seq(s) = &v.value {
-                if !s.is_empty() {
+            match &v.value {
+                Value::Seq(s) if !s.is_empty() => {
                     self.newline();
                     self.indent(col + 2);
                     self.items(s, col + 2);
-                    self.path.pop();
-                    continue;
+                }
+                Value::Scalar(Scalar::Null) => self.empty(),
+                _ => {
+                    self.out.push(' ');
+                    self.value(v, col);
                 }
             }
-            self.out.push(' ');
-            self.value(v, col);
             self.path.pop();
         }
     }
@@ -161,14 +162,32 @@ impl Emitter {
                 self.indent(col);
             }
             self.mark(Role::Value);
-            self.out.push_str("- ");
             self.path.push(Seg::Index(i));
             match &n.value {
-                Value::Seq(s) if !s.is_empty() => self.items(s, col + 2),
-                _ => self.value(n, col),
+                Value::Seq(s) if !s.is_empty() => {
+                    self.out.push_str("- ");
+                    self.items(s, col + 2)
+                }
+                Value::Scalar(Scalar::Null) => {
+                    self.out.push('-');
+                    self.empty()
+                }
+                _ => {
+                    self.out.push_str("- ");
+                    self.value(n, col)
+                }
             }
             self.path.pop();
         }
+    }
+
+    /// A null, written as nothing after `key:` or `-` (the parser marks it just
+    /// after). The loader reads an empty value where a list or a map is expected as
+    /// an empty one, and `key:` is how files say "nothing", so every null is
+    /// written so (an explicit `null` then reads as an empty value would).
+    fn empty(&mut self) {
+        self.mark(Role::Value);
+        self.newline();
     }
 
     /// A value after `key: ` or `- `: scalars and empty collections inline, a map
