@@ -152,6 +152,13 @@ fn a_literal_key_override_changes_that_value_only() {
     let (old, new) = (axi(&b.clearance[pass1[0]]), axi(&v.clearance[pass1[0]]));
     assert_eq!([old[0], old[1], old[3]], [new[0], new[1], new[3]]);
     close(&[old[2], new[2]], &[20e-6, 10e-6]);
+    // The base's own value, respelled: nothing changes.
+    let (b, v) = override_one(
+        &tolerances("five_bar.yaml"),
+        "joints/pass1/clearance/radial_translation",
+        "20um",
+    );
+    assert!(differing(&b, &v).is_empty());
 }
 
 #[test]
@@ -579,6 +586,16 @@ fn table_level_mistakes_stop_the_batch() {
     assert_eq!(specs[0].load().unwrap().requirements.max_energy, Some(1.0));
     let e = specs[1].load().unwrap_err().to_string();
     assert!(e.contains("design `y`: the `base` cell is empty"), "{e}");
+    // A `robot` cell is relative to the table's folder, as a file's is to the file's.
+    let urdf = std::fs::read_to_string(robot("five_bar.urdf")).unwrap();
+    let copy = write(dir.path(), "sub/r/five_bar.urdf", &urdf);
+    let t = write(
+        dir.path(),
+        "sub/t.csv",
+        &format!("design,base,robot\nx,{},r/five_bar.urdf\n", base.display()),
+    );
+    let specs = design_specs(&[], Some(&t)).unwrap();
+    assert_eq!(specs[0].load().unwrap().sources.urdf, copy);
 }
 
 #[test]
