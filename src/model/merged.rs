@@ -119,16 +119,17 @@ impl Trace<'_> {
                 message,
             };
         };
+        let path = self.emitted.path(token);
         let origin = self
             .doc
             .root
-            .at(&token.path)
+            .at(&path)
             .map_or(Origin::File(0), |n| n.origin);
         match origin {
             Origin::Cell(c) => self.cells[c].error(message),
             Origin::File(i) => {
                 let source = &self.doc.sources[i];
-                let mut written = where_written(&source.text, &token.path, token.role);
+                let mut written = where_written(&source.text, &path, token.role);
                 // A name check locates the name's text, inside its quotes (every string
                 // of the emitted text is quoted); do the same in the file.
                 let inside = (at.line, at.column) == (token.line, token.column + 1);

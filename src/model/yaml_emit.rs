@@ -23,7 +23,8 @@ pub enum Role {
 pub struct Token {
     pub line: usize,
     pub column: usize,
-    pub path: Vec<Seg>,
+    /// The node, in [`Emitted::steps`] (`None`: the root).
+    node: Option<usize>,
     pub role: Role,
 }
 
@@ -31,6 +32,9 @@ pub struct Token {
 pub struct Emitted {
     pub text: String,
     pub tokens: Vec<Token>,
+    /// Each node below the root: its parent's step and its own (paths are rebuilt
+    /// from these on demand, so a large document costs one key per node, not a path).
+    steps: Vec<(Option<usize>, Seg)>,
 }
 
 impl Emitted {
@@ -41,6 +45,18 @@ impl Emitted {
             .partition_point(|t| (t.line, t.column) <= (line, column));
         i.checked_sub(1).map(|i| &self.tokens[i])
     }
+
+    /// The path from the root to a token's node.
+    pub fn path(&self, token: &Token) -> Vec<Seg> {
+        let mut path = Vec::new();
+        let mut at = token.node;
+        while let Some(i) = at {
+            path.push(self.steps[i].1.clone());
+            at = self.steps[i].0;
+        }
+        path.reverse();
+        path
+    }
 }
 
 /// The text the loader reads, with its token table.
@@ -50,6 +66,7 @@ pub fn emit(root: &Node) -> Emitted {
     Emitted {
         text: e.out,
         tokens: e.tokens,
+        steps: e.steps,
     }
 }
 
@@ -65,7 +82,9 @@ struct Emitter {
     line: usize,
     line_start: usize,
     tokens: Vec<Token>,
-    path: Vec<Seg>,
+    /// The steps of the nodes written so far, and those of the current path.
+    steps: Vec<(Option<usize>, Seg)>,
+    path: Vec<usize>,
     anchors: usize,
     canonical: bool,
 }
@@ -77,6 +96,7 @@ impl Emitter {
             line: 1,
             line_start: 0,
             tokens: Vec::new(),
+            steps: Vec::new(),
             path: Vec::new(),
             anchors: 0,
             canonical,
@@ -88,9 +108,15 @@ impl Emitter {
         self.tokens.push(Token {
             line: self.line,
             column,
-            path: self.path.clone(),
+            node: self.path.last().copied(),
             role,
         });
+    }
+
+    /// Go down one step (a key or an index).
+    fn push(&mut self, seg: Seg) {
+        self.steps.push((self.path.last().copied(), seg));
+        self.path.push(self.steps.len() - 1);
     }
 
     fn newline(&mut self) {
@@ -117,14 +143,11 @@ impl Emitter {
 
     /// Keys whose order is part of the meaning (the grid's axis order).
     fn ordered(&self) -> bool {
-        let keys: Vec<String> = self.path.iter().map(|s| s.to_string()).collect();
-        matches!(
-            keys.iter()
-                .map(String::as_str)
-                .collect::<Vec<_>>()
-                .as_slice(),
-            ["workspace", "prescribe"] | ["workspace", "actuators"]
-        )
+        let key = |i: usize| match self.path.get(i).map(|&s| &self.steps[s].1) {
+            Some(Seg::Key(k)) => k.as_str(),
+            _ => "",
+        };
+        self.path.len() == 2 && key(0) == "workspace" && matches!(key(1), "prescribe" | "actuators")
     }
 
     /// The entries of a non-empty map, each on a line of its own at `col`.
@@ -135,7 +158,7 @@ impl Emitter {
         }
         for (k, v) in order {
             self.indent(col);
-            self.path.push(Seg::Key(k.clone()));
+            self.push(Seg::Key(k.clone()));
             self.mark(Role::Key);
             self.out.push_str(&quote(k));
             self.out.push(':');
@@ -162,7 +185,7 @@ impl Emitter {
                 self.indent(col);
             }
             self.mark(Role::Value);
-            self.path.push(Seg::Index(i));
+            self.push(Seg::Index(i));
             match &n.value {
                 Value::Seq(s) if !s.is_empty() => {
                     self.out.push_str("- ");
@@ -323,15 +346,16 @@ mod tests {
             // NaN is not equal to itself: compare the canonical texts.
             prop_assert_eq!(canonical(&back), canonical(&root), "{}", e.text);
             for t in &e.tokens {
+                let path = e.path(t);
                 // A list's later dashes carry the list's path but are not where it starts.
                 let later_dash = t.role == Role::Value
-                    && matches!(root.at(&t.path).map(|n| &n.value), Some(Value::Seq(_)))
-                    && e.tokens.iter().any(|o| o.path == t.path && o.role == t.role
+                    && matches!(root.at(&path).map(|n| &n.value), Some(Value::Seq(_)))
+                    && e.tokens.iter().any(|o| e.path(o) == path && o.role == t.role
                         && (o.line, o.column) < (t.line, t.column));
                 if later_dash {
                     continue;
                 }
-                let at = super::super::yaml_seek::position(&e.text, &t.path, t.role);
+                let at = super::super::yaml_seek::position(&e.text, &path, t.role);
                 prop_assert_eq!(at.map(|l| (l.line, l.column)), Some((t.line, t.column)),
                     "{:?} in\n{}", t, e.text);
             }
@@ -351,7 +375,7 @@ mod tests {
             );
         }
         let y1 = [Seg::Key("b".into()), Seg::Key("y".into()), Seg::Index(1)];
-        let t = e.tokens.iter().find(|t| t.path == y1).unwrap();
-        assert_eq!(e.token_at(t.line, t.column).unwrap().path, y1);
+        let t = e.tokens.iter().find(|t| e.path(t) == y1).unwrap();
+        assert_eq!(e.path(e.token_at(t.line, t.column).unwrap()), y1);
     }
 }

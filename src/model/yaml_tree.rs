@@ -181,9 +181,19 @@ impl<'de> Visitor<'de> for NodeSeed {
     }
     fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Node, A::Error> {
         let mut out: Vec<(String, Node)> = Vec::new();
-        let mut seen = HashSet::new();
+        // Small maps (nearly all) are checked for a repeat by a scan; large ones by hash.
+        const SCAN: usize = 16;
+        let mut seen: HashSet<String> = HashSet::new();
         while let Some(k) = map.next_key_seed(KeySeed)? {
-            if !seen.insert(k.clone()) {
+            let repeat = if out.len() < SCAN {
+                out.iter().any(|(o, _)| *o == k)
+            } else {
+                if seen.is_empty() {
+                    seen.extend(out.iter().map(|(o, _)| o.clone()));
+                }
+                !seen.insert(k.clone())
+            };
+            if repeat {
                 return Err(de::Error::custom(format!("key {k:?} appears twice")));
             }
             let v = map.next_value_seed(self)?;
