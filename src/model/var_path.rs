@@ -112,7 +112,30 @@ fn apply_at(
     } else {
         format!("`{}`", done.join("/"))
     };
-    let targets: Vec<usize> = match &mut node.value {
+    let targets = targets(node, seg, &here, origin)?;
+    let mut count = 0;
+    for i in targets {
+        let (key, child) = match &mut node.value {
+            Value::Map(entries) => (entries[i].0.clone(), &mut entries[i].1),
+            Value::Seq(items) => (i.to_string(), &mut items[i]),
+            Value::Scalar(_) => unreachable_scalar()?,
+        };
+        done.push(key);
+        count += apply_at(child, rest, value, origin, done)?;
+        done.pop();
+    }
+    Ok(count)
+}
+
+/// The children of `node` that `seg` selects (indices of its entries or items);
+/// a literal key absent from a map is added (an empty map, to be filled).
+fn targets(
+    node: &mut Node,
+    seg: &Segment,
+    here: &str,
+    origin: Origin,
+) -> Result<Vec<usize>, String> {
+    Ok(match &mut node.value {
         Value::Map(entries) => {
             if let Some(i) = entries.iter().position(|(k, _)| *k == seg.text) {
                 vec![i]
@@ -162,19 +185,7 @@ fn apply_at(
                 quoted(&seg.text)
             ))
         }
-    };
-    let mut count = 0;
-    for i in targets {
-        let (key, child) = match &mut node.value {
-            Value::Map(entries) => (entries[i].0.clone(), &mut entries[i].1),
-            Value::Seq(items) => (i.to_string(), &mut items[i]),
-            Value::Scalar(_) => unreachable_scalar()?,
-        };
-        done.push(key);
-        count += apply_at(child, rest, value, origin, done)?;
-        done.pop();
-    }
-    Ok(count)
+    })
 }
 
 /// The first keys of a map, for a message.

@@ -137,68 +137,38 @@ fn check_shape(t: &Table) -> Result<()> {
 /// Records of a CSV text, each cell with its position; blank lines skipped.
 fn parse_csv(text: &str) -> std::result::Result<Vec<Vec<Cell>>, (Location, String)> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut r = Reader {
+        chars: text.chars().peekable(),
+        at: Location { line: 1, column: 1 },
+    };
     let mut records = Vec::new();
     let mut record: Vec<Cell> = Vec::new();
-    let mut chars = text.chars().peekable();
-    let (mut line, mut column) = (1usize, 1usize);
     loop {
         // Spaces before a cell are not part of it (nor of a quoted one).
-        while chars.next_if(|c| *c == ' ' || *c == '\t').is_some() {
-            column += 1;
+        while r.chars.peek().is_some_and(|c| *c == ' ' || *c == '\t') {
+            r.next();
         }
-        let at = Location { line, column };
-        let mut cell = String::new();
-        let quoted_cell = chars.peek() == Some(&'"');
-        if quoted_cell {
-            chars.next();
-            column += 1;
-            loop {
-                match chars.next() {
-                    None => return Err((at, "a quoted cell is not closed (missing `\"`)".into())),
-                    Some('"') if chars.peek() == Some(&'"') => {
-                        chars.next();
-                        column += 2;
-                        cell.push('"');
-                    }
-                    Some('"') => {
-                        column += 1;
-                        break;
-                    }
-                    Some('\n') => {
-                        (line, column) = (line + 1, 1);
-                        cell.push('\n');
-                    }
-                    Some(c) => {
-                        column += 1;
-                        cell.push(c);
-                    }
-                }
-            }
-        }
-        while let Some(&c) = chars.peek() {
-            if c == ',' || c == '\n' {
-                break;
-            }
-            chars.next();
-            column += 1;
+        let at = r.at;
+        let quoted_cell = r.chars.peek() == Some(&'"');
+        let mut cell = if quoted_cell {
+            r.quoted()?
+        } else {
+            String::new()
+        };
+        while let Some(&c) = r.chars.peek().filter(|c| !matches!(c, ',' | '\n')) {
             if quoted_cell && !c.is_whitespace() {
-                let here = Location {
-                    line,
-                    column: column - 1,
-                };
-                return Err((
-                    here,
-                    format!("`{c}` after a closing quote; expected `,` or the end of the line"),
-                ));
+                let m = format!("`{c}` after a closing quote; expected `,` or the end of the line");
+                return Err((r.at, m));
             }
+            r.next();
             cell.push(c);
         }
         record.push(Cell {
             text: cell.trim().to_string(),
             at,
         });
-        match chars.next() {
-            Some(',') => column += 1,
+        match r.next() {
+            Some(',') => {}
             end => {
                 let blank = record.len() == 1 && record[0].text.is_empty() && !quoted_cell;
                 if !blank {
@@ -208,7 +178,45 @@ fn parse_csv(text: &str) -> std::result::Result<Vec<Vec<Cell>>, (Location, Strin
                 if end.is_none() {
                     return Ok(records);
                 }
-                (line, column) = (line + 1, 1);
+            }
+        }
+    }
+}
+
+/// The characters of a CSV text with the position of the next one.
+struct Reader<'a> {
+    chars: std::iter::Peekable<std::str::Chars<'a>>,
+    at: Location,
+}
+
+impl Reader<'_> {
+    fn next(&mut self) -> Option<char> {
+        let c = self.chars.next()?;
+        if c == '\n' {
+            self.at = Location {
+                line: self.at.line + 1,
+                column: 1,
+            };
+        } else {
+            self.at.column += 1;
+        }
+        Some(c)
+    }
+
+    /// A quoted cell, from its opening quote to its closing one: `""` is a quote.
+    fn quoted(&mut self) -> std::result::Result<String, (Location, String)> {
+        let start = self.at;
+        self.next();
+        let mut cell = String::new();
+        loop {
+            match self.next() {
+                None => return Err((start, "a quoted cell is not closed (missing `\"`)".into())),
+                Some('"') if self.chars.peek() == Some(&'"') => {
+                    self.next();
+                    cell.push('"');
+                }
+                Some('"') => return Ok(cell),
+                Some(c) => cell.push(c),
             }
         }
     }
