@@ -548,6 +548,7 @@ fn table_level_mistakes_stop_the_batch() {
     let base = tolerances("five_bar.yaml");
     for (text, says) in [
         ("name,x\na,1\n", "no `design` column"),
+        ("Design,x\na,1\n", "is `Design` meant to be `design`?"),
         ("design,x,x\na,1,2\n", "`x` appears twice"),
         ("design,x\na,1\nb\n", "1 cells, but the header has 2"),
         ("design,x\na/b,1\n", "contains `/`"),
@@ -586,6 +587,21 @@ fn table_level_mistakes_stop_the_batch() {
     assert_eq!(specs[0].load().unwrap().requirements.max_energy, Some(1.0));
     let e = specs[1].load().unwrap_err().to_string();
     assert!(e.contains("design `y`: the `base` cell is empty"), "{e}");
+    // A bad value inherited from a row's base names the base file and its line.
+    let broken = write(dir.path(), "sub/broken.yaml", &base_text("-1 um"));
+    let t = write(
+        dir.path(),
+        "sub/t.csv",
+        "design,base,requirements/max_energy\nz,broken.yaml,1 J\n",
+    );
+    let e = design_specs(&[], Some(&t)).unwrap()[0]
+        .load()
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with(&format!("{}:7:37: joints.pass1", broken.display())),
+        "{e}"
+    );
     // A `robot` cell is relative to the table's folder, as a file's is to the file's.
     let urdf = std::fs::read_to_string(robot("five_bar.urdf")).unwrap();
     let copy = write(dir.path(), "sub/r/five_bar.urdf", &urdf);

@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 
 use super::text_input::{read_text, Input};
-use crate::error::{quoted, Error, Location, Result};
+use crate::error::{nearest, quoted, Error, Location, Result};
 
 /// Largest variant table (bytes): a design of experiments of 100 000 rows.
 pub const MAX_TABLE_BYTES: u64 = 16 << 20;
@@ -114,9 +114,13 @@ fn check_shape(t: &Table) -> Result<()> {
         }
     }
     if t.column("design").is_none() {
+        let names = t.headers.iter().map(|h| h.text.as_str());
+        let hint = nearest("design", names)
+            .map(|h| format!("; is `{h}` meant to be `design`? (headers are exact, lower case)"))
+            .unwrap_or_default();
         return Err(t.err(
             t.headers[0].at,
-            "no `design` column: the header must name one (the designs' names)",
+            format!("no `design` column: the header must name one (the designs' names){hint}"),
         ));
     }
     for row in &t.rows {
