@@ -12,9 +12,9 @@ use super::record::DesignRow;
 use super::row::{design_row, error_row, Study};
 use super::sweep::{sweep_in, Prepared};
 use crate::analysis::PoseSettings;
+use crate::analysis::Robot;
 use crate::error::Result;
 use crate::kin::Grid;
-use crate::model::Model;
 use crate::problem::SourceSet;
 use crate::report::atomic::OutputSet;
 use crate::report::study_files::{write_tables, Studies};
@@ -39,11 +39,17 @@ pub struct Done {
     pub notes: Vec<String>,
 }
 
-/// The model and studies of one design, or the message of its input error.
-type Analysed<'i> = std::result::Result<(&'i Model, Vec<(SourceSet, SweepResult)>), String>;
+/// The analysis settings of every design and source set of a batch (one place, so what
+/// the designs share — a solver cache — is given to all alike).
+fn settings(set: SourceSet) -> PoseSettings {
+    PoseSettings::new(set)
+}
+
+/// The robot and studies of one design, or the message of its input error.
+type Analysed = std::result::Result<(Robot, Vec<(SourceSet, SweepResult)>), String>;
 
 /// The studies of one design, or the message of its input error.
-fn analyse<'i>(cx: &Context<'_>, input: &'i DesignInput) -> Analysed<'i> {
+fn analyse(cx: &Context<'_>, input: &DesignInput) -> Analysed {
     let model = input.model.as_ref().map_err(|e| e.to_string())?;
     if model.platform.is_none() {
         return Err(format!(
@@ -53,36 +59,33 @@ fn analyse<'i>(cx: &Context<'_>, input: &'i DesignInput) -> Analysed<'i> {
     }
     let grid = Grid::new(model).map_err(|e| e.to_string())?;
     let assemblies = cx.cache.assemblies(model, &grid);
+    let robot = Robot::new(model.clone());
     let prepared = Prepared {
-        model,
-        graph: crate::graph::build(model),
-        layout: crate::linear::Layout::new(model),
+        robot: &robot,
         grid,
         assemblies: &assemblies,
     };
     let mut studies = Vec::new();
     for set in cx.studies.sets() {
-        let result = sweep_in(cx.pool, &prepared, &PoseSettings::new(set), cx.tick)
+        let result = sweep_in(cx.pool, &prepared, &settings(set), cx.tick)
             .map_err(|e| format!("{}: {e}", input.file))?;
         studies.push((set, result));
     }
-    Ok((model, studies))
+    Ok((robot, studies))
 }
 
 /// The contributions of each tolerance group to each study's figures, written to
 /// `contributors.csv` in `root` (on the batch's pool: they re-solve the worst poses).
 fn contributors(
     cx: &Context<'_>,
-    model: &Model,
+    robot: &Robot,
     studies: &[(SourceSet, SweepResult)],
     root: &Path,
 ) -> Result<Vec<crate::contributors::Contributions>> {
     let sets = cx.pool.install(|| {
         studies
             .iter()
-            .map(|(set, result)| {
-                crate::contributors::contributions(model, result, &PoseSettings::new(*set))
-            })
+            .map(|(set, result)| crate::contributors::contributions(robot, result, &settings(*set)))
             .collect::<Result<Vec<_>>>()
     })?;
     crate::contributors::write_csv(&root.join("contributors.csv"), &sets)?;
@@ -100,7 +103,8 @@ pub fn run_design(cx: &Context<'_>, input: &DesignInput, hash: &str) -> Result<D
     let mut notes = Vec::new();
     let (row, socps) = match &studies {
         Err(message) => (error_row(input, message.clone(), hash), 0),
-        Ok((model, done)) => {
+        Ok((robot, done)) => {
+            let model = &robot.model;
             let mut summaries = Vec::new();
             for (s, result) in done {
                 let dir = cx.studies.folder(root, *s);
@@ -120,7 +124,7 @@ pub fn run_design(cx: &Context<'_>, input: &DesignInput, hash: &str) -> Result<D
                     Err(e) => notes.push(format!("{}: {}", input.name, set.explain(e))),
                 }
             }
-            let contributors = contributors(cx, model, done, root);
+            let contributors = contributors(cx, robot, done, root);
             let top = match contributors {
                 Ok(sets) => crate::contributors::top_contributor(&sets, &model.requirements),
                 Err(e) => {

@@ -9,20 +9,16 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use crate::analysis::parts::{analyse_pose, PoseAnalysis, PoseSettings};
-use crate::graph::Graph;
+use crate::analysis::Robot;
 use crate::kin::Grid;
 use crate::kin::{forward_kinematics, Assembly, Data};
-use crate::linear::Layout;
-use crate::model::Model;
 use crate::sweep::{PoseRecord, SweepResult};
 use crate::Result;
 
-/// What one design's sweeps share: the model's graph and layout, its grid and the grid's
-/// nominal assemblies.
+/// What one design's sweeps share: the robot (model, graph and layout), its grid and the
+/// grid's nominal assemblies.
 pub struct Prepared<'a> {
-    pub model: &'a Model,
-    pub graph: Graph,
-    pub layout: Layout,
+    pub robot: &'a Robot,
     pub grid: Grid,
     pub assemblies: &'a [Option<Assembly>],
 }
@@ -35,7 +31,8 @@ pub fn sweep_in(
     tick: &(dyn Fn() + Sync),
 ) -> Result<SweepResult> {
     let clock = Instant::now();
-    let model = p.model;
+    let model = &p.robot.model;
+    let (graph, layout) = (&p.robot.graph, &p.robot.layout);
     let analyses: Vec<Result<Option<PoseAnalysis>>> = pool.install(|| {
         p.assemblies
             .par_iter()
@@ -45,7 +42,7 @@ pub fn sweep_in(
                     let out = match a {
                         Some(a) if a.converged => {
                             forward_kinematics(model, data, &a.q);
-                            analyse_pose(model, &p.graph, &p.layout, data, settings).map(Some)
+                            analyse_pose(model, graph, layout, data, settings).map(Some)
                         }
                         _ => Ok(None),
                     };

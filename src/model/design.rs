@@ -235,6 +235,9 @@ impl DesignSpec {
 
     /// The merged document with the row's overrides, and the cells they came from.
     fn document(&self) -> Result<(Doc, Vec<CellRef>)> {
+        if let Some(p) = self.variant.as_ref().and_then(|v| v.problem.as_ref()) {
+            return Err(self.row_error(p.clone()));
+        }
         let text = match read_text(&self.file, Input::Sidecar) {
             Ok(t) => t,
             Err(Error::Io { source, .. }) if self.variant.is_some() => {
@@ -249,9 +252,6 @@ impl DesignSpec {
         let Some(v) = &self.variant else {
             return Ok((doc, Vec::new()));
         };
-        if let Some(p) = &v.problem {
-            return Err(self.row_error(p.clone()));
-        }
         let mut refs = Vec::new();
         for (header, text, at) in &v.cells {
             let cell = CellRef {

@@ -112,7 +112,30 @@ fn apply_at(
     } else {
         format!("`{}`", done.join("/"))
     };
-    let targets: Vec<usize> = match &mut node.value {
+    let targets = targets(node, seg, &here, origin)?;
+    let mut count = 0;
+    for i in targets {
+        let (key, child) = match &mut node.value {
+            Value::Map(entries) => (entries[i].0.clone(), &mut entries[i].1),
+            Value::Seq(items) => (i.to_string(), &mut items[i]),
+            Value::Scalar(_) => unreachable_scalar()?,
+        };
+        done.push(key);
+        count += apply_at(child, rest, value, origin, done)?;
+        done.pop();
+    }
+    Ok(count)
+}
+
+/// The children of `node` that `seg` selects (indices of its entries or items);
+/// a literal key absent from a map is added (an empty map, to be filled).
+fn targets(
+    node: &mut Node,
+    seg: &Segment,
+    here: &str,
+    origin: Origin,
+) -> Result<Vec<usize>, String> {
+    Ok(match &mut node.value {
         Value::Map(entries) => {
             if let Some(i) = entries.iter().position(|(k, _)| *k == seg.text) {
                 vec![i]
@@ -121,16 +144,10 @@ fn apply_at(
                     .filter(|&i| glob_match(&seg.text, &entries[i].0))
                     .collect();
                 if hits.is_empty() {
-                    let keys: Vec<&str> =
-                        entries.iter().map(|(k, _)| k.as_str()).take(12).collect();
                     return Err(format!(
                         "pattern {} matches no key of {here} (keys: {})",
                         quoted(&seg.text),
-                        if keys.is_empty() {
-                            "none".into()
-                        } else {
-                            keys.join(", ")
-                        }
+                        key_list(entries)
                     ));
                 }
                 hits
@@ -168,19 +185,24 @@ fn apply_at(
                 quoted(&seg.text)
             ))
         }
-    };
-    let mut count = 0;
-    for i in targets {
-        let (key, child) = match &mut node.value {
-            Value::Map(entries) => (entries[i].0.clone(), &mut entries[i].1),
-            Value::Seq(items) => (i.to_string(), &mut items[i]),
-            Value::Scalar(_) => unreachable_scalar()?,
-        };
-        done.push(key);
-        count += apply_at(child, rest, value, origin, done)?;
-        done.pop();
+    })
+}
+
+/// The first keys of a map, for a message.
+fn key_list(entries: &[(String, Node)]) -> String {
+    const SHOWN: usize = 12;
+    let mut list: Vec<String> = entries
+        .iter()
+        .take(SHOWN)
+        .map(|(k, _)| k.chars().take(40).collect())
+        .collect();
+    if entries.len() > SHOWN {
+        list.push(format!("… and {} more", entries.len() - SHOWN));
     }
-    Ok(count)
+    if list.is_empty() {
+        return "none".into();
+    }
+    list.join(", ")
 }
 
 /// A scalar has no children (matched above); kept as an error, not a panic.

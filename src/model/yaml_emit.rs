@@ -23,7 +23,8 @@ pub enum Role {
 pub struct Token {
     pub line: usize,
     pub column: usize,
-    pub path: Vec<Seg>,
+    /// The node, in [`Emitted::steps`] (`None`: the root).
+    node: Option<usize>,
     pub role: Role,
 }
 
@@ -31,6 +32,9 @@ pub struct Token {
 pub struct Emitted {
     pub text: String,
     pub tokens: Vec<Token>,
+    /// Each node below the root: its parent's step and its own (paths are rebuilt
+    /// from these on demand, so a large document costs one key per node, not a path).
+    steps: Vec<(Option<usize>, Seg)>,
 }
 
 impl Emitted {
@@ -41,6 +45,18 @@ impl Emitted {
             .partition_point(|t| (t.line, t.column) <= (line, column));
         i.checked_sub(1).map(|i| &self.tokens[i])
     }
+
+    /// The path from the root to a token's node.
+    pub fn path(&self, token: &Token) -> Vec<Seg> {
+        let mut path = Vec::new();
+        let mut at = token.node;
+        while let Some(i) = at {
+            path.push(self.steps[i].1.clone());
+            at = self.steps[i].0;
+        }
+        path.reverse();
+        path
+    }
 }
 
 /// The text the loader reads, with its token table.
@@ -50,6 +66,7 @@ pub fn emit(root: &Node) -> Emitted {
     Emitted {
         text: e.out,
         tokens: e.tokens,
+        steps: e.steps,
     }
 }
 
@@ -65,7 +82,9 @@ struct Emitter {
     line: usize,
     line_start: usize,
     tokens: Vec<Token>,
-    path: Vec<Seg>,
+    /// The steps of the nodes written so far, and those of the current path.
+    steps: Vec<(Option<usize>, Seg)>,
+    path: Vec<usize>,
     anchors: usize,
     canonical: bool,
 }
@@ -77,6 +96,7 @@ impl Emitter {
             line: 1,
             line_start: 0,
             tokens: Vec::new(),
+            steps: Vec::new(),
             path: Vec::new(),
             anchors: 0,
             canonical,
@@ -88,9 +108,15 @@ impl Emitter {
         self.tokens.push(Token {
             line: self.line,
             column,
-            path: self.path.clone(),
+            node: self.path.last().copied(),
             role,
         });
+    }
+
+    /// Go down one step (a key or an index).
+    fn push(&mut self, seg: Seg) {
+        self.steps.push((self.path.last().copied(), seg));
+        self.path.push(self.steps.len() - 1);
     }
 
     fn newline(&mut self) {
@@ -117,14 +143,11 @@ impl Emitter {
 
     /// Keys whose order is part of the meaning (the grid's axis order).
     fn ordered(&self) -> bool {
-        let keys: Vec<String> = self.path.iter().map(|s| s.to_string()).collect();
-        matches!(
-            keys.iter()
-                .map(String::as_str)
-                .collect::<Vec<_>>()
-                .as_slice(),
-            ["workspace", "prescribe"] | ["workspace", "actuators"]
-        )
+        let key = |i: usize| match self.path.get(i).map(|&s| &self.steps[s].1) {
+            Some(Seg::Key(k)) => k.as_str(),
+            _ => "",
+        };
+        self.path.len() == 2 && key(0) == "workspace" && matches!(key(1), "prescribe" | "actuators")
     }
 
     /// The entries of a non-empty map, each on a line of its own at `col`.
@@ -135,21 +158,22 @@ impl Emitter {
         }
         for (k, v) in order {
             self.indent(col);
-            self.path.push(Seg::Key(k.clone()));
+            self.push(Seg::Key(k.clone()));
             self.mark(Role::Key);
             self.out.push_str(&quote(k));
             self.out.push(':');
-            if let Value::Seq(s) = &v.value {
-                if !s.is_empty() {
+            match &v.value {
+                Value::Seq(s) if !s.is_empty() => {
                     self.newline();
                     self.indent(col + 2);
                     self.items(s, col + 2);
-                    self.path.pop();
-                    continue;
+                }
+                Value::Scalar(Scalar::Null) => self.empty(),
+                _ => {
+                    self.out.push(' ');
+                    self.value(v, col);
                 }
             }
-            self.out.push(' ');
-            self.value(v, col);
             self.path.pop();
         }
     }
@@ -161,14 +185,32 @@ impl Emitter {
                 self.indent(col);
             }
             self.mark(Role::Value);
-            self.out.push_str("- ");
-            self.path.push(Seg::Index(i));
+            self.push(Seg::Index(i));
             match &n.value {
-                Value::Seq(s) if !s.is_empty() => self.items(s, col + 2),
-                _ => self.value(n, col),
+                Value::Seq(s) if !s.is_empty() => {
+                    self.out.push_str("- ");
+                    self.items(s, col + 2)
+                }
+                Value::Scalar(Scalar::Null) => {
+                    self.out.push('-');
+                    self.empty()
+                }
+                _ => {
+                    self.out.push_str("- ");
+                    self.value(n, col)
+                }
             }
             self.path.pop();
         }
+    }
+
+    /// A null, written as nothing after `key:` or `-` (the parser marks it just
+    /// after). The loader reads an empty value where a list or a map is expected as
+    /// an empty one, and `key:` is how files say "nothing", so every null is
+    /// written so (an explicit `null` then reads as an empty value would).
+    fn empty(&mut self) {
+        self.mark(Role::Value);
+        self.newline();
     }
 
     /// A value after `key: ` or `- `: scalars and empty collections inline, a map
@@ -241,39 +283,5 @@ pub fn quote(s: &str) -> String {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::super::yaml_tree::{parse, Origin};
-    use super::*;
-
-    const DOC: &str =
-        "b: {y: [1, [2, 3]], x: []}\na: 'q\"\\\\ \u{2028}'\nc:\n  - {k: 1e-5}\n  - .inf\nd: {}\n";
-
-    #[test]
-    fn emitted_text_reads_back_to_the_same_tree() {
-        let n = parse(DOC, Origin::File(0)).unwrap();
-        let e = emit(&n);
-        assert_eq!(parse(&e.text, Origin::File(0)).unwrap(), n, "{}", e.text);
-        // The canonical text differs from the emitted one only in order.
-        let c = canonical(&n);
-        assert!(c.starts_with("\"a\":"), "{c}");
-        let back = parse(&c, Origin::File(0)).unwrap();
-        assert_eq!(back.get("c"), n.get("c"));
-    }
-
-    #[test]
-    fn every_node_has_a_position_of_its_own() {
-        let n = parse(DOC, Origin::File(0)).unwrap();
-        let e = emit(&n);
-        let mut seen = std::collections::HashSet::new();
-        for t in &e.tokens {
-            assert!(
-                seen.insert((t.line, t.column)),
-                "{t:?} twice in\n{}",
-                e.text
-            );
-        }
-        let y1 = [Seg::Key("b".into()), Seg::Key("y".into()), Seg::Index(1)];
-        let t = e.tokens.iter().find(|t| t.path == y1).unwrap();
-        assert_eq!(e.token_at(t.line, t.column).unwrap().path, y1);
-    }
-}
+#[path = "yaml_emit_tests.rs"]
+mod tests;
