@@ -152,14 +152,22 @@ fn three_shards_merged_equal_the_whole_batch_and_a_broken_design_is_its_own_row(
     let ub = |i: usize| all[i]["max_position_error_ub_m"].parse::<f64>().unwrap();
     assert!(ub(0) < ub(1), "{} vs {}", ub(0), ub(1));
     assert!(ub(4) < ub(3), "{} vs {}", ub(4), ub(3));
-    // Shards of another batch are refused.
-    let other = run(dir, &["merge", "s1", "s2", "--out", "partial"]);
-    assert_eq!(other.status.code(), Some(2));
-    assert!(
-        text(&other.stderr).contains("missing: 3/3"),
-        "{}",
-        text(&other.stderr)
+    // An incomplete set of shards, and a shard of another batch, are refused.
+    let partial = run(dir, &["merge", "s1", "s2", "--out", "partial"]);
+    assert_eq!(partial.status.code(), Some(2));
+    let e = text(&partial.stderr);
+    assert!(e.contains("missing: 3/3"), "{e}");
+    let fewer = &files[..4];
+    let a = args(
+        fewer,
+        &["--out", "t3", "--sources", "both", "--shard", "3/3"],
     );
+    run(dir, &a);
+    let mixed = run(dir, &["merge", "s1", "s2", "t3", "--out", "mixed"]);
+    assert_eq!(mixed.status.code(), Some(2));
+    let e = text(&mixed.stderr);
+    assert!(e.contains("are not shards of one batch"), "{e}");
+    assert!(!dir.join("mixed/batch.csv").exists());
 }
 
 /// The inode of a design's row.json: a folder rewritten by a later run has a new one.
