@@ -259,6 +259,53 @@ fn resume_after_a_kill_finishes_only_the_missing_designs() {
     assert_eq!(computed, ["d0"]);
 }
 
+#[cfg(unix)]
+#[test]
+fn sigterm_stops_between_poses_and_leaves_only_finished_designs() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let files: Vec<String> = (0..6)
+        .map(|k| design(dir, &format!("d{k}"), 5.0 + 5.0 * k as f64, 3, 1000.0))
+        .collect();
+    let a = args(&files, &["--out", "run", "--jobs", "1", "--quiet"]);
+    let child = Command::new(env!("CARGO_BIN_EXE_paratol"))
+        .args(&a)
+        .current_dir(dir)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let clock = std::time::Instant::now();
+    while !dir.join("run/d0/row.json").is_file() {
+        assert!(
+            clock.elapsed().as_secs() < 120,
+            "no design finished in 120 s"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let pid = child.id().to_string();
+    let sent = Command::new("kill").args(["-TERM", &pid]).status().unwrap();
+    assert!(sent.success());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(143), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("--resume"),
+        "{}",
+        text(&out.stderr)
+    );
+    // Only finished design folders: no temporary folder, no lock, no batch.csv.
+    let names: Vec<String> = std::fs::read_dir(dir.join("run"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(names.len() < 6, "{names:?}");
+    for n in &names {
+        assert!(n.starts_with('d'), "{names:?}");
+        assert!(dir.join("run").join(n).join("row.json").is_file(), "{n}");
+    }
+    assert!(!dir.join(".run.lock").exists());
+}
+
 #[test]
 fn exit_codes_follow_the_requirements_and_usage_errors_stop_before_any_work() {
     let tmp = tempfile::tempdir().unwrap();

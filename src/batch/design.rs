@@ -29,6 +29,8 @@ pub struct Context<'a> {
     pub cache: &'a AssemblyCache,
     /// Called once per analysed pose.
     pub tick: &'a (dyn Fn() + Sync),
+    /// True once the run should stop ([`super::Progress::stopped`]).
+    pub stop: &'a (dyn Fn() -> bool + Sync),
 }
 
 /// A design done: its row, its timing, and remarks for the terminal (pictures that
@@ -67,7 +69,7 @@ fn analyse(cx: &Context<'_>, input: &DesignInput) -> Analysed {
     };
     let mut studies = Vec::new();
     for set in cx.studies.sets() {
-        let result = sweep_in(cx.pool, &prepared, &settings(set), cx.tick)
+        let result = sweep_in(cx.pool, &prepared, &settings(set), cx.tick, cx.stop)
             .map_err(|e| format!("{}: {e}", input.file))?;
         studies.push((set, result));
     }
@@ -99,6 +101,10 @@ pub fn run_design(cx: &Context<'_>, input: &DesignInput, hash: &str) -> Result<D
     // Begun first: a folder that cannot be written fails before the computation.
     let set = OutputSet::begin(&cx.out.join(&input.name))?;
     let studies = analyse(cx, input);
+    if (cx.stop)() {
+        // Dropped unwritten: the temporary folder goes, the design's folder stays as it was.
+        return Err(crate::Error::Usage(super::run::STOPPED.into()));
+    }
     let root = set.root();
     let mut notes = Vec::new();
     let (row, socps) = match &studies {

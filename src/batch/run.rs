@@ -34,7 +34,18 @@ pub trait Progress: Sync {
     fn pose(&self) {}
     /// A design finished (computed, or taken from its folder by `--resume`).
     fn design(&self, _row: &DesignRow, _computed: bool) {}
+    /// True once the run should stop (a signal): the poses in progress finish, the
+    /// designs in flight are dropped (their temporary folders removed, their folders left
+    /// as they were), the finished ones stay, nothing else is written, and
+    /// [`run_batch`] returns the error [`STOPPED`].
+    fn stopped(&self) -> bool {
+        false
+    }
 }
+
+/// The message of a run stopped by [`Progress::stopped`].
+pub const STOPPED: &str =
+    "stopped before the end; the finished designs are kept (--resume goes on)";
 
 /// No progress shown.
 pub struct Silent;
@@ -161,6 +172,7 @@ fn compute(
 ) -> Result<Vec<(usize, Done)>> {
     let pool = crate::sweep::run::worker_pool(options.jobs)?;
     let tick = || progress.pose();
+    let stop = || progress.stopped();
     let cx = Context {
         out,
         studies: options.studies,
@@ -168,6 +180,7 @@ fn compute(
         pool: &pool,
         cache,
         tick: &tick,
+        stop: &stop,
     };
     let next = AtomicUsize::new(0);
     let failed = AtomicBool::new(false);
@@ -177,7 +190,7 @@ fn compute(
         for _ in 0..workers {
             scope.spawn(|| loop {
                 let k = next.fetch_add(1, Ordering::SeqCst);
-                if k >= todo.len() || failed.load(Ordering::SeqCst) {
+                if k >= todo.len() || failed.load(Ordering::SeqCst) || stop() {
                     break;
                 }
                 let i = todo[k];
@@ -193,6 +206,9 @@ fn compute(
             });
         }
     });
+    if stop() {
+        return Err(Error::Usage(STOPPED.into()));
+    }
     let mut results = results.into_inner().unwrap_or_else(|p| p.into_inner());
     results.sort_by_key(|(i, _)| *i);
     results

@@ -23,12 +23,14 @@ pub struct Prepared<'a> {
     pub assemblies: &'a [Option<Assembly>],
 }
 
-/// Analyse every reachable pose on `pool`; `tick` is called once per finished pose.
+/// Analyse every reachable pose on `pool`; `tick` is called once per finished pose. Once
+/// `stop` says so, the poses not started are skipped (the caller then drops the result).
 pub fn sweep_in(
     pool: &rayon::ThreadPool,
     p: &Prepared<'_>,
     settings: &PoseSettings,
     tick: &(dyn Fn() + Sync),
+    stop: &(dyn Fn() -> bool + Sync),
 ) -> Result<SweepResult> {
     let clock = Instant::now();
     let model = &p.robot.model;
@@ -40,6 +42,7 @@ pub fn sweep_in(
                 || Data::new(model),
                 |data, a| {
                     let out = match a {
+                        _ if stop() => return Ok(None),
                         Some(a) if a.converged => {
                             forward_kinematics(model, data, &a.q);
                             analyse_pose(model, graph, layout, data, settings).map(Some)

@@ -82,6 +82,10 @@ impl Progress for Bar {
             self.message();
         }
     }
+
+    fn stopped(&self) -> bool {
+        super::interrupt::checkpoint("").is_err()
+    }
 }
 
 pub fn run(args: Args) -> Outcome {
@@ -100,10 +104,21 @@ pub fn run(args: Args) -> Outcome {
         plots: args.plots,
     };
     let bar = Bar::new(args.quiet);
-    let outcome = run_batch(&inputs, &options, &out, &bar)?;
+    // SIGINT / SIGTERM are held for the whole run and stop it between poses: the designs
+    // in flight are dropped by their own workers (never a folder removed under a commit),
+    // the finished ones stay for --resume, and the binary exits 130 / 143.
+    let hold = super::interrupt::guarded(|| Ok(()), |_| Vec::new())?;
+    hold.start_writing();
+    let outcome = run_batch(&inputs, &options, &out, &bar);
     if let Some(b) = &bar.bar {
         b.finish_and_clear();
     }
+    super::interrupt::checkpoint(&format!(
+        "{} holds the designs finished so far; --resume goes on from there",
+        out.display()
+    ))?;
+    drop(hold);
+    let outcome = outcome?;
     for note in &outcome.notes {
         eprintln!("note: {note}");
     }
