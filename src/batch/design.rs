@@ -95,7 +95,7 @@ fn contributors(
 }
 
 /// Run one design and commit its folder. An error here is the output's (a folder that
-/// cannot be written), never the design's: those become its `input_error` row.
+/// cannot be written) or a stop, never the design's: those become its `input_error` row.
 pub fn run_design(cx: &Context<'_>, input: &DesignInput, hash: &str) -> Result<Done> {
     let clock = Instant::now();
     // Begun first: a folder that cannot be written fails before the computation.
@@ -105,55 +105,12 @@ pub fn run_design(cx: &Context<'_>, input: &DesignInput, hash: &str) -> Result<D
         // Dropped unwritten: the temporary folder goes, the design's folder stays as it was.
         return Err(crate::Error::Usage(super::run::STOPPED.into()));
     }
-    let root = set.root();
     let mut notes = Vec::new();
     let (row, socps) = match &studies {
         Err(message) => (error_row(input, message.clone(), hash), 0),
-        Ok((robot, done)) => {
-            let model = &robot.model;
-            let mut summaries = Vec::new();
-            for (s, result) in done {
-                let dir = cx.studies.folder(root, *s);
-                summaries.push(write_tables(model, result, *s, &dir).map_err(|e| set.explain(e))?);
-            }
-            if cx.plots {
-                let mut between = || Ok::<(), crate::Error>(());
-                let drawn = crate::report::study_plots::write_study(
-                    model,
-                    done,
-                    root,
-                    &input.name,
-                    &mut between,
-                );
-                match drawn {
-                    Ok(p) => notes.extend(p.note.map(|n| format!("{}: {n}", input.name))),
-                    Err(e) => notes.push(format!("{}: {}", input.name, set.explain(e))),
-                }
-            }
-            let contributors = contributors(cx, robot, done, root);
-            let top = match contributors {
-                Ok(sets) => crate::contributors::top_contributor(&sets, &model.requirements),
-                Err(e) => {
-                    notes.push(format!("{}: contributors: {}", input.name, set.explain(e)));
-                    None
-                }
-            };
-            let parts: Vec<Study<'_>> = done
-                .iter()
-                .zip(&summaries)
-                .map(|((s, result), summary)| Study {
-                    set: *s,
-                    result,
-                    summary,
-                })
-                .collect();
-            let socps = done.iter().map(|(_, r)| r.socps).sum();
-            let mut row = design_row(input, &parts, hash);
-            row.top_contributor = top;
-            (row, socps)
-        }
+        Ok((robot, done)) => write_studies(cx, &set, input, robot, done, hash, &mut notes)?,
     };
-    write_design_files(root, &row).map_err(|e| set.explain(e))?;
+    write_design_files(set.root(), &row).map_err(|e| set.explain(e))?;
     set.commit()?;
     let timing = Timing {
         design: input.name.clone(),
@@ -162,4 +119,51 @@ pub fn run_design(cx: &Context<'_>, input: &DesignInput, hash: &str) -> Result<D
         computed: true,
     };
     Ok(Done { row, timing, notes })
+}
+
+/// The tables, pictures and contributors of a design's studies into the set being
+/// written; its row and SOCP count. Pictures or contributors that fail are a note.
+fn write_studies(
+    cx: &Context<'_>,
+    set: &OutputSet,
+    input: &DesignInput,
+    robot: &Robot,
+    done: &[(SourceSet, SweepResult)],
+    hash: &str,
+    notes: &mut Vec<String>,
+) -> Result<(DesignRow, usize)> {
+    let (model, root) = (&robot.model, set.root());
+    let mut summaries = Vec::new();
+    for (s, result) in done {
+        let dir = cx.studies.folder(root, *s);
+        summaries.push(write_tables(model, result, *s, &dir).map_err(|e| set.explain(e))?);
+    }
+    if cx.plots {
+        let mut between = || Ok::<(), crate::Error>(());
+        let drawn =
+            crate::report::study_plots::write_study(model, done, root, &input.name, &mut between);
+        match drawn {
+            Ok(p) => notes.extend(p.note.map(|n| format!("{}: {n}", input.name))),
+            Err(e) => notes.push(format!("{}: {}", input.name, set.explain(e))),
+        }
+    }
+    let top = match contributors(cx, robot, done, root) {
+        Ok(sets) => crate::contributors::top_contributor(&sets, &model.requirements),
+        Err(e) => {
+            notes.push(format!("{}: contributors: {}", input.name, set.explain(e)));
+            None
+        }
+    };
+    let parts: Vec<Study<'_>> = done
+        .iter()
+        .zip(&summaries)
+        .map(|((s, result), summary)| Study {
+            set: *s,
+            result,
+            summary,
+        })
+        .collect();
+    let mut row = design_row(input, &parts, hash);
+    row.top_contributor = top;
+    Ok((row, done.iter().map(|(_, r)| r.socps).sum()))
 }

@@ -91,21 +91,11 @@ pub fn run_batch(
     let mut timings: Vec<Option<Timing>> = vec![None; inputs.len()];
     let mut todo = Vec::new();
     for &i in &selected {
-        let dir = out.join(&inputs[i].name);
-        match options
-            .resume
-            .then(|| complete_row(&dir, &hashes[i], options.studies, options.plots))
-            .flatten()
-        {
-            Some(row) => {
+        match resumed(&inputs[i], &hashes[i], options, out) {
+            Some((row, timing)) => {
                 progress.design(&row, false);
-                rows[i] = Some(refreshed(row, &inputs[i]));
-                timings[i] = Some(Timing {
-                    design: inputs[i].name.clone(),
-                    elapsed_s: 0.0,
-                    socps: 0,
-                    computed: false,
-                });
+                rows[i] = Some(row);
+                timings[i] = Some(timing);
             }
             None => todo.push(i),
         }
@@ -140,6 +130,27 @@ pub fn run_batch(
         notes,
         assemblies: cache.counts(),
     })
+}
+
+/// With `--resume`, the row of a design whose folder is complete for its hash (and its
+/// timing line); None when it must be computed.
+fn resumed(
+    input: &DesignInput,
+    hash: &str,
+    options: &BatchOptions,
+    out: &Path,
+) -> Option<(DesignRow, Timing)> {
+    if !options.resume {
+        return None;
+    }
+    let row = complete_row(&out.join(&input.name), hash, options.studies, options.plots)?;
+    let timing = Timing {
+        design: input.name.clone(),
+        elapsed_s: 0.0,
+        socps: 0,
+        computed: false,
+    };
+    Some((refreshed(row, input), timing))
 }
 
 /// A row read back from its folder, named as the batch names the design now (the hash
