@@ -226,7 +226,7 @@ pub fn analyse_pose(
 /// the set the paper's Eq. (27) gives: inside the assembly zone (`margin` assembles) the
 /// clearances and passive motions, outside it the same with the elastic state of
 /// `state` held. The branch and bound is retried from a turned mesh and at other
-/// solver tolerances when it stops short of the model's gap (see [`RETRIES`]); the
+/// solver tolerances when it stops short of the model's gap (three retries); the
 /// assembly solution seeds the lower bound (checked before use).
 pub fn max_error(
     model: &Model,
