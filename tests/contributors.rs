@@ -192,6 +192,38 @@ fn five_bar_contributions_match_reruns() {
         failures.extend(check_against_reruns(&model, &sweep, &c, sources));
         failures.extend(euler(&c));
     }
+    // Inside the assembly zone (bearing clearances 3× looser, t* = 1.45 / 3 since t* is
+    // of degree −1 in the clearances): no elastic state is held and the geometric errors
+    // enter through the closures' right-hand side and the platform offset only.
+    let t0 = {
+        let s = one_pose(&model, &[(X, 0.05), (Y, 0.45)], SourceSet::All);
+        s.records[0]
+            .analysis
+            .as_ref()
+            .expect("analysed")
+            .assembly_margin
+    };
+    let mut loose = model.clone();
+    for g in ["pass1", "pass2"] {
+        let k = model
+            .groups
+            .iter()
+            .position(|x| x.name == g)
+            .expect("group");
+        loose = scaled_tolerances(&loose, k, 3.0, 1.0);
+    }
+    let sweep = one_pose(&loose, &[(X, 0.05), (Y, 0.45)], SourceSet::All);
+    let a = sweep.records[0].analysis.as_ref().expect("analysed");
+    assert!(a.assembles, "t* = {}", a.assembly_margin);
+    assert!(
+        (3.0 * a.assembly_margin - t0).abs() < 1e-7 * t0,
+        "{} vs {t0} / 3",
+        a.assembly_margin
+    );
+    let settings = PoseSettings::new(SourceSet::All);
+    let c = contributions(&Robot::new(loose.clone()), &sweep, &settings).expect("contributions");
+    failures.extend(check_against_reruns(&loose, &sweep, &c, SourceSet::All));
+    failures.extend(euler(&c));
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
