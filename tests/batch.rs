@@ -146,6 +146,7 @@ fn three_shards_merged_equal_the_whole_batch_and_a_broken_design_is_its_own_row(
             "{r:?}"
         );
         assert!(folder.join("contributors.csv").is_file());
+        assert!(folder.join("contributors.svg").is_file());
         assert!(read(&folder.join("input_hash")).trim() == r["input_hash"]);
     }
     // More play, larger bound (same grid).

@@ -77,7 +77,9 @@ fn analyse(cx: &Context<'_>, input: &DesignInput) -> Analysed {
 }
 
 /// The contributions of each tolerance group to each study's figures, written to
-/// `contributors.csv` in `root` (on the batch's pool: they re-solve the worst poses).
+/// `contributors.csv` in `root` with their bar chart (`contributors.svg`, `.png`: the
+/// report shows it with or without `--plots`), on the batch's pool (they re-solve the
+/// worst poses).
 fn contributors(
     cx: &Context<'_>,
     robot: &Robot,
@@ -91,6 +93,7 @@ fn contributors(
             .collect::<Result<Vec<_>>>()
     })?;
     crate::contributors::write_csv(&root.join("contributors.csv"), &sets)?;
+    crate::report::contributors_chart::write_chart(&root.join("contributors"), &sets)?;
     Ok(sets)
 }
 

@@ -38,7 +38,13 @@ pub const ROW_FILE: &str = "row.json";
 pub const HASH_FILE: &str = "input_hash";
 /// Every file a design folder of a batch holds besides what `analyze` writes (so the
 /// folder can be replaced as paratol's own): the row, the input hash, the contributors.
-pub const DESIGN_FILES: [&str; 4] = [ROW_FILE, HASH_FILE, "contributors.csv", "contributors.svg"];
+pub const DESIGN_FILES: [&str; 5] = [
+    ROW_FILE,
+    HASH_FILE,
+    "contributors.csv",
+    "contributors.svg",
+    "contributors.png",
+];
 
 fn opt(v: Option<f64>) -> String {
     v.map_or(String::new(), num)
