@@ -1,5 +1,6 @@
 //! Outputs: CSV rows, JSON summaries, pictures.
 pub mod atomic;
+pub mod batch_report;
 pub mod check;
 pub mod error_report;
 pub mod frames;

@@ -1,0 +1,161 @@
+//! What a design's folder holds for the report: the contributor chart and table (written
+//! by the contributors step) and the Fig. 5-style maps (written with `--plots`). Every
+//! file is optional; a missing or unreadable one is described, never an error, so a
+//! report can always be written.
+
+use std::path::{Component, Path, PathBuf};
+
+/// The contributors table's name inside a design's folder.
+pub const CONTRIBUTORS_CSV: &str = "contributors.csv";
+/// The contributor chart's stem inside a design's folder (`.svg`, else `.png`).
+pub const CONTRIBUTORS_CHART: &str = "contributors";
+/// The panel pictures `analyze --plots` writes under `panels/`, in drawing order.
+const PANELS: [&str; 6] = [
+    "assembly_margin",
+    "energy",
+    "orientation_all",
+    "position_all",
+    "orientation_clearances",
+    "position_clearances",
+];
+
+/// One picture: its path relative to the batch folder (`/`-separated) and its bytes.
+#[derive(Debug, Clone)]
+pub struct Picture {
+    pub rel: String,
+    pub mime: &'static str,
+    /// The file's bytes, or why they could not be read.
+    pub bytes: Result<Vec<u8>, String>,
+}
+
+/// `contributors.csv`: its header and rows as text, or why it could not be read.
+#[derive(Debug, Clone)]
+pub enum Table {
+    Absent,
+    Unreadable(String),
+    Read {
+        header: Vec<String>,
+        rows: Vec<Vec<String>>,
+    },
+}
+
+/// Everything the report shows of one design's folder.
+#[derive(Debug, Clone)]
+pub struct DesignFiles {
+    /// `<design>` relative to the batch folder, when the design's name is a plain folder
+    /// name and that folder exists.
+    pub folder: Option<String>,
+    pub chart: Option<Picture>,
+    pub contributors: Table,
+    /// The combined Fig. 5 figures (`*_fig5`), else the single panels.
+    pub maps: Vec<Picture>,
+}
+
+/// The design's folder inside `dir`: only a name that is one plain path component (no
+/// `/`, `..`, root) is joined, so no design name reads outside the batch folder.
+fn folder(dir: &Path, design: &str) -> Option<PathBuf> {
+    let mut parts = Path::new(design).components();
+    match (parts.next(), parts.next()) {
+        (Some(Component::Normal(_)), None) => Some(dir.join(design)).filter(|p| p.is_dir()),
+        _ => None,
+    }
+}
+
+/// `stem.svg` when present (vector: sharp on screen and paper), else `stem.png`.
+fn picture(dir: &Path, rel_stem: &str) -> Option<Picture> {
+    [("svg", "image/svg+xml"), ("png", "image/png")]
+        .into_iter()
+        .find_map(|(ext, mime)| {
+            let rel = format!("{rel_stem}.{ext}");
+            let path = dir.join(&rel);
+            path.is_file().then(|| Picture {
+                bytes: std::fs::read(&path).map_err(|e| e.to_string()),
+                rel,
+                mime,
+            })
+        })
+}
+
+fn table(path: &Path) -> Table {
+    if !path.is_file() {
+        return Table::Absent;
+    }
+    let read = || -> Result<Table, csv::Error> {
+        let mut reader = csv::Reader::from_path(path)?;
+        let header = reader.headers()?.iter().map(String::from).collect();
+        let mut rows = Vec::new();
+        for record in reader.records() {
+            rows.push(record?.iter().map(String::from).collect());
+        }
+        Ok(Table::Read { header, rows })
+    };
+    read().unwrap_or_else(|e| Table::Unreadable(e.to_string()))
+}
+
+/// The stems (relative to `dir`) of the combined figures in `dir/<name>/`, sorted.
+fn figures(dir: &Path, name: &str) -> Vec<String> {
+    let Ok(entries) = std::fs::read_dir(dir.join(name)) else {
+        return Vec::new();
+    };
+    let mut stems: Vec<String> = entries
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter_map(|f| {
+            let stem = f.strip_suffix(".svg").or_else(|| f.strip_suffix(".png"))?;
+            stem.ends_with("_fig5").then(|| format!("{name}/{stem}"))
+        })
+        .collect();
+    stems.sort();
+    stems.dedup();
+    stems
+}
+
+/// Read what `dir/<design>/` holds for the report.
+pub fn design_files(dir: &Path, design: &str) -> DesignFiles {
+    let Some(path) = folder(dir, design) else {
+        return DesignFiles {
+            folder: None,
+            chart: None,
+            contributors: Table::Absent,
+            maps: Vec::new(),
+        };
+    };
+    let mut maps: Vec<Picture> = figures(dir, design)
+        .iter()
+        .filter_map(|stem| picture(dir, stem))
+        .collect();
+    if maps.is_empty() {
+        maps = PANELS
+            .iter()
+            .filter_map(|p| picture(dir, &format!("{design}/panels/{p}")))
+            .collect();
+    }
+    DesignFiles {
+        folder: Some(design.to_string()),
+        chart: picture(dir, &format!("{design}/{CONTRIBUTORS_CHART}")),
+        contributors: table(&path.join(CONTRIBUTORS_CSV)),
+        maps,
+    }
+}
+
+/// Standard base64 (RFC 4648 §4, with padding) of `bytes`, for `data:` URIs.
+pub fn base64(bytes: &[u8]) -> String {
+    const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for chunk in bytes.chunks(3) {
+        let b = [
+            chunk[0],
+            *chunk.get(1).unwrap_or(&0),
+            *chunk.get(2).unwrap_or(&0),
+        ];
+        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
+        // 3 bytes give 4 sextets; a short chunk of k bytes gives k + 1 of them, then `=`.
+        for i in 0..4 {
+            if i <= chunk.len() {
+                out.push(ALPHABET[((n >> (18 - 6 * i)) & 63) as usize] as char);
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
+}
