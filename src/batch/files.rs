@@ -121,7 +121,10 @@ pub fn batch_csv(report: &BatchReport) -> Result<String> {
 /// Write batch.csv and batch.json into `dir` (each atomically).
 pub fn write_report(dir: &Path, report: &BatchReport) -> Result<()> {
     crate::report::write_atomic(&dir.join("batch.csv"), batch_csv(report)?.as_bytes())?;
-    crate::report::write_atomic(&dir.join("batch.json"), &pretty(report)?)
+    crate::report::write_atomic(&dir.join("batch.json"), &pretty(report)?)?;
+    // The reports for people (report.html, report.md) read the design folders, so they
+    // are written last, by the batch and by a merge alike.
+    crate::report::batch_report::write(report, dir).map(|_| ())
 }
 
 fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {

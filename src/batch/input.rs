@@ -68,7 +68,13 @@ pub fn plain_design(file: &Path) -> DesignInput {
 }
 
 /// Names that cannot be a design folder, or that collide with the batch's own files.
-const RESERVED: [&str; 3] = ["batch.csv", "batch.json", "timings.csv"];
+const RESERVED: [&str; 5] = [
+    "batch.csv",
+    "batch.json",
+    "timings.csv",
+    "report.html",
+    "report.md",
+];
 
 /// Every design name is a plain folder name and no two designs share one: checked before
 /// any work, since each design's results go to `DIR/<name>/`.

@@ -6,8 +6,8 @@ use std::path::Path;
 
 use super::files::{base64, design_files, DesignFiles, Picture, Table, CONTRIBUTORS_CSV};
 use super::text::{anchor, html as esc, percent, pose, sig, url_path, verdict_line};
-use super::{ranked, shown_rows, status_text, EMBEDDED_DESIGNS};
-use crate::batch::{BatchReport, DesignRow};
+use super::{ranked, shown_rows, status_text, Place, EMBEDDED_DESIGNS};
+use crate::batch::{BatchReport, DesignRow, DesignStatus};
 
 const STYLE: &str = "\
 body{font-family:system-ui,sans-serif;margin:1.5rem auto;max-width:75rem;padding:0 1rem;\
@@ -26,7 +26,7 @@ thead{display:table-header-group}}";
 
 /// The page for `report`, reading the pictures and tables under `dir`.
 pub fn html(report: &BatchReport, dir: &Path) -> String {
-    let order = ranked(&report.rows);
+    let order = ranked(report);
     let mut out = String::new();
     let title = format!("paratol batch: {} designs", report.designs);
     let _ = write!(
@@ -39,7 +39,8 @@ pub fn html(report: &BatchReport, dir: &Path) -> String {
     );
     let _ = writeln!(out, "<p>{}</p>", esc(&super::counts_line(report)));
     ranking(&mut out, report, &order);
-    for (place, &k) in order.iter().enumerate() {
+    for (place, p) in order.iter().enumerate() {
+        let k = p.row;
         let files = design_files(dir, &report.rows[k].design);
         design(&mut out, &report.rows[k], k, place, &files);
     }
@@ -56,16 +57,16 @@ fn cell(out: &mut String, class: &str, text: &str) {
 }
 
 /// The ranked table: one line per design, failing requirements marked.
-fn ranking(out: &mut String, report: &BatchReport, order: &[usize]) {
+fn ranking(out: &mut String, report: &BatchReport, order: &[Place]) {
     out.push_str(
         "<h2>Designs, best first</h2>\n<table class=\"rank\">\n<thead><tr><th>#</th>\
-         <th>design</th><th>status</th><th>requirements</th><th>assembles</th>\
+         <th>design</th><th>status</th><th>requirements</th><th>margin</th><th>assembles</th>\
          <th>max t*</th><th>max E* [J]</th><th>max orientation UB [µrad]</th>\
          <th>max position UB [µm]</th><th>certified</th><th>top contributor</th>\
          </tr></thead>\n<tbody>\n",
     );
-    for (place, &k) in order.iter().enumerate() {
-        let r = &report.rows[k];
+    for (place, p) in order.iter().enumerate() {
+        let (k, r) = (p.row, &report.rows[p.row]);
         let _ = write!(
             out,
             "<tr><td class=\"num\">{}</td><td><a href=\"#{}\">{}</a></td>\
@@ -78,6 +79,7 @@ fn ranking(out: &mut String, report: &BatchReport, order: &[usize]) {
         );
         verdict_list(out, r);
         out.push_str("</td>");
+        cell(out, "num", &percent(p.margin));
         cell(out, "num", &percent(r.assemble_fraction));
         cell(out, "num", &sig(r.max_assembly_margin));
         cell(out, "num", &sig(r.max_energy_j));
@@ -133,6 +135,11 @@ fn design(out: &mut String, r: &DesignRow, k: usize, place: usize, files: &Desig
     );
     if !r.message.is_empty() {
         let _ = writeln!(out, "<pre class=\"fail\">{}</pre>", esc(&r.message));
+    }
+    if r.status == DesignStatus::InputError {
+        // Nothing was analysed: the message is the whole story.
+        out.push_str("</section>\n");
+        return;
     }
     let embed = place < EMBEDDED_DESIGNS;
     requirements(out, r);

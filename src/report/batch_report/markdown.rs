@@ -7,19 +7,20 @@ use std::path::Path;
 
 use super::files::{design_files, DesignFiles, Picture, Table, CONTRIBUTORS_CSV};
 use super::text::{md, md_code_block, percent, pose, sig, url_path, verdict_line};
-use super::{ranked, shown_rows, status_text};
-use crate::batch::{BatchReport, DesignRow};
+use super::{ranked, shown_rows, status_text, Place};
+use crate::batch::{BatchReport, DesignRow, DesignStatus};
 
 /// The Markdown report of `report`, reading the tables under `dir`.
 pub fn markdown(report: &BatchReport, dir: &Path) -> String {
-    let order = ranked(&report.rows);
+    let order = ranked(report);
     let mut out = format!(
         "# paratol batch: {} designs\n\n{}\n\n",
         report.designs,
         md(&super::counts_line(report))
     );
     ranking(&mut out, report, &order);
-    for (place, &k) in order.iter().enumerate() {
+    for (place, p) in order.iter().enumerate() {
+        let k = p.row;
         let files = design_files(dir, &report.rows[k].design);
         design(&mut out, &report.rows[k], place, &files);
     }
@@ -29,7 +30,7 @@ pub fn markdown(report: &BatchReport, dir: &Path) -> String {
 /// A status, bold when it is not `ok`.
 fn status(r: &DesignRow) -> String {
     match r.status {
-        crate::batch::DesignStatus::Ok => status_text(r.status).into(),
+        DesignStatus::Ok => status_text(r.status).into(),
         s => format!("**{}**", status_text(s)),
     }
 }
@@ -55,22 +56,23 @@ fn verdicts(r: &DesignRow) -> String {
     each.collect::<Vec<_>>().join("<br>")
 }
 
-fn ranking(out: &mut String, report: &BatchReport, order: &[usize]) {
+fn ranking(out: &mut String, report: &BatchReport, order: &[Place]) {
     out.push_str(
         "## Designs, best first\n\n\
-         | # | design | status | requirements | assembles | max t* | max E* [J] | \
+         | # | design | status | requirements | margin | assembles | max t* | max E* [J] | \
          max orientation UB [µrad] | max position UB [µm] | certified | top contributor |\n\
-         |---:|---|---|---|---:|---:|---:|---:|---:|---:|---|\n",
+         |---:|---|---|---|---:|---:|---:|---:|---:|---:|---:|---|\n",
     );
-    for (place, &k) in order.iter().enumerate() {
-        let r = &report.rows[k];
+    for (place, p) in order.iter().enumerate() {
+        let r = &report.rows[p.row];
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             place + 1,
             md(&r.design),
             status(r),
             verdicts(r),
+            percent(p.margin),
             percent(r.assemble_fraction),
             sig(r.max_assembly_margin),
             sig(r.max_energy_j),
@@ -97,6 +99,9 @@ fn design(out: &mut String, r: &DesignRow, place: usize, files: &DesignFiles) {
     if !r.message.is_empty() {
         out.push_str(&md_code_block(&r.message));
         out.push('\n');
+    }
+    if r.status == DesignStatus::InputError {
+        return;
     }
     if !r.requirements.is_empty() {
         out.push_str(

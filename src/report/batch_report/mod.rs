@@ -23,7 +23,7 @@ use std::path::{Path, PathBuf};
 pub use files::base64;
 pub use html::html;
 pub use markdown::markdown;
-pub use rank::{ranked, worst_utilisation};
+pub use rank::{ranked, Place};
 
 use crate::batch::{BatchReport, DesignRow, DesignStatus, WorstPose};
 

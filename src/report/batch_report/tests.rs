@@ -68,15 +68,7 @@ fn batch() -> BatchReport {
         unproven,
         row("a<b>&c", DesignStatus::Ok, Some(50.0)),
     ];
-    BatchReport {
-        sources: vec!["all".into()],
-        designs: rows.len(),
-        ok: 2,
-        requirements_failed: 1,
-        not_certified: 1,
-        input_error: 1,
-        rows,
-    }
+    BatchReport::new(vec!["all".into()], rows, None)
 }
 
 /// A real 7 × 5 PNG.
@@ -156,14 +148,18 @@ fn base64_matches_the_rfc_vectors() {
 
 #[test]
 fn ranking_puts_the_best_first() {
-    let names: Vec<String> = ranked(&batch().rows)
-        .into_iter()
-        .map(|k| batch().rows[k].design.clone())
+    let report = batch();
+    let places = ranked(&report);
+    let names: Vec<&str> = places
+        .iter()
+        .map(|p| report.rows[p.row].design.as_str())
         .collect();
     assert_eq!(names, ["a<b>&c", "tight", "over", "unproven", "broken"]);
-    // 190 µm of 200 µm uses 95 % of the limit.
-    let u = worst_utilisation(&batch().rows[2]).unwrap();
-    assert!((u - 0.95).abs() < 1e-12, "{u}");
+    // 190 µm against 200 µm leaves 5 % of the limit; 250 µm is 25 % over.
+    let margins: Vec<Option<f64>> = places.iter().map(|p| p.margin).collect();
+    assert!((margins[1].unwrap() - 0.05).abs() < 1e-12, "{margins:?}");
+    assert!((margins[2].unwrap() + 0.25).abs() < 1e-12, "{margins:?}");
+    assert_eq!(margins[4], None);
 }
 
 /// The sections of the page, in order, by their ids.
@@ -224,7 +220,11 @@ fn html_embeds_the_pictures_byte_for_byte_and_fetches_nothing() {
     assert!(page.contains("No contributor chart in over/."));
     assert!(page.contains("No contributors.csv in tight/."));
     assert!(page.contains("No maps in over/"));
-    assert!(page.contains("No folder broken/ in the batch folder."));
+    assert!(page.contains("No folder unproven/ in the batch folder."));
+    assert!(
+        !page.contains("No folder broken/"),
+        "an input error shows its message only"
+    );
 }
 
 #[test]
@@ -232,10 +232,10 @@ fn markdown_has_every_design_ranked_and_escaped() {
     let (report, dir) = (batch(), folder());
     let text = markdown(&report, dir.path());
     let lines: Vec<&str> = text.lines().filter(|l| l.starts_with("| ")).collect();
-    // The ranking table's rows in rank order, each with 11 cells (no `|` of a name or a
+    // The ranking table's rows in rank order, each with 12 cells (no `|` of a name or a
     // message leaks into the table's structure).
     let cells = |l: &str| l.replace("\\|", "").matches('|').count() - 1;
-    let ranking: Vec<&&str> = lines.iter().filter(|l| cells(l) == 11).collect();
+    let ranking: Vec<&&str> = lines.iter().filter(|l| cells(l) == 12).collect();
     assert_eq!(ranking.len(), 6, "header and five designs");
     for (k, name) in ["a\\<b\\>\\&c", "tight", "over", "unproven", "broken"]
         .iter()

@@ -80,26 +80,6 @@ pub fn requirement_relation(name: &str) -> &'static str {
     }
 }
 
-/// How much of its limit a requirement uses: value / limit for a maximum, limit / value
-/// for a minimum (1 = just met, above 1 = failed); +∞ when there is no value or it
-/// cannot be compared. Used to rank designs of the same status.
-pub fn utilisation(r: &RequirementVerdict) -> f64 {
-    let Some(v) = r.value.filter(|v| !v.is_nan()) else {
-        return f64::INFINITY;
-    };
-    let (num, den) = match kind(&r.name) {
-        Some(k) if k.at_least => (r.limit, v),
-        _ => (v, r.limit),
-    };
-    if den > 0.0 {
-        (num / den).max(0.0)
-    } else if num <= den {
-        0.0
-    } else {
-        f64::INFINITY
-    }
-}
-
 /// The value against its limit in display units, e.g. `250.0 µm (limit ≤ 200.0 µm)`: a
 /// true statement whether the requirement is met or not.
 pub fn verdict_line(r: &RequirementVerdict) -> String {
