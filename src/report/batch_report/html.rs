@@ -265,21 +265,21 @@ fn contributors(out: &mut String, r: &DesignRow, files: &DesignFiles, embed: boo
 }
 
 fn contributor_table(out: &mut String, folder: &str, header: &[String], rows: &[Vec<String>]) {
+    let table = super::contrib::shown(header, rows);
     out.push_str("<table>\n<thead><tr>");
-    for h in header {
+    for h in &table.header {
         let _ = write!(out, "<th>{}</th>", esc(h));
     }
     out.push_str("</tr></thead>\n<tbody>\n");
-    for row in rows.iter().take(super::CONTRIBUTOR_ROWS) {
+    for row in &table.rows {
         out.push_str("<tr>");
-        for c in row {
-            let (class, text) = super::csv_cell(c);
-            cell(out, class, &text);
+        for (class, text) in row {
+            cell(out, class, text);
         }
         out.push_str("</tr>\n");
     }
     out.push_str("</tbody>\n</table>\n");
-    if let Some(more) = super::more_rows(rows.len()) {
+    if let Some(more) = super::contrib::more_rows(table.more) {
         missing(out, &format!("{more} in {folder}/{CONTRIBUTORS_CSV}."));
     }
 }

@@ -164,8 +164,9 @@ fn contributors(out: &mut String, r: &DesignRow, files: &DesignFiles) {
             md(e)
         ),
         Table::Read { header, rows } => {
-            table(out, header, rows);
-            match super::more_rows(rows.len()) {
+            let shown = super::contrib::shown(header, rows);
+            table(out, &shown);
+            match super::contrib::more_rows(shown.more) {
                 Some(more) => writeln!(out, "{more} in {}/{CONTRIBUTORS_CSV}.\n", md(folder)),
                 None => Ok(()),
             }
@@ -173,15 +174,24 @@ fn contributors(out: &mut String, r: &DesignRow, files: &DesignFiles) {
     };
 }
 
-fn table(out: &mut String, header: &[String], rows: &[Vec<String>]) {
+fn table(out: &mut String, shown: &super::contrib::Shown) {
     let line = |cells: Vec<String>| format!("| {} |\n", cells.join(" | "));
-    out.push_str(&line(header.iter().map(|h| md(h)).collect()));
-    let rule = header.iter().map(|_| "---".to_string()).collect();
+    out.push_str(&line(shown.header.iter().map(|h| md(h)).collect()));
+    let rule = shown
+        .header
+        .iter()
+        .enumerate()
+        .map(|(i, _)| {
+            let numeric = shown
+                .rows
+                .first()
+                .is_some_and(|r| r.get(i).is_some_and(|c| c.0 == "num"));
+            if numeric { "---:" } else { "---" }.to_string()
+        })
+        .collect();
     out.push_str(&line(rule));
-    for row in rows.iter().take(super::CONTRIBUTOR_ROWS) {
-        out.push_str(&line(
-            row.iter().map(|c| md(&super::csv_cell(c).1)).collect(),
-        ));
+    for row in &shown.rows {
+        out.push_str(&line(row.iter().map(|(_, c)| md(c)).collect()));
     }
     out.push('\n');
 }

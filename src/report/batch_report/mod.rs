@@ -10,6 +10,7 @@
 //! folder, nothing from the clock or the folder's own path: the report of a merged
 //! sharded run is the same text as the unsharded run's.
 
+mod contrib;
 mod files;
 mod html;
 mod markdown;
@@ -20,6 +21,7 @@ mod text;
 
 use std::path::{Path, PathBuf};
 
+pub use contrib::CONTRIBUTOR_ROWS;
 pub use files::base64;
 pub use html::html;
 pub use markdown::markdown;
@@ -31,8 +33,6 @@ use crate::batch::{BatchReport, DesignRow, DesignStatus, WorstPose};
 /// the others are linked, so a batch of thousands of variants stays a page a browser
 /// opens.
 pub const EMBEDDED_DESIGNS: usize = 25;
-/// Rows of a `contributors.csv` shown per design (the file is sorted largest first).
-pub const CONTRIBUTOR_ROWS: usize = 12;
 
 /// Write `dir/report.html` and `dir/report.md` (each whole or not at all); returns their
 /// paths.
@@ -114,25 +114,6 @@ fn shown_rows(r: &DesignRow) -> [(&'static str, String, Option<&WorstPose>); 6] 
             None,
         ),
     ]
-}
-
-/// A CSV cell for display: a decimal number to 4 significant digits (right-aligned),
-/// anything else as written.
-fn csv_cell(c: &str) -> (&'static str, String) {
-    let decimal = c.contains(['.', 'e', 'E']) || c == "inf" || c == "-inf";
-    match c.trim().parse::<f64>() {
-        Ok(v) if decimal => ("num", text::sig(Some(v))),
-        Ok(_) => ("num", c.to_string()),
-        Err(_) => ("", c.to_string()),
-    }
-}
-
-/// `… 4 more rows` past the shown contributor rows.
-fn more_rows(n: usize) -> Option<String> {
-    (n > CONTRIBUTOR_ROWS).then(|| {
-        let more = n - CONTRIBUTOR_ROWS;
-        format!("… {more} more row{}", if more == 1 { "" } else { "s" })
-    })
 }
 
 fn no_maps(folder: &str) -> String {

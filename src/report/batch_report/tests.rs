@@ -89,12 +89,12 @@ fn folder() -> tempfile::TempDir {
     let a = dir.path().join("a<b>&c");
     std::fs::create_dir_all(&a).unwrap();
     std::fs::write(a.join("contributors.png"), png()).unwrap();
-    let mut csv = String::from("group,figure,contribution,share\n");
+    // contributors.csv as the contributors step writes it, in the file's group order;
+    // g13 has the largest share.
+    let mut csv = String::from("sources,group,kind,position_m,position_share\n");
     for k in 0..14 {
-        csv.push_str(&format!(
-            "g{k}|<i>,position,{},0.{k}\n",
-            1e-6 / f64::from(k + 1)
-        ));
+        let share = f64::from(k) / 20.0;
+        csv.push_str(&format!("all,g{k}|<i>,joint,{},{share}\n", 2e-4 * share));
     }
     std::fs::write(a.join("contributors.csv"), csv).unwrap();
     std::fs::write(a.join("a_fig5.svg"), SVG).unwrap();
@@ -187,7 +187,16 @@ fn html_has_every_design_ranked_and_escaped() {
     }
     assert!(!page.contains("<script") && !page.contains("a<b>"));
     assert!(page.contains("&lt;script&gt;alert(&#39;x&#39;)&lt;/script&gt;"));
-    assert!(page.contains("g0|&lt;i&gt;"), "CSV cells escaped");
+    assert!(page.contains("<td>g13|&lt;i&gt;</td>"), "CSV cells escaped");
+    // Largest share first, SI columns in µm and %: g13 gives 65 % of 200 µm.
+    let g13 = page.find("<td>g13|").unwrap();
+    let g12 = page.find("<td>g12|").unwrap();
+    assert!(
+        g13 < g12 && !page.contains("<td>g0|"),
+        "top 12 of 14 by share"
+    );
+    assert!(page.contains("<th>position [µm]</th><th>position share</th>"));
+    assert!(page.contains("<td class=\"num\">130.0</td><td class=\"num\">65.0 %</td>"));
     // The failing verdict is marked, the met ones are not.
     assert!(page
         .contains("<span class=\"fail\">✗ max_position_error (all): 250.0 µm (limit ≤ 200.0 µm)"));
@@ -243,7 +252,10 @@ fn markdown_has_every_design_ranked_and_escaped() {
     {
         assert!(ranking[k + 1].starts_with(&format!("| {} | {name} |", k + 1)));
     }
-    assert!(text.contains("| g0\\|\\<i\\> |"), "CSV cells escaped");
+    assert!(
+        text.contains("| all | g13\\|\\<i\\> | joint | 130.0 | 65.0 % |"),
+        "{text}"
+    );
     assert!(text.contains("**✗ max\\_position\\_error (all): 250.0 µm (limit ≤ 200.0 µm)**"));
     assert!(
         text.contains("```text\ndesigns/broken.yaml:3:5: <script>"),
