@@ -46,6 +46,10 @@ fn designs(dir: &Path) -> Vec<String> {
         "links:\n  distal_1:\n    beam: {radius: 8 mm, young: 200 GPa, poisson: 0.3}\n".into(),
     ];
     std::fs::create_dir_all(dir.join("designs")).unwrap();
+    // The variant table the docs' submission lines name: three rows on the base.
+    let doe = "design,base,joints/pass1/clearance/radial_translation\n\
+               doe_a,../base.yaml,10 um\ndoe_b,../base.yaml,40 um\ndoe_c,../base.yaml,80 um\n";
+    std::fs::write(dir.join("designs/doe.csv"), doe).unwrap();
     DESIGNS
         .iter()
         .zip(bodies)
@@ -241,4 +245,141 @@ fn parallel_script_shards_then_merge_give_the_unsharded_batch() {
                     runner only\n";
         let _ = std::io::Write::write_all(&mut std::io::stderr(), note.as_bytes());
     }
+}
+
+#[test]
+fn docs_quote_the_scripts_this_test_runs() {
+    let doc = std::fs::read_to_string(root().join("docs/batch.md")).unwrap();
+    for name in ["slurm_array.sh", "merge.sh", "parallel.sh"] {
+        let text = std::fs::read_to_string(root().join("docs/batch").join(name)).unwrap();
+        let quoted = format!("`docs/batch/{name}`:\n\n```bash\n{text}```\n");
+        assert!(
+            doc.contains(&quoted),
+            "docs/batch.md must quote docs/batch/{name} whole"
+        );
+    }
+}
+
+/// A stand-in for SLURM's `sbatch`, enough for the docs' submission lines: it runs the
+/// job at once in the submitting folder, each array task with `SLURM_ARRAY_TASK_ID` and
+/// `SLURM_ARRAY_TASK_COUNT` set, applies `--export=ALL,VAR=VALUE`, holds a job whose
+/// `--dependency=afterok:ID` did not succeed (never runs it), and answers `--parsable`
+/// with `ID;cluster` as SLURM does on a multi-cluster site.
+const FAKE_SBATCH: &str = r#"#!/usr/bin/env bash
+set -u
+state=$FAKE_SBATCH_STATE
+array= dep= parsable=0
+while (($#)); do
+    case $1 in
+    --parsable) parsable=1 ;;
+    --array=*) array=${1#--array=} ;;
+    --export=*)
+        IFS=, read -ra kv <<<"${1#--export=}"
+        for e in "${kv[@]}"; do [[ $e == ALL ]] || export "$e"; done ;;
+    --dependency=afterok:*) dep=${1#--dependency=afterok:} ;;
+    --*) echo "fake sbatch: $1 is not supported" >&2; exit 1 ;;
+    *) break ;;
+    esac
+    shift
+done
+script=$1; shift
+id=$(($(cat "$state/next" 2>/dev/null || echo 100) + 1))
+echo $id >"$state/next"
+result=ok
+if [[ -n $dep && $(cat "$state/$dep") != ok ]]; then
+    result=held
+elif [[ -n $array ]]; then
+    lo=${array%-*} hi=${array#*-}
+    for ((t = lo; t <= hi; t++)); do
+        SLURM_ARRAY_TASK_ID=$t SLURM_ARRAY_TASK_COUNT=$((hi - lo + 1)) \
+            bash "$script" "$@" >>"$state/log" 2>&1 || result=failed
+    done
+else
+    rc=0
+    bash "$script" "$@" >>"$state/log" 2>&1 || rc=$?
+    echo $rc >"$state/$id.rc"
+fi
+echo $result >"$state/$id"
+if ((parsable)); then echo "$id;cluster"; else echo "Submitted batch job $id"; fi
+"#;
+
+/// The `sh` blocks of docs/batch.md that submit with sbatch, in order.
+fn submission_blocks() -> Vec<String> {
+    let doc = std::fs::read_to_string(root().join("docs/batch.md")).unwrap();
+    doc.split("```sh\n")
+        .skip(1)
+        .filter_map(|b| b.split_once("```").map(|(code, _)| code.to_string()))
+        .filter(|code| code.contains("sbatch --parsable"))
+        .collect()
+}
+
+#[test]
+fn the_docs_submission_lines_run_the_batch() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    designs(dir);
+    std::os::unix::fs::symlink(root().join("docs"), dir.join("docs")).unwrap();
+    let (bin_dir, state) = (dir.join("bin"), dir.join("sbatch_state"));
+    std::fs::create_dir_all(&bin_dir).unwrap();
+    std::fs::create_dir_all(&state).unwrap();
+    std::fs::write(bin_dir.join("sbatch"), FAKE_SBATCH).unwrap();
+    std::fs::write(
+        bin_dir.join("paratol"),
+        format!("#!/bin/sh\nexec '{}' \"$@\"\n", bin().display()),
+    )
+    .unwrap();
+    for f in ["sbatch", "paratol"] {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(bin_dir.join(f), std::fs::Permissions::from_mode(0o755)).unwrap();
+    }
+    let path = format!(
+        "{}:{}",
+        bin_dir.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    let sh = |code: &str| {
+        Command::new("bash")
+            .args(["-euo", "pipefail", "-c", code])
+            .current_dir(dir)
+            .env("PATH", &path)
+            .env("FAKE_SBATCH_STATE", &state)
+            .env_remove("PARATOL")
+            .env_remove("SLURM_CPUS_PER_TASK")
+            .output()
+            .unwrap()
+    };
+    // The unsharded run of the same arguments, the glob expanded by the same shell.
+    let o =
+        sh("paratol batch designs/*.yaml --variants designs/doe.csv --plots --quiet --out full");
+    assert_eq!(o.status.code(), Some(2), "{}", say("unsharded", &o));
+    let log = || std::fs::read_to_string(state.join("log")).unwrap_or_default();
+    let blocks = submission_blocks();
+    assert_eq!(
+        blocks.len(),
+        2,
+        "the submission and the resubmission of one shard"
+    );
+    for (k, block) in blocks.iter().enumerate() {
+        let o = sh(block);
+        assert!(
+            o.status.success(),
+            "{}\n{}",
+            say(&format!("block {k}"), &o),
+            log()
+        );
+        // Each block submits the array (or one task), then the merge: the merge's exit code
+        // is the batch's verdict.
+        let merge_id = std::fs::read_to_string(state.join("next")).unwrap();
+        let rc = std::fs::read_to_string(state.join(format!("{}.rc", merge_id.trim())));
+        assert_eq!(rc.unwrap().trim(), "2", "block {k}: merge exit\n{}", log());
+        assert_same(
+            &dir.join("full"),
+            &dir.join("out/doe"),
+            &format!("docs block {k}"),
+        );
+        // Before the resubmission: shard 3 lost, as after a task killed at its time limit.
+        std::fs::remove_dir_all(dir.join("shards/3")).unwrap();
+        std::fs::remove_dir_all(dir.join("out/doe")).unwrap();
+    }
+    assert_eq!(rows(&dir.join("full")).len(), 8);
 }
