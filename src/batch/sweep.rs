@@ -8,11 +8,13 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
+use crate::analysis::parts::{analyse_pose, PoseAnalysis, PoseSettings};
 use crate::graph::Graph;
+use crate::kin::Grid;
 use crate::kin::{forward_kinematics, Assembly, Data};
 use crate::linear::Layout;
 use crate::model::Model;
-use crate::sweep::{analyse_pose, Grid, PoseAnalysis, PoseRecord, PoseSettings, SweepResult};
+use crate::sweep::{PoseRecord, SweepResult};
 use crate::Result;
 
 /// What one design's sweeps share: the model's graph and layout, its grid and the grid's
