@@ -1,5 +1,6 @@
-//! `contributors.csv` as the reports show it: the groups with the largest share of a
-//! worst-case figure first, at most [`CONTRIBUTOR_ROWS`] of them, SI columns in the units
+//! `contributors.csv` as the reports show it: the groups with the largest share of the
+//! figure the design's top contributor was chosen on (batch.csv's `top_contributor`, the
+//! figure whose requirement is most violated) first, at most [`CONTRIBUTOR_ROWS`] of them, SI columns in the units
 //! a designer reads (`_m` in µm, `_rad` in µrad, `_share` in %). Columns are recognised
 //! by these suffixes, so a column added to the file later is shown as written.
 
@@ -51,23 +52,31 @@ fn cell(c: &str, unit: Unit) -> (&'static str, String) {
     }
 }
 
-/// The largest share a row gives its group (−∞ when it has none).
-fn largest_share(row: &[String], units: &[Unit]) -> f64 {
+/// How a row ranks: its share of `figure` when the table has that share column, else
+/// the largest share it has (−∞ when none).
+fn rank_key(row: &[String], header: &[String], units: &[Unit], figure: Option<&str>) -> f64 {
+    let column = figure.and_then(|f| header.iter().position(|h| *h == format!("{f}_share")));
     row.iter()
-        .zip(units)
-        .filter(|(_, u)| **u == Unit::Share)
-        .filter_map(|(c, _)| number(c).filter(|v| !v.is_nan()))
+        .enumerate()
+        .filter(|(i, _)| match column {
+            Some(c) => *i == c,
+            None => units.get(*i) == Some(&Unit::Share),
+        })
+        .filter_map(|(_, c)| number(c).filter(|v| !v.is_nan()))
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
-/// The shown part of a table read from `contributors.csv`.
-pub fn shown(header: &[String], rows: &[Vec<String>]) -> Shown {
+/// The shown part of a table read from `contributors.csv`, ranked on `figure`
+/// (`orientation`, `position`, `assembly_margin`) when given.
+pub fn shown(header: &[String], rows: &[Vec<String>], figure: Option<&str>) -> Shown {
     let (names, units): (Vec<String>, Vec<Unit>) = header.iter().map(|h| column(h)).unzip();
+    let key: Vec<f64> = rows
+        .iter()
+        .map(|r| rank_key(r, header, &units, figure))
+        .collect();
     let mut order: Vec<usize> = (0..rows.len()).collect();
     // Largest share first; the sort is stable, so ties keep the file's order.
-    order.sort_by(|&a, &b| {
-        largest_share(&rows[b], &units).total_cmp(&largest_share(&rows[a], &units))
-    });
+    order.sort_by(|&a, &b| key[b].total_cmp(&key[a]));
     let rows_shown = order
         .iter()
         .take(CONTRIBUTOR_ROWS)

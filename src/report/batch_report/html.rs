@@ -250,6 +250,9 @@ fn contributors(out: &mut String, r: &DesignRow, files: &DesignFiles, embed: boo
         );
         return;
     };
+    if let Some(line) = super::change_first(r) {
+        let _ = writeln!(out, "<p><strong>{}</strong></p>", esc(&line));
+    }
     match &files.chart {
         Some(p) => picture(out, p, &format!("contributor chart of {}", r.design), embed),
         None => missing(out, &format!("No contributor chart in {folder}/.")),
@@ -260,12 +263,19 @@ fn contributors(out: &mut String, r: &DesignRow, files: &DesignFiles, embed: boo
             out,
             &format!("{folder}/{CONTRIBUTORS_CSV} could not be read: {e}"),
         ),
-        Table::Read { header, rows } => contributor_table(out, folder, header, rows),
+        Table::Read { header, rows } => contributor_table(out, r, folder, header, rows),
     }
 }
 
-fn contributor_table(out: &mut String, folder: &str, header: &[String], rows: &[Vec<String>]) {
-    let table = super::contrib::shown(header, rows);
+fn contributor_table(
+    out: &mut String,
+    r: &DesignRow,
+    folder: &str,
+    header: &[String],
+    rows: &[Vec<String>],
+) {
+    let figure = r.top_contributor.as_ref().map(|c| c.figure.as_str());
+    let table = super::contrib::shown(header, rows, figure);
     out.push_str("<table>\n<thead><tr>");
     for h in &table.header {
         let _ = write!(out, "<th>{}</th>", esc(h));

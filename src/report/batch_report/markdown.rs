@@ -149,6 +149,9 @@ fn contributors(out: &mut String, r: &DesignRow, files: &DesignFiles) {
         let _ = writeln!(out, "No folder {}/ in the batch folder.\n", md(&r.design));
         return;
     };
+    if let Some(line) = super::change_first(r) {
+        let _ = writeln!(out, "**{}**\n", md(&line));
+    }
     match &files.chart {
         Some(p) => image(out, p, &format!("contributor chart of {}", r.design)),
         None => {
@@ -164,7 +167,8 @@ fn contributors(out: &mut String, r: &DesignRow, files: &DesignFiles) {
             md(e)
         ),
         Table::Read { header, rows } => {
-            let shown = super::contrib::shown(header, rows);
+            let figure = r.top_contributor.as_ref().map(|c| c.figure.as_str());
+            let shown = super::contrib::shown(header, rows, figure);
             table(out, &shown);
             match super::contrib::more_rows(shown.more) {
                 Some(more) => writeln!(out, "{more} in {}/{CONTRIBUTORS_CSV}.\n", md(folder)),

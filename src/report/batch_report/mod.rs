@@ -67,6 +67,23 @@ fn counts_line(r: &BatchReport) -> String {
     )
 }
 
+/// The sentence saying which tolerance to change first, from the row's top contributor.
+fn change_first(r: &DesignRow) -> Option<String> {
+    r.top_contributor.as_ref().map(|c| {
+        let figure = match c.figure.as_str() {
+            "orientation" => "the worst-case orientation error",
+            "position" => "the worst-case position error",
+            "assembly_margin" => "the assembly margin t*",
+            other => other,
+        };
+        format!(
+            "Change first: {} ({} of {figure}).",
+            c.group,
+            text::percent(Some(c.share))
+        )
+    })
+}
+
 /// `pass1 (position, 62.5 %)`, or `—`.
 fn contributor_text(r: &DesignRow) -> String {
     r.top_contributor.as_ref().map_or("—".into(), |c| {

@@ -321,3 +321,46 @@ fn assert_balanced(page: &str) {
     }
     assert!(stack.is_empty(), "unclosed: {stack:?}");
 }
+
+#[test]
+fn contributors_rank_on_the_top_contributors_figure() {
+    let header: Vec<String> = [
+        "group",
+        "orientation_rad",
+        "orientation_share",
+        "position_m",
+    ]
+    .iter()
+    .chain(&["position_share"])
+    .map(|s| s.to_string())
+    .collect();
+    let row = |g: &str, o: f64, p: f64| {
+        vec![
+            g.into(),
+            "1e-6".into(),
+            o.to_string(),
+            "2e-6".into(),
+            p.to_string(),
+        ]
+    };
+    let rows = vec![row("a", 0.7, 0.1), row("b", 0.2, 0.6), row("c", 0.1, 0.3)];
+    let groups = |figure| -> Vec<String> {
+        contrib::shown(&header, &rows, figure)
+            .rows
+            .iter()
+            .map(|r| r[0].1.clone())
+            .collect()
+    };
+    assert_eq!(groups(Some("position")), ["b", "c", "a"]);
+    assert_eq!(groups(Some("orientation")), ["a", "b", "c"]);
+    // Without a top contributor: each row's largest share.
+    assert_eq!(groups(None), ["a", "b", "c"]);
+    let shown = contrib::shown(&header, &rows, Some("position"));
+    assert_eq!(shown.header[1], "orientation [µrad]");
+    assert_eq!(shown.rows[0][1], ("num", "1.000".to_string()));
+    assert_eq!(shown.rows[0][4], ("num", "60.0 %".to_string()));
+    let (report, dir) = (batch(), folder());
+    let line = "Change first: pass1 (62.5 % of the worst-case position error).";
+    assert!(html(&report, dir.path()).contains(&format!("<strong>{line}</strong>")));
+    assert!(markdown(&report, dir.path()).contains(&format!("**{line}**")));
+}
