@@ -19,6 +19,15 @@ const PANELS: [&str; 6] = [
     "position_clearances",
 ];
 
+/// The tables of a design folder the reports link to, when present.
+const TABLES: [&str; 5] = [
+    "results.csv",
+    "summary.json",
+    "clearances/results.csv",
+    "clearances/summary.json",
+    CONTRIBUTORS_CSV,
+];
+
 /// One picture: its path relative to the batch folder (`/`-separated) and its bytes.
 #[derive(Debug, Clone)]
 pub struct Picture {
@@ -49,6 +58,8 @@ pub struct DesignFiles {
     pub contributors: Table,
     /// The combined Fig. 5 figures (`*_fig5`), else the single panels.
     pub maps: Vec<Picture>,
+    /// The design's tables present (paths relative to the batch folder, `/`-separated).
+    pub tables: Vec<String>,
 }
 
 /// The design's folder inside `dir`: only a name that is one plain path component (no
@@ -117,6 +128,7 @@ pub fn design_files(dir: &Path, design: &str) -> DesignFiles {
             chart: None,
             contributors: Table::Absent,
             maps: Vec::new(),
+            tables: Vec::new(),
         };
     };
     let mut maps: Vec<Picture> = figures(dir, design)
@@ -134,6 +146,11 @@ pub fn design_files(dir: &Path, design: &str) -> DesignFiles {
         chart: picture(dir, &format!("{design}/{CONTRIBUTORS_CHART}")),
         contributors: table(&path.join(CONTRIBUTORS_CSV)),
         maps,
+        tables: TABLES
+            .iter()
+            .filter(|t| path.join(t).is_file())
+            .map(|t| format!("{design}/{t}"))
+            .collect(),
     }
 }
 

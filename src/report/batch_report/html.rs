@@ -141,6 +141,14 @@ fn design(out: &mut String, r: &DesignRow, k: usize, place: usize, files: &Desig
         out.push_str("</section>\n");
         return;
     }
+    let links: Vec<String> = files
+        .tables
+        .iter()
+        .map(|t| format!("<a href=\"{}\">{}</a>", esc(&url_path(t)), esc(t)))
+        .collect();
+    if !links.is_empty() {
+        let _ = writeln!(out, "<p>tables: {}</p>", links.join(" · "));
+    }
     let embed = place < EMBEDDED_DESIGNS;
     requirements(out, r);
     figures(out, r);

@@ -103,6 +103,14 @@ fn design(out: &mut String, r: &DesignRow, place: usize, files: &DesignFiles) {
     if r.status == DesignStatus::InputError {
         return;
     }
+    let links: Vec<String> = files
+        .tables
+        .iter()
+        .map(|t| format!("[{}]({})", md(t), url_path(t)))
+        .collect();
+    if !links.is_empty() {
+        let _ = writeln!(out, "tables: {}\n", links.join(" · "));
+    }
     if !r.requirements.is_empty() {
         out.push_str(
             "| requirement | sources | value | | limit | verdict |\n|---|---|---:|---|---:|---|\n",

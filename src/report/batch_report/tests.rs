@@ -230,6 +230,11 @@ fn html_embeds_the_pictures_byte_for_byte_and_fetches_nothing() {
     assert!(page.contains("No contributors.csv in tight/."));
     assert!(page.contains("No maps in over/"));
     assert!(page.contains("No folder unproven/ in the batch folder."));
+    let link = "<a href=\"a%3Cb%3E%26c/contributors.csv\">a&lt;b&gt;&amp;c/contributors.csv</a>";
+    assert!(
+        page.contains(&format!("<p>tables: {link}</p>")),
+        "tables linked"
+    );
     assert!(
         !page.contains("No folder broken/"),
         "an input error shows its message only"
@@ -264,6 +269,7 @@ fn markdown_has_every_design_ranked_and_escaped() {
     assert!(text.contains("![contributor chart of a\\<b\\>\\&c](a%3Cb%3E%26c/contributors.png)"));
     assert!(text.contains("![maps a\\<b\\>\\&c/a\\_fig5.svg](a%3Cb%3E%26c/a_fig5.svg)"));
     assert!(text.contains("](tight/panels/energy.png)"));
+    assert!(text.contains("tables: [a\\<b\\>\\&c/contributors.csv](a%3Cb%3E%26c/contributors.csv)"));
 }
 
 #[test]
