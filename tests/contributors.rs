@@ -369,6 +369,9 @@ fn five_bar_sweep_writes_the_table_and_the_chart() {
         Some(paratol::contributors::CSV_HEADER.join(",").as_str())
     );
     assert_eq!(lines.count(), 2 * model.groups.len());
+    // The file reads back into the library's rows, empty cells as None.
+    let back = paratol::contributors::read_csv(&dir.join("contributors.csv")).expect("reads");
+    assert_eq!(back, paratol::contributors::rows(&sets));
     let svg = std::fs::read_to_string(dir.join("contributors.svg")).expect("svg");
     assert!(svg.contains("pass1") && svg.contains("sources: clearances"));
 }

@@ -66,7 +66,7 @@ use crate::kin::{forward_kinematics, Data};
 use crate::sweep::SweepResult;
 use crate::Result;
 
-pub use table::{csv_text, top_contributor, write_csv, CSV_HEADER};
+pub use table::{csv_text, read_csv, rows, top_contributor, write_csv, ContributorRow, CSV_HEADER};
 pub use types::{
     Contribution, Contributions, Figure, FigureOutcome, FigureSensitivity, GroupContribution,
 };
