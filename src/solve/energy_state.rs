@@ -82,35 +82,51 @@ pub fn state_error(
             .zip(p.a.mul_vec(x))
             .map(|(b, a)| b - a)
             .collect::<Vec<_>>();
+    // Each matrix below is factored once for all the candidates it serves.
+    let correction = Correction::new(en, &elastic);
     let (e_ub, xt) = [x.to_vec(), snapped(en, x, &slack)]
         .iter()
-        .filter_map(|xc| feasible_energy(en, blocks, &elastic, xc))
+        .filter_map(|xc| feasible_energy(en, blocks, &correction, xc))
         .min_by(|a, b| a.0.total_cmp(&b.0))?;
     let mut best = f64::INFINITY;
     let from_primal = primal_dual(en, blocks, &xt, &slack);
+    let a_dense = p.a.to_dense();
+    let a_t = a_dense.transpose();
+    let dual_fix = DualFix::new(p, &a_dense, &elastic);
     for zc in [z.to_vec(), cleaned(en, z, &slack), from_primal] {
-        let z = corrected_dual(p, &zc, &elastic);
-        if let Some(d) = distance(p, blocks, &elastic, &y_bound, &xt, &z, e_ub, variable_bound) {
+        let z = dual_fix.corrected(p, &zc);
+        let c = Candidate {
+            x: &xt,
+            z: &z,
+            e_ub,
+        };
+        if let Some(d) = distance(p, &a_t, blocks, &elastic, &y_bound, &c, variable_bound) {
             best = best.min(d);
         }
     }
     best.is_finite().then_some((xt, 0.5 * best * best))
 }
 
+/// A feasible point x̃, a dual z ∈ K* and E_ub, the energy of x̃.
+struct Candidate<'a> {
+    x: &'a [f64],
+    z: &'a DVector<f64>,
+    e_ub: f64,
+}
+
 /// ‖e* − e₀‖_K ≤ ‖e* − ê‖_K + √(2ρ) for one dual z (see the module doc); None when a
-/// stiffness block is not positive definite.
-#[allow(clippy::too_many_arguments)]
+/// stiffness block is not positive definite. `a_t`: Aᵀ, dense (n × m).
 fn distance(
     p: &crate::problem::ConicProblem,
+    a_t: &DMatrix<f64>,
     blocks: &[(usize, Matrix6<f64>)],
     elastic: &[bool],
     y_bound: &[f64],
-    x: &[f64],
-    z: &DVector<f64>,
-    e_ub: f64,
+    c: &Candidate,
     variable_bound: f64,
 ) -> Option<f64> {
-    let a = p.a.to_dense().transpose() * z;
+    let (x, z, e_ub) = (c.x, c.z, c.e_ub);
+    let a = a_t * z;
     let (mut dual, mut abs_sum) = (0.0, e_ub.abs());
     for (bi, zi) in p.b.iter().zip(z.iter()) {
         dual -= bi * zi;
@@ -241,13 +257,39 @@ fn cleaned(en: &EnergyProblem, z: &[f64], slack: &[f64]) -> Vec<f64> {
     z
 }
 
+/// The least-squares correction of [`feasible_energy`]: the columns it may move (elastic
+/// and passive) and the SVD of the closure rows over them, in scaled units so that the
+/// step does not depend on units; None without closure rows.
+struct Correction {
+    movable: Vec<usize>,
+    svd: Option<nalgebra::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>>,
+}
+
+impl Correction {
+    fn new(en: &EnergyProblem, elastic: &[bool]) -> Correction {
+        let p = &en.problem;
+        let movable: Vec<usize> = (0..p.n())
+            .filter(|&j| elastic[j] || !en.clearances.iter().any(|(bd, _)| bd.cols.contains(&j)))
+            .collect();
+        let a = &en.equalities.a;
+        let svd = (a.nrows() > 0).then(|| {
+            let mut am = a.select_columns(movable.iter());
+            for (k, &j) in movable.iter().enumerate() {
+                am.column_mut(k).scale_mut(p.scale[j]);
+            }
+            am.svd(true, true)
+        });
+        Correction { movable, svd }
+    }
+}
+
 /// E_ub: the energy of the solution made feasible (clearances into their sets, then the
 /// elastic and passive components corrected onto the closures); None when the
 /// correction leaves more than [`ROUNDING`] of the closures' terms.
 fn feasible_energy(
     en: &EnergyProblem,
     blocks: &[(usize, Matrix6<f64>)],
-    elastic: &[bool],
+    correction: &Correction,
     x: &[f64],
 ) -> Option<(f64, Vec<f64>)> {
     let p = &en.problem;
@@ -260,18 +302,10 @@ fn feasible_energy(
         }
     }
     let (a, b) = (&en.equalities.a, &en.equalities.b);
-    let movable: Vec<usize> = (0..p.n())
-        .filter(|&j| elastic[j] || !en.clearances.iter().any(|(bd, _)| bd.cols.contains(&j)))
-        .collect();
-    if a.nrows() > 0 {
-        // Scaled columns, so the least-squares step does not depend on units.
-        let mut am = a.select_columns(movable.iter());
-        for (k, &j) in movable.iter().enumerate() {
-            am.column_mut(k).scale_mut(p.scale[j]);
-        }
+    if let Some(svd) = &correction.svd {
         let r = b - a * &xt;
-        let step = am.svd(true, true).solve(&r, 0.0).ok()?;
-        for (k, &j) in movable.iter().enumerate() {
+        let step = svd.solve(&r, 0.0).ok()?;
+        for (k, &j) in correction.movable.iter().enumerate() {
             xt[j] += step[k] * p.scale[j];
         }
         let terms: f64 = b.amax()
@@ -300,33 +334,57 @@ fn feasible_energy(
     })
 }
 
-/// z projected onto K*, then moved along the equality rows (free in K*) so that the
-/// columns that are not elastic (clearances, passive motions) keep no dual residual: the
-/// elastic columns absorb theirs exactly through ê.
-fn corrected_dual(p: &crate::problem::ConicProblem, z: &[f64], elastic: &[bool]) -> DVector<f64> {
-    let mut z = z.to_vec();
-    project_dual(&p.cones, &mut z);
-    let free: Vec<usize> = (0..p.n()).filter(|&j| !elastic[j]).collect();
-    let mut rows = Vec::new();
-    let mut at = 0;
-    for c in &p.cones {
-        if let Cone::Zero(d) = c {
-            rows.extend(at..at + d);
+/// The move of z along the equality rows (free in K*) that leaves the columns that are
+/// not elastic (clearances, passive motions) without dual residual: the elastic columns
+/// absorb theirs exactly through ê. The SVD of Aᵀ over (free columns × equality rows) is
+/// taken once for every candidate dual.
+struct DualFix {
+    free: Vec<usize>,
+    rows: Vec<usize>,
+    /// Columns of A (dense) of the free variables, and the SVD with its tolerance.
+    columns: Vec<DVector<f64>>,
+    svd: Option<(nalgebra::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>, f64)>,
+}
+
+impl DualFix {
+    fn new(p: &crate::problem::ConicProblem, a: &DMatrix<f64>, elastic: &[bool]) -> DualFix {
+        let free: Vec<usize> = (0..p.n()).filter(|&j| !elastic[j]).collect();
+        let mut rows = Vec::new();
+        let mut at = 0;
+        for c in &p.cones {
+            if let Cone::Zero(d) = c {
+                rows.extend(at..at + d);
+            }
+            at += c.dim();
         }
-        at += c.dim();
-    }
-    let mut z = DVector::from_vec(z);
-    if free.is_empty() || rows.is_empty() {
-        return z;
-    }
-    let a = p.a.to_dense();
-    // Aᵀ_{rows, free} Δz = residual on the free columns.
-    let m = DMatrix::from_fn(free.len(), rows.len(), |i, k| a[(rows[k], free[i])]);
-    let r = DVector::from_iterator(free.len(), free.iter().map(|&j| a.column(j).dot(&z)));
-    if let Ok(dz) = m.svd(true, true).solve(&r, 1e-12 * a.amax()) {
-        for (k, &i) in rows.iter().enumerate() {
-            z[i] -= dz[k];
+        let columns = free.iter().map(|&j| a.column(j).into_owned()).collect();
+        let svd = (!free.is_empty() && !rows.is_empty()).then(|| {
+            // Aᵀ_{rows, free} Δz = residual on the free columns.
+            let m = DMatrix::from_fn(free.len(), rows.len(), |i, k| a[(rows[k], free[i])]);
+            (m.svd(true, true), 1e-12 * a.amax())
+        });
+        DualFix {
+            free,
+            rows,
+            columns,
+            svd,
         }
     }
-    z
+
+    /// z projected onto K*, then moved along the equality rows.
+    fn corrected(&self, p: &crate::problem::ConicProblem, z: &[f64]) -> DVector<f64> {
+        let mut z = z.to_vec();
+        project_dual(&p.cones, &mut z);
+        let mut z = DVector::from_vec(z);
+        let Some((svd, eps)) = &self.svd else {
+            return z;
+        };
+        let r = DVector::from_iterator(self.free.len(), self.columns.iter().map(|c| c.dot(&z)));
+        if let Ok(dz) = svd.solve(&r, *eps) {
+            for (k, &i) in self.rows.iter().enumerate() {
+                z[i] -= dz[k];
+            }
+        }
+        z
+    }
 }

@@ -27,6 +27,7 @@
 //! For an inequality row aᵀx ≤ b (non-negative cone) z ≥ 0.
 
 pub mod bnb;
+pub mod cache;
 pub mod check;
 pub mod clarabel_backend;
 pub mod energy_state;
