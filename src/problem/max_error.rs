@@ -128,10 +128,24 @@ pub fn max_error(
     part: ErrorPart,
     held: Option<&Held>,
 ) -> MaxErrorProblem {
+    let [me] = max_errors(model, layout, lin, sources, [part], held);
+    me
+}
+
+/// [`max_error`] for several parts at once: the feasible set, the passive elimination and
+/// the known point do not depend on the part, so they are built once (the problems are
+/// the ones [`max_error`] builds, bit for bit).
+pub fn max_errors<const K: usize>(
+    model: &Model,
+    layout: &Layout,
+    lin: &LinearModel,
+    sources: SourceSet,
+    parts: [ErrorPart; K],
+    held: Option<&Held>,
+) -> [MaxErrorProblem; K] {
     let held = held.filter(|_| sources == SourceSet::All);
     let (all, all_bounds) = select(model, layout, held.is_some());
     let (c_all, rhs_all) = closure_system(lin, &all, sources);
-    let r0 = part.first_row();
     let g_all = lin.platform.select_columns(all.layout_col.iter());
     let mut offset = match sources {
         SourceSet::All => lin.platform_geometric,
@@ -256,11 +270,6 @@ pub fn max_error(
         columns.names.clone(),
         columns.scale.clone(),
     );
-    let norm_rows = (0..3)
-        .map(|i| g.row(r0 + i).iter().copied().collect())
-        .collect();
-    let norm_offset: Vec<f64> = (0..3).map(|i| offset[r0 + i]).collect();
-    let symmetric = b.amax() == 0.0 && norm_offset.iter().all(|&v| v == 0.0);
     // Proven |x_j| bounds: a clearance component by its clearance; passive motions (when
     // not eliminated) are free.
     let mut variable_bounds = vec![f64::INFINITY; n];
@@ -269,21 +278,30 @@ pub fn max_error(
             variable_bounds[c] = b.bound;
         }
     }
-    MaxErrorProblem {
-        problem: NormProblem {
-            feasible,
-            norm_rows,
-            norm_offset,
-            variable_bounds,
-        },
-        columns,
-        symmetric,
-        consistent,
-        known_feasible: held.map(|h| onto_equalities(&a, &b, vars.iter().map(|&j| h.x[j]))),
-        all,
-        slots,
-        passive,
-    }
+    let known_feasible = held.map(|h| onto_equalities(&a, &b, vars.iter().map(|&j| h.x[j])));
+    parts.map(|part| {
+        let r0 = part.first_row();
+        let norm_rows = (0..3)
+            .map(|i| g.row(r0 + i).iter().copied().collect())
+            .collect();
+        let norm_offset: Vec<f64> = (0..3).map(|i| offset[r0 + i]).collect();
+        let symmetric = b.amax() == 0.0 && norm_offset.iter().all(|&v| v == 0.0);
+        MaxErrorProblem {
+            problem: NormProblem {
+                feasible: feasible.clone(),
+                norm_rows,
+                norm_offset,
+                variable_bounds: variable_bounds.clone(),
+            },
+            columns: columns.clone(),
+            symmetric,
+            consistent,
+            known_feasible: known_feasible.clone(),
+            all: all.clone(),
+            slots: slots.clone(),
+            passive: passive.clone(),
+        }
+    })
 }
 
 /// offset[0..6] += g_p q₀ (g_p: 6 × p).

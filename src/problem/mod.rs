@@ -14,5 +14,5 @@ pub use assembly::{assembly, AssemblyProblem};
 pub use conic::{Cone, ConicProblem, Csc, NormProblem};
 pub use energy::{energy, EnergyProblem};
 pub use held::Held;
-pub use max_error::{max_error, ErrorPart, MaxErrorProblem};
+pub use max_error::{max_error, max_errors, ErrorPart, MaxErrorProblem};
 pub use select::SourceSet;

@@ -62,8 +62,18 @@ impl Session {
     /// Builds the solver for `problem` (checked) with the given scaling, with presolve
     /// off so that [`Self::set_q`] is always allowed.
     pub fn new(problem: &ConicProblem, scaling: Scaling, settings: &SolveSettings) -> Result<Self> {
-        check_problem(problem)?;
         settings.validate()?;
+        Session::with_clarabel(problem, scaling, settings.to_clarabel())
+    }
+
+    /// [`Self::new`] with Clarabel's settings as given (`to_clarabel` or
+    /// `to_clarabel_support` of validated [`SolveSettings`]).
+    pub(crate) fn with_clarabel(
+        problem: &ConicProblem,
+        scaling: Scaling,
+        clarabel_settings: clarabel::solver::DefaultSettings<f64>,
+    ) -> Result<Self> {
+        check_problem(problem)?;
         let (p_scaled, a_scaled, b_scaled) = scaling.scale_data(problem);
         let mut q_scaled = vec![0.0; problem.n()];
         scaling.scale_q(&problem.q, &mut q_scaled);
@@ -73,7 +83,7 @@ impl Session {
             &to_clarabel_csc(&a_scaled),
             &b_scaled,
             &to_clarabel_cones(&problem.cones),
-            settings.to_clarabel(),
+            clarabel_settings,
         )
         .map_err(|e| Error::Problem {
             field: "clarabel".into(),

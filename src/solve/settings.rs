@@ -128,6 +128,21 @@ impl SolveSettings {
             ..clarabel::solver::DefaultSettings::default()
         }
     }
+
+    /// [`Self::to_clarabel`] for the support SOCPs of the branch and bound, without
+    /// iterative refinement of the KKT solves. Their upper bound is weak duality evaluated
+    /// at the projected dual, valid however accurate the iterate, and their points count
+    /// for the lower bound only once checked against every constraint, so the refinement
+    /// buys nothing a certificate rests on; the iterations are the same (IRSbot-2: 337 486
+    /// with, 337 501 without, over both source sets) and ~25 % cheaper each (the
+    /// refinement's matrix-vector products and triangular solves are a third of the
+    /// solver's time on these 40-variable problems).
+    pub(crate) fn to_clarabel_support(&self) -> clarabel::solver::DefaultSettings<f64> {
+        clarabel::solver::DefaultSettings {
+            iterative_refinement_enable: false,
+            ..self.to_clarabel()
+        }
+    }
 }
 
 fn bad(key: &str, expected: &str, found: f64) -> Error {

@@ -80,7 +80,8 @@ impl SupportOracle {
             .map(|j| f.scale[j] * (g[0][j].powi(2) + g[1][j].powi(2) + g[2][j].powi(2)).sqrt())
             .fold(0.0, f64::max);
         let scaling = Scaling::with_q_magnitude(f, q_magnitude);
-        let session = Session::new(f, scaling, settings)?;
+        settings.validate()?;
+        let session = Session::with_clarabel(f, scaling, settings.to_clarabel_support())?;
         let bound_scaled: Vec<f64> = if problem.variable_bounds.len() == f.n() {
             problem
                 .variable_bounds
