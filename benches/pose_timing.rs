@@ -98,6 +98,7 @@ fn bench(model: &Model, sources: SourceSet, poses: usize) {
     let settings = PoseSettings {
         sources,
         solve: Default::default(),
+        cache: None,
     };
     let mut data = Data::new(&model);
     let mut t = Totals::default();

@@ -19,6 +19,7 @@ fn case_data(name: &str) -> (Model, SweepResult) {
     let settings = PoseSettings {
         sources: SourceSet::All,
         solve: Default::default(),
+        cache: None,
     };
     let result = sweep(&model, &settings, 1, &|| {}).unwrap();
     (model, result)
@@ -283,6 +284,7 @@ fn an_unsolved_energy_state_is_never_held() {
             max_iter: 2,
             ..Default::default()
         },
+        cache: None,
     };
     let result = sweep(&model, &settings, 1, &|| {}).expect("sweeps");
     let a = result.records[0].analysis.as_ref().expect("one pose");

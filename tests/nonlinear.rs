@@ -165,6 +165,7 @@ fn the_linear_worst_case_agrees_with_the_nonlinear_model_to_second_order() {
     let settings = PoseSettings {
         sources: SourceSet::Clearances,
         solve: Default::default(),
+        cache: None,
     };
     for (x, z) in [(-0.1, -0.5), (0.0, -0.44), (0.25, -0.54)] {
         let target = [

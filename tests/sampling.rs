@@ -600,6 +600,7 @@ fn samples_of_the_feasible_set_stay_below_the_certified_bound() {
             let settings = PoseSettings {
                 sources,
                 solve: Default::default(),
+                cache: None,
             };
             let analysis =
                 analyse_pose(&model, &graph, &layout, &data, &settings).expect("pose analysis");

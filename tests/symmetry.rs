@@ -70,6 +70,7 @@ fn analyse(
     let settings = PoseSettings {
         sources: SourceSet::Clearances,
         solve: Default::default(),
+        cache: None,
     };
     let a = analyse_pose(model, graph, layout, data, &settings).expect("pose analysis");
     assert_eq!(

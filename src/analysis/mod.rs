@@ -27,6 +27,7 @@
 //! # Ok::<(), paratol::Error>(())
 //! ```
 
+pub mod cache;
 pub mod parts;
 
 use std::path::Path;

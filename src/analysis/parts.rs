@@ -3,15 +3,18 @@
 //! wrenches and link stress, certified maximum pose error. [`crate::analysis`] gives
 //! the same on a [`crate::analysis::Robot`].
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use nalgebra::{DVector, Vector6};
 
+use super::cache::{bound_key, energy_key, margin_key, memo, EnergySolution};
 use crate::graph::Graph;
 use crate::kin::Data;
 use crate::linear::{linear_model, Layout, LinearModel, SourceKind};
 use crate::model::Model;
 use crate::problem::{self, ErrorPart, SourceSet};
+use crate::solve::cache::Cache;
 use crate::solve::{self, max_norm_seeded, BoundStatus, SolveSettings, Status};
 use crate::sweep::status::{EnergyStatus, MarginStatus, PoseStatus};
 use crate::sweep::wrench::{beam_stress, closure_wrenches, paper_wrench, platform_wrench};
@@ -22,6 +25,9 @@ use crate::Result;
 pub struct PoseSettings {
     pub sources: SourceSet,
     pub solve: SolveSettings,
+    /// Solver results shared between analyses that pose the same problems (the designs of
+    /// a batch, see [`super::cache`]); None computes everything. Same results either way.
+    pub cache: Option<Arc<Cache>>,
 }
 
 /// Support SOCPs one certified bound may use in a sweep before it stops with the
@@ -36,7 +42,11 @@ impl PoseSettings {
             max_socps: SWEEP_MAX_SOCPS,
             ..SolveSettings::default()
         };
-        PoseSettings { sources, solve }
+        PoseSettings {
+            sources,
+            solve,
+            cache: None,
+        }
     }
 }
 
@@ -179,28 +189,21 @@ pub fn analyse_pose(
     let beam_stress = beam_stress(model, layout, elastic);
     timings.energy = clock.elapsed().as_secs_f64();
 
-    // Maximum orientation and position error.
+    // Maximum orientation and position error, over one feasible set built once.
     let clock = Instant::now();
-    let orientation = max_error(
+    let parts = [ErrorPart::Orientation, ErrorPart::Position];
+    let [me_o, me_p] = problem::max_errors(
         model,
         layout,
         &lin,
-        ErrorPart::Orientation,
-        &margin,
-        &state,
-        settings,
-    )?;
+        settings.sources,
+        parts,
+        state.held.as_ref(),
+    );
+    let orientation = bound_over(model, &me_o, parts[0], &margin, &state, settings)?;
     timings.orientation = clock.elapsed().as_secs_f64();
     let clock = Instant::now();
-    let position = max_error(
-        model,
-        layout,
-        &lin,
-        ErrorPart::Position,
-        &margin,
-        &state,
-        settings,
-    )?;
+    let position = bound_over(model, &me_p, parts[1], &margin, &state, settings)?;
     timings.position = clock.elapsed().as_secs_f64();
     socps += orientation.socps + position.socps;
     let held = state.held.clone();
@@ -237,23 +240,40 @@ pub fn max_error(
     state: &ElasticState,
     settings: &PoseSettings,
 ) -> Result<ErrorBound> {
+    let held = state.held.as_ref();
+    let me = problem::max_error(model, layout, lin, settings.sources, part, held);
+    bound_over(model, &me, part, margin, state, settings)
+}
+
+/// [`max_error`] over its problem `me`, built from the same pose, margin and state.
+fn bound_over(
+    model: &Model,
+    me: &problem::MaxErrorProblem,
+    part: ErrorPart,
+    margin: &Margin,
+    state: &ElasticState,
+    settings: &PoseSettings,
+) -> Result<ErrorBound> {
     let gap = match part {
         ErrorPart::Orientation => model.gaps.orientation,
         ErrorPart::Position => model.gaps.position,
     };
     let assembles = margin.assembles();
-    let held = state.held.as_ref();
-    let me = problem::max_error(model, layout, lin, settings.sources, part, held);
     // A problem without variables (everything held, or fixed by the closures) is the
     // one-point case of `max_norm`.
     Ok(
         if let Some(status) = without_state(assembles, settings.sources, state) {
-            no_bound(status, &me)
+            no_bound(status, me)
         } else if !me.consistent {
-            no_bound(BoundStatus::Infeasible, &me)
+            no_bound(BoundStatus::Infeasible, me)
         } else {
-            let seeds: Vec<Vec<f64>> = assembly_seed(margin, &me).into_iter().collect();
-            bound_of(certified_bound(&me, gap, &settings.solve, &seeds)?, &me)
+            let seeds: Vec<Vec<f64>> = assembly_seed(margin, me).into_iter().collect();
+            let bound = memo(
+                settings,
+                || bound_key(me, gap, &seeds, settings),
+                || certified_bound(me, gap, &settings.solve, &seeds),
+            )?;
+            bound_of(bound, me)
         },
     )
 }
@@ -336,6 +356,17 @@ pub fn assembly_margin(
             layout_col: Vec::new(),
         });
     }
+    let mut margin = memo(
+        settings,
+        || margin_key(&asm.problem, settings),
+        || solve_margin(&asm, settings),
+    )?;
+    margin.layout_col = asm.columns.layout_col;
+    Ok(margin)
+}
+
+/// The assembly problem solved, with its retries (`layout_col` left empty).
+fn solve_margin(asm: &problem::AssemblyProblem, settings: &PoseSettings) -> Result<Margin> {
     let mut sol = solve::solve(&asm.problem, &settings.solve)?;
     let mut socps = 1;
     // A stall (insufficient progress) is retried with shorter interior-point steps, then
@@ -379,7 +410,7 @@ pub fn assembly_margin(
         status,
         socps,
         point,
-        layout_col: asm.columns.layout_col,
+        layout_col: Vec::new(),
     })
 }
 
@@ -463,21 +494,13 @@ pub fn elastic_state(
         state.status = EnergyStatus::ClosuresUnreachable;
         return Ok(state);
     }
-    // The multipliers (the wrenches) and the deformations converge more slowly than the
-    // objective when stiffnesses span many decades (IRSbot-2: 1 to 1e8 N·m/rad), so this
-    // solve runs to tighter gaps than the others.
-    let mut sol = solve::solve(
-        &en.problem,
-        &at_tolerance(&settings.solve, ENERGY_TOLERANCE, None),
+    let blocks = problem::energy::elastic_blocks(model, layout, &en.columns);
+    let sol = memo(
+        settings,
+        || energy_key(&en, &blocks, settings),
+        || solve_energy(&en, &blocks, settings),
     )?;
-    state.socps = 1;
-    for (tol, step) in ENERGY_RETRIES {
-        if sol.status == Status::Solved || sol.status.is_primal_infeasible() {
-            break;
-        }
-        sol = solve::solve(&en.problem, &at_tolerance(&settings.solve, tol, Some(step)))?;
-        state.socps += 1;
-    }
+    state.socps = sol.socps;
     state.status = EnergyStatus::Solver(sol.status);
     if sol.status == Status::Solved {
         state.energy = sol.primal_objective.max(0.0);
@@ -492,18 +515,10 @@ pub fn elastic_state(
             }
         }
         if state.energy.is_finite() {
-            let blocks = problem::energy::elastic_blocks(model, layout, &en.columns);
             // The state held is the solution made feasible (contacts on their boundaries,
             // closures to rounding), with its proven error; the raw solution when none
             // could be built (its error then unknown).
-            let proven = solve::energy_state::state_error(
-                &en,
-                &blocks,
-                &sol.x,
-                &sol.z,
-                settings.solve.variable_bound,
-            );
-            let (x, state_error) = proven.unwrap_or_else(|| (sol.x.clone(), f64::INFINITY));
+            let (x, state_error) = sol.proven.unwrap_or_else(|| (sol.x.clone(), f64::INFINITY));
             state.held = Some(problem::Held {
                 energy: state.energy,
                 x,
@@ -516,6 +531,49 @@ pub fn elastic_state(
         state.energy = f64::NAN;
     }
     Ok(state)
+}
+
+/// The energy problem solved, with its retries, and the proven state when the solve
+/// ended `Solved` with a finite energy.
+fn solve_energy(
+    en: &problem::EnergyProblem,
+    blocks: &[(usize, nalgebra::Matrix6<f64>)],
+    settings: &PoseSettings,
+) -> Result<EnergySolution> {
+    // The multipliers (the wrenches) and the deformations converge more slowly than the
+    // objective when stiffnesses span many decades (IRSbot-2: 1 to 1e8 N·m/rad), so this
+    // solve runs to tighter gaps than the others.
+    let mut sol = solve::solve(
+        &en.problem,
+        &at_tolerance(&settings.solve, ENERGY_TOLERANCE, None),
+    )?;
+    let mut socps = 1;
+    for (tol, step) in ENERGY_RETRIES {
+        if sol.status == Status::Solved || sol.status.is_primal_infeasible() {
+            break;
+        }
+        sol = solve::solve(&en.problem, &at_tolerance(&settings.solve, tol, Some(step)))?;
+        socps += 1;
+    }
+    let proven = (sol.status == Status::Solved && sol.primal_objective.max(0.0).is_finite())
+        .then(|| {
+            solve::energy_state::state_error(
+                en,
+                blocks,
+                &sol.x,
+                &sol.z,
+                settings.solve.variable_bound,
+            )
+        })
+        .flatten();
+    Ok(EnergySolution {
+        status: sol.status,
+        x: sol.x,
+        z: sol.z,
+        primal_objective: sol.primal_objective,
+        socps,
+        proven,
+    })
 }
 
 /// `base` with gap and feasibility tolerances at most `tol` (and the given step).
