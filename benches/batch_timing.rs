@@ -11,7 +11,9 @@
 //! per design, the ratio and the peak memory of each are printed.
 //!
 //! `cargo bench --bench batch_timing`; `PARATOL_BENCH_DESIGNS=N` runs the first N designs,
-//! `PARATOL_BENCH_THREADS=T` the workers of both (default 2).
+//! `PARATOL_BENCH_THREADS=T` the workers of both (default 2), `PARATOL_BENCH_LOOP_BIN=PATH`
+//! another `paratol` binary for the loop (e.g. an earlier release: its results are then
+//! not compared), `PARATOL_BENCH_LOOP_PLOTS=1` the loop with its default pictures.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -94,25 +96,30 @@ fn design(base: &str, root: &Path, f: (f64, f64, f64)) -> String {
     )
 }
 
-/// Peak resident memory (MB) of this process (`children`: of its largest child).
+/// (peak resident memory in MB, CPU seconds user + system) of this process, or of its
+/// finished children (the memory of the largest).
 #[cfg(target_os = "linux")]
-fn peak_mb(children: bool) -> f64 {
+fn usage(children: bool) -> (f64, f64) {
     let who = if children {
         libc::RUSAGE_CHILDREN
     } else {
         libc::RUSAGE_SELF
     };
     // SAFETY: getrusage only writes the struct it is given.
-    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-    if unsafe { libc::getrusage(who, &mut usage) } != 0 {
-        return f64::NAN;
+    let mut u: libc::rusage = unsafe { std::mem::zeroed() };
+    if unsafe { libc::getrusage(who, &mut u) } != 0 {
+        return (f64::NAN, f64::NAN);
     }
-    usage.ru_maxrss as f64 / 1024.0
+    let secs = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+    (
+        u.ru_maxrss as f64 / 1024.0,
+        secs(u.ru_utime) + secs(u.ru_stime),
+    )
 }
 
 #[cfg(not(target_os = "linux"))]
-fn peak_mb(_children: bool) -> f64 {
-    f64::NAN
+fn usage(_children: bool) -> (f64, f64) {
+    (f64::NAN, f64::NAN)
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -141,12 +148,20 @@ fn main() {
         .collect();
     let threads = env_usize("PARATOL_BENCH_THREADS", 2).max(1);
     let dir = tempfile::tempdir().expect("temp dir");
+    let loop_bin = std::env::var_os("PARATOL_BENCH_LOOP_BIN")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_BIN_EXE_paratol")));
+    let compare = std::env::var_os("PARATOL_BENCH_LOOP_BIN").is_none();
+    let plots = std::env::var("PARATOL_BENCH_LOOP_PLOTS").is_ok_and(|v| v == "1");
     let cache = new_cache();
     let mut geometry: Option<Vec<Option<Assembly>>> = None;
     let (mut loop_s, mut batch_s) = (Vec::new(), Vec::new());
+    let (mut loop_cpu, mut batch_cpu) = (0.0, 0.0);
     println!(
-        "IRSbot-2 variant table: {} designs, both source sets, {threads} threads",
-        designs.len()
+        "IRSbot-2 variant table: {} designs, both source sets, {threads} threads; loop: {} {}",
+        designs.len(),
+        loop_bin.display(),
+        if plots { "with pictures" } else { "--no-plots" }
     );
     for (name, fb, fs, fg) in &designs {
         let file = dir.path().join(format!("{name}.yaml"));
@@ -155,16 +170,21 @@ fn main() {
         // The loop: one process per design.
         let out_loop = dir.path().join("loop").join(name);
         let clock = Instant::now();
-        let run = Command::new(env!("CARGO_BIN_EXE_paratol"))
-            .arg("analyze")
-            .arg(&file)
-            .args(["--sources", "both", "--no-plots", "--quiet", "--threads"])
+        let cpu = usage(true).1;
+        let mut command = Command::new(&loop_bin);
+        command.arg("analyze").arg(&file);
+        if !plots {
+            command.arg("--no-plots");
+        }
+        let run = command
+            .args(["--sources", "both", "--quiet", "--threads"])
             .arg(threads.to_string())
             .arg("--out")
             .arg(&out_loop)
             .output()
             .expect("paratol runs");
         loop_s.push(clock.elapsed().as_secs_f64());
+        loop_cpu += usage(true).1 - cpu;
         assert!(
             matches!(run.status.code(), Some(0 | 1)),
             "{name}: {}",
@@ -173,6 +193,7 @@ fn main() {
 
         // The batch: the same design in this process, sharing geometry and cache.
         let clock = Instant::now();
+        let cpu = usage(false).1;
         let robot = Robot::load(&file, None).expect("design loads");
         let assemblies = geometry.get_or_insert_with(|| {
             assemble_grid(&robot.model, &Grid::new(&robot.model).expect("grid"))
@@ -187,14 +208,19 @@ fn main() {
                 sweep_assembled(&robot, assemblies, &settings, threads, &|| ()).expect("sweep");
             let csv = results_csv(&robot.model, &result).expect("csv");
             let cli = std::fs::read_to_string(out_loop.join(sub).join("results.csv"));
-            same &= cli.is_ok_and(|c| c == csv);
+            same &= !compare || cli.is_ok_and(|c| c == csv);
         }
         batch_s.push(clock.elapsed().as_secs_f64());
+        batch_cpu += usage(false).1 - cpu;
         println!(
             "  {name:<24} loop {:6.2} s, batch {:6.2} s, results.csv {}",
             loop_s.last().expect("timed"),
             batch_s.last().expect("timed"),
-            if same { "identical" } else { "DIFFERENT" }
+            match (compare, same) {
+                (false, _) => "not compared",
+                (true, true) => "identical",
+                (true, false) => "DIFFERENT",
+            }
         );
         assert!(
             same,
@@ -213,9 +239,15 @@ fn main() {
         lt / bt
     );
     println!(
+        "CPU per design (user + system): loop {:.2} s, batch {:.2} s: {:.2}x",
+        loop_cpu / n,
+        batch_cpu / n,
+        loop_cpu / batch_cpu
+    );
+    println!(
         "peak memory: batch process {:.0} MB, largest analyze process {:.0} MB",
-        peak_mb(false),
-        peak_mb(true)
+        usage(false).0,
+        usage(true).0
     );
     println!(
         "cache: {} hits, {} misses, {} entries, {:.1} MB, {} evicted",
