@@ -29,7 +29,7 @@ use super::check::check_norm_problem;
 use super::scaling::Scaling;
 use super::{Session, Solution, SolveSettings, Status};
 use crate::error::Result;
-use crate::problem::{Cone, NormProblem};
+use crate::problem::{Cone, ConicProblem, NormProblem};
 
 /// One support-function value.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -68,6 +68,10 @@ pub struct SupportOracle {
     correction: Option<(Vec<usize>, Vec<usize>, nalgebra::DMatrix<f64>)>,
     /// Support SOCPs solved so far.
     pub socps: usize,
+    /// The feasible set and the settings, to rebuild the solver with iterative refinement.
+    feasible: ConicProblem,
+    settings: SolveSettings,
+    refined: bool,
 }
 
 impl SupportOracle {
@@ -104,6 +108,9 @@ impl SupportOracle {
             q: vec![0.0; f.n()],
             z: vec![0.0; f.m()],
             socps: 0,
+            feasible: f.clone(),
+            settings: settings.clone(),
+            refined: false,
         })
     }
 
@@ -115,6 +122,17 @@ impl SupportOracle {
         self.session.set_q(&self.q)?;
         self.session.solve_into(&mut self.sol);
         self.socps += 1;
+        if self.sol.status != Status::Solved && !self.refined {
+            // Without refinement the KKT solves are less accurate; a solve that does not
+            // end `Solved` is repeated, and every later one made, with it.
+            let scaling = self.session.scaling().clone();
+            self.session =
+                Session::with_clarabel(&self.feasible, scaling, self.settings.to_clarabel())?;
+            self.refined = true;
+            self.session.set_q(&self.q)?;
+            self.session.solve_into(&mut self.sol);
+            self.socps += 1;
+        }
         let status = self.sol.status;
         let ug = dot(&u, &self.offset);
         let ub = if status.is_primal_infeasible() {
