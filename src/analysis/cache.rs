@@ -26,8 +26,8 @@ use crate::solve::cache::{vec_bytes, Cache, Footprint, Key, KeyHasher};
 use crate::solve::{NormBound, Status};
 use crate::Result;
 
-/// The default bound of a batch's cache: the results of ~10 IRSbot-2 designs (each
-/// design's two source sets keep ~6 MB of results over its 561 poses).
+/// The default bound of a batch's cache: the results of ~20 IRSbot-2 designs (each
+/// design's two source sets keep ~3 MB of results over its 561 poses).
 pub const DEFAULT_CACHE_BYTES: usize = 64 << 20;
 
 /// A cache of [`DEFAULT_CACHE_BYTES`], to put in [`PoseSettings::cache`].

@@ -133,10 +133,11 @@ impl SolveSettings {
     /// iterative refinement of the KKT solves. Their upper bound is weak duality evaluated
     /// at the projected dual, valid however accurate the iterate, and their points count
     /// for the lower bound only once checked against every constraint, so the refinement
-    /// buys nothing a certificate rests on; the iterations are the same (IRSbot-2: 337 486
-    /// with, 337 501 without, over both source sets) and ~25 % cheaper each (the
-    /// refinement's matrix-vector products and triangular solves are a third of the
-    /// solver's time on these 40-variable problems).
+    /// buys no certificate; it costs a third of the solver's time on these small problems
+    /// (the IRSbot-2 sweep: the same 337 k interior-point iterations, a fifth less CPU).
+    /// A solve that does not end `Solved` without it is repeated with it
+    /// ([`SupportOracle`](super::SupportOracle)): on ill-conditioned sets the unrefined
+    /// steps can stall where the refined ones converge.
     pub(crate) fn to_clarabel_support(&self) -> clarabel::solver::DefaultSettings<f64> {
         clarabel::solver::DefaultSettings {
             iterative_refinement_enable: false,
