@@ -122,6 +122,22 @@ fn usage(_children: bool) -> (f64, f64) {
     (f64::NAN, f64::NAN)
 }
 
+/// Seconds the poses of a sweep spent in the margin, energy, orientation and position
+/// stages, summed over the workers (a cache hit costs ~0).
+fn stage_seconds(result: &paratol::sweep::SweepResult) -> [f64; 4] {
+    let mut s = [0.0; 4];
+    for a in result.records.iter().filter_map(|r| r.analysis.as_ref()) {
+        let t = a.timings;
+        for (acc, v) in s
+            .iter_mut()
+            .zip([t.assembly, t.energy, t.orientation, t.position])
+        {
+            *acc += v;
+        }
+    }
+    s
+}
+
 fn median(v: &mut [f64]) -> f64 {
     v.sort_by(f64::total_cmp);
     let n = v.len();
@@ -199,6 +215,7 @@ fn main() {
             assemble_grid(&robot.model, &Grid::new(&robot.model).expect("grid"))
         });
         let mut same = true;
+        let mut stages = Vec::new();
         for (sources, sub) in [(SourceSet::All, ""), (SourceSet::Clearances, "clearances")] {
             let settings = PoseSettings {
                 cache: Some(cache.clone()),
@@ -207,15 +224,20 @@ fn main() {
             let result =
                 sweep_assembled(&robot, assemblies, &settings, threads, &|| ()).expect("sweep");
             let csv = results_csv(&robot.model, &result).expect("csv");
+            stages.push(stage_seconds(&result));
             let cli = std::fs::read_to_string(out_loop.join(sub).join("results.csv"));
             same &= !compare || cli.is_ok_and(|c| c == csv);
         }
         batch_s.push(clock.elapsed().as_secs_f64());
         batch_cpu += usage(false).1 - cpu;
+        let shown = |s: [f64; 4]| format!("{:.1}/{:.1}/{:.1}/{:.1}", s[0], s[1], s[2], s[3]);
         println!(
-            "  {name:<24} loop {:6.2} s, batch {:6.2} s, results.csv {}",
+            "  {name:<24} loop {:6.2} s, batch {:6.2} s (margin/energy/orientation/position \
+             thread-s: all {}, clearances {}), results.csv {}",
             loop_s.last().expect("timed"),
             batch_s.last().expect("timed"),
+            shown(stages[0]),
+            shown(stages[1]),
             match (compare, same) {
                 (false, _) => "not compared",
                 (true, true) => "identical",
