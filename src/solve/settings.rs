@@ -128,6 +128,22 @@ impl SolveSettings {
             ..clarabel::solver::DefaultSettings::default()
         }
     }
+
+    /// [`Self::to_clarabel`] for the support SOCPs of the branch and bound, without
+    /// iterative refinement of the KKT solves. Their upper bound is weak duality evaluated
+    /// at the projected dual, valid however accurate the iterate, and their points count
+    /// for the lower bound only once checked against every constraint, so the refinement
+    /// buys no certificate; it costs a third of the solver's time on these small problems
+    /// (the IRSbot-2 sweep: the same 337 k interior-point iterations, a fifth less CPU).
+    /// A solve that does not end `Solved` without it is repeated with it
+    /// ([`SupportOracle`](super::SupportOracle)): on ill-conditioned sets the unrefined
+    /// steps can stall where the refined ones converge.
+    pub(crate) fn to_clarabel_support(&self) -> clarabel::solver::DefaultSettings<f64> {
+        clarabel::solver::DefaultSettings {
+            iterative_refinement_enable: false,
+            ..self.to_clarabel()
+        }
+    }
 }
 
 fn bad(key: &str, expected: &str, found: f64) -> Error {
