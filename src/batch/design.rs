@@ -27,6 +27,9 @@ pub struct Context<'a> {
     pub plots: bool,
     pub pool: &'a rayon::ThreadPool,
     pub cache: &'a AssemblyCache,
+    /// The solver results every design and source set share ([`crate::analysis::cache`]):
+    /// a problem two designs pose alike is solved once.
+    pub solved: &'a std::sync::Arc<crate::solve::cache::Cache>,
     /// Called once per analysed pose.
     pub tick: &'a (dyn Fn() + Sync),
     /// True once the run should stop ([`super::Progress::stopped`]).
@@ -42,9 +45,12 @@ pub struct Done {
 }
 
 /// The analysis settings of every design and source set of a batch (one place, so what
-/// the designs share — a solver cache — is given to all alike).
-fn settings(set: SourceSet) -> PoseSettings {
-    PoseSettings::new(set)
+/// the designs share — the solver cache — is given to all alike).
+fn settings(cx: &Context<'_>, set: SourceSet) -> PoseSettings {
+    PoseSettings {
+        cache: Some(cx.solved.clone()),
+        ..PoseSettings::new(set)
+    }
 }
 
 /// The robot and studies of one design, or the message of its input error.
@@ -69,7 +75,7 @@ fn analyse(cx: &Context<'_>, input: &DesignInput) -> Analysed {
     };
     let mut studies = Vec::new();
     for set in cx.studies.sets() {
-        let result = sweep_in(cx.pool, &prepared, &settings(set), cx.tick, cx.stop)
+        let result = sweep_in(cx.pool, &prepared, &settings(cx, set), cx.tick, cx.stop)
             .map_err(|e| format!("{}: {e}", input.file))?;
         studies.push((set, result));
     }
@@ -89,7 +95,9 @@ fn contributors(
     let sets = cx.pool.install(|| {
         studies
             .iter()
-            .map(|(set, result)| crate::contributors::contributions(robot, result, &settings(*set)))
+            .map(|(set, result)| {
+                crate::contributors::contributions(robot, result, &settings(cx, *set))
+            })
             .collect::<Result<Vec<_>>>()
     })?;
     crate::contributors::write_csv(&root.join("contributors.csv"), &sets)?;

@@ -184,12 +184,14 @@ fn compute(
     let pool = crate::sweep::run::worker_pool(options.jobs)?;
     let tick = || progress.pose();
     let stop = || progress.stopped();
+    let solved = crate::analysis::cache::new_cache();
     let cx = Context {
         out,
         studies: options.studies,
         plots: options.plots,
         pool: &pool,
         cache,
+        solved: &solved,
         tick: &tick,
         stop: &stop,
     };

@@ -74,6 +74,7 @@ pub fn tight(settings: &PoseSettings) -> PoseSettings {
             tol_feas: TIGHT,
             ..settings.solve.clone()
         },
+        cache: settings.cache.clone(),
     }
 }
 
