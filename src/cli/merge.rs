@@ -6,7 +6,17 @@ use std::path::{Path, PathBuf};
 use super::Outcome;
 
 pub fn run(shards: &[PathBuf], out: &Path, quiet: bool) -> Outcome {
-    let report = paratol::batch::merge(shards, out)?;
+    // A merge links files and takes seconds: SIGINT / SIGTERM wait for its end (every
+    // design folder and batch file then complete), and the binary exits 130 / 143.
+    let hold = super::interrupt::guarded(|| Ok(()), |_| Vec::new())?;
+    hold.start_writing();
+    let report = paratol::batch::merge(shards, out);
+    super::interrupt::checkpoint(&format!(
+        "while merging; what {} holds is complete",
+        out.display()
+    ))?;
+    drop(hold);
+    let report = report?;
     if !quiet {
         out!("{}", paratol::batch::ranked::render(&report, 20).trim_end());
         out!("merged {} shards → {}", shards.len(), out.display());
