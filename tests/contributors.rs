@@ -61,6 +61,7 @@ fn analyse(
     let settings = PoseSettings {
         sources,
         solve: Default::default(),
+        cache: None,
     };
     analyse_pose(model, &graph, &layout, &data, &settings).expect("pose analysis")
 }
