@@ -71,7 +71,7 @@ pub fn scaled_tolerances(model: &Model, group: usize, clearance: f64, geometric:
     };
     for &j in &g.clearance {
         if let Some(c) = out.clearance[j].as_mut() {
-            *c = scale_clearance(*c, clearance);
+            *c = c.scaled(clearance);
         }
     }
     for &j in &g.geometric_error {
@@ -80,24 +80,6 @@ pub fn scaled_tolerances(model: &Model, group: usize, clearance: f64, geometric:
         }
     }
     out
-}
-
-fn scale_clearance(c: super::Clearance, s: f64) -> super::Clearance {
-    use super::Clearance;
-    match c {
-        Clearance::Axisymmetric {
-            radial_rotation,
-            axial_rotation,
-            radial_translation,
-            axial_translation,
-        } => Clearance::Axisymmetric {
-            radial_rotation: s * radial_rotation,
-            axial_rotation: s * axial_rotation,
-            radial_translation: s * radial_translation,
-            axial_translation: s * axial_translation,
-        },
-        Clearance::Box(b) => Clearance::Box(b.map(|v| s * v)),
-    }
 }
 
 /// Per-entry record the loader fills while it resolves a `joints:` or `links:` map.

@@ -189,6 +189,26 @@ pub enum Clearance {
     Box([f64; 6]),
 }
 
+impl Clearance {
+    /// The set scaled by `s` about its centre (every bound times `s`).
+    pub fn scaled(self, s: f64) -> Clearance {
+        match self {
+            Clearance::Axisymmetric {
+                radial_rotation,
+                axial_rotation,
+                radial_translation,
+                axial_translation,
+            } => Clearance::Axisymmetric {
+                radial_rotation: s * radial_rotation,
+                axial_rotation: s * axial_rotation,
+                radial_translation: s * radial_translation,
+                axial_translation: s * axial_translation,
+            },
+            Clearance::Box(b) => Clearance::Box(b.map(|v| s * v)),
+        }
+    }
+}
+
 /// A flexible link segment modelled as a circular Euler–Bernoulli cantilever
 /// (VJM): clamped at the link frame origin, its tip at the origin of joint `to`.
 #[derive(Debug, Clone)]

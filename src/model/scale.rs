@@ -1,7 +1,7 @@
 //! Uniform scales of a model's tolerances, for tolerance studies: every geometric error
 //! screw times one factor, every clearance bound times another.
 
-use super::{Clearance, Model};
+use super::Model;
 
 impl Model {
     /// This model with every geometric error multiplied by `geometric` and every
@@ -13,20 +13,7 @@ impl Model {
             *e *= geometric;
         }
         for c in m.clearance.iter_mut().flatten() {
-            *c = match *c {
-                Clearance::Axisymmetric {
-                    radial_rotation,
-                    axial_rotation,
-                    radial_translation,
-                    axial_translation,
-                } => Clearance::Axisymmetric {
-                    radial_rotation: radial_rotation * clearance,
-                    axial_rotation: axial_rotation * clearance,
-                    radial_translation: radial_translation * clearance,
-                    axial_translation: axial_translation * clearance,
-                },
-                Clearance::Box(b) => Clearance::Box(b.map(|v| v * clearance)),
-            };
+            *c = c.scaled(clearance);
         }
         m
     }

@@ -16,5 +16,7 @@ pub use crate::analysis::parts::{
 pub use crate::kin::grid;
 pub use crate::kin::grid::{Grid, GridPose};
 pub use crate::kin::poses::{assemble_at, assemble_grid, assemble_initial, initial_q};
-pub use run::{sweep, sweep_assembled, sweep_with, worker_pool, PoseRecord, SweepResult};
+pub use run::{
+    sweep, sweep_assembled, sweep_on, sweep_with, worker_pool, Parts, PoseRecord, SweepResult,
+};
 pub use status::{EnergyStatus, MarginStatus, PoseStatus};

@@ -79,9 +79,39 @@ pub fn sweep_with(
     threads: usize,
     progress: &(dyn Fn() + Sync),
 ) -> Result<SweepResult> {
-    let clock = Instant::now();
     let grid = Grid::new(model)?;
     let pool = worker_pool(threads)?;
+    let parts = Parts {
+        model,
+        graph,
+        layout,
+        grid: &grid,
+    };
+    sweep_on(&pool, &parts, assemblies, settings, progress, &|| false)
+}
+
+/// What one sweep reads besides the assemblies: the model, its graph and layout, and
+/// the grid the assemblies follow.
+pub struct Parts<'a> {
+    pub model: &'a Model,
+    pub graph: &'a Graph,
+    pub layout: &'a Layout,
+    pub grid: &'a Grid,
+}
+
+/// The sweep on a given pool (several sweeps in flight, e.g. a batch's designs, share
+/// its threads). `progress` is called once per analysed pose; once `stop` says so, the
+/// poses not started are skipped (left without analysis: the caller drops the result).
+pub fn sweep_on(
+    pool: &rayon::ThreadPool,
+    p: &Parts<'_>,
+    assemblies: &[Option<Assembly>],
+    settings: &PoseSettings,
+    progress: &(dyn Fn() + Sync),
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<SweepResult> {
+    let clock = Instant::now();
+    let (model, graph, layout, grid) = (p.model, p.graph, p.layout, p.grid);
     let analyses: Vec<Result<Option<PoseAnalysis>>> = pool.install(|| {
         assemblies
             .par_iter()
@@ -89,6 +119,7 @@ pub fn sweep_with(
                 || Data::new(model),
                 |data, a| {
                     let out = match a {
+                        _ if stop() => return Ok(None),
                         Some(a) if a.converged => {
                             forward_kinematics(model, data, &a.q);
                             analyse_pose(model, graph, layout, data, settings).map(Some)
