@@ -107,6 +107,29 @@ pub fn scaled_pose(
     }))
 }
 
+/// The max-error problem of `part` at this scaling (its feasible set is what the
+/// support solves range over), or why there is none.
+fn max_error_set(
+    s: &Scaled,
+    layout: &Layout,
+    settings: &PoseSettings,
+    part: ErrorPart,
+) -> std::result::Result<problem::MaxErrorProblem, Failure> {
+    let me = problem::max_error(
+        &s.model,
+        layout,
+        &s.lin,
+        settings.sources,
+        part,
+        s.held.as_ref(),
+    );
+    if me.consistent {
+        Ok(me)
+    } else {
+        Err(Failure::Inconsistent)
+    }
+}
+
 /// h(û) = max û·(Gx + g) over the max-error set of `part` at this scaling: the primal
 /// value of the support SOCP solved to [`TIGHT`] (retried shorter and looser).
 pub fn support_value(
@@ -117,17 +140,10 @@ pub fn support_value(
     u: [f64; 3],
     socps: &mut usize,
 ) -> Result<std::result::Result<f64, Failure>> {
-    let me = problem::max_error(
-        &s.model,
-        layout,
-        &s.lin,
-        settings.sources,
-        part,
-        s.held.as_ref(),
-    );
-    if !me.consistent {
-        return Ok(Err(Failure::Inconsistent));
-    }
+    let me = match max_error_set(s, layout, settings, part) {
+        Ok(me) => me,
+        Err(why) => return Ok(Err(why)),
+    };
     let p = &me.problem;
     if p.feasible.n() == 0 {
         // Nothing ranges: the set is the single point g.
@@ -217,17 +233,10 @@ pub fn refine_direction(
     u0: [f64; 3],
     socps: &mut usize,
 ) -> Result<std::result::Result<([f64; 3], f64), Failure>> {
-    let me = problem::max_error(
-        &s.model,
-        layout,
-        &s.lin,
-        settings.sources,
-        part,
-        s.held.as_ref(),
-    );
-    if !me.consistent {
-        return Ok(Err(Failure::Inconsistent));
-    }
+    let me = match max_error_set(s, layout, settings, part) {
+        Ok(me) => me,
+        Err(why) => return Ok(Err(why)),
+    };
     let p = &me.problem;
     if p.feasible.n() == 0 {
         return Ok(Ok((u0, dot(&u0, &p.norm_offset))));
