@@ -632,7 +632,7 @@ fn the_input_hash_follows_values_not_layout() {
         &format!("# the same design\njoints:\n  pass1:\n    clearance:\n      axial_translation: 0.00001   # same number\n      radial_translation: 20 um\nplatform: tip\nrobot: {urdf}\n"),
     );
     assert_eq!(a, reordered);
-    assert_eq!(a.len(), 32);
+    assert_eq!(a.len(), 64); // SHA-256 in hex
     let changed = spec(
         "c",
         &format!("robot: {urdf}\nplatform: tip\njoints:\n  pass1: {{clearance: {{radial_translation: 21 um, axial_translation: 1e-5}}}}\n"),

@@ -8,9 +8,9 @@
 
 use std::sync::{Arc, Mutex, OnceLock};
 
-use super::hash::sha256_hex;
 use crate::kin::Assembly;
 use crate::kin::{assemble_grid, Grid};
+use crate::model::digest::sha256_hex;
 use crate::model::Model;
 
 /// The nominal assembly of every grid pose, in grid order.

@@ -25,7 +25,6 @@
 pub mod design;
 pub mod files;
 pub mod geometry;
-pub mod hash;
 pub mod input;
 pub mod merge;
 pub mod number;

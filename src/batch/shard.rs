@@ -1,9 +1,9 @@
 //! `--shard K/N`: the designs whose 0-based batch index i has i mod N = K − 1, so the N
 //! shards of a batch are disjoint, cover it, and each keeps the batch order.
 
-use super::hash::hash_parts;
 use super::input::DesignInput;
 use crate::error::{Error, Result};
+use crate::model::digest::hash_parts;
 use crate::report::study_files::Studies;
 
 /// One shard of a batch (1 ≤ k ≤ n); `1/1` is the whole batch.

@@ -227,10 +227,10 @@ impl DesignSpec {
         Ok(out)
     }
 
-    /// [`Self::input_text`] hashed: 32 hex digits of its 128-bit FNV-1a, the
-    /// same on every platform and Rust version.
+    /// [`Self::input_text`] hashed: 64 hex digits of its SHA-256, the same on every
+    /// platform and Rust version.
     pub fn input_hash(&self) -> Result<String> {
-        Ok(format!("{:032x}", fnv1a_128(&self.input_text()?)))
+        Ok(super::digest::sha256_hex(&self.input_text()?))
     }
 
     /// The merged document with the row's overrides, and the cells they came from.
@@ -280,24 +280,9 @@ impl DesignSpec {
     }
 }
 
-/// 128-bit FNV-1a (offset basis and prime from the FNV specification).
-pub fn fnv1a_128(bytes: &[u8]) -> u128 {
-    const OFFSET: u128 = 0x6c62272e07bb014262b821756295c58d;
-    const PRIME: u128 = 0x0000000001000000000000000000013b;
-    bytes
-        .iter()
-        .fold(OFFSET, |h, &b| (h ^ b as u128).wrapping_mul(PRIME))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn fnv1a_128_matches_the_reference_vectors() {
-        assert_eq!(fnv1a_128(b""), 0x6c62272e07bb014262b821756295c58d);
-        assert_eq!(fnv1a_128(b"a"), 0xd228cb696f1a8caf78912b704e4a8964);
-    }
 
     #[test]
     fn names_must_be_folder_names() {

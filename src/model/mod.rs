@@ -5,6 +5,7 @@
 
 pub mod beam;
 pub mod design;
+pub mod digest;
 mod duplicate_closure;
 pub mod ext_joints;
 mod extends;

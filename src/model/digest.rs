@@ -1,4 +1,5 @@
-//! SHA-256 (FIPS 180-4), for the input hash of a design and the id of a batch: a
+//! SHA-256 (FIPS 180-4), for the input hash of a design and the id of a batch (one
+//! digest for both, [`crate::model::design::DesignSpec::input_hash`] and the batch rows): a
 //! content hash that is the same on every machine and every run, so `--resume` and
 //! `merge` can compare what they find with what they would compute.
 
