@@ -89,11 +89,13 @@ impl Robot {
     pub fn pose(&self, assembly: Assembly) -> Pose {
         let mut data = Data::new(&self.model);
         kin::forward_kinematics(&self.model, &mut data, &assembly.q);
+        let clock = std::time::Instant::now();
         let lin = linear_model(&self.model, &data, &self.layout);
         Pose {
             data,
             assembly,
             lin,
+            lin_seconds: clock.elapsed().as_secs_f64(),
         }
     }
 }
@@ -105,6 +107,8 @@ pub struct Pose {
     pub assembly: Assembly,
     pub data: Data,
     pub lin: LinearModel,
+    /// Seconds spent building `lin` (reported as the pose's `timings.model`).
+    pub lin_seconds: f64,
 }
 
 /// t* of the pose (paper Eq. 18): rigid assembly within the clearances iff t* ≤ 1.
@@ -145,13 +149,16 @@ pub fn max_error(
 
 /// Every figure of one pose.
 pub fn analyse_pose(robot: &Robot, pose: &Pose, settings: &PoseSettings) -> Result<PoseAnalysis> {
-    parts::analyse_pose(
+    let mut analysis = parts::analyse_linear(
         &robot.model,
         &robot.graph,
         &robot.layout,
         &pose.data,
+        &pose.lin,
         settings,
-    )
+    )?;
+    analysis.timings.model = pose.lin_seconds;
+    Ok(analysis)
 }
 
 /// Every pose of the workspace grid: the nominal assembly ([`kin::assemble_grid`]), then

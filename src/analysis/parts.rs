@@ -163,28 +163,43 @@ pub fn analyse_pose(
     data: &Data,
     settings: &PoseSettings,
 ) -> Result<PoseAnalysis> {
-    let mut timings = Timings::default();
     let clock = Instant::now();
     let lin = linear_model(model, data, layout);
-    timings.model = clock.elapsed().as_secs_f64();
+    let model_s = clock.elapsed().as_secs_f64();
+    let mut analysis = analyse_linear(model, graph, layout, data, &lin, settings)?;
+    analysis.timings.model = model_s;
+    Ok(analysis)
+}
+
+/// [`analyse_pose`] with the pose's linear model `lin` already built (a
+/// [`crate::analysis::Pose`] keeps it); `timings.model` is left at zero.
+pub fn analyse_linear(
+    model: &Model,
+    graph: &Graph,
+    layout: &Layout,
+    data: &Data,
+    lin: &LinearModel,
+    settings: &PoseSettings,
+) -> Result<PoseAnalysis> {
+    let mut timings = Timings::default();
     let mut socps = 0;
 
     // Assembly margin.
     let clock = Instant::now();
-    let margin = assembly_margin(model, layout, &lin, settings)?;
+    let margin = assembly_margin(model, layout, lin, settings)?;
     socps += margin.socps;
     let assembles = margin.assembles();
     timings.assembly = clock.elapsed().as_secs_f64();
 
     // Minimum assembly energy and what follows from it.
     let clock = Instant::now();
-    let state = min_energy(model, layout, &lin, &margin, settings)?;
+    let state = min_energy(model, layout, lin, &margin, settings)?;
     socps += state.socps;
     let (assembly_margin, assembly_status) = (margin.value, margin.status);
     let (energy, energy_status) = (state.energy, state.status);
     let (closure_duals, elastic) = (&state.closure_duals, &state.elastic);
-    let closure_wrenches = closure_wrenches(model, &lin, closure_duals);
-    let platform_wrench = platform_wrench(model, graph, &lin, &closure_wrenches);
+    let closure_wrenches = closure_wrenches(model, lin, closure_duals);
+    let platform_wrench = platform_wrench(model, graph, lin, &closure_wrenches);
     let paper_wrench = paper_wrench(model, graph, data, layout, elastic);
     let beam_stress = beam_stress(model, layout, elastic);
     timings.energy = clock.elapsed().as_secs_f64();
@@ -195,7 +210,7 @@ pub fn analyse_pose(
     let [me_o, me_p] = problem::max_errors(
         model,
         layout,
-        &lin,
+        lin,
         settings.sources,
         parts,
         state.held.as_ref(),
