@@ -15,9 +15,9 @@ use paratol::sweep::{assemble_grid, Grid};
 
 mod common;
 
-/// The shared robots, or None when absent (fails under CI): see `common::shared`.
-fn shared() -> Option<PathBuf> {
-    common::shared("", "the iso6d five-bar test")
+/// The vendored third-party robots: see `common::third_party`.
+fn shared() -> PathBuf {
+    common::third_party("")
 }
 
 fn project(rel: &str) -> PathBuf {
@@ -31,7 +31,7 @@ fn project(rel: &str) -> PathBuf {
 /// clearance sets: the dropped rows constrained nothing.
 #[test]
 fn iso6d_five_bar_certifies_every_pose() {
-    let Some(dir) = shared() else { return };
+    let dir = shared();
     let urdf = dir.join("gepetto/5bar_linkage_iso6d/robot.urdf");
     let model = load(
         &project("tests/third_party/5bar_linkage_iso6d.yaml"),

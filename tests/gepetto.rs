@@ -1,5 +1,5 @@
 //! All fifteen Extended-URDF robots of Gepetto/example-parallel-robots
-//! (`../shared/third_party_urdf/gepetto/<name>/robot.{urdf,yaml}`, see SOURCES.md
+//! (`tests/data/third_party/gepetto/<name>/robot.{urdf,yaml}`, see SOURCES.md
 //! there) load with their own sidecars unchanged, and the assembled initial pose
 //! gives the dof and mobility counted by hand in robots/EXPECTED.md.
 //!
@@ -15,9 +15,9 @@ use paratol::sweep::initial_q;
 
 mod common;
 
-/// The shared robots, or None when absent (fails under CI): see `common::shared`.
-fn folder() -> Option<PathBuf> {
-    common::shared("gepetto", "the Gepetto robots")
+/// The vendored Gepetto robots: see `common::third_party`.
+fn folder() -> PathBuf {
+    common::third_party("gepetto")
 }
 
 /// What robots/EXPECTED.md records for one robot.
@@ -67,7 +67,7 @@ fn load_robot(dir: &std::path::Path, name: &str) -> Model {
 
 #[test]
 fn every_gepetto_sidecar_loads_unchanged_and_counts_match() {
-    let Some(dir) = folder() else { return };
+    let dir = folder();
     let mut report = Vec::new();
     for r in &ROBOTS {
         let mut model = load_robot(&dir, r.name);
@@ -122,7 +122,7 @@ fn every_gepetto_sidecar_loads_unchanged_and_counts_match() {
 /// names the open closures with their residuals.
 #[test]
 fn kangaroos_load_and_their_open_closures_are_named() {
-    let Some(dir) = folder() else { return };
+    let dir = folder();
     for name in OPEN {
         let model = load_robot(&dir, name);
         let mut data = Data::new(&model);

@@ -1,4 +1,4 @@
-//! `paratol init` on third-party URDFs (../shared/third_party_urdf, SOURCES.md):
+//! `paratol init` on third-party URDFs (tests/data/third_party, SOURCES.md):
 //! the written file loads in `check` as written and with its templates
 //! uncommented, and its dof / mobility are the ones counted by hand in SOURCES.md.
 //! Skips with a message when the folder is absent; fails when `CI` is set.
@@ -10,9 +10,9 @@ use serde_json::Value;
 mod common;
 use common::{run, text};
 
-/// The shared robots, or None when absent (fails under CI): see `common::shared`.
-fn third_party() -> Option<PathBuf> {
-    common::shared("", "the third-party init tests")
+/// The vendored third-party robots: see `common::third_party`.
+fn third_party() -> PathBuf {
+    common::third_party("")
 }
 
 /// What a case must give: dof, platform mobility, closure types in file order.
@@ -103,7 +103,7 @@ fn check_case(root: &Path, e: &Expected) {
 
 #[test]
 fn init_files_load_in_check_with_the_counted_mobility() {
-    let Some(root) = third_party() else { return };
+    let root = third_party();
     let cases = [
         // 5 revolute joints − 3 point-closure equations = 2 (SOURCES.md); the
         // `closedloop3D_1A/B` names carry `3D`: a point closure.
@@ -149,7 +149,7 @@ fn init_files_load_in_check_with_the_counted_mobility() {
 
 #[test]
 fn init_names_the_closure_and_platform_and_refuses_to_overwrite() {
-    let Some(root) = third_party() else { return };
+    let root = third_party();
     let dir = tempfile::tempdir().expect("a temporary folder");
     let urdf = root.join("mit_urdfplus_four_bar.urdf");
     let (v, body) = init_and_check(&urdf, dir.path());

@@ -1,12 +1,11 @@
-//! Other people's parallel robots (shared/third_party_urdf, see SOURCES.md there)
+//! Other people's parallel robots (tests/data/third_party, see SOURCES.md there)
 //! load, assemble and give the mobility numbers of robots/EXPECTED.md.
 //!
 //! The Gepetto models are loaded with their own Extended-URDF sidecars, quoted
 //! verbatim in SOURCES.md: each text is written into a temporary folder as
-//! `robot.yaml` and the shared URDF is passed as the `robot` argument (the URDFs
-//! are never copied into the project). The Omnid delta uses our
-//! tests/third_party/omnid_delta_ruu.yaml. When the shared folder is absent the
-//! tests say so and return; with `CI` set they fail (tests/common).
+//! `robot.yaml` and the vendored URDF (byte-for-byte the origin's, tests/data/third_party)
+//! is passed as the `robot` argument. The Omnid delta uses our
+//! tests/third_party/omnid_delta_ruu.yaml.
 
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
@@ -22,9 +21,9 @@ use paratol::sweep::{assemble_grid, assemble_initial, Grid};
 
 mod common;
 
-/// The shared robots, or None when absent (fails under CI): see `common::shared`.
-fn shared() -> Option<PathBuf> {
-    common::shared("", "the third-party robot tests")
+/// The vendored third-party robots: see `common::third_party`.
+fn shared() -> PathBuf {
+    common::third_party("")
 }
 
 /// Closure residual of an assembled pose (m and rad).
@@ -139,7 +138,7 @@ fn assert_assembled(what: &str, a: &paratol::kin::Assembly) {
 
 #[test]
 fn gepetto_five_bar_iso3d() {
-    let Some(dir) = shared() else { return };
+    let dir = shared();
     let mut model = load_quoted(&dir, FIVE_BAR_YAML, "gepetto_5bar_iso3d.urdf");
     assert_eq!((model.tree.links.len(), model.tree.joints.len()), (9, 8));
     assert_eq!(
@@ -236,7 +235,7 @@ fn gepetto_five_bar_iso3d() {
 
 #[test]
 fn gepetto_planar_delta() {
-    let Some(dir) = shared() else { return };
+    let dir = shared();
     let model = load_quoted(&dir, PLANAR_DELTA_YAML, "gepetto_planar_delta.urdf");
     assert_eq!((model.tree.links.len(), model.tree.joints.len()), (16, 15));
     assert_eq!(
@@ -375,7 +374,7 @@ fn check_idle_spins(model: &Model, data: &Data) {
 
 #[test]
 fn omnid_delta_ruu() {
-    let Some(dir) = shared() else { return };
+    let dir = shared();
     let sidecar =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/third_party/omnid_delta_ruu.yaml");
     let model =
