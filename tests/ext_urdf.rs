@@ -154,7 +154,10 @@ fn bad_overrides_are_named() {
 /// the counts of robots/EXPECTED.md (dof 6, mobility 3, locked 0).
 #[test]
 fn a_robot_that_does_not_close_from_zero_assembles_from_a_nudged_start() {
-    let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/third_party"));
+    let dir = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/third_party"
+    ));
     let ours = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/tests/third_party/omnid_delta_ruu.yaml"

@@ -393,7 +393,10 @@ fn beams_take_length_and_direction_from_the_urdf() {
 
 #[test]
 fn extended_urdf_sidecars_load_unchanged() {
-    let shared = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/third_party"));
+    let shared = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/third_party"
+    ));
     let cases = [
         (
             "gepetto_5bar_iso3d.urdf",
