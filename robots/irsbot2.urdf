@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!--
   IRSbot-2 (Corradi, Caro, Chablat, Cardou, ICRA 2014, Sec. IV), one spanning tree + 5 weld cuts.
-  Reconstruction: shared/irsbot2.md (tags [S] stated, [D] derived, [A] assumed). Units: m, rad.
+  Reconstruction: docs/irsbot2_geometry.md (tags [S] stated, [D] derived, [A] assumed). Units: m, rad.
   Parameters [S]: a=50 b=83 d=106 e=3.342 f=80 g=166 p=50 L1=321 L2=452 (mm), alpha=pi/6,
   alpha_d=pi/4, beta=pi/2.
 

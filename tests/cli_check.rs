@@ -1,5 +1,5 @@
 //! The `paratol` binary run in a temporary folder: `check --json` against the
-//! DESIGN §7 contract and robots/EXPECTED.md, `graph --dot`, `--robot`, and the
+//! docs/design.md §7 contract and robots/EXPECTED.md, `graph --dot`, `--robot`, and the
 //! exit codes (0 success, 2 bad input or usage, with a message naming the file).
 
 use std::path::{Path, PathBuf};

@@ -1,4 +1,4 @@
-//! The closed forms of DESIGN §6 as robots + tolerance files in tests/fixtures:
+//! The closed forms of docs/design.md §6 as robots + tolerance files in tests/fixtures:
 //! each certified bound contains the closed form and meets the gap.
 
 use std::path::{Path, PathBuf};

@@ -1,4 +1,4 @@
-//! IRSbot-2 kinematics against the closed form of shared/irsbot2.md §3 (each leg
+//! IRSbot-2 kinematics against the closed form of docs/irsbot2_geometry.md §3 (each leg
 //! is a planar RR dyad: crank L1 about B_i, projected distal link L2' to the
 //! effective point C_i), and its mobility: 2 translations (x0, z0), none locked.
 

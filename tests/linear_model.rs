@@ -1,6 +1,6 @@
 //! The linear error model of the project's robots against central finite
 //! differences of the nonlinear forward kinematics with the error screws
-//! injected (DESIGN §6, first check), at assembled grid poses.
+//! injected (docs/design.md §6, first check), at assembled grid poses.
 //!
 //! Every source (clearance, passive, flexibility, elasticity, geometric) is
 //! checked on the platform frame and on both frames of every closure, then the

@@ -1,4 +1,4 @@
-//! DESIGN §6, linear against nonlinear: at IRSbot-2 poses with clearances only, the
+//! docs/design.md §6, linear against nonlinear: at IRSbot-2 poses with clearances only, the
 //! certified worst-case configuration scaled by s is applied to the full nonlinear
 //! kinematics (clearance screws through the SE(3) exponential at their aligned joint
 //! frames), the loops are re-closed numerically with the actuators (and flexures) held

@@ -1,4 +1,4 @@
-//! DESIGN §6: the certified max-error bounds of the IRSbot-2 against dense random
+//! docs/design.md §6: the certified max-error bounds of the IRSbot-2 against dense random
 //! sampling of the feasible set. At poses spread over the grid, for orientation and
 //! position and for both source sets, hit-and-run samples of {x : A_eq x = b_eq, cones}
 //! never exceed UB, the returned worst case is feasible and attains LB, and the best

@@ -1,4 +1,4 @@
-//! DESIGN §6, symmetry: the IRSbot-2's legs are mirror images in the plane x = 0, so with
+//! docs/design.md §6, symmetry: the IRSbot-2's legs are mirror images in the plane x = 0, so with
 //! clearances only its error maps are mirror-symmetric, UB(x, z) = UB(−x, z).
 //!
 //! Two checks per mirrored pair of poses (and at x = 0, a pose that is its own image):

@@ -1,6 +1,6 @@
 # IRSbot-2 tolerance file: the case study of Corradi, Caro, Chablat, Cardou (ICRA 2014, Sec. IV).
 # Geometry, frame numbers and the assumptions [A1..A7] are in the comment block at the top of
-# ../robots/irsbot2.urdf (source: shared/irsbot2.md). Error sources sit where the paper puts them:
+# ../robots/irsbot2.urdf (source: docs/irsbot2_geometry.md). Error sources sit where the paper puts them:
 #   geometric errors on frames 5, 8, 11, 14, 19, 21 (elbow offsets, the platform U inner
 #     joints that end the distal links, the platform offsets), sampled between the paper's bounds;
 #   clearances on the inner U joints 7, 8, 13, 14 (bearings);

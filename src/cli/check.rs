@@ -1,4 +1,4 @@
-//! `paratol check`: structure, assembled initial pose, mobility (DESIGN §7).
+//! `paratol check`: structure, assembled initial pose, mobility (docs/design.md §7).
 
 use std::path::Path;
 

@@ -1,4 +1,4 @@
-//! `paratol export`: one pose's conic problem as JSON on stdout (DESIGN §7),
+//! `paratol export`: one pose's conic problem as JSON on stdout (docs/design.md §7),
 //! so anyone can re-solve it with another solver.
 
 use std::path::Path;

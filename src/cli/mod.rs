@@ -67,7 +67,7 @@ pub enum Command {
         /// URDF to use instead of the tolerance file's `robot:`.
         #[arg(long)]
         robot: Option<PathBuf>,
-        /// Print the JSON object of DESIGN §7 instead of the summary.
+        /// Print the JSON object of docs/design.md §7 instead of the summary.
         #[arg(long)]
         json: bool,
         /// Print the poses of the platform and of the closure frames at the initial

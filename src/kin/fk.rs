@@ -30,7 +30,7 @@ impl Data {
     }
 }
 
-/// Error screws injected into the tree, each where DESIGN §2 puts it.
+/// Error screws injected into the tree, each where docs/design.md §2 puts it.
 /// All vectors are indexed like the model's joints / links; `None` = no error.
 #[derive(Debug, Clone, Default)]
 pub struct Perturbation {

@@ -1,5 +1,5 @@
 //! Degrees of freedom, platform mobility and idle joints at an assembled pose,
-//! from the null spaces of the closure Jacobian (DESIGN §7 `initial_pose`).
+//! from the null spaces of the closure Jacobian (docs/design.md §7 `initial_pose`).
 //!
 //! Every rank is decided by [`super::numeric_zero`] on the weighted closure Jacobian
 //! D_r J D_c (translation rows / L, prismatic columns × L), against its own largest singular

@@ -9,7 +9,7 @@ pub fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
 
 /// M_{F←S}: 6 × 6, maps a screw expressed in frame S (S axes, at o_S) to the
 /// displacement it gives frame F (base axes, at o_F):
-/// `[[R_0S, 0], [−[o_F − o_S]× R_0S, R_0S]]` (DESIGN §2, the paper's Eqs. 13–15).
+/// `[[R_0S, 0], [−[o_F − o_S]× R_0S, R_0S]]` (docs/design.md §2, the paper's Eqs. 13–15).
 pub fn transport(t_0_s: &Isometry3<f64>, o_f: &Vector3<f64>) -> Matrix6<f64> {
     let r = t_0_s.rotation.to_rotation_matrix().into_inner();
     let d = o_f - t_0_s.translation.vector;

@@ -1,6 +1,6 @@
 //! Finite-difference versions of the linear model, from the nonlinear forward
 //! kinematics with the error screws injected exactly. Used by the tests and by
-//! `check` to prove the M blocks (DESIGN §6).
+//! `check` to prove the M blocks (docs/design.md §6).
 
 use nalgebra::{DMatrix, DVector, Isometry3, Matrix6xX, Vector6};
 

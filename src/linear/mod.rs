@@ -1,4 +1,4 @@
-//! The linear error model at one assembled pose (DESIGN §3): closure rows and
+//! The linear error model at one assembled pose (docs/design.md §3): closure rows and
 //! platform rows over the variables of the error sources, with the geometric
 //! errors as constant terms.
 

@@ -1,4 +1,4 @@
-//! The error sources of a model (DESIGN §2) and where each one sits on the tree.
+//! The error sources of a model (docs/design.md §2) and where each one sits on the tree.
 
 use nalgebra::{Isometry3, Matrix6xX, Translation3, UnitQuaternion, Vector6};
 

@@ -1,4 +1,4 @@
-//! The tolerance file ("sidecar") as written: serde types for DESIGN.md §1.1,
+//! The tolerance file ("sidecar") as written: serde types for docs/design.md §1.1,
 //! values already in SI (units are checked while parsing), names not yet
 //! resolved against the robot. [`super::load`](fn@super::load) turns it into a [`super::Model`].
 //!

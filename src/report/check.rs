@@ -1,4 +1,4 @@
-//! The `check` report (DESIGN §7 `check --json`): structure, assembled initial
+//! The `check` report (docs/design.md §7 `check --json`): structure, assembled initial
 //! pose, mobility, and the verdict with the reasons. The binary prints it as
 //! JSON or as text; nothing here prints.
 

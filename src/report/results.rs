@@ -1,4 +1,4 @@
-//! `results.csv` (DESIGN §7: contract columns first, extras after) and
+//! `results.csv` (docs/design.md §7: contract columns first, extras after) and
 //! `summary.json`, from a sweep's records.
 
 use serde::Serialize;
@@ -6,7 +6,7 @@ use serde::Serialize;
 use crate::model::Model;
 use crate::sweep::{PoseRecord, PoseStatus, SweepResult};
 
-/// The contract columns after the coordinates, in order (DESIGN §7).
+/// The contract columns after the coordinates, in order (docs/design.md §7).
 pub const CONTRACT: [&str; 15] = [
     "reachable",
     "assembly_margin",
@@ -166,7 +166,7 @@ pub struct Argmax {
     pub at: serde_json::Map<String, serde_json::Value>,
 }
 
-/// summary.json (DESIGN §7 keys first). A maximum over no pose is `null`, never NaN.
+/// summary.json (docs/design.md §7 keys first). A maximum over no pose is `null`, never NaN.
 #[derive(Debug, Clone, Serialize)]
 pub struct Summary {
     pub poses: usize,

@@ -1,4 +1,4 @@
-//! A certified branch and bound for V* = max ‖G x + g‖ over x ∈ F (DESIGN.md §4).
+//! A certified branch and bound for V* = max ‖G x + g‖ over x ∈ F (docs/design.md §4).
 //!
 //! V* = max over unit u of h(u), h the support function of the set {Gx + g : x ∈ F}.
 //! The sphere of directions is covered by spherical triangles (an icosahedron's faces,
