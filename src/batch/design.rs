@@ -16,13 +16,16 @@ use crate::analysis::Robot;
 use crate::error::Result;
 use crate::kin::Grid;
 use crate::problem::SourceSet;
-use crate::report::atomic::OutputSet;
+use crate::report::atomic::stage::Staged;
 use crate::report::study_files::{write_tables, Studies};
 use crate::sweep::SweepResult;
 
 /// What every design of a run shares.
 pub struct Context<'a> {
+    /// The staged set the design folders are written into.
     pub out: &'a Path,
+    /// The output folder as the user named it (for messages).
+    pub shown: &'a Path,
     pub studies: Studies,
     pub plots: bool,
     pub pool: &'a rayon::ThreadPool,
@@ -110,7 +113,7 @@ fn contributors(
 pub fn run_design(cx: &Context<'_>, input: &DesignInput, hash: &str) -> Result<Done> {
     let clock = Instant::now();
     // Begun first: a folder that cannot be written fails before the computation.
-    let set = OutputSet::begin(&cx.out.join(&input.name))?;
+    let set = Staged::begin(cx.out, &input.name, cx.shown.join(&input.name))?;
     let studies = analyse(cx, input);
     if (cx.stop)() {
         // Dropped unwritten: the temporary folder goes, the design's folder stays as it was.
@@ -136,7 +139,7 @@ pub fn run_design(cx: &Context<'_>, input: &DesignInput, hash: &str) -> Result<D
 /// written; its row and SOCP count. Pictures or contributors that fail are a note.
 fn write_studies(
     cx: &Context<'_>,
-    set: &OutputSet,
+    set: &Staged,
     input: &DesignInput,
     robot: &Robot,
     done: &[(SourceSet, SweepResult)],

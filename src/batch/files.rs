@@ -7,8 +7,10 @@ use std::path::Path;
 
 use super::record::{BatchReport, DesignRow, TopContributor, WorstPose};
 use crate::error::{Error, Result};
+use crate::report::atomic::fs::read_result;
+use crate::report::csv_cell::text_cell;
 use crate::report::results::num;
-use crate::report::study_files::{pretty, Studies};
+use crate::report::study_files::pretty;
 
 /// The columns of batch.csv, in order.
 pub const COLUMNS: [&str; 19] = [
@@ -36,11 +38,15 @@ pub const COLUMNS: [&str; 19] = [
 /// The files a design folder of a batch holds besides the study's tables.
 pub const ROW_FILE: &str = "row.json";
 pub const HASH_FILE: &str = "input_hash";
+/// The SHA-256 of every other file of the folder (see [`super::verify`]).
+pub const DIGESTS_FILE: &str = "files.sha256";
 /// Every file a design folder of a batch holds besides what `analyze` writes (so the
-/// folder can be replaced as paratol's own): the row, the input hash, the contributors.
-pub const DESIGN_FILES: [&str; 5] = [
+/// folder can be replaced as paratol's own): the row, the input hash, the digests, the
+/// contributors.
+pub const DESIGN_FILES: [&str; 6] = [
     ROW_FILE,
     HASH_FILE,
+    DIGESTS_FILE,
     "contributors.csv",
     "contributors.svg",
     "contributors.png",
@@ -84,14 +90,15 @@ fn failed(row: &DesignRow) -> String {
     names.join(";")
 }
 
-/// One batch.csv row (same length as [`COLUMNS`]).
+/// One batch.csv row (same length as [`COLUMNS`]); text cells escaped against formula
+/// injection ([`text_cell`]), numbers written as numbers.
 pub fn csv_row(r: &DesignRow) -> Vec<String> {
     vec![
-        r.design.clone(),
-        r.file.clone(),
+        text_cell(&r.design),
+        text_cell(&r.file),
         r.variant_row.map_or(String::new(), |v| v.to_string()),
         r.status.name().to_string(),
-        r.message.clone(),
+        text_cell(&r.message),
         r.requirements_met.map_or(String::new(), |m| m.to_string()),
         opt(r.assemble_fraction),
         opt(r.max_assembly_margin),
@@ -99,12 +106,12 @@ pub fn csv_row(r: &DesignRow) -> Vec<String> {
         opt(r.max_orientation_error_ub_rad),
         opt(r.max_position_error_ub_m),
         opt(r.certified_fraction),
-        pose_text(&r.worst_assembly_margin_at),
-        pose_text(&r.worst_energy_at),
-        pose_text(&r.worst_orientation_at),
-        pose_text(&r.worst_position_at),
-        contributor_text(&r.top_contributor),
-        failed(r),
+        text_cell(&pose_text(&r.worst_assembly_margin_at)),
+        text_cell(&pose_text(&r.worst_energy_at)),
+        text_cell(&pose_text(&r.worst_orientation_at)),
+        text_cell(&pose_text(&r.worst_position_at)),
+        text_cell(&contributor_text(&r.top_contributor)),
+        text_cell(&failed(r)),
         r.input_hash.clone(),
     ]
 }
@@ -133,12 +140,12 @@ pub fn write_report(dir: &Path, report: &BatchReport) -> Result<()> {
     crate::report::batch_report::write(report, dir).map(|_| ())
 }
 
+/// Largest batch.json `merge` reads (a 100 000-design batch is a few hundred MB).
+pub const MAX_REPORT_BYTES: u64 = 4 << 30;
+
 fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    serde_json::from_str(&text).map_err(|e| Error::Sidecar {
+    let bytes = read_result(path, MAX_REPORT_BYTES)?;
+    serde_json::from_slice(&bytes).map_err(|e| Error::Sidecar {
         path: path.to_path_buf(),
         at: Some(crate::error::Location {
             line: e.line(),
@@ -171,7 +178,7 @@ pub fn timings_csv(timings: &[Timing]) -> Result<String> {
         .map_err(csv_error)?;
     for t in timings {
         let rec = [
-            t.design.clone(),
+            text_cell(&t.design),
             format!("{:.3}", t.elapsed_s),
             t.socps.to_string(),
             t.computed.to_string(),
@@ -182,46 +189,41 @@ pub fn timings_csv(timings: &[Timing]) -> Result<String> {
     String::from_utf8(bytes).map_err(csv_error)
 }
 
-/// The lines of a timings.csv (for `merge`), header dropped; none when it is absent.
-pub fn timings_lines(dir: &Path) -> Vec<String> {
-    let text = std::fs::read_to_string(dir.join("timings.csv")).unwrap_or_default();
-    text.lines().skip(1).map(str::to_string).collect()
+/// The timings of a shard's timings.csv (for `merge`); none when it is absent or not a
+/// paratol timings file (it is not part of the verified results).
+pub fn timings_of(dir: &Path) -> Vec<Timing> {
+    let Ok(bytes) = read_result(&dir.join("timings.csv"), MAX_REPORT_BYTES) else {
+        return Vec::new();
+    };
+    let mut out = Vec::new();
+    for r in csv::Reader::from_reader(&bytes[..]).records() {
+        let Ok(r) = r else { return out };
+        let (Some(d), Some(e), Some(s), Some(c)) = (r.get(0), r.get(1), r.get(2), r.get(3)) else {
+            continue;
+        };
+        if let (Ok(elapsed_s), Ok(socps), Ok(computed)) = (e.parse(), s.parse(), c.parse()) {
+            out.push(Timing {
+                design: d.to_string(),
+                elapsed_s,
+                socps,
+                computed,
+            });
+        }
+    }
+    out
 }
 
-/// Write `row.json` and `input_hash` into a design folder being written.
+/// Write `row.json`, `input_hash` and, last, the digests of every file of the design
+/// folder being written (`dir`).
 pub fn write_design_files(dir: &Path, row: &DesignRow) -> Result<()> {
     crate::report::write_atomic(&dir.join(ROW_FILE), &pretty(row)?)?;
     crate::report::write_atomic(
         &dir.join(HASH_FILE),
         format!("{}\n", row.input_hash).as_bytes(),
-    )
-}
-
-/// The row of a design folder that holds a complete set for `hash`: its row.json and
-/// input_hash agree with it, the row is not an input error (those are always retried),
-/// and every table of `studies` is there (and the pictures' folder when `plots`).
-pub fn complete_row(dir: &Path, hash: &str, studies: Studies, plots: bool) -> Option<DesignRow> {
-    let recorded = std::fs::read_to_string(dir.join(HASH_FILE)).ok()?;
-    if recorded.trim() != hash {
-        return None;
-    }
-    let row: DesignRow = read_json(&dir.join(ROW_FILE)).ok()?;
-    if row.input_hash != hash || row.status == super::DesignStatus::InputError {
-        return None;
-    }
-    if !studies.table_files().iter().all(|f| dir.join(f).is_file()) {
-        return None;
-    }
-    if plots && !dir.join("panels").is_dir() && two_axes(&row) {
-        return None;
-    }
-    Some(row)
-}
-
-/// Whether a design's grid has two coordinates (pictures are drawn only then).
-fn two_axes(row: &DesignRow) -> bool {
-    row.worst_position_at
-        .as_ref()
-        .or(row.worst_energy_at.as_ref())
-        .is_some_and(|p| p.at.len() == 2)
+    )?;
+    let digests = super::verify::digests(dir).map_err(|m| Error::Write {
+        path: dir.join(&m.file),
+        reason: std::io::Error::other(m.why),
+    })?;
+    crate::report::write_atomic(&dir.join(DIGESTS_FILE), digests.as_bytes())
 }

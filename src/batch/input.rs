@@ -54,13 +54,22 @@ pub fn from_spec(spec: &DesignSpec) -> DesignInput {
 }
 
 /// Names that cannot be a design folder, or that collide with the batch's own files.
-const RESERVED: [&str; 5] = [
-    "batch.csv",
-    "batch.json",
-    "timings.csv",
-    "report.html",
-    "report.md",
-];
+const RESERVED: [&str; 5] = crate::report::atomic::set::BATCH_FILES;
+
+/// The check every design name passes, wherever it is read from (a file name, a table, a
+/// shard's batch.json): a plain folder name ([`crate::model::design::check_name`]) that is
+/// not one of the batch's own files.
+pub fn check_name(name: &str) -> std::result::Result<(), String> {
+    crate::model::design::check_name(name)?;
+    if RESERVED.contains(&name) {
+        return Err(format!(
+            "the design name {} is one of the batch's own files ({})",
+            crate::error::quoted(name),
+            RESERVED.join(", ")
+        ));
+    }
+    Ok(())
+}
 
 /// Every design name is a plain folder name and no two designs share one: checked before
 /// any work, since each design's results go to `DIR/<name>/`.
@@ -68,23 +77,14 @@ pub fn check_names(inputs: &[DesignInput]) -> Result<()> {
     let mut seen: std::collections::HashMap<&str, &DesignInput> = Default::default();
     for d in inputs {
         let n = d.name.as_str();
-        let bad = n.is_empty()
-            || n.starts_with('.')
-            || n.contains(['/', '\\', '\0'])
-            || RESERVED.contains(&n);
-        if bad {
-            return Err(Error::Usage(format!(
-                "{}: the design name {} cannot name its output folder (it must be a plain \
-                 folder name, not starting with `.`, and not one of {})",
-                place(d),
-                crate::error::quoted(n),
-                RESERVED.join(", ")
-            )));
+        if let Err(m) = check_name(n) {
+            return Err(Error::Usage(format!("{}: {m}", place(d))));
         }
         if let Some(first) = seen.insert(n, d) {
             return Err(Error::Usage(format!(
-                "two designs are named `{n}` ({} and {}); each design needs its own name, \
-                 its results go to DIR/{n}/",
+                "two designs are named {} ({} and {}); each design needs its own name, \
+                 its results go to DIR/<name>/",
+                crate::error::quoted(n),
                 place(first),
                 place(d)
             )));

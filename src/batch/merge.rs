@@ -1,14 +1,24 @@
 //! `paratol merge SHARD_DIR… --out DIR`: the shards of one batch joined into the batch
 //! the unsharded run writes — rows back in batch order, batch.csv and batch.json byte for
 //! byte the same, every design folder copied (hard links where the file system allows).
+//!
+//! Nothing of a shard is trusted: each design name must be one `batch` accepts, each
+//! design folder is copied without following a link and verified where it lands
+//! ([`super::verify`]), and its row in the shard's batch.json must be the one its folder
+//! holds. The merged set is built beside `DIR` and replaces it in one step, so a merge that
+//! fails or is killed leaves `DIR` as it was.
 
 use std::path::{Path, PathBuf};
 
-use super::files::{read_report, timings_lines, write_report};
+use super::files::{read_report, timings_csv, timings_of, write_report};
 use super::record::{BatchReport, DesignRow, ShardInfo};
 use super::shard::Shard;
+use super::verify::verified_row;
 use crate::error::{Error, Result};
-use crate::report::atomic::OutputSet;
+use crate::report::atomic::fs::{self, Kind};
+use crate::report::atomic::set::{Layout, OutputSet, Staging};
+use crate::report::atomic::stage::{link_tree, Staged};
+use crate::report::study_files::Studies;
 
 fn usage(message: String) -> Error {
     Error::Usage(message)
@@ -83,8 +93,10 @@ fn interleave(shards: &[(PathBuf, BatchReport, ShardInfo)]) -> Result<Vec<(PathB
         return Err(usage("merge needs at least one shard folder".into()));
     };
     let (n, total) = (info.n, info.designs_total);
+    // At most ten named (n is read from a file: never counted to).
     let missing: Vec<String> = (1..=n)
         .filter(|k| !shards.iter().any(|(_, _, i)| i.k == *k))
+        .take(10)
         .map(|k| format!("{k}/{n}"))
         .collect();
     if !missing.is_empty() {
@@ -104,38 +116,77 @@ fn interleave(shards: &[(PathBuf, BatchReport, ShardInfo)]) -> Result<Vec<(PathB
     Ok(rows)
 }
 
-/// Hard-link (or copy) every file of `from` into `to`, keeping the folder structure.
-fn link_tree(from: &Path, to: &Path) -> Result<()> {
-    let read = |p: &Path| {
-        std::fs::read_dir(p).map_err(|source| Error::Io {
-            path: p.to_path_buf(),
-            source,
-        })
-    };
-    let write = |p: &Path, reason| Error::Write {
-        path: p.to_path_buf(),
-        reason,
-    };
-    std::fs::create_dir_all(to).map_err(|e| write(to, e))?;
-    for entry in read(from)? {
-        let entry = entry.map_err(|source| Error::Io {
-            path: from.to_path_buf(),
-            source,
-        })?;
-        let (src, dst) = (entry.path(), to.join(entry.file_name()));
-        if src.is_dir() {
-            link_tree(&src, &dst)?;
-        } else if std::fs::hard_link(&src, &dst).is_err() {
-            std::fs::copy(&src, &dst).map_err(|e| write(&dst, e))?;
+/// The studies of a shard's `sources`.
+fn studies_of(sources: &[String], dir: &Path) -> Result<Studies> {
+    let names: Vec<&str> = sources.iter().map(String::as_str).collect();
+    match names[..] {
+        ["all"] => Ok(Studies::All),
+        ["clearances"] => Ok(Studies::Clearances),
+        ["all", "clearances"] => Ok(Studies::Both),
+        _ => Err(usage(format!(
+            "{}: its batch.json names the source sets {sources:?}; expected [\"all\"], \
+             [\"clearances\"] or [\"all\", \"clearances\"]",
+            dir.display()
+        ))),
+    }
+}
+
+/// Every design name is one `batch` accepts (a plain folder name, not one of the batch's
+/// files) and no two rows share one: a shard's batch.json is read from disk.
+fn check_names(rows: &[(PathBuf, DesignRow)]) -> Result<()> {
+    let mut seen = std::collections::HashSet::new();
+    for (dir, row) in rows {
+        let shown = || format!("{}", dir.join("batch.json").display());
+        super::input::check_name(&row.design).map_err(|m| usage(format!("{}: {m}", shown())))?;
+        if !seen.insert(row.design.as_str()) {
+            return Err(usage(format!(
+                "{}: the design {} is in more than one row",
+                shown(),
+                crate::error::quoted(&row.design)
+            )));
         }
     }
     Ok(())
+}
+
+/// One shard's design folder copied into the merged set and verified there; its row
+/// must be the one of the shard's batch.json.
+fn merge_design(set: &OutputSet, dir: &Path, row: &DesignRow, studies: Studies) -> Result<()> {
+    let from = dir.join(&row.design);
+    match fs::kind(&from) {
+        Kind::Dir => {}
+        Kind::Missing => {
+            return Err(usage(format!(
+                "{}: the folder of design `{}` is missing (its row is in batch.json)",
+                dir.display(),
+                row.design
+            )))
+        }
+        k => return Err(fs::refused(&from, k)),
+    }
+    let staged = Staged::begin(set.root(), &row.design, set.shown().join(&row.design))?;
+    link_tree(&from, staged.root(), &from)?;
+    let refuse = |why: String| usage(format!("{}: {why}; the shard is not merged", dir.display()));
+    let mut own = verified_row(staged.root(), None, studies)
+        .map_err(|m| refuse(format!("{}/{m}", row.design)))?;
+    own.design = row.design.clone();
+    own.file = row.file.clone();
+    own.variant_row = row.variant_row;
+    if own != *row {
+        return Err(refuse(format!(
+            "the row of `{}` in batch.json is not the one its folder holds ({}/row.json)",
+            row.design, row.design
+        )));
+    }
+    staged.commit()
 }
 
 /// Merge the shard folders `dirs` into `out`; the merged report.
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<BatchReport> {
     let shards = shards(dirs)?;
     let rows = interleave(&shards)?;
+    check_names(&rows)?;
+    let studies = studies_of(&shards[0].1.sources, &shards[0].0)?;
     let target = std::fs::canonicalize(out).ok();
     if let Some(d) = dirs
         .iter()
@@ -147,34 +198,17 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<BatchReport> {
             d.display()
         )));
     }
-    std::fs::create_dir_all(out).map_err(|reason| Error::Write {
-        path: out.to_path_buf(),
-        reason,
-    })?;
-    let (_lock, _) = crate::report::atomic::set::lock_folder(out)?;
+    let set = OutputSet::begin_as(out, Layout::Batch, Staging::Fresh)?;
     for (dir, row) in &rows {
-        let from = dir.join(&row.design);
-        if !from.is_dir() {
-            return Err(usage(format!(
-                "{}: the folder of design `{}` is missing (its row is in batch.json)",
-                dir.display(),
-                row.design
-            )));
-        }
-        let set = OutputSet::begin(&out.join(&row.design))?;
-        link_tree(&from, set.root()).map_err(|e| set.explain(e))?;
-        set.commit()?;
+        merge_design(&set, dir, row, studies).map_err(|e| set.explain(e))?;
     }
     let sources = shards[0].1.sources.clone();
     let report = BatchReport::new(sources, rows.into_iter().map(|(_, r)| r).collect(), None);
-    write_report(out, &report)?;
-    let mut timings = String::from("design,elapsed_s,socps,computed\n");
-    for (dir, _, _) in &shards {
-        for line in timings_lines(dir) {
-            timings.push_str(&line);
-            timings.push('\n');
-        }
-    }
-    crate::report::write_atomic(&out.join("timings.csv"), timings.as_bytes())?;
+    write_report(set.root(), &report).map_err(|e| set.explain(e))?;
+    let timings: Vec<_> = shards.iter().flat_map(|(d, _, _)| timings_of(d)).collect();
+    let text = timings_csv(&timings)?;
+    crate::report::write_atomic(&set.root().join("timings.csv"), text.as_bytes())
+        .map_err(|e| set.explain(e))?;
+    set.commit()?;
     Ok(report)
 }

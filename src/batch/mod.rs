@@ -34,6 +34,7 @@ pub mod row;
 pub mod run;
 pub mod shard;
 pub mod sweep;
+pub mod verify;
 
 pub use input::{design_inputs, DesignInput};
 pub use merge::merge;

@@ -1,19 +1,25 @@
-//! The batch engine: the shard's designs, those a resume can take from their folders,
-//! the others run by a few design workers on one pool of `--jobs` threads (a bounded
-//! number of designs in flight, so memory stays bounded), then batch.csv, batch.json
-//! and timings.csv. Nothing written depends on the order designs finish in.
+//! The batch engine: the shard's designs, those a resume can take from their (verified)
+//! folders, the others run by a few design workers on one pool of `--jobs` threads (a
+//! bounded number of designs in flight, so memory stays bounded), then batch.csv,
+//! batch.json and timings.csv, all into the staged set that then replaces the output
+//! folder whole. Nothing written depends on the order designs finish in.
 
+use std::collections::HashSet;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 use super::design::{run_design, Context, Done};
-use super::files::{complete_row, timings_csv, write_report, Timing};
+use super::files::{timings_csv, write_report, Timing};
 use super::geometry::AssemblyCache;
 use super::input::DesignInput;
 use super::record::{BatchReport, DesignRow, ShardInfo};
 use super::shard::{batch_id, input_hash, Shard};
+use super::verify::verified_row;
 use crate::error::{Error, Result};
+use crate::report::atomic::fs::{self, Kind};
+use crate::report::atomic::set::{Layout, OutputSet, Staging};
+use crate::report::atomic::stage::{link_tree, Staged};
 use crate::report::study_files::Studies;
 
 /// How a batch runs.
@@ -66,6 +72,11 @@ pub struct BatchOutcome {
 pub const ASSEMBLY_CACHE_BYTES: usize = 64 << 20;
 
 /// Run the batch of `inputs` (all designs, in batch order) into `out`.
+///
+/// The new set is built in `.DIR.next` beside `out` and replaces `out` in one step at the
+/// end ([`OutputSet`], [`Layout::Batch`]): at every instant `out` holds one complete set,
+/// the old or the new. A run that stops leaves `out` as it was and its finished designs
+/// in `.DIR.next`, where `--resume` finds them.
 pub fn run_batch(
     inputs: &[DesignInput],
     options: &BatchOptions,
@@ -78,20 +89,19 @@ pub fn run_batch(
     super::input::check_names(inputs)?;
     let hashes: Vec<String> = inputs
         .iter()
-        .map(|d| input_hash(d, options.studies))
+        .map(|d| input_hash(d, options.studies, options.plots))
         .collect();
     let shard = options.shard.unwrap_or(Shard::WHOLE);
-    std::fs::create_dir_all(out).map_err(|reason| Error::Write {
-        path: out.to_path_buf(),
-        reason,
-    })?;
-    let (_lock, _) = crate::report::atomic::set::lock_folder(out)?;
+    let staging = Staging::Kept {
+        resume: options.resume,
+    };
+    let set = OutputSet::begin_as(out, Layout::Batch, staging)?;
     let selected: Vec<usize> = (0..inputs.len()).filter(|&i| shard.holds(i)).collect();
     let mut rows: Vec<Option<DesignRow>> = vec![None; inputs.len()];
     let mut timings: Vec<Option<Timing>> = vec![None; inputs.len()];
     let mut todo = Vec::new();
     for &i in &selected {
-        match resumed(&inputs[i], &hashes[i], options, out) {
+        match resumed(&inputs[i], &hashes[i], options, &set) {
             Some((row, timing)) => {
                 progress.design(&row, false);
                 rows[i] = Some(row);
@@ -106,7 +116,7 @@ pub fn run_batch(
         .sum();
     progress.begin(todo.len(), poses);
     let cache = AssemblyCache::new(ASSEMBLY_CACHE_BYTES);
-    let done = compute(inputs, &hashes, &todo, options, out, &cache, progress)?;
+    let done = compute(inputs, &hashes, &todo, options, &set, &cache, progress)?;
     let mut notes = Vec::new();
     for (i, d) in done {
         notes.extend(d.notes);
@@ -122,8 +132,14 @@ pub fn run_batch(
     let rows: Vec<DesignRow> = rows.into_iter().flatten().collect();
     let timings: Vec<Timing> = timings.into_iter().flatten().collect();
     let report = BatchReport::new(options.studies.names(), rows, shard_info);
-    write_report(out, &report)?;
-    crate::report::write_atomic(&out.join("timings.csv"), timings_csv(&timings)?.as_bytes())?;
+    let names: HashSet<&str> = report.rows.iter().map(|r| r.design.as_str()).collect();
+    prune(set.root(), &names);
+    let root = set.root();
+    write_report(root, &report).map_err(|e| set.explain(e))?;
+    let timings_text = timings_csv(&timings)?;
+    crate::report::write_atomic(&root.join("timings.csv"), timings_text.as_bytes())
+        .map_err(|e| set.explain(e))?;
+    set.commit()?;
     Ok(BatchOutcome {
         report,
         timings,
@@ -132,18 +148,40 @@ pub fn run_batch(
     })
 }
 
-/// With `--resume`, the row of a design whose folder is complete for its hash (and its
-/// timing line); None when it must be computed.
+/// Remove from the staged set every design folder not of this batch (left by an
+/// interrupted run of another batch) and every stray temporary entry: one pass.
+fn prune(root: &Path, names: &HashSet<&str>) {
+    let Ok(list) = std::fs::read_dir(root) else {
+        return;
+    };
+    for e in list.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let batch_file = crate::report::atomic::set::BATCH_FILES.contains(&name.as_str());
+        let design = names.contains(name.as_str()) && fs::kind(&e.path()) == Kind::Dir;
+        if !batch_file && !design {
+            crate::report::atomic::set::remove_stale(&e.path());
+        }
+    }
+}
+
+/// With `--resume`, the row of a design whose folder (staged by an interrupted run, or in
+/// the old set) is verified complete for its hash ([`super::verify`]), now in the staged
+/// set; None when it must be computed.
 fn resumed(
     input: &DesignInput,
     hash: &str,
     options: &BatchOptions,
-    out: &Path,
+    set: &OutputSet,
 ) -> Option<(DesignRow, Timing)> {
     if !options.resume {
         return None;
     }
-    let row = complete_row(&out.join(&input.name), hash, options.studies, options.plots)?;
+    let staged = set.root().join(&input.name);
+    let row = match fs::kind(&staged) {
+        Kind::Dir => verified_row(&staged, Some(hash), options.studies).ok(),
+        _ => None,
+    };
+    let row = row.or_else(|| from_old_set(input, hash, options, set))?;
     let timing = Timing {
         design: input.name.clone(),
         elapsed_s: 0.0,
@@ -151,6 +189,26 @@ fn resumed(
         computed: false,
     };
     Some((refreshed(row, input), timing))
+}
+
+/// The design's folder of the old set linked into the staged set, if it verifies there
+/// (checked after linking, so a file changed meanwhile is not taken).
+fn from_old_set(
+    input: &DesignInput,
+    hash: &str,
+    options: &BatchOptions,
+    set: &OutputSet,
+) -> Option<DesignRow> {
+    let old = set.target().join(&input.name);
+    if fs::kind(&old) != Kind::Dir {
+        return None;
+    }
+    let shown = set.shown().join(&input.name);
+    let staged = Staged::begin(set.root(), &input.name, shown.clone()).ok()?;
+    link_tree(&old, staged.root(), &shown).ok()?;
+    let row = verified_row(staged.root(), Some(hash), options.studies).ok()?;
+    staged.commit().ok()?;
+    Some(row)
 }
 
 /// A row read back from its folder, named as the batch names the design now (the hash
@@ -177,7 +235,7 @@ fn compute(
     hashes: &[String],
     todo: &[usize],
     options: &BatchOptions,
-    out: &Path,
+    set: &OutputSet,
     cache: &AssemblyCache,
     progress: &dyn Progress,
 ) -> Result<Vec<(usize, Done)>> {
@@ -186,7 +244,8 @@ fn compute(
     let stop = || progress.stopped();
     let solved = crate::analysis::cache::new_cache();
     let cx = Context {
-        out,
+        out: set.root(),
+        shown: set.shown(),
         studies: options.studies,
         plots: options.plots,
         pool: &pool,

@@ -22,9 +22,13 @@ impl Shard {
         i % self.n == self.k - 1
     }
 
-    /// Designs of this shard in a batch of `total`.
+    /// Designs of this shard in a batch of `total` (the indices k − 1, k − 1 + n, …).
     pub fn size(self, total: usize) -> usize {
-        (0..total).filter(|&i| self.holds(i)).count()
+        if total < self.k {
+            0
+        } else {
+            (total - self.k) / self.n + 1
+        }
     }
 }
 
@@ -63,12 +67,20 @@ pub fn batch_id(inputs: &[DesignInput], hashes: &[String], studies: Studies) -> 
     hash_parts(&refs)[..32].to_string()
 }
 
-/// The input hash of one design: what its results depend on (the tool's version, the
-/// source sets, the design's input bytes).
-pub fn input_hash(input: &DesignInput, studies: Studies) -> String {
+/// The input hash of one design: what its folder depends on (the tool's version, the
+/// source sets, whether pictures are drawn, the design's input bytes). The batch id is
+/// made of these, so shards run with other options are not merged.
+pub fn input_hash(input: &DesignInput, studies: Studies, plots: bool) -> String {
     let version = concat!("paratol ", env!("CARGO_PKG_VERSION"));
     let sources = studies.names().join(",");
-    hash_parts(&[version.as_bytes(), sources.as_bytes(), &input.input])[..32].to_string()
+    let options = if plots { "plots" } else { "" };
+    let parts = [
+        version.as_bytes(),
+        sources.as_bytes(),
+        options.as_bytes(),
+        &input.input,
+    ];
+    hash_parts(&parts)[..32].to_string()
 }
 
 #[cfg(test)]
@@ -87,6 +99,12 @@ mod tests {
             .collect();
         all.sort();
         assert_eq!(all, (0..8).collect::<Vec<_>>());
+        for (k, n, total) in [(1, 3, 8), (3, 3, 8), (3, 3, 2), (1, 1, 0), (2, 5, 7)] {
+            let s = Shard { k, n };
+            assert_eq!(s.size(total), (0..total).filter(|&i| s.holds(i)).count());
+        }
+        // A size read from a planted file is computed, not counted to.
+        assert_eq!(Shard { k: 1, n: 2 }.size(usize::MAX), usize::MAX / 2 + 1);
         for bad in ["0/3", "4/3", "1/0", "3", "a/b", "-1/2", ""] {
             let e = bad.parse::<Shard>().unwrap_err().to_string();
             assert!(e.contains("expected K/N"), "{bad}: {e}");

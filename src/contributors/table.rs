@@ -85,7 +85,8 @@ pub fn csv_text(sets: &[Contributions]) -> String {
     // Writing into memory cannot fail.
     let _ = w.write_record(CSV_HEADER);
     for r in rows(sets) {
-        let mut record = vec![r.sources, r.group, r.kind, r.members];
+        let text = crate::report::csv_cell::text_cell;
+        let mut record = vec![text(&r.sources), text(&r.group), r.kind, text(&r.members)];
         record.extend(
             [
                 r.orientation_rad,

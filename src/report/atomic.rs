@@ -1,11 +1,16 @@
 //! Files written whole or not at all: one file into a temporary file beside the target,
 //! then renamed over it ([`write_atomic`]); a whole output folder into a temporary folder
 //! that replaces it in one step ([`OutputSet`]); one writer per folder ([`DirLock`]).
+//! No step follows a symbolic link ([`fs`]).
 
+#[path = "atomic_fs.rs"]
+pub mod fs;
 #[path = "atomic_lock.rs"]
 pub mod lock;
 #[path = "atomic_set.rs"]
 pub mod set;
+#[path = "atomic_stage.rs"]
+pub mod stage;
 
 use std::io::Write;
 use std::path::Path;
@@ -15,7 +20,11 @@ pub use set::OutputSet;
 
 use crate::error::{Error, Result};
 
-/// Write `bytes` to `path` atomically (temporary file in the same folder + rename).
+/// Write `bytes` to `path` atomically: a new temporary file beside it, under a name
+/// nobody can predict and created with `O_EXCL` (a planted file or link there is never
+/// written through), then renamed over `path`. A link or special file at `path` is
+/// refused. Inside a set's temporary folder the file is not flushed on its own: the set
+/// flushes its whole tree before it is committed ([`OutputSet::commit`]).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let io = |reason| Error::Write {
         path: path.to_path_buf(),
@@ -26,15 +35,21 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         .filter(|d| !d.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
     std::fs::create_dir_all(dir).map_err(io)?;
+    match fs::kind(path) {
+        fs::Kind::Missing | fs::Kind::File => {}
+        k => return Err(fs::refused(path, k)),
+    }
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+    let tmp = dir.join(format!(".{name}.tmp-{}", fs::random_suffix()));
     let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
+        let mut f = fs::create_new(&tmp)?;
         f.write_all(bytes)?;
-        f.sync_all()?;
+        if !set::in_temporary_set(dir) {
+            f.sync_all()?;
+        }
         std::fs::rename(&tmp, path)
     })();
     if result.is_err() {

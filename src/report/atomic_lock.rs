@@ -6,7 +6,7 @@
 //! however it dies, so a lock file left by a dead process is simply taken over; its pid is
 //! kept in [`DirLock::stale_pid`] for the report.
 
-use std::fs::{File, OpenOptions};
+use std::fs::File;
 use std::io::{Read, Seek, Write};
 use std::path::{Path, PathBuf};
 
@@ -44,13 +44,9 @@ impl DirLock {
         // A holder that releases removes the file: a file opened just before that is
         // no longer the lock, so the lock is taken on the file the path names now.
         for _ in 0..16 {
-            let mut file = OpenOptions::new()
-                .read(true)
-                .write(true)
-                .create(true)
-                .truncate(false)
-                .open(&path)
-                .map_err(|e| write_error(dir, e))?;
+            // O_NOFOLLOW, regular files only: a link planted as the lock file is
+            // refused, never opened (and truncated) through.
+            let mut file = super::fs::open_lock(&path)?;
             match file.try_lock() {
                 Ok(()) => {}
                 Err(std::fs::TryLockError::WouldBlock) => {
@@ -158,6 +154,19 @@ mod tests {
         );
         let again = DirLock::acquire(&out).unwrap();
         drop(again);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_lock_file_that_is_a_link_is_refused_and_its_target_untouched() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("out");
+        let victim = dir.path().join("victim.txt");
+        std::fs::write(&victim, "precious\n").unwrap();
+        std::os::unix::fs::symlink(&victim, lock_path(&out)).unwrap();
+        let e = DirLock::acquire(&out).unwrap_err().to_string();
+        assert!(e.contains("symbolic link") && e.contains(".out.lock"), "{e}");
+        assert_eq!(std::fs::read_to_string(&victim).unwrap(), "precious\n");
     }
 
     #[test]

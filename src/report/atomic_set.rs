@@ -5,40 +5,72 @@
 //! The replacement is `renameat2(RENAME_EXCHANGE)` on Linux: the old and the new folder
 //! swap names atomically, so at every instant `DIR` is one complete set, old or new; the
 //! old one (now under the temporary name) is then removed. Where the exchange is not
-//! available the folder is replaced by two renames, `DIR` → `.DIR.old-<pid>` then
-//! `.DIR.tmp-<pid>` → `DIR`. A crash between the two (a kill -9 or a power cut; SIGINT
-//! and SIGTERM are held off by the binary while it commits) leaves no `DIR` but the old
-//! complete set at `.DIR.old-<pid>`: the next run into `DIR` puts it back before anything
-//! else ([`OutputSet::begin`]), and removes every stale temporary folder of `DIR`.
+//! available the folder is replaced by two renames, `DIR` → `.DIR.old-<random>` then
+//! the temporary folder → `DIR`. A crash between the two (a kill -9 or a power cut;
+//! SIGINT and SIGTERM are held off by the binary while it commits) leaves no `DIR` but
+//! the old complete set at `.DIR.old-<random>`: the next run into `DIR` puts it back
+//! before anything else ([`OutputSet::begin`]), and removes every stale temporary entry
+//! of `DIR` (a stray file or link of that name is removed, or skipped when it cannot be).
+//!
+//! Temporary names end in 128 random bits and are made with `mkdir` / `O_EXCL`, so a
+//! name planted beside the folder is never written through ([`super::fs`]). `DIR`
+//! itself, and every entry of an old set, must be a real folder or file: a symbolic link
+//! there is refused with a message naming it.
 //!
 //! Writers are serialised by a [`DirLock`]. The old folder is only replaced when it holds
 //! nothing but paratol's own files; `study.json` (written by `paratol study`) is carried
 //! into the new set, everything else of the old set is dropped, so no picture or table of
-//! an earlier run survives beside the new results.
+//! an earlier run survives beside the new results. A batch folder ([`Layout::Batch`])
+//! holds the batch's files and design folders; its new set is built in the kept folder
+//! `.DIR.next` ([`Staging::Kept`]), so the designs an interrupted run finished are there
+//! for `--resume`.
 
 use std::path::{Path, PathBuf};
 
+use super::fs::{self, Kind};
 use super::lock::DirLock;
 use crate::error::{Error, Result};
 
 /// A set being written: lock held, temporary folder created. Dropped without
-/// [`OutputSet::commit`], it removes its temporary folder and leaves `DIR` as it was.
+/// [`OutputSet::commit`], it removes its temporary folder (unless kept) and leaves `DIR`
+/// as it was.
 #[derive(Debug)]
 pub struct OutputSet {
     /// The output folder as the user named it (for messages).
     shown: PathBuf,
-    /// The output folder, absolute, symlinks resolved.
+    /// The output folder, absolute, its parent's symlinks resolved.
     target: PathBuf,
     /// The temporary folder the set is written into.
     tmp: PathBuf,
     lock: DirLock,
+    layout: Layout,
+    staging: Staging,
     committed: bool,
 }
 
-/// What an entry of an existing output folder is to a new `analyze` set.
+/// What kind of output folder a set replaces.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Layout {
+    /// `analyze`: results, pictures, `study.json`.
+    Analyze,
+    /// `batch` and `merge`: batch.csv, batch.json, reports, timings and design folders.
+    Batch,
+}
+
+/// Where the new set is built.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Staging {
+    /// A fresh temporary folder, removed if the set is not committed.
+    Fresh,
+    /// `.DIR.next`, kept when the set is not committed; `resume` keeps what an earlier
+    /// run left in it, otherwise it is emptied first.
+    Kept { resume: bool },
+}
+
+/// What an entry of an existing output folder is to a new set.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Entry {
-    /// Written by `analyze` (or a stray temporary file of an older run): replaced.
+    /// Written by paratol (or a stray temporary file of an older run): replaced.
     Replaced,
     /// Written by another paratol command: carried into the new set.
     Carried,
@@ -46,16 +78,38 @@ enum Entry {
     Foreign,
 }
 
+/// The files of a batch folder besides its design folders.
+pub const BATCH_FILES: [&str; 5] = [
+    "batch.csv",
+    "batch.json",
+    "timings.csv",
+    "report.html",
+    "report.md",
+];
+
 fn classify(name: &str) -> Entry {
     let ours = ["results.csv", "summary.json", "panels", "clearances"];
     let picture = name.ends_with("_fig5.svg") || name.ends_with("_fig5.png");
     let stray = name.starts_with('.') && name.contains(".tmp");
-    // A design folder of `paratol batch` also holds its row and input hash.
+    // A design folder of `paratol batch` also holds its row, hash and digests.
     let batch = crate::batch::files::DESIGN_FILES.contains(&name);
     if ours.contains(&name) || picture || stray || batch {
         Entry::Replaced
     } else if name == "study.json" {
         Entry::Carried
+    } else {
+        Entry::Foreign
+    }
+}
+
+/// An entry of a batch folder: its files, stray temporary files, and design folders (a
+/// folder holding a `row.json`).
+fn classify_batch(name: &str, path: &Path, kind: Kind) -> Entry {
+    let stray = name.starts_with('.') && name.contains(".tmp");
+    let design = kind == Kind::Dir
+        && fs::kind(&path.join(crate::batch::files::ROW_FILE)) == Kind::File;
+    if BATCH_FILES.contains(&name) || stray || design {
+        Entry::Replaced
     } else {
         Entry::Foreign
     }
@@ -72,20 +126,16 @@ fn reason(text: String) -> std::io::Error {
     std::io::Error::other(text)
 }
 
-/// `dir` made absolute with symlinks resolved, its parent created; `dir` itself need not
-/// exist, but when it does it must be a folder.
+/// `dir` made absolute with its parent's symlinks resolved (the user's path), its parent
+/// created; `dir` itself need not exist, but when it does it must be a real folder.
 fn resolve(dir: &Path) -> Result<PathBuf> {
-    if let Ok(meta) = std::fs::metadata(dir) {
-        if !meta.is_dir() {
-            return Err(write_error(
-                dir,
-                reason("it is a file, not a folder".into()),
-            ));
-        }
-        return std::fs::canonicalize(dir).map_err(|e| write_error(dir, e));
+    match fs::kind(dir) {
+        Kind::Missing | Kind::Dir => {}
+        k => return Err(fs::refused(dir, k)),
     }
     let name = dir
         .file_name()
+        .filter(|n| *n != ".." && *n != ".")
         .ok_or_else(|| write_error(dir, reason("the path names no folder".into())))?;
     let parent = dir.parent().filter(|p| !p.as_os_str().is_empty());
     let parent = parent.unwrap_or(Path::new("."));
@@ -98,7 +148,7 @@ fn resolve(dir: &Path) -> Result<PathBuf> {
     Ok(parent.join(name))
 }
 
-/// Hidden siblings of `target`: `.<name>.<kind>-<pid>`.
+/// Hidden siblings of `target`: `.<name>.<kind>-<hex digits>`.
 fn siblings(target: &Path, kind: &str) -> Vec<PathBuf> {
     let Some(name) = target.file_name().map(|n| n.to_string_lossy().into_owned()) else {
         return Vec::new();
@@ -111,40 +161,61 @@ fn siblings(target: &Path, kind: &str) -> Vec<PathBuf> {
         .filter_map(|e| e.ok())
         .filter(|e| {
             let n = e.file_name().to_string_lossy().into_owned();
-            n.strip_prefix(&prefix)
-                .is_some_and(|pid| !pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit()))
+            n.strip_prefix(&prefix).is_some_and(|suffix| {
+                !suffix.is_empty() && suffix.bytes().all(|b| b.is_ascii_hexdigit())
+            })
         })
         .map(|e| e.path())
         .collect()
 }
 
+/// `.<name>.<kind>-<random>` beside `target`.
 fn sibling(target: &Path, kind: &str) -> PathBuf {
     let name = target
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    target.with_file_name(format!(".{name}.{kind}-{}", std::process::id()))
+    target.with_file_name(format!(".{name}.{kind}-{}", fs::random_suffix()))
+}
+
+/// `.<name>.next` beside `target`: where a batch builds its next set.
+pub fn next_path(target: &Path) -> PathBuf {
+    let name = target
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    target.with_file_name(format!(".{name}.next"))
+}
+
+/// Remove a stale temporary entry, whatever it is; one that cannot be removed (another
+/// user's, in a shared folder) is skipped: new temporary names never collide with it.
+pub fn remove_stale(path: &Path) {
+    let _ = match fs::kind(path) {
+        Kind::Dir => std::fs::remove_dir_all(path),
+        Kind::Missing => Ok(()),
+        _ => std::fs::remove_file(path),
+    };
 }
 
 /// What an interrupted earlier run left (the lock is held, so nobody else is writing):
-/// the old set put back when `DIR` is missing, every temporary folder removed.
+/// the old set put back when `DIR` is missing, every temporary entry removed.
 fn recover(target: &Path) -> Result<()> {
     for old in siblings(target, "old") {
-        if !target.exists() {
+        if fs::kind(target) == Kind::Missing && fs::kind(&old) == Kind::Dir {
             std::fs::rename(&old, target).map_err(|e| write_error(target, e))?;
         } else {
-            std::fs::remove_dir_all(&old).map_err(|e| write_error(&old, e))?;
+            remove_stale(&old);
         }
     }
     for tmp in siblings(target, "tmp") {
-        std::fs::remove_dir_all(&tmp).map_err(|e| write_error(&tmp, e))?;
+        remove_stale(&tmp);
     }
     Ok(())
 }
 
 /// The entries of the existing folder, each classified; an error names the first entry
-/// that is not paratol's.
-fn entries(target: &Path, shown: &Path) -> Result<Vec<(PathBuf, Entry)>> {
+/// that is not paratol's, or that is a link or special file.
+fn entries(target: &Path, shown: &Path, layout: Layout) -> Result<Vec<(PathBuf, Entry)>> {
     let Ok(list) = std::fs::read_dir(target) else {
         return Ok(Vec::new());
     };
@@ -152,15 +223,22 @@ fn entries(target: &Path, shown: &Path) -> Result<Vec<(PathBuf, Entry)>> {
     for e in list {
         let e = e.map_err(|e| write_error(shown, e))?;
         let name = e.file_name().to_string_lossy().into_owned();
-        let kind = classify(&name);
-        if kind == Entry::Foreign {
+        let kind = e.file_type().map_or(Kind::Special, fs::of_type);
+        if matches!(kind, Kind::Symlink | Kind::Special) {
+            return Err(fs::refused(&shown.join(&name), kind));
+        }
+        let class = match layout {
+            Layout::Analyze => classify(&name),
+            Layout::Batch => classify_batch(&name, &e.path(), kind),
+        };
+        if class == Entry::Foreign {
             let why = format!(
                 "it holds `{name}`, which paratol did not write; an output folder is replaced \
                  as a whole, so choose a new or empty folder, or move `{name}` away"
             );
             return Err(write_error(shown, reason(why)));
         }
-        out.push((e.path(), kind));
+        out.push((e.path(), class));
     }
     Ok(out)
 }
@@ -175,22 +253,57 @@ pub fn lock_folder(dir: &Path) -> Result<(DirLock, PathBuf)> {
     Ok((lock, target))
 }
 
+/// Whether `dir` is inside a set's temporary folder (whose tree is flushed as a whole
+/// before the commit, so its files need no flush of their own).
+pub fn in_temporary_set(dir: &Path) -> bool {
+    dir.components().any(|c| {
+        let c = c.as_os_str().to_string_lossy();
+        c.starts_with('.') && (c.contains(".tmp-") || c.ends_with(".next"))
+    })
+}
+
+/// The staging folder of a batch: `.DIR.next`, a real folder; emptied unless `resume`.
+fn kept(target: &Path, resume: bool) -> Result<PathBuf> {
+    let next = next_path(target);
+    match fs::kind(&next) {
+        Kind::Dir if resume => return Ok(next),
+        Kind::Dir => std::fs::remove_dir_all(&next).map_err(|e| write_error(&next, e))?,
+        Kind::Missing => {}
+        k => return Err(fs::refused(&next, k)),
+    }
+    std::fs::create_dir(&next).map_err(|e| write_error(&next, e))?;
+    Ok(next)
+}
+
 impl OutputSet {
     /// Lock `dir`, recover what an interrupted run left, check that an existing `dir`
     /// holds only paratol's files, and create the empty temporary folder. Call it before
     /// the long computation, so that a run that cannot write fails at once.
     pub fn begin(dir: &Path) -> Result<OutputSet> {
+        OutputSet::begin_as(dir, Layout::Analyze, Staging::Fresh)
+    }
+
+    /// [`OutputSet::begin`] for a folder of the given layout, built where `staging` says.
+    pub fn begin_as(dir: &Path, layout: Layout, staging: Staging) -> Result<OutputSet> {
         let target = resolve(dir)?;
         let lock = DirLock::acquire(&target)?;
         recover(&target)?;
-        entries(&target, dir)?;
-        let tmp = sibling(&target, "tmp");
-        std::fs::create_dir(&tmp).map_err(|e| write_error(&tmp, e))?;
+        entries(&target, dir, layout)?;
+        let tmp = match staging {
+            Staging::Fresh => {
+                let tmp = sibling(&target, "tmp");
+                std::fs::create_dir(&tmp).map_err(|e| write_error(&tmp, e))?;
+                tmp
+            }
+            Staging::Kept { resume } => kept(&target, resume)?,
+        };
         Ok(OutputSet {
             shown: dir.to_path_buf(),
             target,
             tmp,
             lock,
+            layout,
+            staging,
             committed: false,
         })
     }
@@ -198,6 +311,16 @@ impl OutputSet {
     /// The folder to write the set into (the temporary folder).
     pub fn root(&self) -> &Path {
         &self.tmp
+    }
+
+    /// The output folder, resolved (where the old set is).
+    pub fn target(&self) -> &Path {
+        &self.target
+    }
+
+    /// The output folder as the user named it.
+    pub fn shown(&self) -> &Path {
+        &self.shown
     }
 
     /// Where `path`, a file inside [`OutputSet::root`], ends up once committed, as the
@@ -226,9 +349,13 @@ impl OutputSet {
     }
 
     /// The paths to remove if the process must stop before the set is committed: the
-    /// temporary folder and the lock file.
+    /// temporary folder (unless kept) and the lock file.
     pub fn cleanup_paths(&self) -> Vec<PathBuf> {
-        vec![self.tmp.clone(), self.lock.path().to_path_buf()]
+        let mut paths = vec![self.lock.path().to_path_buf()];
+        if self.staging == Staging::Fresh {
+            paths.insert(0, self.tmp.clone());
+        }
+        paths
     }
 
     /// The taken-over lock's pid, when a dead run had left its lock file.
@@ -238,16 +365,17 @@ impl OutputSet {
 
     /// Put the finished set in place of the old one (see the module doc).
     pub fn commit(mut self) -> Result<()> {
-        for (path, kind) in entries(&self.target, &self.shown)? {
+        for (path, kind) in entries(&self.target, &self.shown, self.layout)? {
             if kind == Entry::Carried {
                 let dest = self.tmp.join(path.file_name().unwrap_or_default());
-                if !dest.exists() && std::fs::hard_link(&path, &dest).is_err() {
+                if fs::kind(&dest) == Kind::Missing && std::fs::hard_link(&path, &dest).is_err()
+                {
                     std::fs::copy(&path, &dest).map_err(|e| write_error(&dest, e))?;
                 }
             }
         }
         sync_tree(&self.tmp);
-        if self.target.exists() {
+        if fs::kind(&self.target) == Kind::Dir {
             self.replace(exchange)?;
         } else {
             std::fs::rename(&self.tmp, &self.target).map_err(|e| write_error(&self.shown, e))?;
@@ -279,7 +407,7 @@ impl OutputSet {
 
 impl Drop for OutputSet {
     fn drop(&mut self) {
-        if !self.committed {
+        if !self.committed && self.staging == Staging::Fresh {
             let _ = std::fs::remove_dir_all(&self.tmp);
         }
     }
@@ -297,14 +425,18 @@ fn sync_dir(dir: &Path) {
 
 /// Flush every file under `dir`, then the folders: the pictures are written without a
 /// sync of their own, and a set must be on disk whole before it replaces the old one.
-fn sync_tree(dir: &Path) {
+pub fn sync_tree(dir: &Path) {
     if let Ok(list) = std::fs::read_dir(dir) {
         for e in list.flatten() {
             let path = e.path();
-            if path.is_dir() {
-                sync_tree(&path);
-            } else if let Ok(f) = std::fs::File::open(&path) {
-                let _ = f.sync_all();
+            match e.file_type().map_or(Kind::Special, fs::of_type) {
+                Kind::Dir => sync_tree(&path),
+                Kind::File => {
+                    if let Ok(f) = std::fs::File::open(&path) {
+                        let _ = f.sync_all();
+                    }
+                }
+                _ => {}
             }
         }
     }

@@ -3,6 +3,7 @@ pub mod atomic;
 pub mod batch_report;
 pub mod check;
 pub mod contributors_chart;
+pub mod csv_cell;
 pub mod error_report;
 pub mod frames;
 pub mod init;

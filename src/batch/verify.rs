@@ -1,0 +1,223 @@
+//! A design folder checked before `--resume` keeps it or `merge` joins it, so no edited,
+//! truncated or planted file is presented as a result (docs/batch.md, "Verified, not
+//! trusted"):
+//!
+//! - `files.sha256` (written last when the folder is made, `sha256sum -c` format) lists
+//!   every other file of the folder with its SHA-256; the folder must hold exactly those
+//!   files, each with that digest, all regular files (no link, FIFO or device);
+//! - `row.json` must parse and agree with `input_hash` and with the folder's tables: the
+//!   status, requirement verdicts, maxima and fractions of each `summary.json`, and as
+//!   many `results.csv` rows as the summary has poses.
+//!
+//! A failure is a [`Mismatch`] naming the file; `--resume` recomputes the design, `merge`
+//! refuses the shard.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use super::files::{DIGESTS_FILE, HASH_FILE, ROW_FILE};
+use super::record::{DesignRow, DesignStatus};
+use crate::model::digest::sha256_hex;
+use crate::report::atomic::fs::{self, read_result, Kind};
+use crate::report::study_files::Studies;
+
+/// Largest file a design folder may hold (a picture of a dense grid is a few MB).
+pub const MAX_RESULT_BYTES: u64 = 1 << 30;
+
+/// Why a folder is not a finished design: the file (relative to the folder) and what is
+/// wrong with it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mismatch {
+    pub file: String,
+    pub why: String,
+}
+
+impl std::fmt::Display for Mismatch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.file, self.why)
+    }
+}
+
+fn bad(file: &str, why: impl Into<String>) -> Mismatch {
+    Mismatch {
+        file: file.to_string(),
+        why: why.into(),
+    }
+}
+
+/// Every regular file under `dir` (relative, `/`-separated) but the digest list, sorted.
+/// A link or special file is a mismatch naming it.
+fn files(dir: &Path, rel: &str, out: &mut Vec<String>) -> Result<(), Mismatch> {
+    let list = std::fs::read_dir(dir).map_err(|e| bad(rel, e.to_string()))?;
+    for e in list {
+        let e = e.map_err(|e| bad(rel, e.to_string()))?;
+        let name = e.file_name().to_string_lossy().into_owned();
+        let path = if rel.is_empty() {
+            name.clone()
+        } else {
+            format!("{rel}/{name}")
+        };
+        match e.file_type().map_or(Kind::Special, fs::of_type) {
+            Kind::Dir => files(&e.path(), &path, out)?,
+            Kind::File if path == DIGESTS_FILE => {}
+            Kind::File => out.push(path),
+            k => return Err(bad(&path, fs::refusal(k))),
+        }
+    }
+    Ok(())
+}
+
+fn read(dir: &Path, rel: &str) -> Result<Vec<u8>, Mismatch> {
+    read_result(&dir.join(rel), MAX_RESULT_BYTES).map_err(|e| bad(rel, e.to_string()))
+}
+
+/// The digest list of the folder `dir`, as written into `files.sha256`.
+pub fn digests(dir: &Path) -> Result<String, Mismatch> {
+    let mut list = Vec::new();
+    files(dir, "", &mut list)?;
+    list.sort();
+    let mut text = String::new();
+    for rel in list {
+        text.push_str(&format!("{}  {rel}\n", sha256_hex(&read(dir, &rel)?)));
+    }
+    Ok(text)
+}
+
+/// The folder's files are exactly those of its digest list, with those digests.
+pub fn check_digests(dir: &Path) -> Result<(), Mismatch> {
+    let recorded = read(dir, DIGESTS_FILE)?;
+    if String::from_utf8_lossy(&recorded) != digests(dir)? {
+        let listed = String::from_utf8_lossy(&recorded).into_owned();
+        let now = digests(dir)?;
+        let first = now
+            .lines()
+            .zip(listed.lines().chain(std::iter::repeat("")))
+            .find(|(a, b)| a != b)
+            .map_or_else(
+                || listed.lines().last().unwrap_or("").to_string(),
+                |(a, _)| a.to_string(),
+            );
+        let file = first.split_once("  ").map_or(first.as_str(), |(_, f)| f);
+        return Err(bad(
+            file,
+            format!("added, removed or changed since the folder was written (see {DIGESTS_FILE})"),
+        ));
+    }
+    Ok(())
+}
+
+/// The row of a verified folder: digests, then the row against the hash and the tables.
+/// `hash` is the input hash the row must have (None: the row's own, for `merge`).
+pub fn verified_row(
+    dir: &Path,
+    hash: Option<&str>,
+    studies: Studies,
+) -> Result<DesignRow, Mismatch> {
+    check_digests(dir)?;
+    let row: DesignRow = serde_json::from_slice(&read(dir, ROW_FILE)?)
+        .map_err(|e| bad(ROW_FILE, format!("not a paratol row: {e}")))?;
+    let recorded = String::from_utf8_lossy(&read(dir, HASH_FILE)?).trim().to_string();
+    if recorded != row.input_hash || hash.is_some_and(|h| h != recorded) {
+        return Err(bad(HASH_FILE, "does not match the design's inputs or its row.json"));
+    }
+    if row.status != DesignStatus::InputError {
+        check_tables(dir, &row, studies)?;
+    }
+    Ok(row)
+}
+
+/// A number of summary.json (None for `null`).
+fn number(v: &serde_json::Value, key: &str) -> Option<f64> {
+    v.get(key).and_then(serde_json::Value::as_f64)
+}
+
+/// `a` and `b` agree: equal, or `b` null where `a` is not finite (JSON has no infinity).
+fn same(a: Option<f64>, b: Option<f64>) -> bool {
+    match (a, b) {
+        (Some(x), Some(y)) => x == y,
+        (Some(x), None) => !x.is_finite(),
+        (None, None) => true,
+        (None, Some(_)) => false,
+    }
+}
+
+/// The larger of two optional maxima.
+fn max(a: Option<f64>, b: Option<f64>) -> Option<f64> {
+    match (a, b) {
+        (Some(x), Some(y)) => Some(x.max(y)),
+        (a, b) => a.or(b),
+    }
+}
+
+/// The row's figures and verdicts are those of the folder's summaries and tables.
+fn check_tables(dir: &Path, row: &DesignRow, studies: Studies) -> Result<(), Mismatch> {
+    let (mut certified, mut reachable, mut all_certified) = (0u64, 0u64, true);
+    let (mut energy, mut orient, mut pos) = (None, None, None);
+    let mut assemble: Option<f64> = None;
+    let mut verdicts = BTreeMap::new();
+    for set in studies.sets() {
+        let folder = studies.folder(Path::new(""), set);
+        let sum_rel = folder.join("summary.json").to_string_lossy().replace('\\', "/");
+        let csv_rel = folder.join("results.csv").to_string_lossy().replace('\\', "/");
+        let s: serde_json::Value = serde_json::from_slice(&read(dir, &sum_rel)?)
+            .map_err(|e| bad(&sum_rel, format!("not a summary: {e}")))?;
+        let count = |k: &str| s.get(k).and_then(serde_json::Value::as_u64);
+        let (Some(poses), Some(r), Some(c)) = (count("poses"), count("reachable"), count("certified"))
+        else {
+            return Err(bad(&sum_rel, "no pose counts"));
+        };
+        let rows = csv::Reader::from_reader(&read(dir, &csv_rel)?[..])
+            .records()
+            .try_fold(0u64, |n, r| r.map(|_| n + 1))
+            .map_err(|e| bad(&csv_rel, e.to_string()))?;
+        if rows != poses {
+            return Err(bad(&csv_rel, format!("{rows} rows, but {sum_rel} has {poses} poses")));
+        }
+        reachable += r;
+        certified += c;
+        all_certified &= s.get("all_certified").and_then(serde_json::Value::as_bool) == Some(true);
+        let fraction = number(&s, "assemble_fraction").unwrap_or(f64::NAN);
+        assemble = Some(assemble.map_or(fraction, |a| a.min(fraction)));
+        energy = max(energy, number(&s, "max_energy_J"));
+        orient = max(orient, number(&s, "max_orientation_error_ub_rad"));
+        pos = max(pos, number(&s, "max_position_error_ub_m"));
+        for r in s.get("requirements").and_then(|r| r.as_array()).into_iter().flatten() {
+            let name = r.get("name").and_then(|n| n.as_str()).unwrap_or("").to_string();
+            let v = (number(r, "limit"), number(r, "value"), r.get("met").and_then(|m| m.as_bool()));
+            verdicts.insert((set.name().to_string(), name), v);
+        }
+    }
+    let theirs: BTreeMap<_, _> = row
+        .requirements
+        .iter()
+        .map(|r| ((r.sources.clone(), r.name.clone()), (Some(r.limit), r.value, Some(r.met))))
+        .collect();
+    let agree = theirs.len() == verdicts.len()
+        && theirs.iter().all(|(k, (l, v, m))| {
+            verdicts
+                .get(k)
+                .is_some_and(|(l2, v2, m2)| same(*l, *l2) && same(*v, *v2) && m == m2)
+        });
+    let met = verdicts.values().all(|(_, _, m)| *m == Some(true));
+    let status = if !all_certified {
+        DesignStatus::NotCertified
+    } else if !met {
+        DesignStatus::RequirementsFailed
+    } else {
+        DesignStatus::Ok
+    };
+    let fraction = (reachable > 0).then(|| certified as f64 / reachable as f64);
+    let figures = same(row.max_energy_j, energy)
+        && same(row.max_orientation_error_ub_rad, orient)
+        && same(row.max_position_error_ub_m, pos)
+        && row.certified_fraction == fraction
+        && same(row.assemble_fraction, assemble)
+        && row.requirements_met == Some(met);
+    if !agree || !figures || status != row.status {
+        return Err(bad(
+            ROW_FILE,
+            "its status, figures or requirement verdicts differ from the design's summary.json",
+        ));
+    }
+    Ok(())
+}
