@@ -7,6 +7,7 @@ mod cli;
 use clap::Parser;
 
 fn main() {
+    cli::interrupt::ignore_file_size_signal();
     let parsed = match cli::Cli::try_parse() {
         Ok(p) => p,
         Err(e) => {
@@ -15,18 +16,22 @@ fn main() {
             std::process::exit(code);
         }
     };
-    match cli::run(parsed) {
-        Ok(true) => {}
-        Ok(false) => std::process::exit(1),
+    let code = match cli::run(parsed) {
+        Ok(true) => 0,
+        Ok(false) => 1,
         Err(e) => {
             eprintln!("error: {e}");
-            if let Some(i) = e.downcast_ref::<cli::interrupt::Interrupted>() {
-                std::process::exit(i.exit_code());
+            match e.downcast_ref::<cli::interrupt::Interrupted>() {
+                Some(i) => i.exit_code(),
+                None => {
+                    for cause in e.chain().skip(1) {
+                        eprintln!("  caused by: {cause}");
+                    }
+                    2
+                }
             }
-            for cause in e.chain().skip(1) {
-                eprintln!("  caused by: {cause}");
-            }
-            std::process::exit(2);
         }
-    }
+    };
+    // Every write to the standard output checked: a write error is exit 2.
+    std::process::exit(cli::output::finish(code));
 }

@@ -194,7 +194,8 @@ fn resume_after_a_kill_finishes_only_the_missing_designs() {
         .stderr(Stdio::null())
         .spawn()
         .unwrap();
-    let done = |k: usize| dir.join(format!("run/d{k}/row.json")).is_file();
+    // Finished designs are staged in `.run.next` until the whole set replaces `run`.
+    let done = |k: usize| dir.join(format!(".run.next/d{k}/row.json")).is_file();
     let clock = std::time::Instant::now();
     while !done(0) {
         assert!(
@@ -210,10 +211,10 @@ fn resume_after_a_kill_finishes_only_the_missing_designs() {
         finished.len() < 6,
         "the run ended before it was killed; nothing to resume"
     );
-    assert!(!dir.join("run/batch.csv").exists());
+    assert!(!dir.join("run").exists(), "no set is published before the run's end");
     let before: Vec<u64> = finished
         .iter()
-        .map(|k| inode(&dir.join(format!("run/d{k}/row.json"))))
+        .map(|k| inode(&dir.join(format!(".run.next/d{k}/row.json"))))
         .collect();
     let resumed = run(
         dir,
@@ -277,7 +278,7 @@ fn sigterm_stops_between_poses_and_leaves_only_finished_designs() {
         .spawn()
         .unwrap();
     let clock = std::time::Instant::now();
-    while !dir.join("run/d0/row.json").is_file() {
+    while !dir.join(".run.next/d0/row.json").is_file() {
         assert!(
             clock.elapsed().as_secs() < 120,
             "no design finished in 120 s"
@@ -294,15 +295,17 @@ fn sigterm_stops_between_poses_and_leaves_only_finished_designs() {
         "{}",
         text(&out.stderr)
     );
-    // Only finished design folders: no temporary folder, no lock, no batch.csv.
-    let names: Vec<String> = std::fs::read_dir(dir.join("run"))
+    // No set published; only finished design folders staged for --resume: no temporary
+    // folder, no lock, no batch.csv.
+    assert!(!dir.join("run").exists());
+    let names: Vec<String> = std::fs::read_dir(dir.join(".run.next"))
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
     assert!(names.len() < 6, "{names:?}");
     for n in &names {
         assert!(n.starts_with('d'), "{names:?}");
-        assert!(dir.join("run").join(n).join("row.json").is_file(), "{n}");
+        assert!(dir.join(".run.next").join(n).join("row.json").is_file(), "{n}");
     }
     assert!(!dir.join(".run.lock").exists());
 }

@@ -43,7 +43,10 @@ pub fn from_spec(spec: &DesignSpec) -> DesignInput {
     let model = spec.load();
     let input = spec
         .input_text()
-        .unwrap_or_else(|_| std::fs::read(&spec.file).unwrap_or_default());
+        .unwrap_or_else(|_| {
+            crate::model::text_input::read_bytes(&spec.file, crate::model::text_input::Input::Sidecar)
+                .unwrap_or_default()
+        });
     DesignInput {
         name: spec.name.clone(),
         file: spec.file.display().to_string(),

@@ -83,27 +83,33 @@ pub fn digests(dir: &Path) -> Result<String, Mismatch> {
     Ok(text)
 }
 
+/// A digest list as a map file → digest.
+fn listed(text: &str) -> BTreeMap<&str, &str> {
+    text.lines()
+        .filter_map(|l| l.split_once("  "))
+        .map(|(d, f)| (f, d))
+        .collect()
+}
+
 /// The folder's files are exactly those of its digest list, with those digests.
 pub fn check_digests(dir: &Path) -> Result<(), Mismatch> {
     let recorded = read(dir, DIGESTS_FILE)?;
-    if String::from_utf8_lossy(&recorded) != digests(dir)? {
-        let listed = String::from_utf8_lossy(&recorded).into_owned();
-        let now = digests(dir)?;
-        let first = now
-            .lines()
-            .zip(listed.lines().chain(std::iter::repeat("")))
-            .find(|(a, b)| a != b)
-            .map_or_else(
-                || listed.lines().last().unwrap_or("").to_string(),
-                |(a, _)| a.to_string(),
-            );
-        let file = first.split_once("  ").map_or(first.as_str(), |(_, f)| f);
-        return Err(bad(
-            file,
-            format!("added, removed or changed since the folder was written (see {DIGESTS_FILE})"),
-        ));
+    let recorded = String::from_utf8_lossy(&recorded).into_owned();
+    let now = digests(dir)?;
+    if recorded == now {
+        return Ok(());
     }
-    Ok(())
+    let (was, is) = (listed(&recorded), listed(&now));
+    let changed = was
+        .iter()
+        .find(|(f, d)| is.get(*f) != Some(*d))
+        .map(|(f, _)| *f)
+        .or_else(|| is.keys().find(|f| !was.contains_key(*f)).copied())
+        .unwrap_or(DIGESTS_FILE);
+    Err(bad(
+        changed,
+        format!("added, removed or changed since the folder was written (see {DIGESTS_FILE})"),
+    ))
 }
 
 /// The row of a verified folder: digests, then the row against the hash and the tables.

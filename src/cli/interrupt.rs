@@ -50,6 +50,16 @@ fn state() -> MutexGuard<'static, State> {
     STATE.lock().unwrap_or_else(|p| p.into_inner())
 }
 
+/// SIGXFSZ ignored: a write over the file-size limit (`ulimit -f`) then fails with an
+/// error the command reports, its temporary files removed, instead of killing it.
+pub fn ignore_file_size_signal() {
+    #[cfg(unix)]
+    // SAFETY: setting a signal's disposition to SIG_IGN has no other effect.
+    unsafe {
+        libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
+    }
+}
+
 /// Start listening for SIGINT and SIGTERM (once per process).
 pub fn install() {
     static ONCE: Once = Once::new();

@@ -3,14 +3,9 @@
 
 /// `println!` that ends the program quietly when stdout is closed (`paratol … | head`).
 macro_rules! out {
-    ($($t:tt)*) => {{
-        use std::io::Write as _;
-        if let Err(e) = writeln!(std::io::stdout(), $($t)*) {
-            if e.kind() == std::io::ErrorKind::BrokenPipe {
-                std::process::exit(0);
-            }
-        }
-    }};
+    ($($t:tt)*) => {
+        $crate::cli::output::print_line(format_args!($($t)*))
+    };
 }
 
 pub mod analyze;

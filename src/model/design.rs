@@ -204,10 +204,7 @@ impl DesignSpec {
     pub fn input_text(&self) -> Result<Vec<u8>> {
         let (doc, cells) = self.document()?;
         let urdf_path = merged::urdf_of(&doc, &cells)?;
-        let urdf = std::fs::read(&urdf_path).map_err(|source| Error::Io {
-            path: urdf_path.clone(),
-            source,
-        })?;
+        let urdf = super::text_input::read_bytes(&urdf_path, Input::Urdf)?;
         let tolerances = yaml_emit::canonical(&doc.root);
         let mut out = b"paratol design inputs v1\n".to_vec();
         out.extend(format!("urdf {}\n", urdf.len()).as_bytes());

@@ -1,6 +1,8 @@
 //! Reading an input file as text, with the limits checked before anything is
-//! allocated for it: its size (from the file system, before reading), then
-//! UTF-8 with the line and column of the first invalid byte.
+//! allocated for it: a regular file only (a FIFO, device or folder is refused, never
+//! read or waited on), its size (from the file system, before reading, and again while
+//! reading, so a file that grows meanwhile is cut off), then UTF-8 with the line and
+//! column of the first invalid byte.
 
 use std::path::Path;
 
@@ -19,6 +21,8 @@ pub const MAX_URDF_BYTES: u64 = 64 << 20;
 pub enum Input {
     Sidecar,
     Urdf,
+    /// A variant table ([`super::variants::MAX_TABLE_BYTES`]).
+    Table,
 }
 
 impl Input {
@@ -26,12 +30,13 @@ impl Input {
         match self {
             Input::Sidecar => MAX_SIDECAR_BYTES,
             Input::Urdf => MAX_URDF_BYTES,
+            Input::Table => super::variants::MAX_TABLE_BYTES,
         }
     }
 
     fn error(self, path: &Path, at: Option<Location>, message: String) -> Error {
         match self {
-            Input::Sidecar => Error::Sidecar {
+            Input::Sidecar | Input::Table => Error::Sidecar {
                 path: path.to_path_buf(),
                 at,
                 message,
@@ -47,16 +52,48 @@ impl Input {
     }
 }
 
-/// The file's text: at most the input's size limit, valid UTF-8.
-pub fn read_text(path: &Path, input: Input) -> Result<String> {
+/// The bytes of the input file `path`: a regular file (links to one are followed: an
+/// input is the user's choice) of at most `limit` bytes.
+pub fn read_bytes(path: &Path, input: Input) -> Result<Vec<u8>> {
+    use std::io::Read;
     let io = |source| Error::Io {
         path: path.to_path_buf(),
         source,
     };
-    let size = std::fs::metadata(path).map_err(io)?.len();
-    check_size(path, input, size)?;
-    let bytes = std::fs::read(path).map_err(io)?;
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(unix)]
+    {
+        // A FIFO would block the open until a writer comes; regular files ignore it.
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(libc::O_NONBLOCK);
+    }
+    let file = options.open(path).map_err(io)?;
+    let meta = file.metadata().map_err(io)?;
+    if !meta.is_file() {
+        let what = if meta.is_dir() {
+            "a folder"
+        } else {
+            "a FIFO, socket or device"
+        };
+        return Err(input.error(
+            path,
+            None,
+            format!("it is {what}, not a regular file; paratol reads inputs from files only"),
+        ));
+    }
+    check_size(path, input, meta.len())?;
+    let mut bytes = Vec::new();
+    file.take(input.limit() + 1)
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
     check_size(path, input, bytes.len() as u64)?;
+    Ok(bytes)
+}
+
+/// The file's text: a regular file of at most the input's size limit, valid UTF-8.
+pub fn read_text(path: &Path, input: Input) -> Result<String> {
+    let bytes = read_bytes(path, input)?;
     String::from_utf8(bytes).map_err(|e| {
         let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
         // `valid` is UTF-8 by construction: count its lines and characters.
@@ -91,6 +128,7 @@ pub fn check_size(path: &Path, input: Input, size: u64) -> Result<()> {
             match input {
                 Input::Sidecar => "tolerance file",
                 Input::Urdf => "URDF",
+                Input::Table => "variant table",
             }
         ),
     ))
@@ -118,5 +156,19 @@ mod tests {
         }
         let e = read_text(&p, Input::Urdf).unwrap_err().to_string();
         assert!(e.contains("line 2: invalid UTF-8"), "{e}");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn devices_fifos_and_folders_are_refused_without_reading() {
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("fifo");
+        let c = std::ffi::CString::new(fifo.to_str().unwrap()).unwrap();
+        // SAFETY: a valid NUL-terminated path.
+        assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
+        for p in [Path::new("/dev/zero"), &fifo, dir.path()] {
+            let e = read_text(p, Input::Sidecar).unwrap_err().to_string();
+            assert!(e.contains("not a regular file"), "{}: {e}", p.display());
+        }
     }
 }

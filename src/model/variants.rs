@@ -58,21 +58,7 @@ impl Table {
 /// Read a table: every row as wide as the header, the header's names unique
 /// and non-empty, a `design` column.
 pub fn read_table(path: &Path) -> Result<Table> {
-    let io = |source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let size = std::fs::metadata(path).map_err(io)?.len();
-    if size > MAX_TABLE_BYTES {
-        return Err(Error::Sidecar {
-            path: path.to_path_buf(),
-            at: None,
-            message: format!(
-                "the file is {size} bytes, more than the {MAX_TABLE_BYTES} bytes a variant table may have"
-            ),
-        });
-    }
-    let text = read_text(path, Input::Sidecar)?;
+    let text = read_text(path, Input::Table)?;
     let mut records = parse_csv(&text).map_err(|(at, m)| Error::Sidecar {
         path: path.to_path_buf(),
         at: Some(at),
@@ -87,6 +73,14 @@ pub fn read_table(path: &Path) -> Result<Table> {
         });
     }
     let headers = records.remove(0);
+    if records.is_empty() {
+        return Err(Error::Sidecar {
+            path: path.to_path_buf(),
+            at: Some(start),
+            message: "the variant table has a header but no rows: expected one row per design"
+                .into(),
+        });
+    }
     let table = Table {
         path: path.to_path_buf(),
         headers,
@@ -138,9 +132,12 @@ fn check_shape(t: &Table) -> Result<()> {
     Ok(())
 }
 
-/// Records of a CSV text, each cell with its position; blank lines skipped.
+/// Records of a CSV text, each cell with its position; blank lines skipped. Lines may
+/// end in LF, CR LF or CR alone (old spreadsheet exports): all read as one line end.
 fn parse_csv(text: &str) -> std::result::Result<Vec<Vec<Cell>>, (Location, String)> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let text = text.replace("\r\n", "\n").replace('\r', "\n");
+    let text = text.as_str();
     let mut r = Reader {
         chars: text.chars().peekable(),
         at: Location { line: 1, column: 1 },

@@ -71,6 +71,14 @@ pub fn refused(path: &Path, k: Kind) -> Error {
     }
 }
 
+/// The error refusing `path` (of kind `k`) as a result read back.
+pub fn refused_input(path: &Path, k: Kind) -> Error {
+    Error::Io {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(refusal(k)),
+    }
+}
+
 /// 128 random bits as 32 hex digits, for temporary names nobody can predict. The bits
 /// come from the standard library's per-process random hash keys (seeded by the
 /// operating system's random source), mixed with the clock and a counter.

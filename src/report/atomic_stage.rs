@@ -121,7 +121,7 @@ pub fn link_tree(from: &Path, to: &Path, shown: &Path) -> Result<()> {
                 link_tree(&src, &dst, &seen)?;
             }
             Kind::File => link_file(&src, &dst, &seen)?,
-            k => return Err(fs::refused(&seen, k)),
+            k => return Err(fs::refused_input(&seen, k)),
         }
     }
     Ok(())
@@ -147,7 +147,7 @@ fn link_file(src: &Path, dst: &Path, seen: &Path) -> Result<()> {
         Kind::File => Ok(()),
         k => {
             let _ = std::fs::remove_file(dst);
-            Err(fs::refused(seen, k))
+            Err(fs::refused_input(seen, k))
         }
     }
 }
