@@ -171,6 +171,9 @@ fn attacked_merge(dir: &Path, what: &str, names: &[&str], attack: impl FnOnce(&P
     );
 }
 
+/// The status of the failing design `d2` in its row.
+const STATUS: &str = "\"status\": \"requirements_failed\"";
+
 fn edit(path: &Path, from: &str, to: &str) {
     let text = std::fs::read_to_string(path).unwrap();
     assert!(text.contains(from), "{}: no `{from}`", path.display());
@@ -199,11 +202,11 @@ fn merge_checks_every_shard_against_its_folders_and_leaves_the_old_merge_whole()
         link("..", s.join("d2/loop"));
     });
     attacked_merge(dir, "row", &["batch.json", "row.json"], |s| {
-        edit(&s.join("batch.json"), "\"requirements_failed\"", "\"ok\"");
+        edit(&s.join("batch.json"), STATUS, "\"status\": \"ok\"");
     });
     attacked_merge(dir, "row_and_json", &["row.json", "files.sha256"], |s| {
-        edit(&s.join("batch.json"), "\"requirements_failed\"", "\"ok\"");
-        edit(&s.join("d2/row.json"), "\"requirements_failed\"", "\"ok\"");
+        edit(&s.join("batch.json"), STATUS, "\"status\": \"ok\"");
+        edit(&s.join("d2/row.json"), STATUS, "\"status\": \"ok\"");
     });
     attacked_merge(dir, "deleted", &["results.csv"], |s| {
         std::fs::remove_file(s.join("d2/results.csv")).unwrap();
@@ -244,7 +247,7 @@ fn resume_recomputes_every_edited_truncated_or_linked_design() {
     assert_eq!(fresh.status.code(), Some(1), "{}", say(&fresh));
     std::fs::write(dir.join("secret"), "the secret").unwrap();
     let attacks: [(&str, &dyn Fn(&Path)); 5] = [
-        ("row", &|d| edit(&d.join("d2/row.json"), "\"requirements_failed\"", "\"ok\"")),
+        ("row", &|d| edit(&d.join("d2/row.json"), STATUS, "\"status\": \"ok\"")),
         ("results", &|d| {
             let p = d.join("d2/results.csv");
             let bytes = std::fs::read(&p).unwrap();

@@ -61,7 +61,7 @@ type Analysed = std::result::Result<(Robot, Vec<(SourceSet, SweepResult)>), Stri
 
 /// The studies of one design, or the message of its input error.
 fn analyse(cx: &Context<'_>, input: &DesignInput) -> Analysed {
-    let model = input.model.as_ref().map_err(|e| e.to_string())?;
+    let model = input.model().as_ref().map_err(|e| e.to_string())?;
     if model.platform.is_none() {
         return Err(format!(
             "{}: no `platform:` in the tolerance file; add the frame whose pose error is reported",

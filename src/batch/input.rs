@@ -2,7 +2,11 @@
 //! line, then the rows of the variant table. Each arrives loaded (or with its load error,
 //! which becomes its `input_error` row) with the bytes its input hash covers.
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use super::shard::Shard;
 
 use crate::error::{Error, Result};
 use crate::model::design::DesignSpec;
@@ -18,11 +22,42 @@ pub struct DesignInput {
     /// The row's line in the variant table, 1-based, the header being line 1 (None for
     /// a design file).
     pub variant_row: Option<usize>,
-    /// The loaded model, or why it could not be loaded.
-    pub model: std::result::Result<Model, Error>,
     /// Every byte the design's results depend on (the tolerance text as merged, the URDF):
-    /// the input hash covers these.
+    /// the input hash covers these. For a design outside the shard being run, only what
+    /// identifies it in the batch id (see [`design_inputs_in`]).
     pub input: Vec<u8>,
+    /// Where the model is loaded from, on first use.
+    spec: Option<DesignSpec>,
+    model: OnceLock<std::result::Result<Model, Error>>,
+}
+
+impl DesignInput {
+    /// A design whose model (or load error) is already at hand.
+    pub fn loaded(
+        name: String,
+        file: String,
+        variant_row: Option<usize>,
+        model: std::result::Result<Model, Error>,
+        input: Vec<u8>,
+    ) -> DesignInput {
+        DesignInput {
+            name,
+            file,
+            variant_row,
+            input,
+            spec: None,
+            model: OnceLock::from(model),
+        }
+    }
+
+    /// The loaded model, or why it could not be loaded; loaded on first use, so a
+    /// design `--resume` takes from its folder, or one of another shard, costs no load.
+    pub fn model(&self) -> &std::result::Result<Model, Error> {
+        self.model.get_or_init(|| match &self.spec {
+            Some(spec) => spec.load(),
+            None => Err(Error::Usage(format!("design `{}`: no input", self.name))),
+        })
+    }
 }
 
 /// The designs of `paratol batch FILES… [--variants TABLE]`, in batch order: the design
@@ -31,28 +66,67 @@ pub struct DesignInput {
 /// cannot be read, two designs of one name) is an error for the whole batch; a problem of
 /// one design is that design's [`DesignInput::model`] error.
 pub fn design_inputs(files: &[PathBuf], variants: Option<&Path>) -> Result<Vec<DesignInput>> {
+    design_inputs_in(files, variants, Shard::WHOLE)
+}
+
+/// [`design_inputs`] for one shard: the table is read whole (linear in its size), but
+/// only the shard's designs are merged and hashed. A design of another shard carries, as
+/// its input, what identifies it in the batch id: its name, its base file's hash (each
+/// base hashed once) and its override cells.
+pub fn design_inputs_in(
+    files: &[PathBuf],
+    variants: Option<&Path>,
+    shard: Shard,
+) -> Result<Vec<DesignInput>> {
     let specs = crate::model::design::design_specs(files, variants)?;
-    let inputs: Vec<DesignInput> = specs.iter().map(from_spec).collect();
+    let mut bases: HashMap<PathBuf, String> = HashMap::new();
+    let inputs: Vec<DesignInput> = specs
+        .into_iter()
+        .enumerate()
+        .map(|(i, spec)| {
+            if shard.holds(i) || spec.variant_row.is_none() {
+                return from_spec(spec);
+            }
+            let base = bases
+                .entry(spec.file.clone())
+                .or_insert_with(|| base_hash(&spec.file))
+                .clone();
+            let mut input = format!("design outside the shard\nbase {base}\n").into_bytes();
+            input.extend(spec.override_text());
+            DesignInput {
+                name: spec.name.clone(),
+                file: spec.file.display().to_string(),
+                variant_row: spec.variant_row,
+                input,
+                spec: Some(spec),
+                model: OnceLock::new(),
+            }
+        })
+        .collect();
     check_names(&inputs)?;
     Ok(inputs)
 }
 
-/// One design spec loaded; its input the spec's canonical input text (the file's raw
-/// bytes when that cannot be built: the design is then an input error anyway).
-pub fn from_spec(spec: &DesignSpec) -> DesignInput {
-    let model = spec.load();
-    let input = spec
-        .input_text()
-        .unwrap_or_else(|_| {
-            crate::model::text_input::read_bytes(&spec.file, crate::model::text_input::Input::Sidecar)
-                .unwrap_or_default()
-        });
+/// The input hash of a base file alone (or its error's text).
+fn base_hash(file: &Path) -> String {
+    let spec = DesignSpec::file(file.to_path_buf());
+    spec.input_hash().unwrap_or_else(|e| e.to_string())
+}
+
+/// One design spec, loaded on first use; its input the spec's canonical input text (the
+/// file's raw bytes when that cannot be built: the design is then an input error anyway).
+pub fn from_spec(spec: DesignSpec) -> DesignInput {
+    let input = spec.input_text().unwrap_or_else(|_| {
+        crate::model::text_input::read_bytes(&spec.file, crate::model::text_input::Input::Sidecar)
+            .unwrap_or_default()
+    });
     DesignInput {
         name: spec.name.clone(),
         file: spec.file.display().to_string(),
         variant_row: spec.variant_row,
-        model,
         input,
+        spec: Some(spec),
+        model: OnceLock::new(),
     }
 }
 

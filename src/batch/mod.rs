@@ -36,7 +36,7 @@ pub mod shard;
 pub mod sweep;
 pub mod verify;
 
-pub use input::{design_inputs, DesignInput};
+pub use input::{design_inputs, design_inputs_in, DesignInput};
 pub use merge::merge;
 pub use record::{
     BatchReport, BatchVerdict, DesignRow, DesignStatus, RequirementVerdict, ShardInfo,

@@ -175,13 +175,13 @@ mod tests {
     use crate::batch::row::error_row;
 
     fn row(name: &str, status: DesignStatus, reqs: &[(&str, f64, f64)]) -> DesignRow {
-        let input = crate::batch::DesignInput {
-            name: name.into(),
-            file: format!("{name}.yaml"),
-            variant_row: None,
-            model: Err(crate::Error::Usage("unused".into())),
-            input: Vec::new(),
-        };
+        let input = crate::batch::DesignInput::loaded(
+            name.into(),
+            format!("{name}.yaml"),
+            None,
+            Err(crate::Error::Usage("unused".into())),
+            Vec::new(),
+        );
         let mut r = error_row(&input, String::new(), "h");
         r.status = status;
         r.requirements = reqs

@@ -222,7 +222,7 @@ fn refreshed(mut row: DesignRow, input: &DesignInput) -> DesignRow {
 
 /// Poses a design's studies analyse (0 when it did not load).
 fn poses_of(input: &DesignInput, studies: Studies) -> u64 {
-    let n = input.model.as_ref().map_or(0, |m| {
+    let n = input.model().as_ref().map_or(0, |m| {
         crate::sweep::grid::pose_count(&m.workspace.axes).unwrap_or(0)
     });
     (n * studies.sets().len()) as u64

@@ -5,7 +5,7 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use paratol::batch::{
-    design_inputs, ranked, run_batch, BatchOptions, BatchReport, BatchVerdict, DesignRow, Progress,
+    design_inputs_in, ranked, run_batch, BatchOptions, BatchReport, BatchVerdict, DesignRow, Progress,
     Shard,
 };
 
@@ -91,7 +91,8 @@ impl Progress for Bar {
 pub fn run(args: Args) -> Outcome {
     // Usage errors before any work: the shard, the designs' names, the table.
     let shard = args.shard.as_deref().map(str::parse::<Shard>).transpose()?;
-    let inputs = design_inputs(&args.designs, args.variants.as_deref())?;
+    let whole = shard.unwrap_or(Shard::WHOLE);
+    let inputs = design_inputs_in(&args.designs, args.variants.as_deref(), whole)?;
     if inputs.is_empty() {
         anyhow::bail!("no designs: give tolerance files, or --variants TABLE.csv");
     }

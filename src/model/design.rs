@@ -17,6 +17,7 @@
 //! # }
 //! ```
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use super::extends::{self, Doc};
@@ -63,6 +64,8 @@ struct Variant {
 /// row's values is that design's error, from [`DesignSpec::load`].
 pub fn design_specs(files: &[PathBuf], variants: Option<&Path>) -> Result<Vec<DesignSpec>> {
     let mut specs: Vec<DesignSpec> = Vec::new();
+    // Each name's place in `specs`: a table of 100 000 rows is checked in linear time.
+    let mut names: HashMap<String, usize> = HashMap::new();
     for file in files {
         let name = file
             .file_stem()
@@ -70,13 +73,14 @@ pub fn design_specs(files: &[PathBuf], variants: Option<&Path>) -> Result<Vec<De
             .unwrap_or_default();
         check_name(&name)
             .map_err(|m| Error::Usage(format!("design file `{}`: {m}", file.display())))?;
-        if let Some(other) = specs.iter().find(|s| s.name == name) {
+        if let Some(&other) = names.get(&name) {
             return Err(Error::Usage(format!(
                 "two designs are named `{name}`: `{}` and `{}` (a design file's name is its stem); rename one",
-                other.file.display(),
+                specs[other].file.display(),
                 file.display()
             )));
         }
+        names.insert(name.clone(), specs.len());
         specs.push(DesignSpec {
             name,
             file: file.clone(),
@@ -86,13 +90,18 @@ pub fn design_specs(files: &[PathBuf], variants: Option<&Path>) -> Result<Vec<De
     }
     if let Some(path) = variants {
         let table = read_table(path)?;
-        rows(&table, files, &mut specs)?;
+        rows(&table, files, &mut specs, &mut names)?;
     }
     Ok(specs)
 }
 
 /// The designs of a table's rows, appended to `specs`.
-fn rows(table: &Table, files: &[PathBuf], specs: &mut Vec<DesignSpec>) -> Result<()> {
+fn rows(
+    table: &Table,
+    files: &[PathBuf],
+    specs: &mut Vec<DesignSpec>,
+    names: &mut HashMap<String, usize>,
+) -> Result<()> {
     let design = table.column("design").unwrap_or(0);
     let base = table.column("base");
     if base.is_none() && files.len() != 1 {
@@ -112,7 +121,7 @@ fn rows(table: &Table, files: &[PathBuf], specs: &mut Vec<DesignSpec>) -> Result
             message: m,
         };
         check_name(&cell.text).map_err(|m| err(format!("design: {m}")))?;
-        if let Some(other) = specs.iter().find(|s| s.name == cell.text) {
+        if let Some(other) = names.get(&cell.text).map(|&i| &specs[i]) {
             let first = match other.variant_row {
                 Some(line) => format!("line {line}"),
                 None => format!("the design file `{}`", other.file.display()),
@@ -140,6 +149,7 @@ fn rows(table: &Table, files: &[PathBuf], specs: &mut Vec<DesignSpec>) -> Result
                 (table.headers[c].text.clone(), cell.text.clone(), cell.at)
             })
             .collect();
+        names.insert(cell.text.clone(), specs.len());
         specs.push(DesignSpec {
             name: cell.text.clone(),
             file,
@@ -185,6 +195,29 @@ pub fn check_name(name: &str) -> std::result::Result<(), String> {
 }
 
 impl DesignSpec {
+    /// The design of one tolerance file (named by its stem).
+    pub fn file(file: PathBuf) -> DesignSpec {
+        DesignSpec {
+            name: file
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default(),
+            file,
+            variant_row: None,
+            variant: None,
+        }
+    }
+
+    /// The row's override cells as `header = text` lines (empty for a design file).
+    pub fn override_text(&self) -> Vec<u8> {
+        let cells = self.variant.as_ref().map_or(&[][..], |v| &v.cells[..]);
+        let mut out = Vec::new();
+        for (header, text, _) in cells {
+            out.extend(format!("{} = {}\n", yaml_emit::quote(header), yaml_emit::quote(text)).as_bytes());
+        }
+        out
+    }
+
     /// The model: `extends` chain merged, the row's overrides applied, read by the
     /// loader every command uses. Errors name the file and line a bad value was
     /// written in, or the table, line and column of a bad override.

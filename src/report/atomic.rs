@@ -75,4 +75,25 @@ mod tests {
             .collect();
         assert_eq!(names.len(), 1, "{names:?}");
     }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_link_planted_under_a_guessable_temporary_name_is_not_written_through() {
+        let dir = tempfile::tempdir().unwrap();
+        let victim = dir.path().join("victim");
+        std::fs::write(&victim, "precious").unwrap();
+        // The names an older version used: `.<name>.tmp-<pid>`.
+        let guess = dir.path().join(format!(".batch.csv.tmp-{}", std::process::id()));
+        std::os::unix::fs::symlink(&victim, &guess).unwrap();
+        let target = dir.path().join("batch.csv");
+        write_atomic(&target, b"new").unwrap();
+        assert_eq!(std::fs::read_to_string(&victim).unwrap(), "precious");
+        assert_eq!(std::fs::read_to_string(&target).unwrap(), "new");
+        // A link at the target itself is refused, not replaced or followed.
+        let linked = dir.path().join("linked.csv");
+        std::os::unix::fs::symlink(&victim, &linked).unwrap();
+        let e = write_atomic(&linked, b"x").unwrap_err().to_string();
+        assert!(e.contains("linked.csv") && e.contains("symbolic link"), "{e}");
+        assert_eq!(std::fs::read_to_string(&victim).unwrap(), "precious");
+    }
 }
