@@ -28,7 +28,8 @@ pub struct DesignInput {
     pub input: Vec<u8>,
     /// Where the model is loaded from, on first use.
     spec: Option<DesignSpec>,
-    model: OnceLock<std::result::Result<Model, Error>>,
+    /// Boxed: a [`Model`] is large, and a table of 100 000 designs holds one slot each.
+    model: OnceLock<Box<std::result::Result<Model, Error>>>,
 }
 
 impl DesignInput {
@@ -46,16 +47,18 @@ impl DesignInput {
             variant_row,
             input,
             spec: None,
-            model: OnceLock::from(model),
+            model: OnceLock::from(Box::new(model)),
         }
     }
 
     /// The loaded model, or why it could not be loaded; loaded on first use, so a
     /// design `--resume` takes from its folder, or one of another shard, costs no load.
     pub fn model(&self) -> &std::result::Result<Model, Error> {
-        self.model.get_or_init(|| match &self.spec {
-            Some(spec) => spec.load(),
-            None => Err(Error::Usage(format!("design `{}`: no input", self.name))),
+        self.model.get_or_init(|| {
+            Box::new(match &self.spec {
+                Some(spec) => spec.load(),
+                None => Err(Error::Usage(format!("design `{}`: no input", self.name))),
+            })
         })
     }
 }
