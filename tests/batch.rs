@@ -211,7 +211,10 @@ fn resume_after_a_kill_finishes_only_the_missing_designs() {
         finished.len() < 6,
         "the run ended before it was killed; nothing to resume"
     );
-    assert!(!dir.join("run").exists(), "no set is published before the run's end");
+    assert!(
+        !dir.join("run").exists(),
+        "no set is published before the run's end"
+    );
     let before: Vec<u64> = finished
         .iter()
         .map(|k| inode(&dir.join(format!(".run.next/d{k}/row.json"))))
@@ -305,7 +308,10 @@ fn sigterm_stops_between_poses_and_leaves_only_finished_designs() {
     assert!(names.len() < 6, "{names:?}");
     for n in &names {
         assert!(n.starts_with('d'), "{names:?}");
-        assert!(dir.join(".run.next").join(n).join("row.json").is_file(), "{n}");
+        assert!(
+            dir.join(".run.next").join(n).join("row.json").is_file(),
+            "{n}"
+        );
     }
     assert!(!dir.join(".run.lock").exists());
 }

@@ -33,7 +33,10 @@ fn design(dir: &Path, name: &str, play_um: f64, limit_um: f64) -> String {
 
 /// Two designs: `d1` meets its requirement, `d2` does not (the batch exits 1).
 fn two(dir: &Path) -> Vec<String> {
-    vec![design(dir, "d1", 10.0, 1000.0), design(dir, "d2", 20.0, 1.0)]
+    vec![
+        design(dir, "d1", 10.0, 1000.0),
+        design(dir, "d2", 20.0, 1.0),
+    ]
 }
 
 fn batch(dir: &Path, files: &[String], extra: &[&str]) -> Output {
@@ -58,7 +61,10 @@ fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
             if p.is_dir() {
                 stack.push(p);
             } else if p.file_name().unwrap() != "timings.csv" {
-                out.insert(p.strip_prefix(dir).unwrap().into(), std::fs::read(&p).unwrap());
+                out.insert(
+                    p.strip_prefix(dir).unwrap().into(),
+                    std::fs::read(&p).unwrap(),
+                );
             }
         }
     }
@@ -94,15 +100,24 @@ fn planted_links_beside_and_in_the_output_are_refused_and_their_targets_untouche
     std::fs::write(dir.join("victim.txt"), "precious").unwrap();
     // The lock file beside the folder.
     link("victim.txt", dir.join(".OUT.lock"));
-    refused(&batch(dir, &files, &["--out", "OUT"]), &[".OUT.lock", "symbolic link"]);
+    refused(
+        &batch(dir, &files, &["--out", "OUT"]),
+        &[".OUT.lock", "symbolic link"],
+    );
     std::fs::remove_file(dir.join(".OUT.lock")).unwrap();
     // The staging folder, and the output folder itself.
     std::fs::create_dir(dir.join("elsewhere")).unwrap();
     link("elsewhere", dir.join(".OUT.next"));
-    refused(&batch(dir, &files, &["--out", "OUT"]), &[".OUT.next", "symbolic link"]);
+    refused(
+        &batch(dir, &files, &["--out", "OUT"]),
+        &[".OUT.next", "symbolic link"],
+    );
     std::fs::remove_file(dir.join(".OUT.next")).unwrap();
     link("elsewhere", dir.join("LINKED"));
-    refused(&batch(dir, &files, &["--out", "LINKED"]), &["LINKED", "symbolic link"]);
+    refused(
+        &batch(dir, &files, &["--out", "LINKED"]),
+        &["LINKED", "symbolic link"],
+    );
     let o = batch(dir, &files, &["--out", "OUT"]);
     assert_eq!(o.status.code(), Some(1), "{}", say(&o));
     // A lock file, and a design folder, planted as links inside an existing set.
@@ -120,9 +135,15 @@ fn planted_links_beside_and_in_the_output_are_refused_and_their_targets_untouche
         a.extend_from_slice(extra);
         refused(&batch(dir, &files, &a), &["OUT/d1", "symbolic link"]);
     }
-    assert_eq!(std::fs::read_to_string(dir.join("victim.txt")).unwrap(), "precious");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("victim.txt")).unwrap(),
+        "precious"
+    );
     for f in ["results.csv", "summary.json"] {
-        assert_eq!(std::fs::read_to_string(dir.join("elsewhere").join(f)).unwrap(), "theirs");
+        assert_eq!(
+            std::fs::read_to_string(dir.join("elsewhere").join(f)).unwrap(),
+            "theirs"
+        );
     }
     assert_eq!(std::fs::read_dir(dir.join("elsewhere")).unwrap().count(), 2);
 }
@@ -138,7 +159,11 @@ fn shards(dir: &Path, plots: bool) -> Vec<String> {
             a.push("--plots");
         }
         let o = batch(dir, &files, &a);
-        assert!(o.status.code() == Some(0) || o.status.code() == Some(1), "{}", say(&o));
+        assert!(
+            o.status.code() == Some(0) || o.status.code() == Some(1),
+            "{}",
+            say(&o)
+        );
     }
     let o = run(dir, &["merge", "s1", "s2", "--out", "M", "--quiet"]);
     assert_eq!(o.status.code(), Some(1), "{}", say(&o));
@@ -147,7 +172,12 @@ fn shards(dir: &Path, plots: bool) -> Vec<String> {
 
 /// `cp -a from to`.
 fn copy(from: &Path, to: &Path) {
-    let s = Command::new("cp").arg("-a").arg(from).arg(to).status().unwrap();
+    let s = Command::new("cp")
+        .arg("-a")
+        .arg(from)
+        .arg(to)
+        .status()
+        .unwrap();
     assert!(s.success());
 }
 
@@ -158,14 +188,32 @@ fn attacked_merge(dir: &Path, what: &str, names: &[&str], attack: impl FnOnce(&P
     copy(&dir.join("s2"), &bad);
     attack(&bad);
     let before = snapshot(&dir.join("M"));
-    let o = run(dir, &["merge", "s1", bad.to_str().unwrap(), "--out", "M", "--quiet"]);
+    let o = run(
+        dir,
+        &[
+            "merge",
+            "s1",
+            bad.to_str().unwrap(),
+            "--out",
+            "M",
+            "--quiet",
+        ],
+    );
     refused(&o, names);
     assert!(snapshot(&dir.join("M")) == before, "{what}: M changed");
     assert_eq!(
-        std::fs::read_dir(dir).unwrap().filter(|e| {
-            let n = e.as_ref().unwrap().file_name().to_string_lossy().into_owned();
-            n.starts_with(".M.")
-        }).count(),
+        std::fs::read_dir(dir)
+            .unwrap()
+            .filter(|e| {
+                let n = e
+                    .as_ref()
+                    .unwrap()
+                    .file_name()
+                    .to_string_lossy()
+                    .into_owned();
+                n.starts_with(".M.")
+            })
+            .count(),
         0,
         "{what}: a temporary entry is left beside M"
     );
@@ -188,16 +236,29 @@ fn merge_checks_every_shard_against_its_folders_and_leaves_the_old_merge_whole()
     shards(dir, false);
     std::fs::write(dir.join("secret"), "the secret").unwrap();
     attacked_merge(dir, "traversal", &["../../victim", "design name"], |s| {
-        edit(&s.join("batch.json"), "\"design\": \"d2\"", "\"design\": \"../../victim\"");
+        edit(
+            &s.join("batch.json"),
+            "\"design\": \"d2\"",
+            "\"design\": \"../../victim\"",
+        );
     });
     assert!(!dir.parent().unwrap().join("victim").exists());
     attacked_merge(dir, "reserved", &["batch.csv"], |s| {
-        edit(&s.join("batch.json"), "\"design\": \"d2\"", "\"design\": \"batch.csv\"");
+        edit(
+            &s.join("batch.json"),
+            "\"design\": \"d2\"",
+            "\"design\": \"batch.csv\"",
+        );
     });
-    attacked_merge(dir, "embedded", &["contributors.svg", "symbolic link"], |s| {
-        std::fs::remove_file(s.join("d2/contributors.svg")).unwrap();
-        link(dir.join("secret"), s.join("d2/contributors.svg"));
-    });
+    attacked_merge(
+        dir,
+        "embedded",
+        &["contributors.svg", "symbolic link"],
+        |s| {
+            std::fs::remove_file(s.join("d2/contributors.svg")).unwrap();
+            link(dir.join("secret"), s.join("d2/contributors.svg"));
+        },
+    );
     attacked_merge(dir, "loop", &["d2/loop", "symbolic link"], |s| {
         link("..", s.join("d2/loop"));
     });
@@ -237,6 +298,10 @@ fn shards_run_with_other_options_are_not_merged() {
     assert!(!dir.join("M").exists());
 }
 
+/// One attack on a copied batch folder.
+#[cfg(unix)]
+type Attack<'a> = &'a dyn Fn(&Path);
+
 #[cfg(unix)]
 #[test]
 fn resume_recomputes_every_edited_truncated_or_linked_design() {
@@ -246,8 +311,10 @@ fn resume_recomputes_every_edited_truncated_or_linked_design() {
     let fresh = batch(dir, &files, &["--out", "fresh"]);
     assert_eq!(fresh.status.code(), Some(1), "{}", say(&fresh));
     std::fs::write(dir.join("secret"), "the secret").unwrap();
-    let attacks: [(&str, &dyn Fn(&Path)); 5] = [
-        ("row", &|d| edit(&d.join("d2/row.json"), STATUS, "\"status\": \"ok\"")),
+    let attacks: [(&str, Attack); 5] = [
+        ("row", &|d| {
+            edit(&d.join("d2/row.json"), STATUS, "\"status\": \"ok\"")
+        }),
         ("results", &|d| {
             let p = d.join("d2/results.csv");
             let bytes = std::fs::read(&p).unwrap();
@@ -262,7 +329,9 @@ fn resume_recomputes_every_edited_truncated_or_linked_design() {
             std::fs::remove_file(d.join("d2/contributors.svg")).unwrap();
             link(dir.join("secret"), d.join("d2/contributors.svg"));
         }),
-        ("hash", &|d| std::fs::write(d.join("d2/input_hash"), "0\n").unwrap()),
+        ("hash", &|d| {
+            std::fs::write(d.join("d2/input_hash"), "0\n").unwrap()
+        }),
     ];
     for (what, attack) in attacks {
         let out = dir.join(format!("r_{what}"));
@@ -272,10 +341,19 @@ fn resume_recomputes_every_edited_truncated_or_linked_design() {
         assert_eq!(o.status.code(), Some(1), "{what}: {}", say(&o));
         same_batch_files(&dir.join("fresh"), &out);
         let timings = std::fs::read_to_string(out.join("timings.csv")).unwrap();
-        assert!(timings.contains("d1,0.000,0,false"), "{what}: d1 is kept\n{timings}");
-        assert!(timings.contains("\nd2,") && !timings.contains("d2,0.000,0,false"), "{what}: d2 recomputed\n{timings}");
+        assert!(
+            timings.contains("d1,0.000,0,false"),
+            "{what}: d1 is kept\n{timings}"
+        );
+        assert!(
+            timings.contains("\nd2,") && !timings.contains("d2,0.000,0,false"),
+            "{what}: d2 recomputed\n{timings}"
+        );
         let secret = std::fs::read(out.join("d2/contributors.svg")).unwrap();
-        assert!(secret != b"the secret", "{what}: the link is replaced by the chart");
+        assert!(
+            secret != b"the secret",
+            "{what}: the link is replaced by the chart"
+        );
     }
 }
 
@@ -284,11 +362,15 @@ fn resume_recomputes_every_edited_truncated_or_linked_design() {
 fn a_batch_killed_over_an_old_set_leaves_it_whole_and_resume_gives_the_fresh_bytes() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
-    let old: Vec<String> = (0..3).map(|k| design(dir, &format!("d{k}"), 5.0, 1000.0)).collect();
+    let old: Vec<String> = (0..3)
+        .map(|k| design(dir, &format!("d{k}"), 5.0, 1000.0))
+        .collect();
     let o = batch(dir, &old, &["--out", "OUT"]);
     assert_eq!(o.status.code(), Some(0), "{}", say(&o));
     let before = snapshot(&dir.join("OUT"));
-    let new: Vec<String> = (0..3).map(|k| design(dir, &format!("d{k}"), 30.0, 1000.0)).collect();
+    let new: Vec<String> = (0..3)
+        .map(|k| design(dir, &format!("d{k}"), 30.0, 1000.0))
+        .collect();
     let mut a = vec!["batch".to_string()];
     a.extend(new.iter().cloned());
     a.extend(["--out", "OUT", "--jobs", "1", "--quiet"].map(String::from));
@@ -301,7 +383,10 @@ fn a_batch_killed_over_an_old_set_leaves_it_whole_and_resume_gives_the_fresh_byt
         .unwrap();
     let clock = std::time::Instant::now();
     while !dir.join(".OUT.next/d0/row.json").is_file() {
-        assert!(clock.elapsed().as_secs() < 120, "no design finished in 120 s");
+        assert!(
+            clock.elapsed().as_secs() < 120,
+            "no design finished in 120 s"
+        );
         std::thread::sleep(std::time::Duration::from_millis(2));
     }
     child.kill().unwrap();
@@ -328,11 +413,14 @@ fn csv_text_cells_cannot_start_a_formula_and_numbers_stay_numbers() {
     let csv = std::fs::read_to_string(dir.join("OUT/batch.csv")).unwrap();
     let mut r = csv::Reader::from_reader(csv.as_bytes());
     let names: Vec<String> = r.records().map(|x| x.unwrap()[0].to_string()).collect();
-    assert_eq!(names, ["base", "'=2+5", "'@SUM(1+1)", "'+cmd|' -c calc'!A0", "'-x"]);
+    assert_eq!(
+        names,
+        ["base", "'=2+5", "'@SUM(1+1)", "'+cmd|' -c calc'!A0", "'-x"]
+    );
     for line in csv.lines().skip(1) {
         let cells: Vec<&str> = line.split(',').collect();
         // assemble_fraction: a number, never escaped.
-        assert!(cells.iter().any(|c| *c == "1"), "{line}");
+        assert!(cells.contains(&"1"), "{line}");
     }
     // The folders keep the names as written.
     assert!(dir.join("OUT/=2+5/row.json").is_file());
@@ -350,7 +438,9 @@ fn bounded(dir: &Path, args: &[&str]) -> Output {
     let pid = child.id();
     let watchdog = std::thread::spawn(move || {
         std::thread::sleep(std::time::Duration::from_secs(60));
-        let _ = Command::new("kill").args(["-KILL", &pid.to_string()]).status();
+        let _ = Command::new("kill")
+            .args(["-KILL", &pid.to_string()])
+            .status();
     });
     let out = child.wait_with_output().unwrap();
     drop(watchdog);
@@ -364,7 +454,11 @@ fn devices_and_fifos_are_refused_as_every_input() {
     let dir = tmp.path();
     let base = design(dir, "base", 10.0, 1000.0);
     let fifo = dir.join("fifo.yaml");
-    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    assert!(Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
     std::fs::write(dir.join("ext.yaml"), "extends: /dev/zero\n").unwrap();
     std::fs::write(dir.join("t.csv"), "design,base\nz,/dev/zero\nf,fifo.yaml\n").unwrap();
     let cases: [&[&str]; 4] = [
@@ -376,10 +470,17 @@ fn devices_and_fifos_are_refused_as_every_input() {
     for args in cases {
         let o = bounded(dir, args);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", say(&o));
-        assert!(text(&o.stderr).contains("not a regular file"), "{args:?}: {}", say(&o));
+        assert!(
+            text(&o.stderr).contains("not a regular file"),
+            "{args:?}: {}",
+            say(&o)
+        );
     }
     // As a row's base: that design's input error (exit 2), naming the file.
-    let o = bounded(dir, &["batch", "--variants", "t.csv", "--out", "o2", "--quiet"]);
+    let o = bounded(
+        dir,
+        &["batch", "--variants", "t.csv", "--out", "o2", "--quiet"],
+    );
     assert_eq!(o.status.code(), Some(2), "{}", say(&o));
     let csv = std::fs::read_to_string(dir.join("o2/batch.csv")).unwrap();
     assert_eq!(csv.matches("not a regular file").count(), 2, "{csv}");
@@ -391,10 +492,22 @@ fn stdout_write_errors_exit_2_with_a_message() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
     let file = design(dir, "d", 10.0, 1000.0);
-    let full = || std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    let full = || {
+        std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap()
+    };
     for args in [
         vec!["check", &file, "--json"],
-        vec!["export", &file, "--at", "x=0,y=0.4", "--problem", "position"],
+        vec![
+            "export",
+            &file,
+            "--at",
+            "x=0,y=0.4",
+            "--problem",
+            "position",
+        ],
     ] {
         let o = Command::new(env!("CARGO_BIN_EXE_paratol"))
             .args(&args)
@@ -403,7 +516,11 @@ fn stdout_write_errors_exit_2_with_a_message() {
             .output()
             .unwrap();
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", say(&o));
-        assert!(text(&o.stderr).contains("cannot write to the standard output"), "{}", say(&o));
+        assert!(
+            text(&o.stderr).contains("cannot write to the standard output"),
+            "{}",
+            say(&o)
+        );
     }
 }
 
@@ -427,7 +544,12 @@ fn a_closed_pipe_keeps_the_commands_own_exit_code() {
         codes.push(child.wait().unwrap().code());
     }
     let alone = run(dir, &["analyze", &file, "--at", "x=0,y=0.4"]);
-    assert_eq!(codes, vec![alone.status.code(); 3], "{}", text(&alone.stderr));
+    assert_eq!(
+        codes,
+        vec![alone.status.code(); 3],
+        "{}",
+        text(&alone.stderr)
+    );
 }
 
 #[test]
@@ -436,18 +558,29 @@ fn stray_temporary_files_and_odd_tables_are_handled() {
     let dir = tmp.path();
     let base = design(dir, "base", 10.0, 1000.0);
     std::fs::write(dir.join(".OUT.tmp-12345"), "stray").unwrap();
-    let o = batch(dir, &[base.clone()], &["--out", "OUT"]);
+    let o = batch(dir, std::slice::from_ref(&base), &["--out", "OUT"]);
     assert_eq!(o.status.code(), Some(0), "{}", say(&o));
-    assert!(!dir.join(".OUT.tmp-12345").exists(), "the stray file is removed");
+    assert!(
+        !dir.join(".OUT.tmp-12345").exists(),
+        "the stray file is removed"
+    );
     // A table of CR line ends is read; one with a header only is refused.
     let cr = "design,joints/pass1/clearance/radial_translation\rcr1,10 um\rcr2,20 um\r";
     std::fs::write(dir.join("cr.csv"), cr).unwrap();
-    let o = batch(dir, &[base.clone()], &["--variants", "cr.csv", "--out", "CR"]);
+    let o = batch(
+        dir,
+        std::slice::from_ref(&base),
+        &["--variants", "cr.csv", "--out", "CR"],
+    );
     assert_eq!(o.status.code(), Some(0), "{}", say(&o));
     let csv = std::fs::read_to_string(dir.join("CR/batch.csv")).unwrap();
     assert!(csv.contains("\ncr1,") && csv.contains("\ncr2,"), "{csv}");
     std::fs::write(dir.join("h.csv"), "design,base\n").unwrap();
     let o = batch(dir, &[base], &["--variants", "h.csv", "--out", "H"]);
     assert_eq!(o.status.code(), Some(2), "{}", say(&o));
-    assert!(text(&o.stderr).contains("h.csv") && text(&o.stderr).contains("no rows"), "{}", say(&o));
+    assert!(
+        text(&o.stderr).contains("h.csv") && text(&o.stderr).contains("no rows"),
+        "{}",
+        say(&o)
+    );
 }

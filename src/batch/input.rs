@@ -96,12 +96,13 @@ pub fn design_inputs_in(
                 .clone();
             let mut input = format!("design outside the shard\nbase {base}\n").into_bytes();
             input.extend(spec.override_text());
+            // Never loaded (another shard computes it): its spec is not kept.
             DesignInput {
-                name: spec.name.clone(),
+                name: spec.name,
                 file: spec.file.display().to_string(),
                 variant_row: spec.variant_row,
                 input,
-                spec: Some(spec),
+                spec: None,
                 model: OnceLock::new(),
             }
         })

@@ -122,9 +122,14 @@ pub fn verified_row(
     check_digests(dir)?;
     let row: DesignRow = serde_json::from_slice(&read(dir, ROW_FILE)?)
         .map_err(|e| bad(ROW_FILE, format!("not a paratol row: {e}")))?;
-    let recorded = String::from_utf8_lossy(&read(dir, HASH_FILE)?).trim().to_string();
+    let recorded = String::from_utf8_lossy(&read(dir, HASH_FILE)?)
+        .trim()
+        .to_string();
     if recorded != row.input_hash || hash.is_some_and(|h| h != recorded) {
-        return Err(bad(HASH_FILE, "does not match the design's inputs or its row.json"));
+        return Err(bad(
+            HASH_FILE,
+            "does not match the design's inputs or its row.json",
+        ));
     }
     if row.status != DesignStatus::InputError {
         check_tables(dir, &row, studies)?;
@@ -163,12 +168,19 @@ fn check_tables(dir: &Path, row: &DesignRow, studies: Studies) -> Result<(), Mis
     let mut verdicts = BTreeMap::new();
     for set in studies.sets() {
         let folder = studies.folder(Path::new(""), set);
-        let sum_rel = folder.join("summary.json").to_string_lossy().replace('\\', "/");
-        let csv_rel = folder.join("results.csv").to_string_lossy().replace('\\', "/");
+        let sum_rel = folder
+            .join("summary.json")
+            .to_string_lossy()
+            .replace('\\', "/");
+        let csv_rel = folder
+            .join("results.csv")
+            .to_string_lossy()
+            .replace('\\', "/");
         let s: serde_json::Value = serde_json::from_slice(&read(dir, &sum_rel)?)
             .map_err(|e| bad(&sum_rel, format!("not a summary: {e}")))?;
         let count = |k: &str| s.get(k).and_then(serde_json::Value::as_u64);
-        let (Some(poses), Some(r), Some(c)) = (count("poses"), count("reachable"), count("certified"))
+        let (Some(poses), Some(r), Some(c)) =
+            (count("poses"), count("reachable"), count("certified"))
         else {
             return Err(bad(&sum_rel, "no pose counts"));
         };
@@ -177,7 +189,10 @@ fn check_tables(dir: &Path, row: &DesignRow, studies: Studies) -> Result<(), Mis
             .try_fold(0u64, |n, r| r.map(|_| n + 1))
             .map_err(|e| bad(&csv_rel, e.to_string()))?;
         if rows != poses {
-            return Err(bad(&csv_rel, format!("{rows} rows, but {sum_rel} has {poses} poses")));
+            return Err(bad(
+                &csv_rel,
+                format!("{rows} rows, but {sum_rel} has {poses} poses"),
+            ));
         }
         reachable += r;
         certified += c;
@@ -187,16 +202,34 @@ fn check_tables(dir: &Path, row: &DesignRow, studies: Studies) -> Result<(), Mis
         energy = max(energy, number(&s, "max_energy_J"));
         orient = max(orient, number(&s, "max_orientation_error_ub_rad"));
         pos = max(pos, number(&s, "max_position_error_ub_m"));
-        for r in s.get("requirements").and_then(|r| r.as_array()).into_iter().flatten() {
-            let name = r.get("name").and_then(|n| n.as_str()).unwrap_or("").to_string();
-            let v = (number(r, "limit"), number(r, "value"), r.get("met").and_then(|m| m.as_bool()));
+        for r in s
+            .get("requirements")
+            .and_then(|r| r.as_array())
+            .into_iter()
+            .flatten()
+        {
+            let name = r
+                .get("name")
+                .and_then(|n| n.as_str())
+                .unwrap_or("")
+                .to_string();
+            let v = (
+                number(r, "limit"),
+                number(r, "value"),
+                r.get("met").and_then(|m| m.as_bool()),
+            );
             verdicts.insert((set.name().to_string(), name), v);
         }
     }
     let theirs: BTreeMap<_, _> = row
         .requirements
         .iter()
-        .map(|r| ((r.sources.clone(), r.name.clone()), (Some(r.limit), r.value, Some(r.met))))
+        .map(|r| {
+            (
+                (r.sources.clone(), r.name.clone()),
+                (Some(r.limit), r.value, Some(r.met)),
+            )
+        })
         .collect();
     let agree = theirs.len() == verdicts.len()
         && theirs.iter().all(|(k, (l, v, m))| {

@@ -5,8 +5,8 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use paratol::batch::{
-    design_inputs_in, ranked, run_batch, BatchOptions, BatchReport, BatchVerdict, DesignRow, Progress,
-    Shard,
+    design_inputs_in, ranked, run_batch, BatchOptions, BatchReport, BatchVerdict, DesignRow,
+    Progress, Shard,
 };
 
 use super::{Outcome, Sources};

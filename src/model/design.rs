@@ -213,7 +213,14 @@ impl DesignSpec {
         let cells = self.variant.as_ref().map_or(&[][..], |v| &v.cells[..]);
         let mut out = Vec::new();
         for (header, text, _) in cells {
-            out.extend(format!("{} = {}\n", yaml_emit::quote(header), yaml_emit::quote(text)).as_bytes());
+            out.extend(
+                format!(
+                    "{} = {}\n",
+                    yaml_emit::quote(header),
+                    yaml_emit::quote(text)
+                )
+                .as_bytes(),
+            );
         }
         out
     }

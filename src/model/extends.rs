@@ -142,6 +142,15 @@ fn take_extends(root: &mut Node, source: &Source) -> Result<Option<String>> {
     let Some(i) = entries.iter().position(|(k, _)| k == "extends") else {
         return Ok(None);
     };
+    if entries.iter().filter(|(k, _)| k == "extends").count() > 1 {
+        return Err(Error::Sidecar {
+            path: source.path.clone(),
+            at: position(&source.text, &[Seg::Key("extends".into())], Role::Key),
+            message: "`extends` is given twice: a tolerance file extends one base \
+                      (chain the bases instead: the base itself may have `extends:`)"
+                .into(),
+        });
+    }
     let (_, value) = entries.remove(i);
     match value.value {
         Value::Scalar(Scalar::Str(s)) if !s.trim().is_empty() => Ok(Some(s)),
@@ -192,6 +201,17 @@ pub fn merge(base: Node, over: Node) -> Node {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_repeated_extends_is_reported_as_repeated() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("d.yaml");
+        let text = "extends: a.yaml\nplatform: p\nextends: b.yaml\n".to_string();
+        std::fs::write(&p, &text).unwrap();
+        let e = read_chain(&p, text).unwrap_err().to_string();
+        assert!(e.contains("`extends` is given twice"), "{e}");
+        assert!(!e.contains("unknown field"), "{e}");
+    }
 
     #[test]
     fn maps_merge_key_by_key_and_the_rest_is_replaced() {

@@ -86,8 +86,23 @@ pub(super) fn yaml_error(text: &str, path: &Path, e: &serde_yaml::Error) -> Erro
     Error::Sidecar {
         path: path.to_path_buf(),
         at,
-        message,
+        message: shortened(&message),
     }
+}
+
+/// `message` with every `quoted` name cut to 40 characters (a key of 200 kB is not echoed
+/// whole; docs/tolerance-file.md, limits).
+fn shortened(message: &str) -> String {
+    const SHOWN: usize = 40;
+    let parts: Vec<String> = message
+        .split('`')
+        .enumerate()
+        .map(|(i, part)| match part.char_indices().nth(SHOWN) {
+            Some((cut, _)) if i % 2 == 1 => format!("{}…", &part[..cut]),
+            _ => part.to_string(),
+        })
+        .collect();
+    parts.join("`")
 }
 
 /// "; did you mean `x`?" for serde's "unknown field/variant `y`, expected one of `x`, …".
@@ -140,7 +155,7 @@ pub(super) fn find_robot(
     let how = if robot.is_some() {
         "the path given with --robot"
     } else if key.is_some() {
-        "the `robot:` key, relative to the tolerance file's folder"
+        "the `robot:` key, relative to the folder of the file or variant table that wrote it"
     } else {
         "beside the tolerance file; add `robot: PATH` or pass --robot"
     };
@@ -344,6 +359,16 @@ fn find_token(text: &str, from: usize, key: &str) -> Option<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn long_names_are_cut_in_messages() {
+        let long = "k".repeat(200_000);
+        let m = shortened(&format!("unknown field `{long}`, expected one of `a`"));
+        assert_eq!(
+            m,
+            format!("unknown field `{}…`, expected one of `a`", "k".repeat(40))
+        );
+    }
 
     #[test]
     fn locate_follows_keys_in_order_and_skips_comments() {

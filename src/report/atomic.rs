@@ -83,7 +83,9 @@ mod tests {
         let victim = dir.path().join("victim");
         std::fs::write(&victim, "precious").unwrap();
         // The names an older version used: `.<name>.tmp-<pid>`.
-        let guess = dir.path().join(format!(".batch.csv.tmp-{}", std::process::id()));
+        let guess = dir
+            .path()
+            .join(format!(".batch.csv.tmp-{}", std::process::id()));
         std::os::unix::fs::symlink(&victim, &guess).unwrap();
         let target = dir.path().join("batch.csv");
         write_atomic(&target, b"new").unwrap();
@@ -93,7 +95,10 @@ mod tests {
         let linked = dir.path().join("linked.csv");
         std::os::unix::fs::symlink(&victim, &linked).unwrap();
         let e = write_atomic(&linked, b"x").unwrap_err().to_string();
-        assert!(e.contains("linked.csv") && e.contains("symbolic link"), "{e}");
+        assert!(
+            e.contains("linked.csv") && e.contains("symbolic link"),
+            "{e}"
+        );
         assert_eq!(std::fs::read_to_string(&victim).unwrap(), "precious");
     }
 }

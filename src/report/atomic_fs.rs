@@ -171,9 +171,7 @@ pub fn read_result(path: &Path, limit: u64) -> Result<Vec<u8>> {
         })?;
     regular(&file, path)?;
     let mut bytes = Vec::new();
-    file.take(limit + 1)
-        .read_to_end(&mut bytes)
-        .map_err(io)?;
+    file.take(limit + 1).read_to_end(&mut bytes).map_err(io)?;
     if bytes.len() as u64 > limit {
         return Err(io(std::io::Error::other(format!(
             "more than {limit} bytes, larger than any file paratol writes there"
@@ -198,7 +196,10 @@ mod tests {
         assert_eq!(kind(&p), Kind::File);
         assert_eq!(read_result(&p, 10).unwrap(), b"");
         std::fs::write(&p, b"0123456789ab").unwrap();
-        assert!(read_result(&p, 10).is_err(), "the limit holds while reading");
+        assert!(
+            read_result(&p, 10).is_err(),
+            "the limit holds while reading"
+        );
     }
 
     #[cfg(unix)]

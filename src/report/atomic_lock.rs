@@ -165,7 +165,10 @@ mod tests {
         std::fs::write(&victim, "precious\n").unwrap();
         std::os::unix::fs::symlink(&victim, lock_path(&out)).unwrap();
         let e = DirLock::acquire(&out).unwrap_err().to_string();
-        assert!(e.contains("symbolic link") && e.contains(".out.lock"), "{e}");
+        assert!(
+            e.contains("symbolic link") && e.contains(".out.lock"),
+            "{e}"
+        );
         assert_eq!(std::fs::read_to_string(&victim).unwrap(), "precious\n");
     }
 

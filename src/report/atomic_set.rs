@@ -106,8 +106,8 @@ fn classify(name: &str) -> Entry {
 /// folder holding a `row.json`).
 fn classify_batch(name: &str, path: &Path, kind: Kind) -> Entry {
     let stray = name.starts_with('.') && name.contains(".tmp");
-    let design = kind == Kind::Dir
-        && fs::kind(&path.join(crate::batch::files::ROW_FILE)) == Kind::File;
+    let design =
+        kind == Kind::Dir && fs::kind(&path.join(crate::batch::files::ROW_FILE)) == Kind::File;
     if BATCH_FILES.contains(&name) || stray || design {
         Entry::Replaced
     } else {
@@ -368,8 +368,7 @@ impl OutputSet {
         for (path, kind) in entries(&self.target, &self.shown, self.layout)? {
             if kind == Entry::Carried {
                 let dest = self.tmp.join(path.file_name().unwrap_or_default());
-                if fs::kind(&dest) == Kind::Missing && std::fs::hard_link(&path, &dest).is_err()
-                {
+                if fs::kind(&dest) == Kind::Missing && std::fs::hard_link(&path, &dest).is_err() {
                     std::fs::copy(&path, &dest).map_err(|e| write_error(&dest, e))?;
                 }
             }

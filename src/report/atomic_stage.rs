@@ -77,7 +77,10 @@ impl Staged {
             Kind::Dir => {
                 let old = self.target.with_file_name(format!(
                     ".{}.tmp-{}",
-                    self.target.file_name().unwrap_or_default().to_string_lossy(),
+                    self.target
+                        .file_name()
+                        .unwrap_or_default()
+                        .to_string_lossy(),
                     fs::random_suffix()
                 ));
                 std::fs::rename(&self.target, &old).map_err(|e| write_error(&self.shown, e))?;
@@ -193,6 +196,9 @@ mod tests {
         std::fs::create_dir(&to2).unwrap();
         let e = link_tree(&from, &to2, Path::new("SHARD/d")).unwrap_err();
         let e = e.to_string();
-        assert!(e.contains("SHARD/d/sub/loop") && e.contains("symbolic link"), "{e}");
+        assert!(
+            e.contains("SHARD/d/sub/loop") && e.contains("symbolic link"),
+            "{e}"
+        );
     }
 }

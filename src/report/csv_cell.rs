@@ -19,7 +19,14 @@ mod tests {
 
     #[test]
     fn formula_starts_are_escaped_and_the_rest_kept() {
-        for t in ["=2+5", "@SUM(1+1)", "+cmd|' -c calc'!A0", "-x", "\tx", "\rx"] {
+        for t in [
+            "=2+5",
+            "@SUM(1+1)",
+            "+cmd|' -c calc'!A0",
+            "-x",
+            "\tx",
+            "\rx",
+        ] {
             assert_eq!(text_cell(t), format!("'{t}"));
         }
         for t in ["five_bar", "a=b", "", "'quoted"] {
