@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use super::shard::Shard;
+use crate::model::digest::sha256_hex;
 
 use crate::error::{Error, Result};
 use crate::model::design::DesignSpec;
@@ -26,6 +27,10 @@ pub struct DesignInput {
     /// the input hash covers these. For a design outside the shard being run, only what
     /// identifies it in the batch id (see [`design_inputs_in`]).
     pub input: Vec<u8>,
+    /// What identifies the design in the batch id, alike in every shard: its input's
+    /// SHA-256 for a design file; for a table row, that of its base file's input hash and
+    /// its override cells (so no shard merges the other shards' rows).
+    pub identity: String,
     /// Where the model is loaded from, on first use.
     spec: Option<DesignSpec>,
     /// Boxed: a [`Model`] is large, and a table of 100 000 designs holds one slot each.
@@ -45,6 +50,7 @@ impl DesignInput {
             name,
             file,
             variant_row,
+            identity: sha256_hex(&input),
             input,
             spec: None,
             model: OnceLock::from(Box::new(model)),
@@ -73,9 +79,8 @@ pub fn design_inputs(files: &[PathBuf], variants: Option<&Path>) -> Result<Vec<D
 }
 
 /// [`design_inputs`] for one shard: the table is read whole (linear in its size), but
-/// only the shard's designs are merged and hashed. A design of another shard carries, as
-/// its input, what identifies it in the batch id: its name, its base file's hash (each
-/// base hashed once) and its override cells.
+/// only the shard's designs are merged and hashed (each base file is hashed once). A row
+/// of another shard keeps only its name, place and [`DesignInput::identity`].
 pub fn design_inputs_in(
     files: &[PathBuf],
     variants: Option<&Path>,
@@ -87,21 +92,31 @@ pub fn design_inputs_in(
         .into_iter()
         .enumerate()
         .map(|(i, spec)| {
-            if shard.holds(i) || spec.variant_row.is_none() {
-                return from_spec(spec);
+            if spec.variant_row.is_none() {
+                let mut d = from_spec(spec);
+                d.identity = sha256_hex(&d.input);
+                return d;
             }
             let base = bases
                 .entry(spec.file.clone())
                 .or_insert_with(|| base_hash(&spec.file))
                 .clone();
-            let mut input = format!("design outside the shard\nbase {base}\n").into_bytes();
-            input.extend(spec.override_text());
-            // Never loaded (another shard computes it): its spec is not kept.
+            let mut id = format!("table row\nbase {base}\n").into_bytes();
+            id.extend(spec.override_text());
+            let identity = sha256_hex(&id);
+            if shard.holds(i) {
+                let mut d = from_spec(spec);
+                d.identity = identity;
+                return d;
+            }
+            // Never loaded (another shard computes it): neither its input nor its spec is
+            // kept.
             DesignInput {
                 name: spec.name,
                 file: spec.file.display().to_string(),
                 variant_row: spec.variant_row,
-                input,
+                input: Vec::new(),
+                identity,
                 spec: None,
                 model: OnceLock::new(),
             }
@@ -128,6 +143,7 @@ pub fn from_spec(spec: DesignSpec) -> DesignInput {
         name: spec.name.clone(),
         file: spec.file.display().to_string(),
         variant_row: spec.variant_row,
+        identity: sha256_hex(&input),
         input,
         spec: Some(spec),
         model: OnceLock::new(),

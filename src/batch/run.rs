@@ -127,7 +127,7 @@ pub fn run_batch(
         k: s.k,
         n: s.n,
         designs_total: inputs.len(),
-        batch_id: batch_id(inputs, &hashes, options.studies),
+        batch_id: batch_id(inputs, options.studies, options.plots),
     });
     let rows: Vec<DesignRow> = rows.into_iter().flatten().collect();
     let timings: Vec<Timing> = timings.into_iter().flatten().collect();

@@ -55,13 +55,16 @@ impl std::str::FromStr for Shard {
     }
 }
 
-/// The id of a batch: its designs (name, file, row, input hash) in order and its source
-/// sets. Shards of one batch share it; `merge` refuses folders whose ids differ.
-pub fn batch_id(inputs: &[DesignInput], hashes: &[String], studies: Studies) -> String {
-    let mut parts: Vec<Vec<u8>> = vec![studies.names().join(",").into_bytes()];
-    for (d, h) in inputs.iter().zip(hashes) {
+/// The id of a batch: the tool's version, its options (source sets, pictures) and its
+/// designs (name, file, row, [`DesignInput::identity`]) in order. Shards of one batch
+/// share it; `merge` refuses folders whose ids differ.
+pub fn batch_id(inputs: &[DesignInput], studies: Studies, plots: bool) -> String {
+    let version = concat!("paratol ", env!("CARGO_PKG_VERSION"));
+    let options = format!("{version}\n{}\nplots {plots}", studies.names().join(","));
+    let mut parts: Vec<Vec<u8>> = vec![options.into_bytes()];
+    for d in inputs {
         let row = d.variant_row.map_or(String::new(), |r| r.to_string());
-        parts.push(format!("{}\n{}\n{row}\n{h}", d.name, d.file).into_bytes());
+        parts.push(format!("{}\n{}\n{row}\n{}", d.name, d.file, d.identity).into_bytes());
     }
     let refs: Vec<&[u8]> = parts.iter().map(|p| p.as_slice()).collect();
     hash_parts(&refs)[..32].to_string()

@@ -104,6 +104,10 @@ fn unreadable(text: &str, path: &Path, e: &serde_yaml::Error) -> Error {
     let Err(alone) = super::load::parse(text, path) else {
         return tree;
     };
+    // The plain loader knows no `extends`: its complaint about it is not the error.
+    if alone.to_string().contains("unknown field `extends`") {
+        return tree;
+    }
     let (
         Error::Sidecar {
             at: Some(a),
@@ -142,15 +146,6 @@ fn take_extends(root: &mut Node, source: &Source) -> Result<Option<String>> {
     let Some(i) = entries.iter().position(|(k, _)| k == "extends") else {
         return Ok(None);
     };
-    if entries.iter().filter(|(k, _)| k == "extends").count() > 1 {
-        return Err(Error::Sidecar {
-            path: source.path.clone(),
-            at: position(&source.text, &[Seg::Key("extends".into())], Role::Key),
-            message: "`extends` is given twice: a tolerance file extends one base \
-                      (chain the bases instead: the base itself may have `extends:`)"
-                .into(),
-        });
-    }
     let (_, value) = entries.remove(i);
     match value.value {
         Value::Scalar(Scalar::Str(s)) if !s.trim().is_empty() => Ok(Some(s)),
@@ -209,7 +204,7 @@ mod tests {
         let text = "extends: a.yaml\nplatform: p\nextends: b.yaml\n".to_string();
         std::fs::write(&p, &text).unwrap();
         let e = read_chain(&p, text).unwrap_err().to_string();
-        assert!(e.contains("`extends` is given twice"), "{e}");
+        assert!(e.contains("d.yaml:3:") && e.contains("extends"), "{e}");
         assert!(!e.contains("unknown field"), "{e}");
     }
 
