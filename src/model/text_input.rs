@@ -21,7 +21,7 @@ pub const MAX_URDF_BYTES: u64 = 64 << 20;
 pub enum Input {
     Sidecar,
     Urdf,
-    /// A variant table ([`super::variants::MAX_TABLE_BYTES`]).
+    /// A variant table (at most 16 MiB, `variants::MAX_TABLE_BYTES`).
     Table,
 }
 
