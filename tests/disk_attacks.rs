@@ -584,3 +584,31 @@ fn stray_temporary_files_and_odd_tables_are_handled() {
         say(&o)
     );
 }
+
+#[cfg(unix)]
+#[test]
+fn a_file_size_limit_is_a_reported_write_error_that_leaves_no_lock() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let files = two(dir);
+    // 8 KiB: the design tables fit, report.html (pictures embedded) does not.
+    let line = format!(
+        "ulimit -f 8; exec '{}' batch {} --out OUT --quiet --jobs 1",
+        env!("CARGO_BIN_EXE_paratol"),
+        files.join(" ")
+    );
+    let o = Command::new("bash")
+        .args(["-c", &line])
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", say(&o));
+    assert!(text(&o.stderr).contains("File too large"), "{}", say(&o));
+    assert!(!dir.join("OUT").exists(), "no set is published");
+    let left: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with(".OUT.") && n != ".OUT.next")
+        .collect();
+    assert!(left.is_empty(), "left beside OUT: {left:?}");
+}
