@@ -130,12 +130,13 @@ fn reason(text: String) -> std::io::Error {
 /// created; `dir` itself need not exist, but when it does it must be a real folder.
 fn resolve(dir: &Path) -> Result<PathBuf> {
     match fs::kind(dir) {
-        Kind::Missing | Kind::Dir => {}
+        // A real folder (`lstat`): only the path leading to it is resolved.
+        Kind::Dir => return std::fs::canonicalize(dir).map_err(|e| write_error(dir, e)),
+        Kind::Missing => {}
         k => return Err(fs::refused(dir, k)),
     }
     let name = dir
         .file_name()
-        .filter(|n| *n != ".." && *n != ".")
         .ok_or_else(|| write_error(dir, reason("the path names no folder".into())))?;
     let parent = dir.parent().filter(|p| !p.as_os_str().is_empty());
     let parent = parent.unwrap_or(Path::new("."));
