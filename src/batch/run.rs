@@ -100,8 +100,11 @@ pub fn run_batch(
     let mut rows: Vec<Option<DesignRow>> = vec![None; inputs.len()];
     let mut timings: Vec<Option<Timing>> = vec![None; inputs.len()];
     let mut todo = Vec::new();
-    for &i in &selected {
-        match resumed(&inputs[i], &hashes[i], options, &set) {
+    let found = on_workers(&selected, options.jobs, |i| {
+        resumed(&inputs[i], &hashes[i], options, &set)
+    });
+    for (i, found) in selected.iter().copied().zip(found) {
+        match found {
             Some((row, timing)) => {
                 progress.design(&row, false);
                 rows[i] = Some(row);
@@ -146,6 +149,30 @@ pub fn run_batch(
         notes,
         assemblies: cache.counts(),
     })
+}
+
+/// `f` of every item, on `jobs` threads (each design's verification reads and hashes
+/// its own folder only), in the items' order.
+fn on_workers<T: Send>(
+    items: &[usize],
+    jobs: usize,
+    f: impl Fn(usize) -> Option<T> + Sync,
+) -> Vec<Option<T>> {
+    let next = AtomicUsize::new(0);
+    let out: Mutex<Vec<(usize, Option<T>)>> = Mutex::new(Vec::with_capacity(items.len()));
+    std::thread::scope(|scope| {
+        for _ in 0..jobs.max(1).min(items.len()) {
+            scope.spawn(|| loop {
+                let k = next.fetch_add(1, Ordering::SeqCst);
+                let Some(&i) = items.get(k) else { break };
+                let r = f(i);
+                out.lock().unwrap_or_else(|p| p.into_inner()).push((k, r));
+            });
+        }
+    });
+    let mut out = out.into_inner().unwrap_or_else(|p| p.into_inner());
+    out.sort_by_key(|(k, _)| *k);
+    out.into_iter().map(|(_, r)| r).collect()
 }
 
 /// Remove from the staged set every design folder not of this batch (left by an
