@@ -2,7 +2,12 @@
 //! line, then the rows of the variant table. Each arrives loaded (or with its load error,
 //! which becomes its `input_error` row) with the bytes its input hash covers.
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use super::shard::Shard;
+use crate::model::digest::sha256_hex;
 
 use crate::error::{Error, Result};
 use crate::model::design::DesignSpec;
@@ -18,11 +23,50 @@ pub struct DesignInput {
     /// The row's line in the variant table, 1-based, the header being line 1 (None for
     /// a design file).
     pub variant_row: Option<usize>,
-    /// The loaded model, or why it could not be loaded.
-    pub model: std::result::Result<Model, Error>,
     /// Every byte the design's results depend on (the tolerance text as merged, the URDF):
-    /// the input hash covers these.
+    /// the input hash covers these. For a design outside the shard being run, only what
+    /// identifies it in the batch id (see [`design_inputs_in`]).
     pub input: Vec<u8>,
+    /// What identifies the design in the batch id, alike in every shard: its input's
+    /// SHA-256 for a design file; for a table row, that of its base file's input hash and
+    /// its override cells (so no shard merges the other shards' rows).
+    pub identity: String,
+    /// Where the model is loaded from, on first use.
+    spec: Option<DesignSpec>,
+    /// Boxed: a [`Model`] is large, and a table of 100 000 designs holds one slot each.
+    model: OnceLock<Box<std::result::Result<Model, Error>>>,
+}
+
+impl DesignInput {
+    /// A design whose model (or load error) is already at hand.
+    pub fn loaded(
+        name: String,
+        file: String,
+        variant_row: Option<usize>,
+        model: std::result::Result<Model, Error>,
+        input: Vec<u8>,
+    ) -> DesignInput {
+        DesignInput {
+            name,
+            file,
+            variant_row,
+            identity: sha256_hex(&input),
+            input,
+            spec: None,
+            model: OnceLock::from(Box::new(model)),
+        }
+    }
+
+    /// The loaded model, or why it could not be loaded; loaded on first use, so a
+    /// design `--resume` takes from its folder, or one of another shard, costs no load.
+    pub fn model(&self) -> &std::result::Result<Model, Error> {
+        self.model.get_or_init(|| {
+            Box::new(match &self.spec {
+                Some(spec) => spec.load(),
+                None => Err(Error::Usage(format!("design `{}`: no input", self.name))),
+            })
+        })
+    }
 }
 
 /// The designs of `paratol batch FILES… [--variants TABLE]`, in batch order: the design
@@ -31,36 +75,98 @@ pub struct DesignInput {
 /// cannot be read, two designs of one name) is an error for the whole batch; a problem of
 /// one design is that design's [`DesignInput::model`] error.
 pub fn design_inputs(files: &[PathBuf], variants: Option<&Path>) -> Result<Vec<DesignInput>> {
+    design_inputs_in(files, variants, Shard::WHOLE)
+}
+
+/// [`design_inputs`] for one shard: the table is read whole (linear in its size), but
+/// only the shard's designs are merged and hashed (each base file is hashed once). A row
+/// of another shard keeps only its name, place and [`DesignInput::identity`].
+pub fn design_inputs_in(
+    files: &[PathBuf],
+    variants: Option<&Path>,
+    shard: Shard,
+) -> Result<Vec<DesignInput>> {
     let specs = crate::model::design::design_specs(files, variants)?;
-    let inputs: Vec<DesignInput> = specs.iter().map(from_spec).collect();
+    let mut bases: HashMap<PathBuf, String> = HashMap::new();
+    let inputs: Vec<DesignInput> = specs
+        .into_iter()
+        .enumerate()
+        .map(|(i, spec)| {
+            if spec.variant_row.is_none() {
+                let mut d = from_spec(spec);
+                d.identity = sha256_hex(&d.input);
+                return d;
+            }
+            let base = bases
+                .entry(spec.file.clone())
+                .or_insert_with(|| base_hash(&spec.file))
+                .clone();
+            let mut id = format!("table row\nbase {base}\n").into_bytes();
+            id.extend(spec.override_text());
+            let identity = sha256_hex(&id);
+            if shard.holds(i) {
+                let mut d = from_spec(spec);
+                d.identity = identity;
+                return d;
+            }
+            // Never loaded (another shard computes it): neither its input nor its spec is
+            // kept.
+            DesignInput {
+                name: spec.name,
+                file: spec.file.display().to_string(),
+                variant_row: spec.variant_row,
+                input: Vec::new(),
+                identity,
+                spec: None,
+                model: OnceLock::new(),
+            }
+        })
+        .collect();
     check_names(&inputs)?;
     Ok(inputs)
 }
 
-/// One design spec loaded; its input the spec's canonical input text (the file's raw
-/// bytes when that cannot be built: the design is then an input error anyway).
-pub fn from_spec(spec: &DesignSpec) -> DesignInput {
-    let model = spec.load();
-    let input = spec
-        .input_text()
-        .unwrap_or_else(|_| std::fs::read(&spec.file).unwrap_or_default());
+/// The input hash of a base file alone (or its error's text).
+fn base_hash(file: &Path) -> String {
+    let spec = DesignSpec::file(file.to_path_buf());
+    spec.input_hash().unwrap_or_else(|e| e.to_string())
+}
+
+/// One design spec, loaded on first use; its input the spec's canonical input text (the
+/// file's raw bytes when that cannot be built: the design is then an input error anyway).
+pub fn from_spec(spec: DesignSpec) -> DesignInput {
+    let input = spec.input_text().unwrap_or_else(|_| {
+        crate::model::text_input::read_bytes(&spec.file, crate::model::text_input::Input::Sidecar)
+            .unwrap_or_default()
+    });
     DesignInput {
         name: spec.name.clone(),
         file: spec.file.display().to_string(),
         variant_row: spec.variant_row,
-        model,
+        identity: sha256_hex(&input),
         input,
+        spec: Some(spec),
+        model: OnceLock::new(),
     }
 }
 
 /// Names that cannot be a design folder, or that collide with the batch's own files.
-const RESERVED: [&str; 5] = [
-    "batch.csv",
-    "batch.json",
-    "timings.csv",
-    "report.html",
-    "report.md",
-];
+const RESERVED: [&str; 5] = crate::report::atomic::set::BATCH_FILES;
+
+/// The check every design name passes, wherever it is read from (a file name, a table, a
+/// shard's batch.json): a plain folder name ([`crate::model::design::check_name`]) that is
+/// not one of the batch's own files.
+pub fn check_name(name: &str) -> std::result::Result<(), String> {
+    crate::model::design::check_name(name)?;
+    if RESERVED.contains(&name) {
+        return Err(format!(
+            "the design name {} is one of the batch's own files ({})",
+            crate::error::quoted(name),
+            RESERVED.join(", ")
+        ));
+    }
+    Ok(())
+}
 
 /// Every design name is a plain folder name and no two designs share one: checked before
 /// any work, since each design's results go to `DIR/<name>/`.
@@ -68,23 +174,14 @@ pub fn check_names(inputs: &[DesignInput]) -> Result<()> {
     let mut seen: std::collections::HashMap<&str, &DesignInput> = Default::default();
     for d in inputs {
         let n = d.name.as_str();
-        let bad = n.is_empty()
-            || n.starts_with('.')
-            || n.contains(['/', '\\', '\0'])
-            || RESERVED.contains(&n);
-        if bad {
-            return Err(Error::Usage(format!(
-                "{}: the design name {} cannot name its output folder (it must be a plain \
-                 folder name, not starting with `.`, and not one of {})",
-                place(d),
-                crate::error::quoted(n),
-                RESERVED.join(", ")
-            )));
+        if let Err(m) = check_name(n) {
+            return Err(Error::Usage(format!("{}: {m}", place(d))));
         }
         if let Some(first) = seen.insert(n, d) {
             return Err(Error::Usage(format!(
-                "two designs are named `{n}` ({} and {}); each design needs its own name, \
-                 its results go to DIR/{n}/",
+                "two designs are named {} ({} and {}); each design needs its own name, \
+                 its results go to DIR/<name>/",
+                crate::error::quoted(n),
                 place(first),
                 place(d)
             )));

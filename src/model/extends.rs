@@ -104,6 +104,10 @@ fn unreadable(text: &str, path: &Path, e: &serde_yaml::Error) -> Error {
     let Err(alone) = super::load::parse(text, path) else {
         return tree;
     };
+    // The plain loader knows no `extends`: its complaint about it is not the error.
+    if alone.to_string().contains("unknown field `extends`") {
+        return tree;
+    }
     let (
         Error::Sidecar {
             at: Some(a),
@@ -192,6 +196,17 @@ pub fn merge(base: Node, over: Node) -> Node {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_repeated_extends_is_reported_as_repeated() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("d.yaml");
+        let text = "extends: a.yaml\nplatform: p\nextends: b.yaml\n".to_string();
+        std::fs::write(&p, &text).unwrap();
+        let e = read_chain(&p, text).unwrap_err().to_string();
+        assert!(e.contains("d.yaml:3:") && e.contains("extends"), "{e}");
+        assert!(!e.contains("unknown field"), "{e}");
+    }
 
     #[test]
     fn maps_merge_key_by_key_and_the_rest_is_replaced() {
