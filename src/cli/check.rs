@@ -159,6 +159,14 @@ fn print_text(model: &Model, g: &graph::Graph, r: &CheckReport) {
         p.redundant_rows,
         opt(p.idle_dof)
     );
+    if let Some(n) = p.redundant_actuators.filter(|&n| n > 0) {
+        out!(
+            "  redundant actuation: {} actuators for {} platform degrees of freedom, {n} redundant \
+             (every actuator is held, with its play, in every analysis)",
+            r.actuated.len(),
+            opt(p.mobility)
+        );
+    }
     if !p.idle_joints.is_empty() {
         out!(
             "  idle joints (move without moving the platform): {}",

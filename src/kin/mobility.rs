@@ -29,6 +29,13 @@ pub struct Mobility {
     pub idle_dof: Option<usize>,
     /// Joints (indices) that take part in those motions.
     pub idle_joints: Vec<usize>,
+    /// Actuated joints that move no end effector: with every other actuator locked they
+    /// still move while every closure holds and the platform stays still.
+    pub idle_actuators: Vec<usize>,
+    /// Actuators beyond those the platform motion needs, when the locked mobility is 0:
+    /// (actuators that are not idle) − (mobility − locked mobility). A redundantly
+    /// actuated robot (more motors than degrees of freedom) has some; 0 otherwise.
+    pub redundant_actuators: Option<usize>,
     /// Singular values of the closure Jacobian that were neither noise nor signal.
     pub warnings: Vec<RankWarning>,
 }
@@ -151,6 +158,8 @@ pub fn mobility(model: &Model, data: &Data) -> Mobility {
         locked_mobility: None,
         idle_dof: None,
         idle_joints: Vec::new(),
+        idle_actuators: Vec::new(),
+        redundant_actuators: None,
         warnings,
     };
     let Some(p) = &model.platform else {
@@ -194,7 +203,43 @@ pub fn mobility(model: &Model, data: &Data) -> Mobility {
         .map(|i| model.tree.q_joint[i])
         .filter(|&j| model.roles[j] != JointRole::Fixed)
         .collect();
+    out.idle_actuators = idle_actuators(model, &still, &actuated, scale, &zero);
+    out.redundant_actuators = out.locked_mobility.filter(|&l| l == 0).map(|_| {
+        let driving = actuated.len() - out.idle_actuators.len();
+        driving.saturating_sub(out.mobility.unwrap_or(0))
+    });
     out
+}
+
+/// Actuated joints (of `actuated`, q indices) that move no end effector: locking every
+/// other actuator leaves a motion of this one that keeps the closures and the platform
+/// still. `still` holds the weighted closure rows over the platform rows at scale `scale`.
+/// An actuator of a redundantly actuated robot (a body yaw that the platform's yaw also
+/// moves) takes part in a closure-keeping motion with the platform still, but only with
+/// other actuators moving: it is not idle.
+fn idle_actuators(
+    model: &Model,
+    still: &DMatrix<f64>,
+    actuated: &[usize],
+    scale: f64,
+    zero: &Zero,
+) -> Vec<usize> {
+    let n = still.ncols();
+    let share = zero.relative.sqrt();
+    actuated
+        .iter()
+        .filter(|&&i| {
+            let others: Vec<usize> = actuated.iter().copied().filter(|&k| k != i).collect();
+            let mut m = DMatrix::zeros(still.nrows() + others.len(), n);
+            m.rows_mut(0, still.nrows()).copy_from(still);
+            for (r, &k) in others.iter().enumerate() {
+                m[(still.nrows() + r, k)] = scale;
+            }
+            let (_, null) = rank_and_null_at(&m, zero.line(scale, 1.0));
+            null.row(i).norm() > share
+        })
+        .map(|&i| model.tree.q_joint[i])
+        .collect()
 }
 
 /// The warning for singular value i: the joints of its right vector, the closures of its

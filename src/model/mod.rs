@@ -31,6 +31,7 @@ pub mod units;
 mod urdf_checks;
 mod urdf_lines;
 mod urdf_parse_errors;
+pub mod urdf_extra;
 pub mod urdf_xml;
 mod var_path;
 mod variants;

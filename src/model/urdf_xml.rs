@@ -188,7 +188,7 @@ fn attribute_pairs(s: &str) -> Result<Vec<(String, String)>, String> {
 }
 
 /// The value of attribute `key` in the tag starting at `start` (offset of `<`).
-fn attribute(text: &str, start: usize, key: &str) -> Option<String> {
+pub(crate) fn attribute(text: &str, start: usize, key: &str) -> Option<String> {
     let end = start + text[start..].find('>')?;
     let body = text[start + 1..end].trim_end_matches('/');
     let name_len = body.find(char::is_whitespace).unwrap_or(body.len());
@@ -199,7 +199,7 @@ fn attribute(text: &str, start: usize, key: &str) -> Option<String> {
         .map(|(_, v)| v)
 }
 
-fn triple(s: Option<String>) -> [f64; 3] {
+pub(crate) fn triple(s: Option<String>) -> [f64; 3] {
     let v: Vec<f64> = s
         .unwrap_or_default()
         .split_whitespace()

@@ -61,7 +61,9 @@ pub struct InitialPose {
     pub redundant_rows: usize,
     pub idle_dof: Option<usize>,
     pub idle_joints: Vec<String>,
-    /// Actuated joints among the idle ones (a failure).
+    /// Actuators beyond those the platform motion needs (locked mobility 0; not a failure).
+    pub redundant_actuators: Option<usize>,
+    /// Actuated joints that move no end effector (a failure).
     pub idle_actuated: Vec<String>,
     /// Per closure, what the assembly left within `closure_tolerance` (a CAD export's
     /// mismatch, carried into the analyses as a measured error at the cut).
@@ -145,9 +147,10 @@ fn verdict(model: &Model, mob: &Mobility, idle_actuated: &[usize]) -> (Vec<Failu
             .map(|n| format!("`{n}`"))
             .collect();
         warnings.push(format!(
-            "actuated joint(s) {} idle: they move while every closure holds and the platform \
-             stays still, so they drive nothing; a closure between the wrong frames, or a \
-             missing one, leaves a leg open",
+            "actuated joint(s) {} idle: they move no end effector; with every other actuator \
+             locked they still move while every closure holds and the platform stays still \
+             (a closure between the wrong frames, or a missing one, leaves a leg open; or the \
+             joint is not an actuator)",
             list.join(", ")
         ));
     }
@@ -168,12 +171,7 @@ pub fn check_report(
     mob: &Mobility,
     elapsed_s: f64,
 ) -> CheckReport {
-    let idle_actuated: Vec<usize> = mob
-        .idle_joints
-        .iter()
-        .copied()
-        .filter(|&j| model.roles[j] == JointRole::Actuated)
-        .collect();
+    let idle_actuated = mob.idle_actuators.clone();
     let (failures, warnings) = verdict(model, mob, &idle_actuated);
     let closures = model
         .closures
@@ -228,6 +226,7 @@ pub fn check_report(
             redundant_rows: mob.redundant_rows,
             idle_dof: mob.idle_dof,
             idle_joints: names(model, &mob.idle_joints),
+            redundant_actuators: mob.redundant_actuators,
             idle_actuated: names(model, &idle_actuated),
             closure_mismatch: closure_mismatches(model, data),
             closure_tolerance: ToleranceReport {

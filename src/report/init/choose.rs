@@ -204,23 +204,28 @@ pub fn kinds(
     (kinds, asm)
 }
 
-/// Actuated joints: moving joints nearest the root first (fewest joints above
-/// them, then tree order), each kept when locking it lowers the platform mobility,
-/// until the locked mobility is 0. Passes repeat: a joint whose locking changed
-/// nothing may lower the mobility once others are locked. `data` holds the pose.
-pub fn actuated(model: &mut Model, data: &Data) -> (Vec<usize>, Mobility) {
+/// Actuated joints. Joints that look like motors (named `mot…`, `act…`, `drive…`,
+/// `servo…`, or driven by a `<transmission>` of the URDF, listed in `motors`) are all
+/// locked first, so a redundantly actuated robot (seven motors for six degrees of
+/// freedom) keeps all its motors. Then the other moving joints,
+/// nearest the root first, each kept when locking it lowers the platform mobility, until
+/// the locked mobility is 0. Passes repeat: a joint whose locking changed nothing may lower
+/// the mobility once others are locked. When a pass adds nothing (a joint that a free
+/// redundant one backs up, such as a body yaw and a platform yaw on the same axis), the
+/// first pair whose locking together lowers it is kept. Last, an actuator that moves no
+/// end effector (see [`Mobility::idle_actuators`]) is dropped. `data` holds the pose.
+pub fn actuated(model: &mut Model, data: &Data, motors: &[String]) -> (Vec<usize>, Mobility) {
     let tree = &model.tree;
+    let looks_driven =
+        |j: usize| named_as_driven(&tree.joints[j].name) || motors.contains(&tree.joints[j].name);
     let mut order: Vec<usize> = tree.q_joint.clone();
-    // Joints whose names say they are driven (Gepetto's `mot1`, `motor_…`, `act…`,
-    // `drive…`, `servo…`) are tried first; then nearest the root.
-    order.sort_by_key(|&j| {
-        (
-            !named_as_driven(&tree.joints[j].name),
-            depth(tree, tree.joints[j].child),
-            j,
-        )
-    });
+    order.sort_by_key(|&j| (!looks_driven(j), depth(tree, tree.joints[j].child), j));
+    let driven: Vec<usize> = order.iter().copied().filter(|&j| looks_driven(j)).collect();
     let mut chosen = Vec::new();
+    for &j in &driven {
+        model.roles[j] = JointRole::Actuated;
+        chosen.push(j);
+    }
     let mut current = mobility(model, data);
     let done = |m: &Mobility| m.locked_mobility.is_none_or(|v| v == 0);
     while !done(&current) {
@@ -229,21 +234,54 @@ pub fn actuated(model: &mut Model, data: &Data) -> (Vec<usize>, Mobility) {
             if done(&current) || chosen.contains(&j) {
                 continue;
             }
-            model.roles[j] = JointRole::Actuated;
-            let m = mobility(model, data);
-            if m.locked_mobility < current.locked_mobility {
+            if let Some(m) = lock_if_lower(model, data, &[j], &current) {
                 chosen.push(j);
                 current = m;
-            } else {
-                model.roles[j] = JointRole::Passive;
             }
         }
         if chosen.len() == before {
-            break;
+            let free: Vec<usize> = order.iter().copied().filter(|j| !chosen.contains(j)).collect();
+            let pair = (0..free.len())
+                .flat_map(|a| (a + 1..free.len()).map(move |b| (a, b)))
+                .find_map(|(a, b)| {
+                    let pair = [free[a], free[b]];
+                    lock_if_lower(model, data, &pair, &current).map(|m| (pair, m))
+                });
+            let Some((pair, m)) = pair else { break };
+            chosen.extend(pair);
+            current = m;
         }
+    }
+    // An actuator that moves no end effector with the others locked (a motor of an open
+    // leg, a spin the greedy locked early) would fail `check`: it is not kept.
+    while let Some(&j) = current.idle_actuators.first() {
+        model.roles[j] = JointRole::Passive;
+        chosen.retain(|&k| k != j);
+        current = mobility(model, data);
     }
     chosen.sort_by_key(|&j| order.iter().position(|&o| o == j));
     (chosen, current)
+}
+
+/// Lock `joints`; keep them locked (and return the new mobility) when that lowers the
+/// locked platform mobility, else undo.
+fn lock_if_lower(
+    model: &mut Model,
+    data: &Data,
+    joints: &[usize],
+    current: &Mobility,
+) -> Option<Mobility> {
+    joints
+        .iter()
+        .for_each(|&j| model.roles[j] = JointRole::Actuated);
+    let m = mobility(model, data);
+    if m.locked_mobility < current.locked_mobility {
+        return Some(m);
+    }
+    joints
+        .iter()
+        .for_each(|&j| model.roles[j] = JointRole::Passive);
+    None
 }
 
 /// Whether a joint's name reads as a driven joint.

@@ -11,7 +11,7 @@ pub mod yaml;
 use nalgebra::{DVector, Isometry3};
 
 use crate::kin::{forward_kinematics, Data, Mobility};
-use crate::model::{urdf_xml, ClosureKind, Frame, Model, PlatformCoord, Tree};
+use crate::model::{urdf_extra, urdf_xml, ClosureKind, Frame, Model, PlatformCoord, Tree};
 pub use choose::PlatformReason;
 pub use detect::{Candidate, Detection, KindHint};
 
@@ -108,7 +108,7 @@ pub fn propose(tree: Tree, text: &str) -> Proposal {
     model.platform = platform.as_ref().map(|&(l, _)| model.link_frame(l));
     let (kinds, asm) = choose::kinds(&mut model, &mut data, &cands, length);
     let (actuated, mobility) = if asm.converged {
-        choose::actuated(&mut model, &data)
+        choose::actuated(&mut model, &data, &urdf_extra::transmission_joints(text))
     } else {
         (Vec::new(), crate::kin::mobility(&model, &data))
     };
