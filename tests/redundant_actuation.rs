@@ -19,7 +19,10 @@ fn fixture(name: &str) -> PathBuf {
 
 /// A temporary folder holding the fixture URDF (edited by `edit`) as `robot.urdf` and
 /// the fixture tolerance file (edited by `edit_yaml`) as `robot.yaml`.
-fn setup(edit: impl Fn(String) -> String, edit_yaml: impl Fn(String) -> String) -> tempfile::TempDir {
+fn setup(
+    edit: impl Fn(String) -> String,
+    edit_yaml: impl Fn(String) -> String,
+) -> tempfile::TempDir {
     let dir = tempfile::tempdir().expect("a temporary folder");
     let urdf = std::fs::read_to_string(fixture("stewart_yaw.urdf")).expect("fixture");
     let yaml = std::fs::read_to_string(fixture("stewart_yaw.yaml")).expect("fixture");
@@ -52,7 +55,10 @@ fn seven_motors_for_six_dof_pass_check_with_one_redundant() {
     assert_eq!(v["failures"], serde_json::json!([]));
     let out = run(dir.path(), &["check", "robot.yaml"]);
     let t = text(&out.stdout);
-    assert!(t.contains("7 actuators for 6 platform degrees of freedom, 1 redundant"), "{t}");
+    assert!(
+        t.contains("7 actuators for 6 platform degrees of freedom, 1 redundant"),
+        "{t}"
+    );
     assert!(!t.contains("idle:"), "{t}");
 }
 
@@ -68,12 +74,18 @@ fn an_actuator_that_moves_no_end_effector_is_still_flagged() {
     );
     let (code, v) = check_json(dir.path(), "robot.yaml");
     assert_eq!(code, Some(1), "{v}");
-    assert_eq!(v["initial_pose"]["idle_actuated"], serde_json::json!(["arm_motor"]));
+    assert_eq!(
+        v["initial_pose"]["idle_actuated"],
+        serde_json::json!(["arm_motor"])
+    );
     assert_eq!(v["failures"], serde_json::json!(["idle_actuator"]));
     // The seven others still drive the head, one of them redundantly.
     assert_eq!(counts(&v), [8, 6, 0, 1], "{}", v["initial_pose"]);
     let t = text(&run(dir.path(), &["check", "robot.yaml"]).stdout);
-    assert!(t.contains("`arm_motor` idle: they move no end effector"), "{t}");
+    assert!(
+        t.contains("`arm_motor` idle: they move no end effector"),
+        "{t}"
+    );
 }
 
 /// `init` on the URDF, then `check` of what it wrote: (actuated joints, check object).
@@ -121,7 +133,11 @@ fn init_without_motor_hints_still_locks_the_head() {
     let dir = setup(strip, |y| y);
     let (names, v) = init_then_check(dir.path());
     let p = &v["initial_pose"];
-    assert_eq!((p["dof"].as_u64(), p["locked_mobility"].as_u64()), (Some(7), Some(0)), "{p}");
+    assert_eq!(
+        (p["dof"].as_u64(), p["locked_mobility"].as_u64()),
+        (Some(7), Some(0)),
+        "{p}"
+    );
     assert!(names.len() >= 6, "{names:?}");
     assert_eq!(v["initial_pose"]["idle_actuated"], serde_json::json!([]));
 }

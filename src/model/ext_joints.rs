@@ -229,6 +229,11 @@ pub(super) fn spread(
                 radial_rotation,
                 axial_rotation,
                 ..
+            })
+            | Some(Clearance::Ball {
+                radial_rotation,
+                axial_rotation,
+                ..
             }) => radial_rotation > 0.0 || axial_rotation > 0.0,
             Some(Clearance::Box(b)) => b[..3].iter().any(|&v| v > 0.0),
             None => false,

@@ -210,6 +210,16 @@ fn actuated(cx: &Ctx, names: &[String]) -> Result<Vec<JointRole>> {
 
 fn clearance(c: ClearanceSpec) -> Clearance {
     match c {
+        ClearanceSpec::Axisymmetric(super::sidecar_specs::AxiClearance {
+            radial_rotation,
+            axial_rotation,
+            ball: Some(radius),
+            ..
+        }) => Clearance::Ball {
+            radial_rotation,
+            axial_rotation,
+            radius,
+        },
         ClearanceSpec::Axisymmetric(a) => Clearance::Axisymmetric {
             radial_rotation: a.radial_rotation,
             axial_rotation: a.axial_rotation,

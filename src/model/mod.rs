@@ -29,9 +29,9 @@ pub mod tree;
 mod tree_names;
 pub mod units;
 mod urdf_checks;
+pub mod urdf_extra;
 mod urdf_lines;
 mod urdf_parse_errors;
-pub mod urdf_extra;
 pub mod urdf_xml;
 mod var_path;
 mod variants;
@@ -189,6 +189,13 @@ pub enum Clearance {
     },
     /// |component i| ≤ bound i.
     Box([f64; 6]),
+    /// ‖(RX,RY)‖ ≤ radial_rotation, |RZ| ≤ axial_rotation, and a ball of translations
+    /// ‖(TX,TY,TZ)‖ ≤ radius (m): a ball-in-socket clearance, the same in any frame.
+    Ball {
+        radial_rotation: f64,
+        axial_rotation: f64,
+        radius: f64,
+    },
 }
 
 impl Clearance {
@@ -207,6 +214,15 @@ impl Clearance {
                 axial_translation: s * axial_translation,
             },
             Clearance::Box(b) => Clearance::Box(b.map(|v| s * v)),
+            Clearance::Ball {
+                radial_rotation,
+                axial_rotation,
+                radius,
+            } => Clearance::Ball {
+                radial_rotation: s * radial_rotation,
+                axial_rotation: s * axial_rotation,
+                radius: s * radius,
+            },
         }
     }
 }

@@ -35,6 +35,10 @@ pub struct AxiClearance {
     pub radial_translation: f64,
     #[serde(default, deserialize_with = "v::nonneg_length")]
     pub axial_translation: f64,
+    /// A ball of translations ‖t‖ ≤ ball, the same in every frame (a ball-in-socket
+    /// joint); in place of `radial_translation` and `axial_translation`.
+    #[serde(default, deserialize_with = "v::opt_nonneg_length")]
+    pub ball: Option<f64>,
 }
 
 /// `stiffness:` as written (SI), checked positive (definite).
@@ -103,10 +107,17 @@ struct ClearanceVisitor;
 impl<'de> Visitor<'de> for ClearanceVisitor {
     type Value = ClearanceSpec;
     fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        f.write_str("a clearance: {radial_rotation, axial_rotation, radial_translation, axial_translation} or a list [RX RY RZ TX TY TZ]")
+        f.write_str("a clearance: {radial_rotation, axial_rotation, radial_translation, axial_translation} or {ball, radial_rotation, axial_rotation} or a list [RX RY RZ TX TY TZ]")
     }
     fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<ClearanceSpec, A::Error> {
-        AxiClearance::deserialize(MapAccessDeserializer::new(map)).map(ClearanceSpec::Axisymmetric)
+        let a = AxiClearance::deserialize(MapAccessDeserializer::new(map))?;
+        if a.ball.is_some() && (a.radial_translation > 0.0 || a.axial_translation > 0.0) {
+            return Err(de::Error::custom(
+                "give `ball` (a ball of translations, ‖t‖ ≤ ball) or `radial_translation` / \
+                 `axial_translation` (a cylinder), not both",
+            ));
+        }
+        Ok(ClearanceSpec::Axisymmetric(a))
     }
     fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<ClearanceSpec, A::Error> {
         read_list(&mut seq, &SCREW, Sign::NonNegative, "[RX RY RZ TX TY TZ]")

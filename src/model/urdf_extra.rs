@@ -29,7 +29,11 @@ fn uncommented(text: &str) -> String {
         out.push_str(&rest[..a]);
         let tail = &rest[a..];
         let end = tail.find("-->").map_or(tail.len(), |e| e + 3);
-        out.extend(tail[..end].chars().map(|c| if c == '\n' { '\n' } else { ' ' }));
+        out.extend(
+            tail[..end]
+                .chars()
+                .map(|c| if c == '\n' { '\n' } else { ' ' }),
+        );
         rest = &tail[end..];
     }
     out.push_str(rest);
@@ -113,7 +117,8 @@ pub fn gazebo_joints(text: &str) -> Vec<GazeboJoint> {
                 })
                 .map_or([0.0, 0.0, 1.0], |v| triple(Some(v)));
             out.push(GazeboJoint {
-                name: attribute(&text, s, "name").unwrap_or_else(|| format!("gazebo_joint{}", out.len() + 1)),
+                name: attribute(&text, s, "name")
+                    .unwrap_or_else(|| format!("gazebo_joint{}", out.len() + 1)),
                 kind: attribute(&text, s, "type").unwrap_or_default(),
                 parent,
                 child,
@@ -140,9 +145,15 @@ mod tests {
                  <joint name=\"m1\"><hardwareInterface>x</hardwareInterface></joint></transmission></robot>";
         let g = gazebo_joints(t);
         assert_eq!(g.len(), 1, "{g:?}");
-        assert_eq!((g[0].name.as_str(), g[0].kind.as_str()), ("loop", "revolute"));
+        assert_eq!(
+            (g[0].name.as_str(), g[0].kind.as_str()),
+            ("loop", "revolute")
+        );
         assert_eq!((g[0].parent.as_str(), g[0].child.as_str()), ("l1", "l2"));
-        assert_eq!((g[0].xyz, g[0].rpy, g[0].axis), ([0.0, 0.0, 0.1], [0.0, 0.0, 1.5], [0.0, 1.0, 0.0]));
+        assert_eq!(
+            (g[0].xyz, g[0].rpy, g[0].axis),
+            ([0.0, 0.0, 0.1], [0.0, 0.0, 1.5], [0.0, 1.0, 0.0])
+        );
         assert_eq!(g[0].line, 4);
         assert_eq!(transmission_joints(t), vec!["m1".to_string()]);
     }

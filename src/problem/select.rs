@@ -39,7 +39,7 @@ pub struct Columns {
 }
 
 /// One clearance bound on the selected columns: ‖x\[cols\]‖ ≤ bound (a second-order cone
-/// for two columns, a pair of inequalities for one).
+/// for two or three columns, a pair of inequalities for one).
 #[derive(Debug, Clone)]
 pub struct Bound {
     /// Problem-variable indices (1 or 2).
@@ -51,22 +51,7 @@ pub struct Bound {
 fn typical(model: &Model) -> (f64, f64) {
     let (mut ang, mut lin) = (Vec::new(), Vec::new());
     for c in model.clearance.iter().flatten() {
-        let v = match *c {
-            Clearance::Axisymmetric {
-                radial_rotation,
-                axial_rotation,
-                radial_translation,
-                axial_translation,
-            } => [
-                radial_rotation,
-                radial_rotation,
-                axial_rotation,
-                radial_translation,
-                radial_translation,
-                axial_translation,
-            ],
-            Clearance::Box(b) => b,
-        };
+        let v = component_bounds(c);
         ang.extend(v[..3].iter().copied().filter(|&x| x > 0.0));
         lin.extend(v[3..].iter().copied().filter(|&x| x > 0.0));
     }
@@ -90,6 +75,23 @@ pub fn component_bounds(c: &Clearance) -> [f64; 6] {
             axial_translation: ta,
         } => [rr, rr, ra, tr, tr, ta],
         Clearance::Box(b) => b,
+        Clearance::Ball {
+            radial_rotation: rr,
+            axial_rotation: ra,
+            radius: c,
+        } => [rr, rr, ra, c, c, c],
+    }
+}
+
+/// How the components of a clearance group into bounds: (first component, how many),
+/// each a norm bound ‖x[k..k+n]‖ ≤ bound k. The radial pairs of an axisymmetric set are
+/// discs, a ball's three translations one ball (a second-order cone of size 4), every
+/// other component an interval.
+fn groups(c: &Clearance) -> &'static [(usize, usize)] {
+    match c {
+        Clearance::Axisymmetric { .. } => &[(0, 2), (2, 1), (3, 2), (5, 1)],
+        Clearance::Ball { .. } => &[(0, 2), (2, 1), (3, 3)],
+        Clearance::Box(_) => &[(0, 1), (1, 1), (2, 1), (3, 1), (4, 1), (5, 1)],
     }
 }
 
@@ -128,15 +130,15 @@ pub fn select(model: &Model, layout: &Layout, elastic: bool) -> (Columns, Vec<Bo
                 // Play along a passive joint's own motion (axial rotation of a revolute,
                 // axial translation of a prismatic) is the same screw as that motion,
                 // which is free: it changes nothing and has no variable.
+                // (A ball keeps its three translations: the ball is one set, and the
+                // passive motion along the axis only repeats one of its directions.)
                 if let Some(k) = absorbed_component(model, s.at) {
-                    b[k] = 0.0;
+                    if !(k >= 3 && matches!(c, Clearance::Ball { .. })) {
+                        b[k] = 0.0;
+                    }
                 }
-                let radial = matches!(c, Clearance::Axisymmetric { .. });
-                let mut k = 0;
-                while k < 6 {
+                for &(k, width) in groups(c) {
                     let typ = if k < 3 { ang } else { lin };
-                    let pair = radial && (k == 0 || k == 3);
-                    let width = if pair { 2 } else { 1 };
                     if b[k] > 0.0 {
                         let scale = b[k].min(10.0 * typ);
                         let idx: Vec<usize> = (k..k + width)
@@ -147,7 +149,6 @@ pub fn select(model: &Model, layout: &Layout, elastic: bool) -> (Columns, Vec<Bo
                             bound: b[k],
                         });
                     }
-                    k += width;
                 }
             }
             SourceKind::Passive => {

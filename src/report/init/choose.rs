@@ -240,7 +240,11 @@ pub fn actuated(model: &mut Model, data: &Data, motors: &[String]) -> (Vec<usize
             }
         }
         if chosen.len() == before {
-            let free: Vec<usize> = order.iter().copied().filter(|j| !chosen.contains(j)).collect();
+            let free: Vec<usize> = order
+                .iter()
+                .copied()
+                .filter(|j| !chosen.contains(j))
+                .collect();
             let pair = (0..free.len())
                 .flat_map(|a| (a + 1..free.len()).map(move |b| (a, b)))
                 .find_map(|(a, b)| {
