@@ -163,7 +163,7 @@ fn an_idle_actuated_joint_fails_check_by_name() {
 }
 
 #[test]
-fn mimic_is_warned_and_urdf_errors_have_a_line() {
+fn mimic_is_a_coupling_and_urdf_errors_have_a_line() {
     let mimic = five_bar("").replace(
         "<axis xyz=\"0 0 1\"/><limit lower=\"-3\" upper=\"3\" effort=\"0\" velocity=\"0\"/></joint>\n<joint name=\"fa\"",
         "<axis xyz=\"0 0 1\"/><mimic joint=\"ja1\" multiplier=\"2\"/></joint>\n<joint name=\"fa\"",
@@ -172,7 +172,11 @@ fn mimic_is_warned_and_urdf_errors_have_a_line() {
     let dir = setup(&mimic, SIDECAR);
     let out = run(dir.path(), &["check", "fb.yaml"]);
     let t = text(&out.stdout);
-    assert!(t.contains("joint `p3` mimics `ja1`"), "{t}");
+    // The mimic is a coupling of the model (a loop `mimic:p3`), not a warning.
+    assert!(
+        t.contains("`mimic:p3`") && !t.contains("not modelled"),
+        "{t}"
+    );
     // A tag left open on line 3: the message and the JSON object give the line.
     let broken = five_bar("").replacen("<link name=\"t1\"/>", "<link name=\"t1\">", 1);
     let dir = setup(&broken, SIDECAR);

@@ -1,7 +1,7 @@
 //! Graphviz text of the tree with the closures drawn as dashed edges.
 
 use super::Graph;
-use crate::model::{ClosureKind, JointRole, Model};
+use crate::model::{JointRole, Model};
 
 fn quote(s: &str) -> String {
     format!("\"{}\"", s.replace('\\', "\\\\").replace('"', "\\\""))
@@ -49,12 +49,7 @@ pub fn dot(model: &Model, graph: &Graph) -> String {
         );
     }
     for (c, paths) in model.closures.iter().zip(&graph.closures) {
-        let kind = match c.kind {
-            ClosureKind::Weld => "weld",
-            ClosureKind::Point => "point",
-            ClosureKind::Revolute => "revolute",
-            ClosureKind::Prismatic => "prismatic",
-        };
+        let kind = c.kind.name();
         out += &format!(
             "  {} -> {} [style=dashed, dir=none, color=red, constraint=false, label={}];\n",
             quote(&tree.links[c.a.link].name),

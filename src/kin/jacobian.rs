@@ -57,6 +57,10 @@ pub fn closure_residual(model: &Model, data: &Data) -> DVector<f64> {
                 vec![u1.dot(&tilt), u2.dot(&tilt), gap.x, gap.y, gap.z]
             }
             ClosureKind::Prismatic => vec![d[0], d[1], d[2], u1.dot(&gap), u2.dot(&gap)],
+            ClosureKind::Coupling => vec![c
+                .coupling
+                .as_ref()
+                .map_or(0.0, |cp| super::coupling::residual(model, data, cp))],
         };
         r.rows_mut(k, block.len())
             .copy_from(&DVector::from_vec(block));
@@ -74,6 +78,12 @@ pub fn closure_jacobian(model: &Model, data: &Data) -> DMatrix<f64> {
     let mut jac = DMatrix::zeros(rows, model.tree.n_q);
     let mut k = 0;
     for c in &model.closures {
+        if let Some(cp) = &c.coupling {
+            jac.rows_mut(k, 1)
+                .copy_from(&super::coupling::jacobian_row(model, cp));
+            k += 1;
+            continue;
+        }
         let t_0_a = data.frame(&c.a);
         let o_a = t_0_a.translation.vector;
         let o_b = data.frame(&c.b).translation.vector;

@@ -3,6 +3,7 @@
 //! analysis.
 
 pub mod assemble;
+pub mod coupling;
 pub mod fk;
 pub mod grid;
 pub mod jacobian;

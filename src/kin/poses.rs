@@ -17,6 +17,7 @@ pub fn initial_q(model: &Model) -> DVector<f64> {
             q[i] = v;
         }
     }
+    crate::model::couplings::apply(model, &mut q);
     q
 }
 

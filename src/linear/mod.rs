@@ -164,6 +164,17 @@ pub fn linear_model(model: &Model, data: &Data, layout: &Layout) -> LinearModel 
     for c in &model.closures {
         let t_0_a = data.frame(&c.a);
         let o_a = t_0_a.translation.vector;
+        if let Some(cp) = &c.coupling {
+            // A `<mimic>` coupling: one row over the two joints' own motions.
+            let (r, g) = coupling::rows(model, data, layout, cp);
+            closure.rows_mut(row, 1).copy_from(&r);
+            closure_geometric[row] = g;
+            closure_offsets.push(row);
+            closure_points.push(o_a);
+            closure_selection.push(c.selection(&t_0_a, &o_a));
+            row += 1;
+            continue;
+        }
         // Side b at its own origin (equal to o_a once assembled), except across a
         // prismatic cut, whose frames lie apart along the axis: there both sides are
         // taken at o_a, the point of the selection's relative screw.
@@ -209,5 +220,6 @@ pub fn linear_model(model: &Model, data: &Data, layout: &Layout) -> LinearModel 
         platform_point,
     }
 }
+mod coupling;
 #[cfg(test)]
 mod tests;

@@ -72,6 +72,7 @@ fn case_model() -> Model {
         b: m.link_frame(tip2),
         kind: ClosureKind::Point,
         axis: nalgebra::Vector3::z_axis(),
+        coupling: None,
     });
     m
 }
@@ -95,6 +96,7 @@ fn weld_at(m: &mut Model, q: &DVector<f64>) {
         },
         kind: ClosureKind::Weld,
         axis: nalgebra::Vector3::z_axis(),
+        coupling: None,
     });
 }
 

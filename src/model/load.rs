@@ -208,7 +208,6 @@ pub(super) fn resolve(
         None => None,
     };
     let closures = load_closures::closures(&cx, &file)?;
-    warnings.extend(mimic_warnings(&tree));
     let JointData {
         roles,
         clearance,
@@ -263,6 +262,8 @@ pub(super) fn resolve(
         closure_tolerance: super::ClosureTolerance::default_for(1.0),
     };
     model.length = crate::kin::numeric_zero::characteristic_length(&model);
+    let couplings = super::couplings::closures(&at(text, path, &model.tree), &model)?;
+    model.closures.extend(couplings);
     let default = super::ClosureTolerance::default_for(model.length);
     let spec = file.closure_tolerance.unwrap_or_default();
     model.closure_tolerance = super::ClosureTolerance {
@@ -270,21 +271,6 @@ pub(super) fn resolve(
         angle: spec.angle.unwrap_or(default.angle),
     };
     Ok(model)
-}
-
-/// One warning per `<mimic>` joint: the coupling is not modelled, so the joint
-/// counts as an independent one (a degree of freedom the robot does not have).
-fn mimic_warnings(tree: &Tree) -> Vec<String> {
-    tree.mimics
-        .iter()
-        .map(|m| {
-            format!(
-                "joint `{}` mimics `{}` in the URDF (q = {} · q_{} + {}); the coupling is not \
-                 modelled: `{}` is treated as an independent joint, which adds a degree of freedom",
-                m.joint, m.leader, m.multiplier, m.leader, m.offset, m.joint
-            )
-        })
-        .collect()
 }
 
 /// Where `keys` occur one after the other in `text` (each as a whole name,

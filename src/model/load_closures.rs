@@ -202,6 +202,7 @@ fn closure(cx: &Ctx, name: String, a: Frame, b: Frame, kind: ClosureType) -> Res
         b,
         kind,
         axis: Vector3::z_axis(),
+        coupling: None,
     })
 }
 

@@ -4,6 +4,7 @@
 //! quantities live in [`crate::kin::Data`].
 
 pub mod beam;
+pub mod couplings;
 pub mod design;
 pub mod digest;
 mod duplicate_closure;
@@ -69,6 +70,9 @@ pub enum ClosureKind {
     Revolute,
     /// The frames keep their orientation and share an axis line (a slider cut open): 5 rows.
     Prismatic,
+    /// A URDF `<mimic>`: q_follower = multiplier · q_leader + offset, 1 row (see
+    /// [`Coupling`]); frame `a` is the follower's child at its origin, `b` the leader's.
+    Coupling,
 }
 
 impl ClosureKind {
@@ -79,6 +83,7 @@ impl ClosureKind {
             ClosureKind::Point => "point",
             ClosureKind::Revolute => "revolute",
             ClosureKind::Prismatic => "prismatic",
+            ClosureKind::Coupling => "mimic",
         }
     }
 
@@ -87,19 +92,22 @@ impl ClosureKind {
         self.angular_rows() + self.linear_rows()
     }
 
-    /// Rotation rows: all 3 (weld, prismatic), the 2 across the axis (revolute), none (point).
+    /// Rotation rows: all 3 (weld, prismatic), the 2 across the axis (revolute), none
+    /// (point); a coupling's one row counts as an angle (a slide's is divided by L).
     pub fn angular_rows(self) -> usize {
         match self {
             ClosureKind::Weld | ClosureKind::Prismatic => 3,
             ClosureKind::Revolute => 2,
             ClosureKind::Point => 0,
+            ClosureKind::Coupling => 1,
         }
     }
 
-    /// Translation rows: all 3, or the 2 across the axis (prismatic).
+    /// Translation rows: all 3, or the 2 across the axis (prismatic), none (coupling).
     pub fn linear_rows(self) -> usize {
         match self {
             ClosureKind::Prismatic => 2,
+            ClosureKind::Coupling => 0,
             _ => 3,
         }
     }
@@ -116,6 +124,28 @@ pub struct Closure {
     /// The shared axis of a revolute or prismatic cut, a unit vector in frame `a`
     /// (and, once assembled, the same in frame `b`); +z unless the file says.
     pub axis: nalgebra::Unit<nalgebra::Vector3<f64>>,
+    /// The joints a `Coupling` ties (None for the other kinds).
+    pub coupling: Option<Coupling>,
+}
+
+/// A `<mimic>` coupling as a constraint of the model: q_f − multiplier · q_l − offset = 0,
+/// its one row divided by `scale` (1 for a rotation, the characteristic length L for a
+/// slide, so the row is an angle). To first order it is δq_f − multiplier · δq_l = 0, where
+/// δq of a joint is the rotation (or slide) of its child about (along) its axis against
+/// its parent: the passive motion, plus the axial play and elasticity of the joint, so a
+/// leader's actuator play drives the follower too (docs/tolerance-file.md, `<mimic>`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coupling {
+    /// Joint indices.
+    pub follower: usize,
+    pub leader: usize,
+    pub multiplier: f64,
+    /// rad or m.
+    pub offset: f64,
+    /// The joints slide (prismatic) rather than turn.
+    pub slide: bool,
+    /// 1 for turning joints, L for slides.
+    pub scale: f64,
 }
 
 impl Closure {
@@ -137,6 +167,13 @@ impl Closure {
         o_b: &nalgebra::Vector3<f64>,
     ) -> nalgebra::DMatrix<f64> {
         let mut s = nalgebra::DMatrix::zeros(self.kind.rows(), 6);
+        if let Some(c) = &self.coupling {
+            // The follower's axis (frame `a` is its child at its origin): rotation or slide.
+            let z = t_0_a.rotation * self.axis.into_inner() / c.scale;
+            let at = if c.slide { 3 } else { 0 };
+            s.view_mut((0, at), (1, 3)).copy_from(&z.transpose());
+            return s;
+        }
         let [u1, u2] = self.across(t_0_a);
         let ang = self.kind.angular_rows();
         match ang {

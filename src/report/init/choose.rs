@@ -100,8 +100,10 @@ pub fn platform(tree: &Tree, closures: &[Candidate]) -> Option<(usize, PlatformR
         .map(|l| (l, PlatformReason::DeepestLeaf))
 }
 
-/// The model's closures from candidates and their kinds.
+/// The model's closures from candidates and their kinds, then the URDF's `<mimic>`
+/// couplings (which need nothing in the file: the loader adds them too).
 pub fn set_closures(model: &mut Model, cands: &[Candidate], kinds: &[ClosureKind]) {
+    let couplings = crate::model::couplings::of_tree(model).unwrap_or_default();
     model.closures = cands
         .iter()
         .zip(kinds)
@@ -119,7 +121,9 @@ pub fn set_closures(model: &mut Model, cands: &[Candidate], kinds: &[ClosureKind
             },
             kind,
             axis: nalgebra::Vector3::z_axis(),
+            coupling: None,
         })
+        .chain(couplings)
         .collect();
 }
 

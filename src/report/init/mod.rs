@@ -77,11 +77,15 @@ pub fn propose(tree: Tree, text: &str) -> Proposal {
         .iter()
         .map(|m| {
             format!(
-                "joint `{}` mimics `{}` in the URDF; the coupling is not modelled",
-                m.joint, m.leader
+                "joint `{}` mimics `{}` in the URDF (q = {} · q_{} + {}): a coupling of the \
+                 model, so `{}` drives both",
+                m.joint, m.leader, m.multiplier, m.leader, m.offset, m.leader
             )
         })
         .collect();
+    if let Err(e) = crate::model::couplings::of_tree(&model) {
+        warnings.push(format!("{e}: the `<mimic>` couplings are left out"));
+    }
     let (mut cands, w) = detect::from_constraints(&model.tree, &urdf_xml::constraints(text));
     warnings.extend(w);
     cands.extend(detect::by_name(&model.tree));
