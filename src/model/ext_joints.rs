@@ -381,6 +381,7 @@ fn order(tree: &Tree, names: Vec<String>, mut joints: Vec<Joint>) -> Tree {
         q_joint,
         joints,
         mimics: tree.mimics.clone(),
+        gazebo_joints: tree.gazebo_joints.clone(),
     }
 }
 

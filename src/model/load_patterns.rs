@@ -16,7 +16,15 @@ use crate::error::Result;
 pub(super) fn expand(cx: &Ctx, file: &SidecarFile) -> Result<Vec<ClosureSpec>> {
     let mut out = Vec::new();
     for c in &file.closures {
-        if is_pattern(&c.a) || is_pattern(&c.b) {
+        if c.gazebo.is_some() {
+            out.extend(super::gazebo::expand(cx, c)?);
+        } else if c.a.is_empty() || c.b.is_empty() {
+            return Err(cx.err(
+                &["closures"],
+                "closures: an entry needs both `a` and `b` (two frames), or `gazebo: NAME` (an SDF \
+                 joint of the URDF's <gazebo> blocks)",
+            ));
+        } else if is_pattern(&c.a) || is_pattern(&c.b) {
             out.extend(expand_one(cx, c, "closures")?);
         } else {
             out.push(c.clone());
@@ -32,6 +40,7 @@ pub(super) fn expand(cx: &Ctx, file: &SidecarFile) -> Result<Vec<ClosureSpec>> {
             name: None,
             axis: None,
             clearance: None,
+            gazebo: None,
         };
         out.extend(expand_one(cx, &rule, "closing_frames")?);
     }

@@ -10,6 +10,7 @@ pub mod digest;
 mod duplicate_closure;
 pub mod ext_joints;
 mod extends;
+pub mod gazebo;
 pub mod groups;
 pub mod load;
 mod load_closures;

@@ -82,8 +82,14 @@ pub enum ClosureType {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ClosureSpec {
+    /// Required unless `gazebo` is given.
+    #[serde(default)]
     pub a: String,
+    #[serde(default)]
     pub b: String,
+    /// An SDF joint of the URDF's `<gazebo>` blocks (a name or a pattern) that gives `a`,
+    /// `b`, `type`, the offsets, `axis` and `name` (see `model::gazebo`).
+    pub gazebo: Option<String>,
     #[serde(default, rename = "type")]
     pub kind: ClosureType,
     pub offset_a: Option<OffsetSpec>,

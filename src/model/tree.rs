@@ -83,6 +83,8 @@ pub struct Tree {
     pub q_joint: Vec<usize>,
     /// `<mimic>` couplings of the URDF (reported, not modelled).
     pub mimics: Vec<super::urdf_xml::Mimic>,
+    /// SDF `<joint>` elements of the URDF's `<gazebo>` blocks (loop joints of simulation).
+    pub gazebo_joints: Vec<super::urdf_extra::GazeboJoint>,
     /// Link and joint indices by name, for lookups in O(1).
     pub(crate) names: TreeNames,
 }
@@ -375,6 +377,7 @@ fn build(robot: urdf_rs::Robot, text: &str) -> std::result::Result<Tree, String>
         names: TreeNames::new(&links, &joints),
         name: robot.name,
         mimics,
+        gazebo_joints: super::urdf_extra::gazebo_joints(text),
         links,
         n_q: q_joint.len(),
         q_joint,

@@ -21,6 +21,14 @@ pub struct GazeboJoint {
     pub line: usize,
 }
 
+/// The placement `xyz` then roll-pitch-yaw (URDF and SDF convention).
+pub fn placement(xyz: [f64; 3], rpy: [f64; 3]) -> nalgebra::Isometry3<f64> {
+    nalgebra::Isometry3::from_parts(
+        nalgebra::Translation3::new(xyz[0], xyz[1], xyz[2]),
+        nalgebra::UnitQuaternion::from_euler_angles(rpy[0], rpy[1], rpy[2]),
+    )
+}
+
 /// `text` with every `<!-- … -->` replaced by spaces (offsets and lines kept).
 fn uncommented(text: &str) -> String {
     let mut out = String::with_capacity(text.len());

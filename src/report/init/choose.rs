@@ -120,7 +120,7 @@ pub fn set_closures(model: &mut Model, cands: &[Candidate], kinds: &[ClosureKind
                 offset: c.offset_b,
             },
             kind,
-            axis: nalgebra::Vector3::z_axis(),
+            axis: c.axis,
             coupling: None,
         })
         .chain(couplings)
@@ -180,6 +180,7 @@ pub fn kinds(
         .map(|c| match c.hint {
             KindHint::Weld => ClosureKind::Weld,
             KindHint::Point | KindHint::Either => ClosureKind::Point,
+            KindHint::Given(k) => k,
         })
         .collect();
     set_closures(model, cands, &kinds);

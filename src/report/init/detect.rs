@@ -4,11 +4,11 @@
 
 use std::collections::BTreeMap;
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use crate::kin::Data;
 use crate::model::urdf_xml::UrdfConstraint;
-use crate::model::Tree;
+use crate::model::{ClosureKind, Tree};
 
 /// Why a pair of frames was proposed as a closure.
 #[derive(Debug, Clone, PartialEq)]
@@ -21,6 +21,8 @@ pub enum Detection {
     Constraint { name: String, line: usize },
     /// Two leaf frames at the same place at q = 0 (distance m, angle rad).
     Coincident { distance: f64, angle: f64 },
+    /// An SDF `<joint>` of a `<gazebo>` block (name, line): written as `{gazebo: name}`.
+    Gazebo { name: String, line: usize },
 }
 
 /// What the convention says about the closure's kind.
@@ -32,6 +34,8 @@ pub enum KindHint {
     Weld,
     /// Not said: decided from the geometry (see `choose`).
     Either,
+    /// Said exactly (a Gazebo joint's type).
+    Given(ClosureKind),
 }
 
 /// One proposed closure between frame `a` (on link `a_link`) and frame `b`.
@@ -46,6 +50,8 @@ pub struct Candidate {
     pub offset_b: Isometry3<f64>,
     pub hint: KindHint,
     pub detection: Detection,
+    /// The shared axis of a revolute or prismatic cut, in frame `a` (+z otherwise).
+    pub axis: Unit<Vector3<f64>>,
 }
 
 /// The link a frame name resolves to (a link, or a joint's child link), None if
@@ -142,6 +148,7 @@ pub fn by_name(tree: &Tree) -> Vec<Candidate> {
             } else {
                 Detection::Closing
             },
+            axis: Vector3::z_axis(),
         });
     }
     out
@@ -185,6 +192,7 @@ pub fn from_constraints(tree: &Tree, cs: &[UrdfConstraint]) -> (Vec<Candidate>, 
                 name: c.name.clone(),
                 line: c.line,
             },
+            axis: Vector3::z_axis(),
         });
     }
     (out, warnings)
@@ -249,6 +257,7 @@ pub fn coincident(
                 KindHint::Point
             },
             detection: Detection::Coincident { distance, angle },
+            axis: Vector3::z_axis(),
         });
     }
     out
@@ -281,4 +290,34 @@ mod tests {
         assert_eq!(closing_key("closing_2"), None);
         assert_eq!(closing_key("closing_x_3"), None);
     }
+}
+
+/// The SDF joints of the URDF's `<gazebo>` blocks, each the closure its type gives (see
+/// `model::gazebo`); one that paratol cannot close becomes a warning.
+pub fn from_gazebo(tree: &Tree) -> (Vec<Candidate>, Vec<String>) {
+    let mut out = Vec::new();
+    let mut warnings = Vec::new();
+    for g in &tree.gazebo_joints {
+        match crate::model::gazebo::closure_of(tree, g) {
+            Ok(c) => {
+                let axis = Vector3::from(c.axis);
+                out.push(Candidate {
+                    a: tree.links[c.child].name.clone(),
+                    b: tree.links[c.parent].name.clone(),
+                    a_link: c.child,
+                    b_link: c.parent,
+                    offset_a: c.offset_a,
+                    offset_b: c.offset_b,
+                    hint: KindHint::Given(c.kind),
+                    detection: Detection::Gazebo {
+                        name: g.name.clone(),
+                        line: g.line,
+                    },
+                    axis: Unit::try_new(axis, 1e-12).unwrap_or_else(Vector3::z_axis),
+                })
+            }
+            Err(e) => warnings.push(format!("{e}; left out")),
+        }
+    }
+    (out, warnings)
 }

@@ -88,6 +88,9 @@ pub fn propose(tree: Tree, text: &str) -> Proposal {
     }
     let (mut cands, w) = detect::from_constraints(&model.tree, &urdf_xml::constraints(text));
     warnings.extend(w);
+    let (gazebo, w) = detect::from_gazebo(&model.tree);
+    cands.extend(gazebo);
+    warnings.extend(w);
     cands.extend(detect::by_name(&model.tree));
     // Closure points off their links' origins (URDF+ offsets) belong to the robot's size.
     let length = cands

@@ -57,6 +57,9 @@ fn why(c: &ProposedClosure) -> String {
         Detection::Constraint { name, line } => {
             format!("URDF+ <constraint name=\"{name}\"> on line {line}")
         }
+        Detection::Gazebo { name, line } => {
+            format!("SDF <joint name=\"{name}\"> in a <gazebo> block, line {line}")
+        }
         Detection::Coincident { distance, angle } => format!(
             "leaf frames {} um apart at q = 0, orientations {} mrad apart",
             num(distance * 1e6, 3),
@@ -72,6 +75,12 @@ fn why(c: &ProposedClosure) -> String {
         (KindHint::Either, _) => {
             "point: a weld would not assemble or would remove a platform motion"
         }
+        (KindHint::Given(_), k) => match k {
+            ClosureKind::Revolute => "a revolute cut: the SDF type is `revolute`",
+            ClosureKind::Point => "a point: the SDF type is `ball`",
+            ClosureKind::Prismatic => "a prismatic cut: the SDF type is `prismatic`",
+            _ => "a weld: the SDF type is `fixed`",
+        },
     };
     format!("{found}; {kind}")
 }
@@ -132,6 +141,10 @@ fn closures(out: &mut String, p: &Proposal) {
     let _ = writeln!(out, "closures:");
     for c in &p.closures {
         let _ = writeln!(out, "  # {}", why(c));
+        if let Detection::Gazebo { name, .. } = &c.candidate.detection {
+            let _ = writeln!(out, "  - {{gazebo: {}}}", q(name));
+            continue;
+        }
         let mut line = format!(
             "  - {{a: {}, b: {}, type: {}",
             q(&c.candidate.a),
