@@ -331,9 +331,21 @@ pub fn assemble(
     }
 }
 
-/// The actuated joints that `workspace.initial` names, held at their values: the initial
-/// assembly moves only the other joints (finding 5 of issue 8: 0.2 rad came out as 0.138).
+/// Every actuated joint held at its nominal value (its `workspace.initial` value, else 0):
+/// the initial assembly moves only the passive joints, so an actuator the file does not
+/// name stays at 0 rather than drifting with the solve (docs/tolerance-file.md,
+/// `workspace`).
 pub fn held_actuators(model: &Model) -> Vec<Prescribed> {
+    model
+        .actuated()
+        .into_iter()
+        .map(|j| Prescribed::Joint(j, nominal(model, j)))
+        .collect()
+}
+
+/// The actuators `workspace.initial` names, held at their values (the fallback of the
+/// initial assembly when holding every actuator at its nominal value does not close).
+pub fn named_actuators(model: &Model) -> Vec<Prescribed> {
     model
         .workspace
         .initial
@@ -341,6 +353,16 @@ pub fn held_actuators(model: &Model) -> Vec<Prescribed> {
         .filter(|(j, _)| model.roles[*j] == crate::model::JointRole::Actuated)
         .map(|&(j, v)| Prescribed::Joint(j, v))
         .collect()
+}
+
+/// A joint's nominal value: its `workspace.initial` value, else 0.
+pub fn nominal(model: &Model, j: usize) -> f64 {
+    model
+        .workspace
+        .initial
+        .iter()
+        .find(|(k, _)| *k == j)
+        .map_or(0.0, |&(_, v)| v)
 }
 
 /// Rotation matrix of roll, pitch, yaw (for tests and reports).

@@ -26,7 +26,45 @@ pub fn initial_q(model: &Model) -> DVector<f64> {
 /// when the direct solve fails. When that fails with the actuators held, the loops are
 /// closed freely first and the actuators then brought to their values by continuation.
 pub fn assemble_initial(model: &Model, data: &mut Data) -> Assembly {
-    let held = crate::kin::assemble::held_actuators(model);
+    let all = assemble_held(model, data, &crate::kin::assemble::held_actuators(model));
+    let named = crate::kin::assemble::named_actuators(model);
+    if all.converged || named.len() == model.actuated().len() {
+        return all;
+    }
+    // Holding the actuators the file does not name at 0 does not close the loops: they
+    // are left free (as the file's `initial` allows); `moved_actuators` tells.
+    let some = assemble_held(model, data, &named);
+    if some.converged {
+        return some;
+    }
+    forward_kinematics(model, data, &all.q);
+    all
+}
+
+/// Actuators that the initial assembly `q` left away from their nominal value (the
+/// `workspace.initial` value, else 0) by more than the closure tolerance (angle, or
+/// length for a slide): (joint, value).
+pub fn moved_actuators(model: &Model, q: &DVector<f64>) -> Vec<(usize, f64)> {
+    let t = &model.closure_tolerance;
+    model
+        .actuated()
+        .into_iter()
+        .filter_map(|j| {
+            let joint = &model.tree.joints[j];
+            let v = q[joint.q_index?];
+            let line = if joint.kind.is_rotational() {
+                t.angle
+            } else {
+                t.length
+            };
+            ((v - crate::kin::assemble::nominal(model, j)).abs() > line).then_some((j, v))
+        })
+        .collect()
+}
+
+/// [`assemble_initial`] with the actuators `held`.
+fn assemble_held(model: &Model, data: &mut Data, held: &[Prescribed]) -> Assembly {
+    let held = held.to_vec();
     let opts = AssemblyOptions::default();
     let q0 = initial_q(model);
     let direct = crate::kin::start::assemble_from(model, data, &q0, &held, &opts).assembly;

@@ -172,7 +172,16 @@ pub fn check_report(
     elapsed_s: f64,
 ) -> CheckReport {
     let idle_actuated = mob.idle_actuators.clone();
-    let (failures, warnings) = verdict(model, mob, &idle_actuated);
+    let (failures, mut warnings) = verdict(model, mob, &idle_actuated);
+    for (j, v) in crate::kin::poses::moved_actuators(model, &init.q) {
+        warnings.push(format!(
+            "actuator `{}` is at {v:.6e} in the initial assembly, not at its nominal {:.6e}: \
+             held there the loops do not close, so it was left free; give it an `initial:` value \
+             near an assembled pose",
+            model.tree.joints[j].name,
+            crate::kin::assemble::nominal(model, j)
+        ));
+    }
     let closures = model
         .closures
         .iter()
