@@ -7,7 +7,7 @@ use std::path::{Component, Path, PathBuf};
 use anyhow::{bail, Context};
 
 use paratol::model::Tree;
-use paratol::report::init::{propose, yaml};
+use paratol::report::init::{propose_closing, yaml};
 
 use super::Outcome;
 
@@ -45,7 +45,16 @@ fn relative(from: &Path, to: &Path) -> PathBuf {
     rel
 }
 
-pub fn run(urdf: &Path, out: Option<&Path>, force: bool) -> Outcome {
+pub fn run(urdf: &Path, out: Option<&Path>, force: bool, close: &[String]) -> Outcome {
+    let pairs = close
+        .iter()
+        .map(|c| match c.split_once('~') {
+            Some((a, b)) if !a.is_empty() && !b.is_empty() => Ok((a.to_string(), b.to_string())),
+            _ => Err(anyhow::anyhow!(
+                "--close `{c}`: expected two frame names as A~B"
+            )),
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
     let text = std::fs::read_to_string(urdf)
         .with_context(|| format!("{}: cannot read", urdf.display()))?;
     let tree = Tree::from_urdf_str(&text, urdf)?;
@@ -65,7 +74,7 @@ pub fn run(urdf: &Path, out: Option<&Path>, force: bool) -> Outcome {
         || urdf.display().to_string(),
         |n| n.to_string_lossy().into_owned(),
     );
-    let proposal = propose(tree, &text);
+    let proposal = propose_closing(tree, &text, &pairs).map_err(|e| anyhow::anyhow!("{e}"))?;
     let body = yaml::render(&proposal, &robot.to_string_lossy(), &urdf_name);
     paratol::report::write_atomic(&target, body.as_bytes())?;
     let m = &proposal.mobility;

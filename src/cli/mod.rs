@@ -84,6 +84,10 @@ pub enum Command {
         /// Replace an existing file.
         #[arg(long)]
         force: bool,
+        /// Close frames A and B (link or joint names) that do not meet at q = 0, e.g.
+        /// `--close rod_tip~platform_ball`; repeat for several (the file lists near misses).
+        #[arg(long, value_name = "A~B")]
+        close: Vec<String>,
     },
     /// The kinematic tree, its legs and closures.
     Graph {
@@ -203,7 +207,12 @@ pub fn run(cli: Cli) -> Outcome {
             json,
             frames,
         } => check::run(&sidecar, robot.as_deref(), json, frames.as_deref()),
-        Command::Init { urdf, out, force } => init::run(&urdf, out.as_deref(), force),
+        Command::Init {
+            urdf,
+            out,
+            force,
+            close,
+        } => init::run(&urdf, out.as_deref(), force, &close),
         Command::Graph {
             sidecar,
             robot,

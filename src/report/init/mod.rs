@@ -55,7 +55,13 @@ pub struct Proposal {
     pub length: f64,
     /// Remarks for the file's header (mimic joints, ignored constraints, …).
     pub warnings: Vec<String>,
+    /// Leaf frames that could close a loop but are apart at q = 0: (a, b, distance m),
+    /// nearest first (see [`detect::near_misses`]); `init --close A~B` closes them.
+    pub near_misses: Vec<(String, String, f64)>,
 }
+
+/// How many near misses `init` lists.
+pub const NEAR_MISSES: usize = 5;
 
 /// Farthest link origin from the base at the pose `data` holds (m), at least 1 mm.
 pub fn characteristic_length(data: &Data) -> f64 {
@@ -67,6 +73,22 @@ pub fn characteristic_length(data: &Data) -> f64 {
 
 /// Propose a tolerance file for `tree`, whose URDF text is `text`.
 pub fn propose(tree: Tree, text: &str) -> Proposal {
+    proposal(tree, text, &[])
+}
+
+/// [`propose`], with the closures `close` (frame pairs, `init --close A~B`) added to the
+/// ones found; an unknown frame is an error naming it.
+pub fn propose_closing(
+    tree: Tree,
+    text: &str,
+    close: &[(String, String)],
+) -> Result<Proposal, String> {
+    let data = Data::new(&Model::from_tree(tree.clone()));
+    detect::asked(&tree, &data, close)?;
+    Ok(proposal(tree, text, close))
+}
+
+fn proposal(tree: Tree, text: &str, close: &[(String, String)]) -> Proposal {
     let mut model = Model::from_tree(tree);
     let mut data = Data::new(&model);
     forward_kinematics(&model, &mut data, &DVector::zeros(model.tree.n_q));
@@ -92,6 +114,8 @@ pub fn propose(tree: Tree, text: &str) -> Proposal {
     cands.extend(gazebo);
     warnings.extend(w);
     cands.extend(detect::by_name(&model.tree));
+    // Checked by `propose_closing`.
+    cands.extend(detect::asked(&model.tree, &data, close).unwrap_or_default());
     // Closure points off their links' origins (URDF+ offsets) belong to the robot's size.
     let length = cands
         .iter()
@@ -111,6 +135,18 @@ pub fn propose(tree: Tree, text: &str) -> Proposal {
         COINCIDENCE * length,
         COINCIDENCE,
     ));
+    let used: Vec<usize> = cands.iter().flat_map(|c| [c.a_link, c.b_link]).collect();
+    let near_misses =
+        detect::near_misses(&model.tree, &data, &used, COINCIDENCE * length, NEAR_MISSES)
+            .into_iter()
+            .map(|(a, b, d)| {
+                (
+                    model.tree.links[a].name.clone(),
+                    model.tree.links[b].name.clone(),
+                    d,
+                )
+            })
+            .collect();
     let platform = choose::platform(&model.tree, &cands);
     model.platform = platform.as_ref().map(|&(l, _)| model.link_frame(l));
     let (kinds, asm) = choose::kinds(&mut model, &mut data, &cands, length);
@@ -125,6 +161,7 @@ pub fn propose(tree: Tree, text: &str) -> Proposal {
         _ => Vec::new(),
     };
     Proposal {
+        near_misses,
         robot: model.tree.name.clone(),
         closures: cands
             .into_iter()

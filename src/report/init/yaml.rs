@@ -57,6 +57,10 @@ fn why(c: &ProposedClosure) -> String {
         Detection::Constraint { name, line } => {
             format!("URDF+ <constraint name=\"{name}\"> on line {line}")
         }
+        Detection::Asked { distance } => format!(
+            "asked for with --close ({} mm apart at q = 0: the assembly closes it)",
+            num(distance * 1e3, 3)
+        ),
         Detection::Gazebo { name, line } => {
             format!("SDF <joint name=\"{name}\"> in a <gazebo> block, line {line}")
         }
@@ -127,7 +131,26 @@ fn header(out: &mut String, p: &Proposal, urdf_name: &str) {
     }
 }
 
+/// The leaf frames that nearly meet, as comments with the `--close` that closes each.
+fn near_misses(out: &mut String, p: &Proposal) {
+    if p.near_misses.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        out,
+        "# Leaf frames that could close a loop but are apart at q = 0, nearest first; to close"
+    );
+    let _ = writeln!(
+        out,
+        "# one, run `paratol init` again with `--close A~B` (the assembly brings them together):"
+    );
+    for (a, b, d) in &p.near_misses {
+        let _ = writeln!(out, "#   --close {a}~{b}   ({} mm apart)", num(d * 1e3, 3));
+    }
+}
+
 fn closures(out: &mut String, p: &Proposal) {
+    near_misses(out, p);
     if p.closures.is_empty() {
         let _ = writeln!(out, "# No closure found: no `closedloop…A/B` or `closing_…_1/_2` names, no URDF+ <constraint>,");
         let _ = writeln!(
@@ -245,18 +268,47 @@ fn joints(out: &mut String, p: &Proposal) {
     }
 }
 
+/// Most poses of the grid `init` writes: every analysis visits each, so a starter file
+/// must run in seconds.
+pub const MAX_POSES: usize = 100;
+
+/// Values per prescribed axis: 5 (−h, −h/2, 0, h/2, h) while the grid stays within
+/// [`MAX_POSES`], else 3 (−h, 0, h), else 1 (the initial value), the first axes kept
+/// widest; the product is at most [`MAX_POSES`].
+pub fn axis_counts(axes: usize) -> Vec<usize> {
+    let mut counts = vec![1usize; axes];
+    for target in [3, 5] {
+        for i in 0..axes {
+            let mut trial = counts.clone();
+            trial[i] = target;
+            if trial.iter().product::<usize>() <= MAX_POSES {
+                counts = trial;
+            }
+        }
+    }
+    counts
+}
+
 fn workspace(out: &mut String, p: &Proposal) {
     let tree = &p.model.tree;
     let _ = writeln!(out, "\nworkspace:");
     if let (Some(t), false) = (&p.platform_pose, p.prescribe.is_empty()) {
         let o = t.translation.vector * 1e3;
         let a = rpy(&t.rotation);
+        let counts = axis_counts(p.prescribe.len());
+        let poses: usize = counts.iter().product();
+        let sizes: Vec<String> = counts.iter().map(|c| c.to_string()).collect();
         let _ = writeln!(out, "  # platform at the initial pose: x {} mm, y {} mm, z {} mm, roll {} rad, pitch {} rad, yaw {} rad",
             num(o.x, 3), num(o.y, 3), num(o.z, 3), num(a.x, 6), num(a.y, 6), num(a.z, 6));
         let _ = writeln!(out, "  # a grid of ±5% of the characteristic length (±50 mrad) around it, in the directions it can move:");
+        let _ = writeln!(out, "  # {poses} poses ({}; at most {MAX_POSES} by default, axes left at one value are fixed at the", sizes.join(" × "));
+        let _ = writeln!(
+            out,
+            "  # initial pose). Widen the ranges or refine the steps once a first run is checked."
+        );
         let _ = writeln!(out, "  prescribe:");
         let h = nice(0.05 * p.length * 1e3);
-        for c in &p.prescribe {
+        for (c, &count) in p.prescribe.iter().zip(&counts) {
             let idx = PlatformCoord::ALL.iter().position(|x| x == c).unwrap_or(0);
             let (centre, half, unit) = if c.is_angle() {
                 (a[idx - 3] * 1e3, 50.0, "mrad")
@@ -264,34 +316,48 @@ fn workspace(out: &mut String, p: &Proposal) {
                 (o[idx], h, "mm")
             };
             let centre = (centre * 1e3).round() / 1e3;
-            let _ = writeln!(
-                out,
-                "    {}: {{from: {} {unit}, to: {} {unit}, step: {} {unit}}}",
-                c.name(),
-                num(centre - half, 6),
-                num(centre + half, 6),
-                num(half / 2.0, 6)
-            );
+            let _ = match count {
+                1 => writeln!(out, "    {}: {} {unit}", c.name(), num(centre, 6)),
+                n => writeln!(
+                    out,
+                    "    {}: {{from: {} {unit}, to: {} {unit}, step: {} {unit}}}",
+                    c.name(),
+                    num(centre - half, 6),
+                    num(centre + half, 6),
+                    num(2.0 * half / (n - 1) as f64, 6)
+                ),
+            };
         }
     }
+    // Values to the closure tolerance's resolution (the precision at which the loops are
+    // closed; below it a value is the solve's noise), zeros left out: an initial value only
+    // selects the assembly mode, the loops are closed again from it.
+    let tol = crate::model::ClosureTolerance::default_for(p.length);
     let initial: Vec<String> = tree
         .q_joint
         .iter()
         .enumerate()
-        .filter(|&(i, _)| p.q[i].abs() > 1e-12)
-        .map(|(i, &j)| {
+        .filter_map(|(i, &j)| {
             let v = p.q[i];
+            let name = q(&tree.joints[j].name);
             if tree.joints[j].kind.is_rotational() {
-                format!("{}: {} rad", q(&tree.joints[j].name), num(v, 12))
+                let digits = (-tol.angle.log10()).ceil().max(0.0) as usize;
+                let s = num(v, digits);
+                (s != "0").then(|| format!("{name}: {s} rad"))
             } else {
-                format!("{}: {} mm", q(&tree.joints[j].name), num(v * 1e3, 9))
+                let digits = (-(tol.length * 1e3).log10()).ceil().max(0.0) as usize;
+                let s = num(v * 1e3, digits);
+                (s != "0").then(|| format!("{name}: {s} mm"))
             }
         })
         .collect();
     let _ = writeln!(
         out,
-        "  # the assembled initial configuration (joints at 0 omitted): selects the assembly mode"
+        "  # the assembled initial configuration, to the closure tolerance ({} um, {} urad; joints",
+        num(tol.length * 1e6, 3),
+        num(tol.angle * 1e6, 3)
     );
+    let _ = writeln!(out, "  # at 0 omitted): selects the assembly mode");
     let _ = writeln!(out, "  initial: {{{}}}", initial.join(", "));
 }
 
