@@ -141,3 +141,24 @@ fn init_without_motor_hints_still_locks_the_head() {
     assert!(names.len() >= 6, "{names:?}");
     assert_eq!(v["initial_pose"]["idle_actuated"], serde_json::json!([]));
 }
+
+#[test]
+fn ten_radians_of_play_on_a_motor_are_warned_about() {
+    let dir = setup(
+        |u| u,
+        |y| y.replace("axial_rotation: 20 urad", "axial_rotation: 10 rad"),
+    );
+    let (code, v) = check_json(dir.path(), "robot.yaml");
+    assert_eq!(code, Some(0), "{v}");
+    let warnings = v["warnings"].as_array().expect("warnings");
+    assert!(
+        warnings.iter().any(|w| w
+            .as_str()
+            .is_some_and(|w| w.contains("`body_yaw` has 10 rad of play"))),
+        "{warnings:?}"
+    );
+    // 20 µrad is a motor's backlash: no warning.
+    let dir = setup(|u| u, |y| y);
+    let (_, v) = check_json(dir.path(), "robot.yaml");
+    assert_eq!(v["warnings"], serde_json::json!([]), "{v}");
+}

@@ -264,6 +264,8 @@ pub(super) fn resolve(
     model.length = crate::kin::numeric_zero::characteristic_length(&model);
     let couplings = super::couplings::closures(&at(text, path, &model.tree), &model)?;
     model.closures.extend(couplings);
+    let play = motor_play_warnings(&model);
+    model.warnings.extend(play);
     let default = super::ClosureTolerance::default_for(model.length);
     let spec = file.closure_tolerance.unwrap_or_default();
     model.closure_tolerance = super::ClosureTolerance {
@@ -271,6 +273,46 @@ pub(super) fn resolve(
         angle: spec.angle.unwrap_or(default.angle),
     };
     Ok(model)
+}
+
+/// A warning per actuated joint whose play along its axis is a rotation of 1 rad or more, or
+/// a slide of the robot's characteristic length or more: the `axial_rotation: 10 rad` that
+/// never binds on a passive joint is 10 rad of backlash on a motor.
+fn motor_play_warnings(model: &Model) -> Vec<String> {
+    model
+        .actuated()
+        .into_iter()
+        .filter_map(|j| {
+            let joint = &model.tree.joints[j];
+            let c = model.clearance[j].as_ref()?;
+            let (rot, slide) = match *c {
+                super::Clearance::Axisymmetric {
+                    axial_rotation,
+                    axial_translation,
+                    ..
+                } => (axial_rotation, axial_translation),
+                super::Clearance::Box(b) => (b[2], b[5]),
+                super::Clearance::Ball {
+                    axial_rotation,
+                    radius,
+                    ..
+                } => (axial_rotation, radius),
+            };
+            let (value, unit, limit) = if joint.kind.is_rotational() {
+                (rot, "rad", 1.0)
+            } else {
+                (slide, "m", model.length)
+            };
+            (value >= limit).then(|| {
+                format!(
+                    "actuated joint `{}` has {value} {unit} of play along its axis: on a motor \
+                     that is backlash, and the error bounds will be that large; a large \
+                     `axial_rotation` only never binds on a passive joint",
+                    joint.name
+                )
+            })
+        })
+        .collect()
 }
 
 /// Where `keys` occur one after the other in `text` (each as a whole name,
