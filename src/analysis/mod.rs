@@ -29,6 +29,7 @@
 
 pub mod cache;
 pub mod parts;
+pub mod worst;
 
 use std::path::Path;
 

@@ -9,6 +9,7 @@ pub mod energy;
 pub mod held;
 pub mod max_error;
 pub mod select;
+pub mod worst;
 
 pub use assembly::{assembly, AssemblyProblem};
 pub use conic::{Cone, ConicProblem, Csc, NormProblem};

@@ -1,0 +1,110 @@
+//! One certified evaluation of t*(b) = min { t : a x = b, x ∈ t·C } on the data of
+//! [`GaugeData`], and of the cone problems of the branch and bound (a multiplier block
+//! `k μ`, μ ≥ 0, added to the rows).
+//!
+//! Nothing rests on the solver's accuracy:
+//! - **upper bound**: the solver's x, moved onto `a x = b − k μ⁺` exactly (least squares,
+//!   `a` has full row rank) with μ⁺ = max(μ, 0), is a feasible point up to the rounding
+//!   residual ρ; its scale max‖xₖ‖/βₖ plus t*(ρ) ≤ ‖ρ‖·R (R the radius of the polar set,
+//!   [`GaugeData::polar_radius`]) bounds the optimum from above (sublinearity);
+//! - **lower bound**: any y with h(aᵀy) > 0 (h the support function of C) gives
+//!   ŷ = y / h(aᵀy) in the polar set P = { y : h(aᵀy) ≤ 1 }, and t*(b) ≥ ŷᵀb by weak
+//!   duality (ŷᵀb = ŷᵀa x ≤ h(aᵀŷ)·t for every feasible (x, t)). y is the solver's
+//!   multiplier of the equality rows.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::problem::worst::{gauge_problem, GaugeData};
+use crate::solve::{self, SolveSettings, Status};
+use crate::Result;
+
+/// A certified evaluation.
+#[derive(Debug, Clone)]
+pub struct GaugeValue {
+    /// The solve's status (the bounds below hold whatever it is).
+    pub status: Status,
+    /// A proven upper bound of the problem's optimum (+∞ when none could be proven).
+    pub ub: f64,
+    /// A proven lower bound of t*(b) (only for the problem without multipliers; 0 when
+    /// none).
+    pub lb: f64,
+    /// The point of P from the solve's multipliers (r'; empty when none).
+    pub y: DVector<f64>,
+}
+
+/// Evaluates `gauge_problem(data, b, k)` with certified bounds (module doc).
+pub fn evaluate(
+    data: &GaugeData,
+    b: &DVector<f64>,
+    k: Option<&DMatrix<f64>>,
+    settings: &SolveSettings,
+) -> Result<GaugeValue> {
+    let (r, n) = data.a.shape();
+    if r == 0 || b.iter().all(|&v| v == 0.0) && k.is_none() {
+        // Nothing to close: x = 0, t = 0.
+        return Ok(GaugeValue {
+            status: Status::Solved,
+            ub: 0.0,
+            lb: 0.0,
+            y: DVector::zeros(r),
+        });
+    }
+    let problem = gauge_problem(data, b, k);
+    let sol = solve::solve(&problem, settings)?;
+    let finite = sol.x.iter().chain(&sol.z).all(|v| v.is_finite());
+    if !finite || sol.status.is_primal_infeasible() || sol.status.is_dual_infeasible() {
+        return Ok(GaugeValue {
+            status: sol.status,
+            ub: f64::INFINITY,
+            lb: 0.0,
+            y: DVector::zeros(0),
+        });
+    }
+    let ub = upper_bound(data, b, k, &sol.x[..n], &sol.x[n + 1..]);
+    let y = DVector::from_iterator(r, sol.z[..r].iter().map(|z| -z));
+    let h = data.clearance_support(&(data.a.transpose() * &y));
+    let (y, lb) = if h > 0.0 && h.is_finite() {
+        let y = y / h;
+        let lb = if k.is_none() {
+            y.dot(b).max(0.0) * (1.0 - 64.0 * f64::EPSILON)
+        } else {
+            0.0
+        };
+        (y, lb)
+    } else {
+        (DVector::zeros(0), 0.0)
+    };
+    Ok(GaugeValue {
+        status: sol.status,
+        ub,
+        lb,
+        y,
+    })
+}
+
+/// The scale of the solver's x made feasible for `a x = b − k μ⁺` (module doc).
+fn upper_bound(
+    data: &GaugeData,
+    b: &DVector<f64>,
+    k: Option<&DMatrix<f64>>,
+    x: &[f64],
+    mu: &[f64],
+) -> f64 {
+    let mut rhs = b.clone();
+    if let Some(k) = k {
+        let mu = DVector::from_iterator(mu.len(), mu.iter().map(|m| m.max(0.0)));
+        rhs -= k * mu;
+    }
+    let x = DVector::from_vec(crate::problem::eliminate::onto_equalities(
+        &data.a,
+        &rhs,
+        x.iter().copied(),
+    ));
+    let residual = (&data.a * &x - &rhs).norm();
+    let ub = (data.scale_of(&x) + residual * data.polar_radius) * (1.0 + 64.0 * f64::EPSILON);
+    if ub.is_finite() {
+        ub
+    } else {
+        f64::INFINITY
+    }
+}

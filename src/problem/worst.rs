@@ -1,0 +1,260 @@
+//! The assembly margin over the geometric-error box (docs/tolerance-file.md, "The worst
+//! case over the geometric-error box"): t* as a function of the closures' right-hand
+//! side, on the rows the passive motions leave, in a basis where its unit ball is round.
+//!
+//! With the passive motions q free, `A_c x + A_p q = b` has a solution iff `Nᵀ(A_c x − b) =
+//! 0`, N an orthonormal basis of the complement of range(A_p) (r × r'). So
+//! t*(b) = min { t : Ā x = b̄, x ∈ t·C } with Ā = T A_c, b̄ = T b, T = W Nᵀ; W (r' × r',
+//! symmetric) makes Ā D² Āᵀ = I (D the clearance bounds), so the polar set
+//! P = { y : Σₖ βₖ‖(Āᵀy)ₖ‖ ≤ 1 } is close to the unit ball and the branch and bound over
+//! its directions sees cones of similar size. Every row operation is invertible: t* is
+//! unchanged.
+
+use nalgebra::{DMatrix, DVector, SymmetricEigen};
+
+use super::build::Rows;
+use super::select::{Bound, Equalities, Weights, INCONSISTENT};
+use super::{ConicProblem, Csc};
+use crate::kin::numeric_zero::{weighted, Zero};
+
+/// t* of every robot of the box, as data: t*(s) = gauge of `centre + e·s`, s ∈ [−1, 1]^n_b.
+#[derive(Debug, Clone)]
+pub struct GaugeData {
+    /// r' × n: the closure rows over the bounded clearance components (passive motions
+    /// eliminated, rows whitened).
+    pub a: DMatrix<f64>,
+    /// The clearance bounds over the columns of `a`.
+    pub bounds: Vec<Bound>,
+    /// A typical magnitude of each column of `a` (solver scaling hint).
+    pub scale: Vec<f64>,
+    /// r': the right-hand side of the robot at the centre of the box.
+    pub centre: DVector<f64>,
+    /// r' × n_b: the right-hand side's change when bounded component i moves from the
+    /// centre to its upper bound (half the box's width).
+    pub e: DMatrix<f64>,
+    /// How far from consistent (what no clearance or passive motion can reach, relative
+    /// to the term's own size) the centre and each column of `e` are; the closures of
+    /// some robot of the box cannot hold at any scale when one exceeds [`INCONSISTENT`].
+    pub unreachable: Vec<f64>,
+    /// R ≥ max ‖y‖ over the polar set P: 1 / σ_min(a D), since h(aᵀy) ≥ ‖D aᵀ y‖
+    /// (an L1 sum of norms is at least their L2 sum). It turns a rounding residual ρ of the
+    /// rows into a proven slack t*(ρ) ≤ ‖ρ‖·R.
+    pub polar_radius: f64,
+    /// The out-of-range parts (weighted closure rows, m_c) of the centre (first) and of
+    /// each column of `e`: they pick a robot that cannot assemble.
+    pub out_of_range: Vec<DVector<f64>>,
+}
+
+impl GaugeData {
+    /// Some robot of the box has closures no clearance scale can close (t*_max = ∞).
+    pub fn some_unreachable(&self) -> bool {
+        self.unreachable.iter().any(|&u| u > INCONSISTENT)
+    }
+
+    /// Σₖ βₖ ‖w\[colsₖ\]‖: the support function of the clearance set C at w (n).
+    pub fn clearance_support(&self, w: &DVector<f64>) -> f64 {
+        self.bounds
+            .iter()
+            .map(|b| b.bound * b.cols.iter().map(|&c| w[c] * w[c]).sum::<f64>().sqrt())
+            .sum()
+    }
+
+    /// max over the bounds of ‖x\[colsₖ\]‖ / βₖ: the least scale t with x ∈ t·C.
+    pub fn scale_of(&self, x: &DVector<f64>) -> f64 {
+        self.bounds
+            .iter()
+            .map(|b| b.cols.iter().map(|&c| x[c] * x[c]).sum::<f64>().sqrt() / b.bound)
+            .fold(0.0, f64::max)
+    }
+}
+
+/// The reduced closure system of one pose split into what [`gauge_data`] reads.
+pub struct ClosureParts<'a> {
+    /// The closure rows after [`super::select::reduce`] over clearance and passive columns.
+    pub eq: &'a Equalities,
+    /// The weights `eq` was reduced with (rows m_c, columns of `eq.a`).
+    pub weights: &'a Weights,
+    /// For each column of `eq.a`: Some(bound index) for a bounded clearance component,
+    /// None for a passive motion.
+    pub bounded: Vec<bool>,
+    pub bounds: &'a [Bound],
+    pub scale: &'a [f64],
+    /// m_c: the closure right-hand side of the centre robot.
+    pub rhs_centre: DVector<f64>,
+    /// m_c × n_b: the right-hand side's change per bounded component at its half-width.
+    pub rhs_e: DMatrix<f64>,
+}
+
+/// Builds [`GaugeData`] (see the module doc for the transformation).
+pub fn gauge_data(p: &ClosureParts<'_>, zero: &Zero) -> GaugeData {
+    let eq = p.eq;
+    let (unreachable, out_of_range) = reachability(p);
+    let cl: Vec<usize> = (0..eq.a.ncols()).filter(|&j| p.bounded[j]).collect();
+    let pa: Vec<usize> = (0..eq.a.ncols()).filter(|&j| !p.bounded[j]).collect();
+    let mut index = vec![usize::MAX; eq.a.ncols()];
+    for (k, &j) in cl.iter().enumerate() {
+        index[j] = k;
+    }
+    let bounds: Vec<Bound> = p
+        .bounds
+        .iter()
+        .map(|b| Bound {
+            cols: b.cols.iter().map(|&c| index[c]).collect(),
+            bound: b.bound,
+        })
+        .collect();
+    let a_c = eq.a.select_columns(cl.iter());
+    let a_p = eq.a.select_columns(pa.iter());
+    let w_p: Vec<f64> = pa.iter().map(|&j| p.weights.cols[j]).collect();
+    let n_t = complement(&a_p, &w_p, eq.reference, zero).transpose();
+    let a_bar = &n_t * &a_c;
+    let t = whiten(&a_bar, &bounds) * n_t;
+    let b_c = eq.map.transpose() * &p.rhs_centre;
+    let e = eq.map.transpose() * &p.rhs_e;
+    let a = &t * a_c;
+    let polar_radius = polar_radius(&a, &bounds);
+    GaugeData {
+        a,
+        polar_radius,
+        bounds,
+        scale: cl.iter().map(|&j| p.scale[j]).collect(),
+        centre: &t * b_c,
+        e: &t * e,
+        unreachable,
+        out_of_range,
+    }
+}
+
+/// The part of each right-hand side term outside the range of the weighted closure rows
+/// (`eq.map` holds D_r U_keep / max D_r), relative to the term.
+fn reachability(p: &ClosureParts<'_>) -> (Vec<f64>, Vec<DVector<f64>>) {
+    let w = &p.weights.rows;
+    let unit = w.iter().copied().fold(0.0f64, f64::max);
+    let unit = if unit > 0.0 { unit } else { 1.0 };
+    let u = DMatrix::from_fn(p.eq.map.nrows(), p.eq.map.ncols(), |r, k| {
+        p.eq.map[(r, k)] * unit / w[r]
+    });
+    let terms =
+        std::iter::once(p.rhs_centre.clone()).chain(p.rhs_e.column_iter().map(|c| c.into_owned()));
+    let mut rel = Vec::new();
+    let mut out = Vec::new();
+    for v in terms {
+        let vw = DVector::from_fn(v.len(), |r, _| w[r] * v[r]);
+        let res = &vw - &u * (u.transpose() * &vw);
+        let n = vw.norm();
+        rel.push(if n > 0.0 { res.norm() / n } else { 0.0 });
+        out.push(res);
+    }
+    (rel, out)
+}
+
+/// N (r × r'): an orthonormal basis of the complement of range(A_p), its rank decided
+/// on the weighted columns against the closure rows' zero line.
+fn complement(a_p: &DMatrix<f64>, w_p: &[f64], reference: f64, zero: &Zero) -> DMatrix<f64> {
+    let r = a_p.nrows();
+    if a_p.ncols() == 0 || r == 0 {
+        return DMatrix::identity(r, r);
+    }
+    let ones = vec![1.0; r];
+    let aw = weighted(a_p, &ones, w_p);
+    let svd = aw.svd(true, false);
+    let u = svd.u.expect("u requested");
+    let line = Zero {
+        length: 1.0,
+        relative: zero.relative,
+    }
+    .line(reference, 1.0);
+    let mut proj = DMatrix::identity(r, r);
+    for (i, s) in svd.singular_values.iter().enumerate() {
+        if *s > line {
+            let ui = u.column(i);
+            proj -= ui * ui.transpose();
+        }
+    }
+    let eig = SymmetricEigen::new(proj);
+    let keep: Vec<usize> = (0..r).filter(|&i| eig.eigenvalues[i] > 0.5).collect();
+    eig.eigenvectors.select_columns(keep.iter())
+}
+
+/// W = (Ā D² Āᵀ)^(−1/2) (r' × r'), D² the squared bound of each column; directions the
+/// clearances barely reach keep their own scale (eigenvalues floored at 1e-24 of the
+/// largest), so W stays invertible.
+fn whiten(a_bar: &DMatrix<f64>, bounds: &[Bound]) -> DMatrix<f64> {
+    let r = a_bar.nrows();
+    let mut d2 = vec![0.0; a_bar.ncols()];
+    for b in bounds {
+        for &c in &b.cols {
+            d2[c] = b.bound * b.bound;
+        }
+    }
+    let m: DMatrix<f64> = DMatrix::from_fn(r, r, |i, k| {
+        (0..a_bar.ncols())
+            .map(|j| a_bar[(i, j)] * d2[j] * a_bar[(k, j)])
+            .sum::<f64>()
+    });
+    let eig = SymmetricEigen::new(m);
+    let top = eig.eigenvalues.iter().copied().fold(0.0f64, f64::max);
+    if top <= 0.0 {
+        return DMatrix::identity(r, r);
+    }
+    let floor = top * 1e-24;
+    let inv_sqrt = DVector::from_iterator(
+        r,
+        eig.eigenvalues
+            .iter()
+            .map(|l: &f64| 1.0 / l.max(floor).sqrt()),
+    );
+    &eig.eigenvectors * DMatrix::from_diagonal(&inv_sqrt) * eig.eigenvectors.transpose()
+}
+
+/// 1 / σ_min(a D) (∞ when a D is rank deficient, 0 without rows).
+fn polar_radius(a: &DMatrix<f64>, bounds: &[Bound]) -> f64 {
+    if a.nrows() == 0 {
+        return 0.0;
+    }
+    let mut ad = a.clone();
+    for b in bounds {
+        for &c in &b.cols {
+            ad.column_mut(c).scale_mut(b.bound);
+        }
+    }
+    let mut padded = DMatrix::zeros(a.nrows(), a.ncols().max(a.nrows()));
+    padded.columns_mut(0, a.ncols()).copy_from(&ad);
+    let s = padded.singular_values().min();
+    if s > 0.0 {
+        1.0 / s
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// min t over (x, t, μ) subject to `a x + k μ = b`, x ∈ t·C, t ≥ 0, μ ≥ 0 (`k`: r' × p,
+/// None for p = 0). Variables: x (n), t, then μ. With p = 0 it is t*(b).
+pub fn gauge_problem(data: &GaugeData, b: &DVector<f64>, k: Option<&DMatrix<f64>>) -> ConicProblem {
+    let (r, n) = data.a.shape();
+    let p = k.map_or(0, |k| k.ncols());
+    let nv = n + 1 + p;
+    let t = n;
+    let mut a = DMatrix::zeros(r, nv);
+    a.columns_mut(0, n).copy_from(&data.a);
+    if let Some(k) = k {
+        a.columns_mut(n + 1, p).copy_from(k);
+    }
+    let mut rows = Rows::new(nv);
+    rows.equalities(&a, b);
+    rows.nonneg(t);
+    for j in 0..p {
+        rows.nonneg(n + 1 + j);
+    }
+    for bound in &data.bounds {
+        rows.clearance(bound, Some(t));
+    }
+    let mut names: Vec<String> = (0..n).map(|j| format!("x{j}")).collect();
+    names.push("clearance_scale".into());
+    names.extend((0..p).map(|j| format!("cone_multiplier{j}")));
+    let mut scale = data.scale.clone();
+    scale.extend(std::iter::repeat_n(1.0, 1 + p));
+    let mut q = vec![0.0; nv];
+    q[t] = 1.0;
+    rows.finish(Csc::zeros(nv, nv), q, names, scale)
+}
