@@ -125,6 +125,9 @@ pub struct PoseAnalysis {
     /// The elastic state the max-error bounds hold (outside the assembly zone).
     pub held: Option<problem::Held>,
     pub timings: Timings,
+    /// The worst case over the geometric-error box (mode `worst`, all sources); the
+    /// figures above are then those of the single draw.
+    pub worst: Option<Box<super::worst::WorstPose>>,
 }
 
 impl PoseAnalysis {
@@ -138,7 +141,7 @@ impl PoseAnalysis {
     }
 }
 
-fn bound_of(b: solve::NormBound, me: &problem::MaxErrorProblem) -> ErrorBound {
+pub(crate) fn bound_of(b: solve::NormBound, me: &problem::MaxErrorProblem) -> ErrorBound {
     let (lb, ub) = match b.status {
         BoundStatus::Singular => (b.lb, f64::INFINITY),
         BoundStatus::Infeasible => (f64::NAN, f64::NAN),
@@ -222,6 +225,8 @@ pub fn analyse_linear(
     timings.position = clock.elapsed().as_secs_f64();
     socps += orientation.socps + position.socps;
     let held = state.held.clone();
+    let worst = worst_case(model, layout, lin, settings)?;
+    socps += worst.as_ref().map_or(0, |w| w.socps);
     Ok(PoseAnalysis {
         assembly_margin,
         assembles,
@@ -237,7 +242,23 @@ pub fn analyse_linear(
         socps,
         held,
         timings,
+        worst,
     })
+}
+
+/// The worst case over the geometric-error box when the file asks for it
+/// (`geometric_errors: {mode: worst}`) and the geometric errors count.
+fn worst_case(
+    model: &Model,
+    layout: &Layout,
+    lin: &LinearModel,
+    settings: &PoseSettings,
+) -> Result<Option<Box<super::worst::WorstPose>>> {
+    if model.population.mode != crate::model::GeomMode::Worst || settings.sources != SourceSet::All
+    {
+        return Ok(None);
+    }
+    super::worst::analyse_worst(model, layout, lin, settings).map(|w| Some(Box::new(w)))
 }
 
 /// The certified bound on the maximum orientation or position error of the pose, over
@@ -311,7 +332,7 @@ fn without_state(assembles: bool, sources: SourceSet, state: &ElasticState) -> O
 }
 
 /// A bound that was not computed: LB = UB = NaN.
-fn no_bound(status: BoundStatus, me: &problem::MaxErrorProblem) -> ErrorBound {
+pub(crate) fn no_bound(status: BoundStatus, me: &problem::MaxErrorProblem) -> ErrorBound {
     ErrorBound {
         lb: f64::NAN,
         ub: f64::NAN,
@@ -610,7 +631,7 @@ const RETRIES: [(f64, f64); 3] = [(1e-10, 0.3), (1e-8, 0.0), (1e-10, 0.7)];
 /// one direction or tolerance and not at another. Every run's LB is attained and every
 /// UB is valid, so the best of each is kept and the pair is certified once UB − LB ≤ gap.
 /// `seeds`: further points believed feasible (the assembly solution), checked before use.
-fn certified_bound(
+pub(crate) fn certified_bound(
     me: &problem::MaxErrorProblem,
     gap: f64,
     settings: &SolveSettings,

@@ -217,10 +217,16 @@ pub(super) fn gaps(spec: Option<&GapsSpec>) -> Gaps {
     }
 }
 
+use super::sidecar_specs::AssembleSpec;
+
 pub(super) fn requirements(spec: Option<&RequirementsSpec>) -> Requirements {
     let s = spec.cloned().unwrap_or_default();
     Requirements {
-        assemble_fraction: s.assemble,
+        assemble_fraction: match s.assemble {
+            Some(AssembleSpec::Fraction(f)) => Some(f),
+            _ => None,
+        },
+        every_robot: s.assemble == Some(AssembleSpec::EveryRobot),
         max_position_error: s.max_position_error,
         max_orientation_error: s.max_orientation_error,
         max_energy: s.max_energy,

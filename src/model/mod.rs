@@ -310,6 +310,9 @@ impl Default for Gaps {
 pub struct Requirements {
     /// Fraction of the reachable grid that must assemble (1.0 = everywhere).
     pub assemble_fraction: Option<f64>,
+    /// `assemble: every_robot`: every robot of the geometric-error box assembles at every
+    /// reachable pose (mode `worst`; docs/tolerance-file.md).
+    pub every_robot: bool,
     pub max_position_error: Option<f64>,
     pub max_orientation_error: Option<f64>,
     pub max_energy: Option<f64>,

@@ -186,9 +186,9 @@ pub struct GapsSpec {
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RequirementsSpec {
-    /// `everywhere` (= 1) or a fraction in (0, 1].
+    /// `everywhere` (= 1), `every_robot` or a fraction in (0, 1].
     #[serde(default, deserialize_with = "super::sidecar_specs::assemble")]
-    pub assemble: Option<f64>,
+    pub assemble: Option<super::sidecar_specs::AssembleSpec>,
     #[serde(default, deserialize_with = "v::opt_nonneg_length")]
     pub max_position_error: Option<f64>,
     #[serde(default, deserialize_with = "v::opt_nonneg_angle")]

@@ -312,32 +312,43 @@ impl<'de> Deserialize<'de> for GridSpec {
     }
 }
 
-/// `assemble: everywhere` (= 1) or a fraction in (0, 1].
-pub fn assemble<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+/// `requirements: {assemble: …}`: a fraction of the reachable grid (`everywhere` = 1),
+/// or `every_robot` (every robot of the geometric-error box assembles at every pose,
+/// mode `worst`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AssembleSpec {
+    Fraction(f64),
+    EveryRobot,
+}
+
+/// `assemble: everywhere` (= 1), `every_robot`, or a fraction in (0, 1].
+pub fn assemble<'de, D: Deserializer<'de>>(d: D) -> Result<Option<AssembleSpec>, D::Error> {
     struct A;
     impl<'de> Visitor<'de> for A {
-        type Value = f64;
+        type Value = AssembleSpec;
         fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-            f.write_str("`everywhere` or a fraction in (0, 1]")
+            f.write_str("`everywhere`, `every_robot` or a fraction in (0, 1]")
         }
-        fn visit_f64<E: de::Error>(self, x: f64) -> Result<f64, E> {
+        fn visit_f64<E: de::Error>(self, x: f64) -> Result<AssembleSpec, E> {
             if x > 0.0 && x <= 1.0 {
-                Ok(x)
+                Ok(AssembleSpec::Fraction(x))
             } else {
                 Err(E::custom(format!(
                     "assemble: {x} is not in (0, 1]; use `everywhere` or a fraction such as 0.9"
                 )))
             }
         }
-        fn visit_i64<E: de::Error>(self, x: i64) -> Result<f64, E> {
+        fn visit_i64<E: de::Error>(self, x: i64) -> Result<AssembleSpec, E> {
             self.visit_f64(x as f64)
         }
-        fn visit_u64<E: de::Error>(self, x: u64) -> Result<f64, E> {
+        fn visit_u64<E: de::Error>(self, x: u64) -> Result<AssembleSpec, E> {
             self.visit_f64(x as f64)
         }
-        fn visit_str<E: de::Error>(self, x: &str) -> Result<f64, E> {
-            if x.trim() == "everywhere" {
-                return Ok(1.0);
+        fn visit_str<E: de::Error>(self, x: &str) -> Result<AssembleSpec, E> {
+            match x.trim() {
+                "everywhere" => return Ok(AssembleSpec::Fraction(1.0)),
+                "every_robot" => return Ok(AssembleSpec::EveryRobot),
+                _ => {}
             }
             let q = Quantity::parse(x).map_err(E::custom)?;
             self.visit_f64(q.si(Kind::Dimensionless).map_err(E::custom)?)

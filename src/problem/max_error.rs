@@ -144,14 +144,14 @@ pub fn max_errors<const K: usize>(
     held: Option<&Held>,
 ) -> [MaxErrorProblem; K] {
     let held = held.filter(|_| sources == SourceSet::All);
-    let (all, all_bounds) = select(model, layout, held.is_some());
-    let (c_all, rhs_all) = closure_system(lin, &all, sources);
-    let g_all = lin.platform.select_columns(all.layout_col.iter());
-    let mut offset = match sources {
+    let (all, bounds) = select(model, layout, held.is_some());
+    let (c, rhs) = closure_system(lin, &all, sources);
+    let g = lin.platform.select_columns(all.layout_col.iter());
+    let offset = match sources {
         SourceSet::All => lin.platform_geometric,
         SourceSet::Clearances => Vector6::zeros(),
     };
-
+    let weights = Weights::closure(model, layout, &all);
     // Held values: the elastic variables only.
     let mut held_values = vec![None; all.names.len()];
     if let Some(h) = held {
@@ -161,6 +161,47 @@ pub fn max_errors<const K: usize>(
             }
         }
     }
+    let set = Set {
+        all,
+        bounds,
+        c,
+        rhs,
+        g,
+        offset,
+        weights,
+    };
+    over_set(set, &held_values, held, parts)
+}
+
+/// What a max-error problem is built from: the variables, their clearance bounds, the
+/// closure rows over them (m_c × n) with their right-hand side, the platform rows
+/// (6 × n) with their constant, and the rank weights of the columns.
+pub(crate) struct Set {
+    pub all: Columns,
+    pub bounds: Vec<Bound>,
+    pub c: DMatrix<f64>,
+    pub rhs: DVector<f64>,
+    pub g: DMatrix<f64>,
+    pub offset: Vector6<f64>,
+    pub weights: Weights,
+}
+
+/// The max-error problems over `set`, the variables with a `held_values` entry fixed at it.
+pub(crate) fn over_set<const K: usize>(
+    set: Set,
+    held_values: &[Option<f64>],
+    held: Option<&Held>,
+    parts: [ErrorPart; K],
+) -> [MaxErrorProblem; K] {
+    let Set {
+        all,
+        bounds: all_bounds,
+        c: c_all,
+        rhs: rhs_all,
+        g: g_all,
+        mut offset,
+        weights,
+    } = set;
     // The size of what was moved to the right-hand side: once the held terms cancel the
     // geometric ones, what is left of rhs is rounding, and consistency is judged against
     // the terms, not against that remainder.
@@ -177,7 +218,7 @@ pub fn max_errors<const K: usize>(
     let free: Vec<usize> = (0..all.names.len())
         .filter(|&j| held_values[j].is_none())
         .collect();
-    let w_free = Weights::closure(model, layout, &all).select(&free);
+    let w_free = weights.select(&free);
     let eq = reduce(&c_all.select_columns(free.iter()), &rhs, &w_free);
     let consistent = eq.inconsistency * rhs.norm() <= INCONSISTENT * magnitude.max(rhs.norm());
     // Free columns split into clearance components (bounded) and passive motions.
@@ -310,4 +351,58 @@ fn offset_add(offset: &mut Vector6<f64>, g_p: &DMatrix<f64>, q0: &DVector<f64>) 
     for i in 0..6 {
         offset[i] += d[i];
     }
+}
+
+/// [`max_errors`] over every robot of the geometric-error box that assembles with rigid
+/// links (docs/tolerance-file.md, "The worst case over the geometric-error box"): the
+/// bounded geometric components become variables uᵢ, |uᵢ| ≤ radiusᵢ about the box's
+/// centre, beside the clearances (at scale 1) and passive motions; no elastic term. The
+/// variables' names are the layout's and `gbox.names`; [`MaxErrorProblem::complete`]
+/// returns uᵢ (add `gbox.centre` for the robot).
+pub fn max_errors_box<const K: usize>(
+    model: &Model,
+    layout: &Layout,
+    lin: &LinearModel,
+    gbox: &super::worst::GeometricBox,
+    parts: [ErrorPart; K],
+) -> [MaxErrorProblem; K] {
+    let (mut all, mut bounds) = select(model, layout, false);
+    let n0 = all.names.len();
+    let nb = gbox.components.len();
+    let mut c = lin
+        .closure
+        .select_columns(all.layout_col.iter())
+        .resize_horizontally(n0 + nb, 0.0);
+    let mut g = lin
+        .platform
+        .select_columns(all.layout_col.iter())
+        .resize_horizontally(n0 + nb, 0.0);
+    let rhs = -(&lin.closure_geometric_matrix * &gbox.centre + &lin.closure_mismatch);
+    let centre = &lin.platform_geometric_matrix * &gbox.centre;
+    let offset = Vector6::from_iterator(centre.iter().copied());
+    let mut weights = Weights::closure(model, layout, &all);
+    let length = crate::kin::numeric_zero::Zero::of(model).length;
+    for (k, (&comp, &r)) in gbox.components.iter().zip(&gbox.radius).enumerate() {
+        c.set_column(n0 + k, &lin.closure_geometric_matrix.column(comp));
+        g.set_column(n0 + k, &lin.platform_geometric_matrix.column(comp));
+        // Past the layout's columns: a geometric component, not a layout variable.
+        all.layout_col.push(layout.n + comp);
+        all.names.push(gbox.names[comp].clone());
+        all.scale.push(r);
+        weights.cols.push(if comp % 6 < 3 { 1.0 } else { length });
+        bounds.push(Bound {
+            cols: vec![n0 + k],
+            bound: r,
+        });
+    }
+    let set = Set {
+        all,
+        bounds,
+        c,
+        rhs,
+        g,
+        offset,
+        weights,
+    };
+    over_set(set, &vec![None; n0 + nb], None, parts)
 }

@@ -13,9 +13,11 @@
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
 use super::build::Rows;
-use super::select::{Bound, Equalities, Weights, INCONSISTENT};
+use super::select::{reduce, select, Bound, Equalities, Weights, INCONSISTENT};
 use super::{ConicProblem, Csc};
 use crate::kin::numeric_zero::{weighted, Zero};
+use crate::linear::{Layout, LinearModel};
+use crate::model::Model;
 
 /// t* of every robot of the box, as data: t*(s) = gauge of `centre + e·s`, s ∈ [−1, 1]^n_b.
 #[derive(Debug, Clone)]
@@ -74,8 +76,8 @@ pub struct ClosureParts<'a> {
     pub eq: &'a Equalities,
     /// The weights `eq` was reduced with (rows m_c, columns of `eq.a`).
     pub weights: &'a Weights,
-    /// For each column of `eq.a`: Some(bound index) for a bounded clearance component,
-    /// None for a passive motion.
+    /// For each column of `eq.a`: true for a bounded clearance component, false for a
+    /// passive motion.
     pub bounded: Vec<bool>,
     pub bounds: &'a [Bound],
     pub scale: &'a [f64],
@@ -257,4 +259,78 @@ pub fn gauge_problem(data: &GaugeData, b: &DVector<f64>, k: Option<&DMatrix<f64>
     let mut q = vec![0.0; nv];
     q[t] = 1.0;
     rows.finish(Csc::zeros(nv, nv), q, names, scale)
+}
+
+/// The bounded components of the geometric-error box of a model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeometricBox {
+    /// (lo + hi) / 2 over the whole stack (6·n_g, `Layout::geometric` order); a fixed
+    /// (`value:`) error is its own centre.
+    pub centre: DVector<f64>,
+    /// Indices into the stack of the components with hi > lo.
+    pub components: Vec<usize>,
+    /// (hi − lo) / 2 of each bounded component.
+    pub radius: Vec<f64>,
+    /// One name per stack entry (`geometric:<joint>:RX`).
+    pub names: Vec<String>,
+}
+
+impl GeometricBox {
+    pub fn of(model: &Model, layout: &Layout) -> GeometricBox {
+        let (lo, hi) = layout.geometric_box(model);
+        let centre = (&lo + &hi) * 0.5;
+        let components: Vec<usize> = (0..lo.len()).filter(|&i| hi[i] > lo[i]).collect();
+        let radius = components.iter().map(|&i| 0.5 * (hi[i] - lo[i])).collect();
+        GeometricBox {
+            centre,
+            components,
+            radius,
+            names: layout.geometric_names(model),
+        }
+    }
+
+    /// The robot at a vertex: the stack with bounded component i at centre + sᵢ·radius.
+    pub fn vertex(&self, signs: &[f64]) -> DVector<f64> {
+        let mut g = self.centre.clone();
+        for ((&c, &r), &s) in self.components.iter().zip(&self.radius).zip(signs) {
+            g[c] += s * r;
+        }
+        g
+    }
+}
+
+/// [`GaugeData`] of one pose: t* of every robot of `gbox` as a function of its vertex
+/// coordinates (clearances and passive motions as in the assembly problem).
+pub fn assembly_gauge(
+    model: &Model,
+    layout: &Layout,
+    lin: &LinearModel,
+    gbox: &GeometricBox,
+) -> GaugeData {
+    let (columns, bounds) = select(model, layout, false);
+    let c = lin.closure.select_columns(columns.layout_col.iter());
+    let gm = &lin.closure_geometric_matrix;
+    let rhs_centre = -(gm * &gbox.centre + &lin.closure_mismatch);
+    let mut rhs_e = DMatrix::zeros(gm.nrows(), gbox.components.len());
+    for (k, (&comp, &r)) in gbox.components.iter().zip(&gbox.radius).enumerate() {
+        rhs_e.set_column(k, &(gm.column(comp) * -r));
+    }
+    let weights = Weights::closure(model, layout, &columns);
+    let eq = reduce(&c, &rhs_centre, &weights);
+    let mut bounded = vec![false; columns.layout_col.len()];
+    for b in &bounds {
+        for &k in &b.cols {
+            bounded[k] = true;
+        }
+    }
+    let parts = ClosureParts {
+        eq: &eq,
+        weights: &weights,
+        bounded,
+        bounds: &bounds,
+        scale: &columns.scale,
+        rhs_centre,
+        rhs_e,
+    };
+    gauge_data(&parts, &Zero::of(model))
 }

@@ -47,8 +47,21 @@ enum Entry {
 }
 
 fn classify(name: &str) -> Entry {
-    let ours = ["results.csv", "summary.json", "panels", "clearances"];
-    let picture = name.ends_with("_fig5.svg") || name.ends_with("_fig5.png");
+    let ours = [
+        "results.csv",
+        "summary.json",
+        "panels",
+        "clearances",
+        "worst_robot.yaml",
+    ];
+    let picture = [
+        "_fig5.svg",
+        "_fig5.png",
+        "_worst_margin.svg",
+        "_worst_margin.png",
+    ]
+    .iter()
+    .any(|end| name.ends_with(end));
     let stray = name.starts_with('.') && name.contains(".tmp");
     // A design folder of `paratol batch` also holds its row and input hash.
     let batch = crate::batch::files::DESIGN_FILES.contains(&name);

@@ -8,7 +8,10 @@ pub mod frames;
 pub mod init;
 pub mod plot;
 pub mod results;
+pub mod results_worst;
 pub mod study_files;
 pub mod study_plots;
+pub mod worst_plots;
+pub mod worst_robot;
 
 pub use atomic::write_atomic;

@@ -148,9 +148,18 @@ fn header_extras(model: &Model) -> usize {
 pub fn results_csv(model: &Model, result: &SweepResult) -> crate::Result<String> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let to_err = |e: csv::Error| crate::Error::Usage(format!("cannot format results.csv: {e}"));
-    w.write_record(header(model, result)).map_err(to_err)?;
+    let worst = super::results_worst::present(result);
+    let mut h = header(model, result);
+    if worst {
+        h.extend(super::results_worst::COLUMNS.iter().map(|s| s.to_string()));
+    }
+    w.write_record(h).map_err(to_err)?;
     for r in &result.records {
-        w.write_record(row(model, r)).map_err(to_err)?;
+        let mut cells = row(model, r);
+        if worst {
+            cells.extend(super::results_worst::cells(r));
+        }
+        w.write_record(cells).map_err(to_err)?;
     }
     let bytes = w
         .into_inner()
@@ -201,6 +210,9 @@ pub struct Summary {
     pub position_gap_m: f64,
     pub geometric_error_seed: Option<u64>,
     pub requirements: Vec<RequirementCheck>,
+    /// The worst case over the geometric-error box (mode `worst`, all sources).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub worst_case: Option<super::results_worst::WorstSummary>,
 }
 
 /// One requirement of the sidecar and whether the sweep meets it (`value` null when no
@@ -211,6 +223,10 @@ pub struct RequirementCheck {
     pub limit: f64,
     pub value: Option<f64>,
     pub met: bool,
+    /// Not met because the bounds do not decide it (`assemble: every_robot` with some
+    /// pose LB ≤ 1 < UB and none LB > 1): not certified, not failed.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub undecided: bool,
 }
 
 /// The largest non-NaN value of `field` over the analysed poses, and where.
@@ -258,6 +274,7 @@ fn requirement_checks(
                 limit,
                 value,
                 met,
+                undecided: false,
             });
         }
     };
@@ -294,6 +311,10 @@ pub fn summary(model: &Model, result: &SweepResult, sources: &str) -> Summary {
     } else {
         0.0
     };
+    let worst_case = super::results_worst::summary(result);
+    let worst_certified = worst_case.as_ref().is_none_or(|w| w.all_certified());
+    let mut requirements = requirement_checks(model, fraction, [max_e, max_o, max_p]);
+    requirements.extend(super::results_worst::every_robot_check(model, result));
     Summary {
         poses: result.records.len(),
         reachable,
@@ -309,13 +330,14 @@ pub fn summary(model: &Model, result: &SweepResult, sources: &str) -> Summary {
         max_energy_state_error_j: max_state_error,
         not_certified: reachable - certified,
         singular: count(&|s| s == PoseStatus::Singular),
-        all_certified: reachable > 0 && certified == reachable,
+        all_certified: reachable > 0 && certified == reachable && worst_certified,
         max_energy_at: e_at,
         max_orientation_error_at: o_at,
         max_position_error_at: p_at,
         orientation_gap_rad: model.gaps.orientation,
         position_gap_m: model.gaps.position,
         geometric_error_seed: model.seed,
-        requirements: requirement_checks(model, fraction, [max_e, max_o, max_p]),
+        requirements,
+        worst_case,
     }
 }

@@ -73,7 +73,20 @@ pub fn write_tables(
     )?;
     let summary = results::summary(model, result, set.name());
     write_atomic(&dir.join("summary.json"), &pretty(&summary)?)?;
+    if let Some(text) = worst_robot(model, result) {
+        write_atomic(&dir.join("worst_robot.yaml"), text.as_bytes())?;
+    }
     Ok(summary)
+}
+
+/// `worst_robot.yaml` of a sweep with a worst case: the robot of the largest proven t*,
+/// extending the design by its absolute path (the file is read from the output folder).
+fn worst_robot(model: &Model, result: &SweepResult) -> Option<String> {
+    let record = super::results_worst::worst_record(result)?;
+    let design = &model.sources.sidecar;
+    let design = std::fs::canonicalize(design).unwrap_or_else(|_| design.clone());
+    let layout = crate::linear::Layout::new(model);
+    super::worst_robot::worst_robot_yaml(model, &layout, &result.columns, record, &design)
 }
 
 /// Pretty JSON with a final newline.

@@ -211,6 +211,10 @@ pub fn write_study<E: From<crate::Error>>(
         &format!("{stem}: tolerance study"),
         &out.join(format!("{stem}_fig5")),
     )?);
+    for (_, result) in studies {
+        let axes = [(&xs[..], x_label.as_str()), (&ys[..], y_label.as_str())];
+        written.extend(super::worst_plots::write_worst(result, axes, out, stem)?);
+    }
     Ok(Pictures {
         written,
         note: None,
