@@ -113,12 +113,40 @@ fn csv_error(e: impl std::fmt::Display) -> Error {
     Error::Usage(format!("cannot format batch.csv: {e}"))
 }
 
+/// The columns batch.csv adds after [`COLUMNS`] when some design ran the worst case over
+/// the geometric-error box.
+pub const WORST_COLUMNS: [&str; 3] = [
+    "worst_assembly_margin_ub",
+    "worst_orientation_error_ub_rad",
+    "worst_position_error_ub_m",
+];
+
+fn worst_cells(r: &DesignRow) -> [String; 3] {
+    match &r.worst_case {
+        Some(w) => [
+            opt(w.worst_assembly_margin_ub),
+            opt(w.worst_orientation_error_ub_rad),
+            opt(w.worst_position_error_ub_m),
+        ],
+        None => Default::default(),
+    }
+}
+
 /// batch.csv as text.
 pub fn batch_csv(report: &BatchReport) -> Result<String> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(COLUMNS).map_err(csv_error)?;
+    let worst = report.rows.iter().any(|r| r.worst_case.is_some());
+    let mut head: Vec<&str> = COLUMNS.to_vec();
+    if worst {
+        head.extend(WORST_COLUMNS);
+    }
+    w.write_record(head).map_err(csv_error)?;
     for r in &report.rows {
-        w.write_record(csv_row(r)).map_err(csv_error)?;
+        let mut cells = csv_row(r);
+        if worst {
+            cells.extend(worst_cells(r));
+        }
+        w.write_record(cells).map_err(csv_error)?;
     }
     let bytes = w.into_inner().map_err(csv_error)?;
     String::from_utf8(bytes).map_err(csv_error)

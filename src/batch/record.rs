@@ -97,10 +97,29 @@ pub struct DesignRow {
     pub worst_position_at: Option<WorstPose>,
     pub top_contributor: Option<TopContributor>,
     pub requirements: Vec<RequirementVerdict>,
+    /// The worst case over the geometric-error box (mode `worst`; absent otherwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub worst_case: Option<BatchWorst>,
     /// Hash of everything the design's results depend on (URDF bytes, the merged
     /// tolerance values, the batch options, the tool's version): `--resume` skips a
     /// design whose folder holds a complete set with the same hash.
     pub input_hash: String,
+}
+
+/// A design's worst case over the geometric-error box: maxima over the grid of the
+/// certified upper bounds (docs/tolerance-file.md, "The worst case over the
+/// geometric-error box").
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BatchWorst {
+    /// max over the grid of `worst_assembly_margin_ub` (≤ 1: every robot assembles
+    /// everywhere).
+    #[serde(with = "super::number::option")]
+    pub worst_assembly_margin_ub: Option<f64>,
+    /// max over the grid of `worst_orientation_error_ub_rad` and `worst_position_error_ub_m`.
+    #[serde(with = "super::number::option")]
+    pub worst_orientation_error_ub_rad: Option<f64>,
+    #[serde(with = "super::number::option")]
+    pub worst_position_error_ub_m: Option<f64>,
 }
 
 /// `batch.json`.

@@ -2,7 +2,7 @@
 //! the requirement verdicts of every set, and the status they give.
 
 use super::input::DesignInput;
-use super::record::{DesignRow, DesignStatus, RequirementVerdict, WorstPose};
+use super::record::{BatchWorst, DesignRow, DesignStatus, RequirementVerdict, WorstPose};
 use crate::problem::SourceSet;
 use crate::report::results::Summary;
 use crate::sweep::{PoseAnalysis, SweepResult};
@@ -62,8 +62,18 @@ pub fn design_row(input: &DesignInput, studies: &[Study<'_>], input_hash: &str) 
     let (mut certified, mut reachable) = (0usize, 0usize);
     let mut assemble: Option<f64> = None;
     let mut all_certified = true;
+    let mut worst_case = None;
     for s in studies {
         let sum = s.summary;
+        if let Some(w) = &sum.worst_case {
+            worst_case = Some(BatchWorst {
+                worst_assembly_margin_ub: w.max_assembly_margin_ub,
+                worst_orientation_error_ub_rad: w.max_orientation_error_ub_rad,
+                worst_position_error_ub_m: w.max_position_error_ub_m,
+            });
+        }
+        // An undecided requirement (bounds on both sides of its limit) is not certified.
+        all_certified &= !sum.requirements.iter().any(|r| r.undecided);
         let (set, res) = (s.set, s.result);
         margin = larger(margin, max_of(set, res, |a| a.assembly_margin));
         energy = larger(energy, max_of(set, res, |a| a.energy));
@@ -113,6 +123,7 @@ pub fn design_row(input: &DesignInput, studies: &[Study<'_>], input_hash: &str) 
         worst_position_at,
         top_contributor: None,
         requirements,
+        worst_case,
         input_hash: input_hash.to_string(),
     }
 }
@@ -138,6 +149,7 @@ pub fn error_row(input: &DesignInput, message: String, input_hash: &str) -> Desi
         worst_position_at: None,
         top_contributor: None,
         requirements: Vec::new(),
+        worst_case: None,
         input_hash: input_hash.to_string(),
     }
 }

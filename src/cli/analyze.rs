@@ -58,6 +58,7 @@ pub fn run(args: Args) -> Outcome {
         args.robot.as_deref(),
     )?);
     let model = &robot.model;
+    paratol::analysis::worst::check_request(model, &source_sets(args.sources))?;
     let (stem, out) = super::output_folder(&args.sidecar, args.out.as_deref());
     if let Some(at) = &args.at {
         return run_at(&robot, &args, at, &out);
@@ -188,15 +189,48 @@ fn print_summary(s: &results::Summary, dir: &Path) {
         s.elapsed_s,
         dir.display()
     );
+    if let Some(w) = &s.worst_case {
+        print_worst(w);
+    }
     for r in &s.requirements {
         out!(
             "  requirement {}: {} (limit {:.4e}, value {})",
             r.name,
-            if r.met { "met" } else { "NOT met" },
+            if r.met {
+                "met"
+            } else if r.undecided {
+                "NOT CERTIFIED (undecided)"
+            } else {
+                "NOT met"
+            },
             r.limit,
             r.value.map_or("none".into(), |v| format!("{v:.4e}"))
         );
     }
+}
+
+/// The worst case's summary line (the line above is the single draw's).
+fn print_worst(w: &paratol::report::results_worst::WorstSummary) {
+    let poses = w.certified + w.not_certified;
+    let head = if w.all_certified() {
+        String::new()
+    } else {
+        format!("NOT CERTIFIED: {} of {poses} poses; ", w.not_certified)
+    };
+    out!(
+        "  worst case over the geometric-error box (the line above is the single draw): \
+         max t*_max in [{}, {}]; every robot assembles at {} of {poses} poses, some must be \
+         forced at {}, undecided at {}; over the robots that assemble rigidly, max \
+         orientation error ≤ {}, max position error ≤ {}; {head}{} of {poses} certified",
+        value(w.max_assembly_margin_lb, ""),
+        value(w.max_assembly_margin_ub, ""),
+        w.every_robot_assembles,
+        w.some_robot_forced,
+        w.undecided,
+        value(w.max_orientation_error_ub_rad, "rad"),
+        value(w.max_position_error_ub_m, "m"),
+        w.certified,
+    );
 }
 
 /// One pose: a readable report of every figure; the one-row files with --out.

@@ -133,6 +133,9 @@ pub fn print_pose(model: &Model, r: &PoseRecord, set: SourceSet, at: &str) {
             out!("    worst case, largest variables:\n{}", worst_case(b));
         }
     }
+    if let Some(w) = &a.worst {
+        print_worst(w, in_unit);
+    }
     let t = &a.timings;
     out!(
         "  time: model {:.2} ms, assembly {:.2} ms, energy {:.2} ms, orientation {:.2} ms, position {:.2} ms",
@@ -142,4 +145,35 @@ pub fn print_pose(model: &Model, r: &PoseRecord, set: SourceSet, at: &str) {
         t.orientation * 1e3,
         t.position * 1e3
     );
+}
+
+/// The worst case over the geometric-error box at one pose (the figures above are the
+/// single draw's).
+fn print_worst(w: &paratol::analysis::worst::WorstPose, in_unit: fn(f64) -> String) {
+    let m = &w.margin;
+    out!(
+        "  worst case over the geometric-error box (the figures above are the single draw):\n    \
+         t*_max in [{}, {}] ({}, {} solves, {} cones) — every robot assembles: {}",
+        m.lb,
+        m.ub,
+        m.status,
+        m.socps,
+        m.cones,
+        m.every_robot().name()
+    );
+    let covers = paratol::report::results_worst::error_robots(w);
+    for (what, b, unit) in [
+        ("orientation", &w.orientation, in_unit),
+        ("position", &w.position, um as fn(f64) -> String),
+    ] {
+        out!(
+            "    max {what} error over the {} : {} ≤ max ≤ {} ({}, {} SOCPs)",
+            covers.replace('_', " "),
+            unit(b.lb),
+            unit(b.ub),
+            b.status,
+            b.socps
+        );
+    }
+    out!("    worst robot written out by --out as worst_robot.yaml ({:.2} s)", w.seconds);
 }

@@ -49,6 +49,7 @@ fn row(design: &str, status: DesignStatus, position_um: Option<f64>) -> DesignRo
             share: 0.625,
         }),
         requirements: vec![verdict("max_position_error", 200e-6, position)],
+        worst_case: None,
         input_hash: "0123".into(),
     }
 }
