@@ -153,12 +153,12 @@ fn print_worst(w: &paratol::analysis::worst::WorstPose, in_unit: fn(f64) -> Stri
     let m = &w.margin;
     out!(
         "  worst case over the geometric-error box (the figures above are the single draw):\n    \
-         t*_max in [{}, {}] ({}, {} solves, {} cones) — every robot assembles: {}",
+         t*_max in [{}, {}] ({}, {} solves, {} faces) — every robot assembles: {}",
         m.lb,
         m.ub,
         m.status,
         m.socps,
-        m.cones,
+        m.faces,
         m.every_robot().name()
     );
     let covers = paratol::report::results_worst::error_robots(w);

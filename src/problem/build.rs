@@ -59,6 +59,18 @@ impl Rows {
         }
     }
 
+    /// Rows `Σ aᵢⱼ xⱼ + sᵢ = bᵢ` (sparse entries) forming one cone block `cone` (whose
+    /// dimension must be the number of rows).
+    pub fn block(&mut self, rows: &[(Vec<(usize, f64)>, f64)], cone: Cone) {
+        debug_assert_eq!(rows.len(), cone.dim());
+        for (entries, b) in rows {
+            self.row(entries, *b);
+        }
+        if !rows.is_empty() {
+            self.push_cone(cone);
+        }
+    }
+
     /// `x[col] ≥ 0`.
     pub fn nonneg(&mut self, col: usize) {
         self.row(&[(col, -1.0)], 0.0);

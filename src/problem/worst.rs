@@ -14,7 +14,7 @@ use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
 use super::build::Rows;
 use super::select::{reduce, select, Bound, Equalities, Weights, INCONSISTENT};
-use super::{ConicProblem, Csc};
+use super::{Cone, ConicProblem, Csc};
 use crate::kin::numeric_zero::{weighted, Zero};
 use crate::linear::{Layout, LinearModel};
 use crate::model::Model;
@@ -333,4 +333,97 @@ pub fn assembly_gauge(
         rhs_e,
     };
     gauge_data(&parts, &Zero::of(model))
+}
+
+/// Where the variables of [`affine_problem`] sit: block j's x at `j·n ..`, then the norm
+/// bounds u (one per clearance bound and block), then t, then μ.
+#[derive(Debug, Clone, Copy)]
+pub struct AffineLayout {
+    pub n: usize,
+    /// Blocks: the right-hand side (0) and one per direction.
+    pub blocks: usize,
+    pub bounds: usize,
+}
+
+impl AffineLayout {
+    pub fn x(&self, block: usize, col: usize) -> usize {
+        block * self.n + col
+    }
+    pub fn u(&self, bound: usize, block: usize) -> usize {
+        self.blocks * self.n + bound * self.blocks + block
+    }
+    pub fn t(&self) -> usize {
+        self.blocks * self.n + self.bounds * self.blocks
+    }
+    pub fn mu(&self, j: usize) -> usize {
+        self.t() + 1 + j
+    }
+}
+
+/// The affine-rule bound of max over s ∈ [−1, 1]^m of t*(b₀ + k μ + Σⱼ sⱼ dⱼ) (μ ≥ 0 free):
+/// min t over blocks x⁽⁰⁾…x⁽ᵐ⁾ with `a x⁽⁰⁾ + k μ = b₀`, `a x⁽ʲ⁾ = dⱼ`, and for every
+/// clearance bound Σⱼ ‖x⁽ʲ⁾ₖ‖ ≤ βₖ t. Then x(s) = x⁽⁰⁾ + Σ sⱼ x⁽ʲ⁾ closes every
+/// robot s within t·C, so t bounds all of them (`dirs`: r' × m; `k`: r' × p or None).
+pub fn affine_problem(
+    data: &GaugeData,
+    b0: &DVector<f64>,
+    dirs: &DMatrix<f64>,
+    k: Option<&DMatrix<f64>>,
+) -> (ConicProblem, AffineLayout) {
+    let (r, n) = data.a.shape();
+    let lay = AffineLayout {
+        n,
+        blocks: dirs.ncols() + 1,
+        bounds: data.bounds.len(),
+    };
+    let p = k.map_or(0, |k| k.ncols());
+    let nv = lay.t() + 1 + p;
+    let mut rows = Rows::new(nv);
+    for j in 0..lay.blocks {
+        let eq: Vec<(Vec<(usize, f64)>, f64)> = (0..r)
+            .map(|i| {
+                let mut e: Vec<(usize, f64)> = (0..n).map(|c| (lay.x(j, c), data.a[(i, c)])).collect();
+                if let (0, Some(k)) = (j, k) {
+                    e.extend((0..p).map(|m| (lay.mu(m), k[(i, m)])));
+                }
+                let rhs = if j == 0 { b0[i] } else { dirs[(i, j - 1)] };
+                (e, rhs)
+            })
+            .collect();
+        rows.block(&eq, Cone::Zero(r));
+    }
+    rows.block(&[(vec![(lay.t(), -1.0)], 0.0)], Cone::Nonneg(1));
+    for m in 0..p {
+        rows.block(&[(vec![(lay.mu(m), -1.0)], 0.0)], Cone::Nonneg(1));
+    }
+    for (kb, bound) in data.bounds.iter().enumerate() {
+        for j in 0..lay.blocks {
+            let u = lay.u(kb, j);
+            if bound.cols.len() == 1 {
+                let x = lay.x(j, bound.cols[0]);
+                let pair = [(vec![(x, 1.0), (u, -1.0)], 0.0), (vec![(x, -1.0), (u, -1.0)], 0.0)];
+                rows.block(&pair, Cone::Nonneg(2));
+            } else {
+                let mut soc = vec![(vec![(u, -1.0)], 0.0)];
+                soc.extend(bound.cols.iter().map(|&c| (vec![(lay.x(j, c), -1.0)], 0.0)));
+                let d = soc.len();
+                rows.block(&soc, Cone::Soc(d));
+            }
+        }
+        let mut sum: Vec<(usize, f64)> = (0..lay.blocks).map(|j| (lay.u(kb, j), 1.0)).collect();
+        sum.push((lay.t(), -bound.bound));
+        rows.block(&[(sum, 0.0)], Cone::Nonneg(1));
+    }
+    let mut scale = Vec::with_capacity(nv);
+    for _ in 0..lay.blocks {
+        scale.extend_from_slice(&data.scale);
+    }
+    for b in &data.bounds {
+        scale.extend(std::iter::repeat_n(b.bound, lay.blocks));
+    }
+    scale.extend(std::iter::repeat_n(1.0, 1 + p));
+    let names = (0..nv).map(|i| format!("v{i}")).collect();
+    let mut q = vec![0.0; nv];
+    q[lay.t()] = 1.0;
+    (rows.finish(Csc::zeros(nv, nv), q, names, scale), lay)
 }

@@ -43,6 +43,11 @@ const FIELDS: [Field; 3] = [
     },
 ];
 
+/// The pose's worst case, if it has one.
+fn worst(r: &crate::sweep::PoseRecord) -> Option<&WorstPose> {
+    r.analysis.as_ref().and_then(|a| a.worst.as_deref())
+}
+
 /// Writes the three worst-case panels into `panels/` and the figure
 /// `{stem}_worst_margin`; nothing when the sweep has no worst case. The poses where some
 /// robot must be forced or the bounds do not decide are marked.
@@ -55,7 +60,6 @@ pub fn write_worst(
     if !super::results_worst::present(result) {
         return Ok(Vec::new());
     }
-    let worst = |r: &crate::sweep::PoseRecord| r.analysis.as_ref().and_then(|a| a.worst.as_deref());
     let marked: Vec<bool> = result
         .records
         .iter()

@@ -14,7 +14,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::problem::worst::{gauge_problem, GaugeData};
+use crate::problem::worst::{affine_problem, gauge_problem, GaugeData};
 use crate::solve::{self, SolveSettings, Status};
 use crate::Result;
 
@@ -107,4 +107,71 @@ fn upper_bound(
     } else {
         f64::INFINITY
     }
+}
+
+/// Evaluates [`affine_problem`] with a certified upper bound: each block moved onto its
+/// rows exactly (residual ρⱼ), the bound max over clearance bounds of Σⱼ‖x⁽ʲ⁾ₖ‖/βₖ plus
+/// R·Σⱼ‖ρⱼ‖ (every robot's x(s) is within that of closing it; sublinearity). `y`: the
+/// multipliers of block 0's rows scaled into P.
+pub fn evaluate_affine(
+    data: &GaugeData,
+    b0: &DVector<f64>,
+    dirs: &DMatrix<f64>,
+    k: Option<&DMatrix<f64>>,
+    settings: &SolveSettings,
+) -> Result<GaugeValue> {
+    let (r, n) = data.a.shape();
+    let (problem, lay) = affine_problem(data, b0, dirs, k);
+    let sol = solve::solve(&problem, settings)?;
+    let finite = sol.x.iter().chain(&sol.z).all(|v| v.is_finite());
+    if !finite || sol.status.is_primal_infeasible() || sol.status.is_dual_infeasible() {
+        return Ok(GaugeValue {
+            status: sol.status,
+            ub: f64::INFINITY,
+            lb: 0.0,
+            y: DVector::zeros(0),
+        });
+    }
+    let mut use_k = vec![0.0; data.bounds.len()];
+    let mut slack = 0.0;
+    for j in 0..lay.blocks {
+        let mut rhs = if j == 0 {
+            b0.clone()
+        } else {
+            dirs.column(j - 1).into_owned()
+        };
+        if let (0, Some(k)) = (j, k) {
+            let p = k.ncols();
+            let mu = DVector::from_iterator(p, (0..p).map(|m| sol.x[lay.mu(m)].max(0.0)));
+            rhs -= k * mu;
+        }
+        let x = DVector::from_vec(crate::problem::eliminate::onto_equalities(
+            &data.a,
+            &rhs,
+            (0..n).map(|c| sol.x[lay.x(j, c)]),
+        ));
+        slack += (&data.a * &x - &rhs).norm();
+        for (u, b) in use_k.iter_mut().zip(&data.bounds) {
+            *u += b.cols.iter().map(|&c| x[c] * x[c]).sum::<f64>().sqrt();
+        }
+    }
+    let scale = use_k
+        .iter()
+        .zip(&data.bounds)
+        .map(|(u, b)| u / b.bound)
+        .fold(0.0, f64::max);
+    let ub = (scale + slack * data.polar_radius) * (1.0 + 64.0 * f64::EPSILON * lay.blocks as f64);
+    let y = DVector::from_iterator(r, sol.z[..r].iter().map(|z| -z));
+    let h = data.clearance_support(&(data.a.transpose() * &y));
+    let y = if h > 0.0 && h.is_finite() {
+        y / h
+    } else {
+        DVector::zeros(0)
+    };
+    Ok(GaugeValue {
+        status: sol.status,
+        ub: if ub.is_finite() { ub } else { f64::INFINITY },
+        lb: 0.0,
+        y,
+    })
 }

@@ -3,7 +3,7 @@
 
 use nalgebra::DVector;
 
-use super::cones::{branch_and_bound, Search};
+use super::faces::{branch_and_bound, Search};
 use super::gauge::evaluate;
 use super::vertex::{phi, Incumbent};
 use crate::problem::worst::GaugeData;
@@ -91,9 +91,9 @@ pub struct WorstMargin {
     pub status: WorstStatus,
     /// The worst robot found: ±1 per bounded component (upper or lower bound).
     pub signs: Vec<f64>,
-    /// Gauge solves, cones bounded, vertices evaluated.
+    /// Conic solves, faces bounded, vertices evaluated.
     pub socps: usize,
-    pub cones: usize,
+    pub faces: usize,
     pub vertices: usize,
 }
 
@@ -103,7 +103,7 @@ impl WorstMargin {
     }
 }
 
-/// Certified t*_max of [`GaugeData`] (see [`super::cones`] for the method): at most
+/// Certified t*_max of [`GaugeData`] (see [`super::faces`] for the method): at most
 /// `max_solves` gauge solves in the branch and bound. The gap is [`MARGIN_GAP`] · LB, and
 /// never below 1e-9 of the data's own bound on t*_max (R·(‖centre‖ + Σᵢ‖eᵢ‖), R the polar
 /// radius): the rounding level of the solves.
@@ -123,7 +123,7 @@ pub fn worst_margin(
             status: WorstStatus::NothingToClose,
             signs: vec![1.0; nb],
             socps: 0,
-            cones: 0,
+            faces: 0,
             vertices: 0,
         });
     }
@@ -150,7 +150,7 @@ pub fn worst_margin(
         status,
         signs: inc.signs,
         socps: inc.socps,
-        cones: bound.cones,
+        faces: bound.nodes,
         vertices: inc.vertices,
     })
 }
@@ -183,7 +183,7 @@ fn unreachable(data: &GaugeData) -> WorstMargin {
         status: WorstStatus::ClosuresUnreachable,
         signs,
         socps: 0,
-        cones: 0,
+        faces: 0,
         vertices: 0,
     }
 }

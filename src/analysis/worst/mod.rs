@@ -3,12 +3,12 @@
 //! variable instead of a draw.
 //!
 //! - [`margin`]: t*_max, certified [LB, UB], and the worst robot (a vertex of the box);
-//!   method in [`cones`], lower bounds in [`vertex`], one certified solve in [`gauge`];
+//!   method in [`faces`], lower bounds in [`vertex`], one certified solve in [`gauge`];
 //! - [`pose`]: with the largest orientation and position errors over every robot of the
 //!   box that assembles with rigid links (the max-error set with the bounded geometric
 //!   components as variables, the certified branch and bound of [`crate::solve::bnb`]).
 
-pub mod cones;
+pub mod faces;
 pub mod gauge;
 pub mod margin;
 pub mod pose;

@@ -8,7 +8,7 @@
 
 use nalgebra::DVector;
 
-use super::gauge::evaluate;
+use super::gauge::{evaluate, GaugeValue};
 use crate::problem::worst::GaugeData;
 use crate::solve::SolveSettings;
 use crate::Result;
@@ -58,13 +58,13 @@ impl Incumbent {
     }
 
     /// Evaluates t* at vertex `s` and keeps it if its lower bound is better; returns
-    /// the solve's point of P (empty when none).
+    /// the certified value (with the solve's point of P, empty when none).
     pub fn evaluate_vertex(
         &mut self,
         data: &GaugeData,
         s: &[f64],
         settings: &SolveSettings,
-    ) -> Result<DVector<f64>> {
+    ) -> Result<GaugeValue> {
         let value = evaluate(data, &rhs_at(data, s), None, settings)?;
         self.socps += 1;
         self.vertices += 1;
@@ -73,7 +73,7 @@ impl Incumbent {
             self.ub_at = value.ub;
             self.signs = s.to_vec();
         }
-        Ok(value.y)
+        Ok(value)
     }
 
     /// The vertex ascent from `s` (module doc).
@@ -86,7 +86,7 @@ impl Incumbent {
         let mut s = s;
         let mut seen: Vec<Vec<f64>> = Vec::new();
         for _ in 0..ASCENT_STEPS {
-            let y = self.evaluate_vertex(data, &s, settings)?;
+            let y = self.evaluate_vertex(data, &s, settings)?.y;
             seen.push(s.clone());
             if y.is_empty() {
                 break;
@@ -100,17 +100,17 @@ impl Incumbent {
         Ok(())
     }
 
-    /// A point of P from a cone bound: its vertex is climbed when φ there beats the
-    /// incumbent (φ(ŷ) is a lower bound of t* at that vertex, the ascent proves one).
-    pub fn offer_dual(
+    /// A robot `s` met with a point ŷ of P: ŷᵀ(centre + e s) is a lower bound of its t*,
+    /// and when that beats the incumbent the ascent climbs from `s`.
+    pub fn offer_vertex(
         &mut self,
         data: &GaugeData,
+        s: Vec<f64>,
         y: &DVector<f64>,
         settings: &SolveSettings,
     ) -> Result<()> {
-        let (value, signs) = phi(data, y);
-        if value > self.lb * (1.0 + 1e-9) && signs != self.signs {
-            self.ascend(data, signs, settings)?;
+        if y.dot(&rhs_at(data, &s)) > self.lb * (1.0 + 1e-9) && s != self.signs {
+            self.ascend(data, s, settings)?;
         }
         Ok(())
     }
