@@ -53,6 +53,22 @@ pub fn from_spec(spec: &DesignSpec) -> DesignInput {
     }
 }
 
+/// The command line's `--geometric-errors` / `--draws` / `--seed` over every loaded
+/// design; the choices join each design's input, so its hash (and `--resume`) tells them
+/// apart.
+pub fn apply_population(inputs: &mut [DesignInput], o: &crate::model::PopulationOverride) {
+    if o.is_empty() {
+        return;
+    }
+    for d in inputs {
+        if let Ok(m) = &mut d.model {
+            m.apply_population(o);
+            d.input
+                .extend_from_slice(format!("\n# command line: {o:?}\n").as_bytes());
+        }
+    }
+}
+
 /// Names that cannot be a design folder, or that collide with the batch's own files.
 const RESERVED: [&str; 5] = [
     "batch.csv",

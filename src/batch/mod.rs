@@ -35,7 +35,7 @@ pub mod run;
 pub mod shard;
 pub mod sweep;
 
-pub use input::{design_inputs, DesignInput};
+pub use input::{apply_population, design_inputs, DesignInput};
 pub use merge::merge;
 pub use record::{
     BatchReport, BatchVerdict, DesignRow, DesignStatus, RequirementVerdict, ShardInfo,

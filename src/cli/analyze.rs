@@ -23,6 +23,7 @@ pub struct Args {
     pub threads: Option<usize>,
     pub plots: bool,
     pub quiet: bool,
+    pub population: paratol::model::PopulationOverride,
 }
 
 /// The library's name for the `--sources` choice.
@@ -53,10 +54,10 @@ fn write_outputs(
 }
 
 pub fn run(args: Args) -> Outcome {
-    let robot = Robot::new(super::load_with_platform(
-        &args.sidecar,
-        args.robot.as_deref(),
-    )?);
+    let mut model = super::load_with_platform(&args.sidecar, args.robot.as_deref())?;
+    model.apply_population(&args.population);
+    super::single_draw_only(&model, "analyze")?;
+    let robot = Robot::new(model);
     let model = &robot.model;
     let (stem, out) = super::output_folder(&args.sidecar, args.out.as_deref());
     if let Some(at) = &args.at {

@@ -21,6 +21,7 @@ pub struct Args {
     pub resume: bool,
     pub plots: bool,
     pub quiet: bool,
+    pub population: paratol::model::PopulationOverride,
 }
 
 /// Designs the ranked summary lists before "… N more".
@@ -91,7 +92,13 @@ impl Progress for Bar {
 pub fn run(args: Args) -> Outcome {
     // Usage errors before any work: the shard, the designs' names, the table.
     let shard = args.shard.as_deref().map(str::parse::<Shard>).transpose()?;
-    let inputs = design_inputs(&args.designs, args.variants.as_deref())?;
+    let mut inputs = design_inputs(&args.designs, args.variants.as_deref())?;
+    paratol::batch::apply_population(&mut inputs, &args.population);
+    for d in &inputs {
+        if let Ok(m) = &d.model {
+            super::single_draw_only(m, "batch")?;
+        }
+    }
     if inputs.is_empty() {
         anyhow::bail!("no designs: give tolerance files, or --variants TABLE.csv");
     }

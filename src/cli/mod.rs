@@ -50,6 +50,47 @@ pub enum Sources {
     Both,
 }
 
+/// `--geometric-errors`: how the bounded geometric errors are read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum GeomModeArg {
+    /// One robot drawn from the bounds with the seed (the paper's figure).
+    Single,
+    /// The worst case over every robot the bounds allow, certified.
+    Worst,
+    /// Statistics over a population of robots drawn from the bounds.
+    Draws,
+}
+
+/// How the geometric-error bounds are read, over the tolerance file's `geometric_errors:`.
+#[derive(Debug, Clone, Copy, Default, clap::Args)]
+pub struct PopulationArgs {
+    /// Override the file's `geometric_errors: {mode}`.
+    #[arg(long = "geometric-errors", value_enum, value_name = "MODE")]
+    pub geometric_errors: Option<GeomModeArg>,
+    /// Analyse N robots drawn from the bounds (implies `--geometric-errors draws`).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=paratol::model::sidecar_values::MAX_COUNT as u64))]
+    pub draws: Option<u64>,
+    /// Override the file's `geometric_errors: {seed}` (the single draw's and the population's).
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
+}
+
+impl PopulationArgs {
+    /// The library's form of these flags.
+    pub fn overrides(&self) -> paratol::model::PopulationOverride {
+        use paratol::model::GeomMode;
+        paratol::model::PopulationOverride {
+            mode: self.geometric_errors.map(|m| match m {
+                GeomModeArg::Single => GeomMode::Single,
+                GeomModeArg::Worst => GeomMode::Worst,
+                GeomModeArg::Draws => GeomMode::Draws,
+            }),
+            draws: self.draws.map(|n| n as usize),
+            seed: self.seed,
+        }
+    }
+}
+
 /// The problem `export` prints.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum ProblemKind {
@@ -116,6 +157,8 @@ pub enum Command {
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        #[command(flatten)]
+        population: PopulationArgs,
     },
     /// The tolerance study: the largest uniform scale of the geometric errors at which
     /// the robot assembles everywhere, and the clearance scale that meets an accuracy
@@ -134,6 +177,8 @@ pub enum Command {
         /// Worker threads (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
+        #[command(flatten)]
+        population: PopulationArgs,
     },
     /// Check many designs against their requirements: one row each in DIR/batch.csv and
     /// batch.json, one folder each as `analyze` writes it. Exit 0 when every design is ok,
@@ -165,6 +210,8 @@ pub enum Command {
         /// No progress bar, no summary.
         #[arg(long)]
         quiet: bool,
+        #[command(flatten)]
+        population: PopulationArgs,
     },
     /// Join the folders of `batch --shard K/N` runs into one batch.csv / batch.json.
     Merge {
@@ -218,6 +265,7 @@ pub fn run(cli: Cli) -> Outcome {
             threads,
             no_plots,
             quiet,
+            population,
         } => analyze::run(analyze::Args {
             sidecar,
             robot,
@@ -227,6 +275,7 @@ pub fn run(cli: Cli) -> Outcome {
             threads,
             plots: !no_plots,
             quiet,
+            population: population.overrides(),
         }),
         Command::Study {
             sidecar,
@@ -234,12 +283,14 @@ pub fn run(cli: Cli) -> Outcome {
             out,
             accuracy,
             threads,
+            population,
         } => study::run(study::Args {
             sidecar,
             robot,
             out,
             accuracy,
             threads,
+            population: population.overrides(),
         }),
         Command::Batch {
             designs,
@@ -251,6 +302,7 @@ pub fn run(cli: Cli) -> Outcome {
             resume,
             plots,
             quiet,
+            population,
         } => batch::run(batch::Args {
             designs,
             variants,
@@ -261,6 +313,7 @@ pub fn run(cli: Cli) -> Outcome {
             resume,
             plots,
             quiet,
+            population: population.overrides(),
         }),
         Command::Merge { shards, out, quiet } => merge::run(&shards, &out, quiet),
         Command::Export {
@@ -279,6 +332,21 @@ pub fn load(
     robot: Option<&std::path::Path>,
 ) -> anyhow::Result<paratol::model::Model> {
     Ok(paratol::model::load(sidecar, robot)?)
+}
+
+/// Stops with a clear error where a population mode is asked for but the command does
+/// not handle it yet (one place per command, replaced as each mode lands).
+pub fn single_draw_only(model: &paratol::model::Model, command: &str) -> anyhow::Result<()> {
+    use paratol::model::GeomMode;
+    if model.population.mode != GeomMode::Single {
+        anyhow::bail!(
+            "{}: `geometric_errors: {{mode: {}}}` is not supported by `paratol {command}` yet; \
+             use mode `single` (one seeded robot)",
+            model.sources.sidecar.display(),
+            model.population.mode.name()
+        );
+    }
+    Ok(())
 }
 
 /// The model of a command that reports the platform's error: `load` plus the check that

@@ -19,10 +19,13 @@ pub struct Args {
     pub out: Option<PathBuf>,
     pub accuracy: Option<String>,
     pub threads: Option<usize>,
+    pub population: paratol::model::PopulationOverride,
 }
 
 pub fn run(args: Args) -> Outcome {
-    let model = super::load_with_platform(&args.sidecar, args.robot.as_deref())?;
+    let mut model = super::load_with_platform(&args.sidecar, args.robot.as_deref())?;
+    model.apply_population(&args.population);
+    super::single_draw_only(&model, "study")?;
     let target = match &args.accuracy {
         Some(text) => {
             parse_si(text, Kind::Length).map_err(|e| anyhow::anyhow!("--accuracy `{text}`: {e}"))?

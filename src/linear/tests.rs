@@ -174,5 +174,50 @@ fn closure_and_platform_rows_match_finite_differences_at_an_assembled_pose() {
         g += fd_closure_rows(&m, &out.q, s, 1e-6) * m.geometric_error[s.at].unwrap();
     }
     assert!((&g - &lin.closure_geometric).norm() <= 1e-6 * g.norm().max(1e-9));
+    // The geometric columns, one finite-difference block per source: the matrix a
+    // population of robots reuses.
+    for (i, s) in layout.geometric.iter().enumerate() {
+        let fd = fd_closure_rows(&m, &out.q, s, 1e-6);
+        let exact = lin.closure_geometric_matrix.columns(6 * i, 6).into_owned();
+        assert!(rel(&exact, &fd) <= 1e-6, "{}: {exact} vs {fd}", s.label(&m));
+    }
     let _ = PlatformCoord::X;
+}
+
+#[test]
+fn the_geometric_matrices_give_the_right_hand_sides_of_any_draw() {
+    let mut m = case_model();
+    m.platform = Some(m.link_frame(m.tree.link_index("tip").unwrap()));
+    let q = DVector::from_vec(vec![0.4, -0.7, 0.05, 1.1, -0.3]);
+    weld_at(&mut m, &q);
+    let mut data = Data::new(&m);
+    forward_kinematics(&m, &mut data, &q);
+    let layout = Layout::new(&m);
+    let lin = linear_model(&m, &data, &layout);
+    let g = layout.geometric_stack(&m);
+    assert_eq!(g.len(), 6 * layout.geometric.len());
+    let rhs = &lin.closure_geometric_matrix * &g + &lin.closure_mismatch;
+    assert!((&rhs - &lin.closure_geometric).amax() <= 1e-15 * (1.0 + rhs.amax()));
+    let p = &lin.platform_geometric_matrix * &g;
+    assert!((p - DVector::from_column_slice(lin.platform_geometric.as_slice())).amax() <= 1e-15);
+    // Another robot: its own model's linear model equals `with_geometric`.
+    let mut other = m.clone();
+    for (j, e) in other.geometric_error.iter_mut().enumerate() {
+        if let Some(e) = e {
+            *e = e.map(|v| -0.5 * v + 1e-4 * j as f64);
+        }
+    }
+    let direct = linear_model(&other, &data, &layout);
+    let reused = lin.with_geometric(&layout.geometric_stack(&other));
+    let scale = 1.0 + direct.closure_geometric.amax();
+    assert!((&direct.closure_geometric - &reused.closure_geometric).amax() <= 1e-14 * scale);
+    assert!((direct.platform_geometric - reused.platform_geometric).amax() <= 1e-14 * scale);
+    assert!(
+        reused.platform_geometric.amax() > 1e-6,
+        "the draw moves the platform"
+    );
+    // A fixed error is a degenerate interval of the box.
+    let (lo, hi) = layout.geometric_box(&m);
+    assert_eq!(lo, hi);
+    assert_eq!(lo, g);
 }

@@ -205,6 +205,7 @@ pub(super) fn spread(
     roles: &mut [JointRole],
     clearance: &[Option<Clearance>],
     geometric: &mut [Option<Vector6<f64>>],
+    bounds: &mut [Option<super::GeomBounds>],
 ) -> Result<()> {
     let tree = cx.tree;
     for (j, joint) in tree.joints.iter().enumerate() {
@@ -223,6 +224,7 @@ pub(super) fn spread(
         let first = chain[chain.len() - 1];
         if first != j {
             geometric[first] = geometric[j].take();
+            bounds[first] = bounds[j].take();
         }
         let turns = match clearance[j] {
             Some(Clearance::Axisymmetric {

@@ -78,6 +78,9 @@ pub fn scaled_tolerances(model: &Model, group: usize, clearance: f64, geometric:
         if let Some(l) = out.geometric_error[j].as_mut() {
             *l *= geometric;
         }
+        if let Some(b) = out.geometric_bounds[j].as_mut() {
+            *b = b.scaled(geometric);
+        }
     }
     out
 }

@@ -214,6 +214,7 @@ pub(super) fn resolve(
         clearance,
         stiffness,
         geometric_error,
+        geometric_bounds,
         seed,
         groups: joint_groups,
     } = load_joints::joints(&cx, &file, &mut warnings)?;
@@ -247,6 +248,8 @@ pub(super) fn resolve(
         clearance,
         joint_stiffness: stiffness,
         geometric_error,
+        geometric_bounds,
+        population: population_spec(file.geometric_errors),
         beams,
         groups,
         workspace,
@@ -339,6 +342,17 @@ fn find_token(text: &str, from: usize, key: &str) -> Option<usize> {
         start = end;
     }
     None
+}
+
+/// `geometric_errors:` as the analyses read it (defaults: one draw, seed 0, uniform).
+fn population_spec(g: Option<super::sidecar::GeomSettings>) -> super::PopulationSpec {
+    let g = g.unwrap_or_default();
+    super::PopulationSpec {
+        mode: g.mode,
+        draws: g.draws,
+        distribution: g.distribution,
+        seed: g.seed,
+    }
 }
 
 #[cfg(test)]

@@ -8,7 +8,7 @@ use super::load::Ctx;
 use super::load_match::Keys;
 use super::rng::SplitMix64;
 use super::sidecar::{ClearanceSpec, GeomErrorSpec, JointSpec, SidecarFile, StiffnessSpec};
-use super::{align_z, Clearance, JointRole};
+use super::{align_z, Clearance, GeomBounds, JointRole};
 use crate::error::Result;
 
 /// Per-joint results, indexed like `tree.joints`.
@@ -19,6 +19,8 @@ pub(super) struct JointData {
     pub stiffness: Vec<Option<Matrix6<f64>>>,
     /// Screws in the URDF joint frame.
     pub geometric_error: Vec<Option<Vector6<f64>>>,
+    /// The bounds behind a sampled `geometric_error`, same frame.
+    pub geometric_bounds: Vec<Option<GeomBounds>>,
     pub seed: Option<u64>,
     /// One group per `joints:` entry (file order), then one per closure clearance.
     pub groups: Vec<ToleranceGroup>,
@@ -55,13 +57,16 @@ pub(super) fn joints(
         keys.pick(cx, j, joint_names[j], property, |e| has(&entries[e].1))
     };
     let seed = file.geometric_errors.map(|g| g.seed);
+    let file_distribution = file.geometric_errors.unwrap_or_default().distribution;
     let mut rng = SplitMix64::new(seed.unwrap_or(0));
     let mut sampled = false;
+    let mut drawn = 0;
     let mut data = JointData {
         roles: Vec::new(),
         clearance: vec![None; n],
         stiffness: vec![None; n],
         geometric_error: vec![None; n],
+        geometric_bounds: vec![None; n],
         seed,
         groups: Vec::new(),
     };
@@ -107,8 +112,21 @@ pub(super) fn joints(
             picks[e].geometric_error.push(first_axis(tree, j));
             data.geometric_error[j] = entries[e].1.geometric_error.map(|g| match g {
                 GeomErrorSpec::Fixed(v) => Vector6::from(v),
-                GeomErrorSpec::Bounds { min, max } => {
+                GeomErrorSpec::Bounds {
+                    min,
+                    max,
+                    distribution,
+                } => {
                     sampled = true;
+                    data.geometric_bounds[j] = Some(GeomBounds {
+                        min: Vector6::from(min),
+                        max: Vector6::from(max),
+                        distribution: distribution.unwrap_or(file_distribution),
+                        draw_order: drawn,
+                    });
+                    drawn += 1;
+                    // The single draw stays uniform whatever the distribution: it is the
+                    // robot every earlier run of the file analysed.
                     Vector6::from_fn(|i, _| rng.uniform(min[i], max[i]))
                 }
             });
@@ -119,7 +137,13 @@ pub(super) fn joints(
             ));
         }
     }
-    super::ext_joints::spread(cx, &mut roles, &data.clearance, &mut data.geometric_error)?;
+    super::ext_joints::spread(
+        cx,
+        &mut roles,
+        &data.clearance,
+        &mut data.geometric_error,
+        &mut data.geometric_bounds,
+    )?;
     let names: Vec<&str> = tree.joints.iter().map(|j| j.name.as_str()).collect();
     for (p, (key, _)) in picks.into_iter().zip(entries) {
         data.groups.push(p.group(key, GroupKind::Joint, &names));

@@ -138,7 +138,7 @@ pub(super) fn lengths(cx: &Ctx, file: &SidecarFile) -> Result<()> {
         }
         let screws: Vec<&[f64; 6]> = match &spec.geometric_error {
             Some(GeomErrorSpec::Fixed(v)) => vec![v],
-            Some(GeomErrorSpec::Bounds { min, max }) => vec![min, max],
+            Some(GeomErrorSpec::Bounds { min, max, .. }) => vec![min, max],
             None => Vec::new(),
         };
         for &v in screws.iter().flat_map(|s| s[3..].iter()) {

@@ -19,6 +19,7 @@ mod load_match;
 mod load_patterns;
 mod load_workspace;
 mod merged;
+pub mod population;
 pub mod rng;
 mod scale;
 pub mod sidecar;
@@ -46,6 +47,7 @@ use nalgebra::{Isometry3, Matrix6, Rotation3, Vector6};
 pub use groups::{scaled, scaled_tolerances, GroupKind, ToleranceGroup};
 pub use load::{load, load_from_str};
 pub use load_limits::{extent, EXTENTS};
+pub use population::{Distribution, GeomBounds, GeomMode, PopulationOverride, PopulationSpec};
 pub use tree::{Joint, JointKind, Link, Tree};
 
 /// A frame rigidly attached to a link: `T_0_frame = T_0_link · offset`.
@@ -337,8 +339,14 @@ pub struct Model {
     pub clearance: Vec<Option<Clearance>>,
     /// Joint elasticity, 6 × 6 in the aligned joint frame (z on the axis).
     pub joint_stiffness: Vec<Option<Matrix6<f64>>>,
-    /// Geometric error screw in the URDF joint frame, before the joint's motion.
+    /// Geometric error screw in the URDF joint frame, before the joint's motion: the
+    /// fixed `value:`, or the single seeded draw of the bounds.
     pub geometric_error: Vec<Option<Vector6<f64>>>,
+    /// The bounds a file gave (`min`, `max`), where it gave them; `geometric_error` holds
+    /// the single draw there. Same frame and indexing as `geometric_error`.
+    pub geometric_bounds: Vec<Option<GeomBounds>>,
+    /// How the bounds are read: one draw, the whole box, or a population.
+    pub population: PopulationSpec,
     pub beams: Vec<Option<Beam>>,
     /// The tolerance groups of the file: `joints:` entries, `links:` entries, then
     /// closure clearances, each in file order (see [`groups`]).
@@ -432,6 +440,8 @@ impl Model {
             clearance: vec![None; nj],
             joint_stiffness: vec![None; nj],
             geometric_error: vec![None; nj],
+            geometric_bounds: vec![None; nj],
+            population: PopulationSpec::default(),
             beams: vec![None; nl],
             groups: Vec::new(),
             workspace: Workspace::default(),

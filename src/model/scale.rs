@@ -12,6 +12,9 @@ impl Model {
         for e in m.geometric_error.iter_mut().flatten() {
             *e *= geometric;
         }
+        for b in m.geometric_bounds.iter_mut().flatten() {
+            *b = b.scaled(geometric);
+        }
         for c in m.clearance.iter_mut().flatten() {
             *c = c.scaled(clearance);
         }

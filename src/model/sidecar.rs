@@ -142,12 +142,19 @@ pub struct BeamSpec {
     pub to: Option<String>,
 }
 
-/// `geometric_errors: {seed: N}`.
+/// `geometric_errors: {seed: N, mode: single|worst|draws, draws: N, distribution: uniform|normal}`.
 #[derive(Debug, Clone, Copy, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GeomSettings {
     #[serde(default)]
     pub seed: u64,
+    #[serde(default)]
+    pub mode: super::GeomMode,
+    /// How many robots `mode: draws` analyses (at least 1).
+    #[serde(default, deserialize_with = "v::opt_positive_count")]
+    pub draws: Option<usize>,
+    #[serde(default)]
+    pub distribution: super::Distribution,
 }
 
 /// A platform coordinate key of `workspace.prescribe`.

@@ -67,8 +67,13 @@ pub struct AxiStiffness {
 pub enum GeomErrorSpec {
     /// A fixed (measured) screw.
     Fixed([f64; 6]),
-    /// Each component drawn uniformly in [min, max].
-    Bounds { min: [f64; 6], max: [f64; 6] },
+    /// Each component drawn in [min, max] (uniformly unless `distribution` says otherwise),
+    /// or, under `geometric_errors: {mode: worst}`, free in it.
+    Bounds {
+        min: [f64; 6],
+        max: [f64; 6],
+        distribution: Option<super::Distribution>,
+    },
 }
 
 /// A grid coordinate: one value or an inclusive range (kind checked later).
@@ -223,6 +228,8 @@ struct GeomMap {
     min: Option<[f64; 6]>,
     #[serde(default, deserialize_with = "opt_screw")]
     max: Option<[f64; 6]>,
+    #[serde(default)]
+    distribution: Option<super::Distribution>,
 }
 
 fn opt_screw<'de, D: Deserializer<'de>>(d: D) -> Result<Option<[f64; 6]>, D::Error> {
@@ -243,6 +250,11 @@ impl<'de> Visitor<'de> for GeomVisitor {
     }
     fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<GeomErrorSpec, A::Error> {
         let m = GeomMap::deserialize(MapAccessDeserializer::new(map))?;
+        if m.value.is_some() && m.distribution.is_some() {
+            return Err(de::Error::custom(
+                "`distribution` goes with `min` and `max`; a `value` is a measured error",
+            ));
+        }
         match (m.value, m.min, m.max) {
             (Some(value), None, None) => Ok(GeomErrorSpec::Fixed(value)),
             (None, Some(min), Some(max)) => {
@@ -254,7 +266,11 @@ impl<'de> Visitor<'de> for GeomVisitor {
                         max[i]
                     )));
                 }
-                Ok(GeomErrorSpec::Bounds { min, max })
+                Ok(GeomErrorSpec::Bounds {
+                    min,
+                    max,
+                    distribution: m.distribution,
+                })
             }
             _ => Err(de::Error::custom(
                 "give either `value` or both `min` and `max`",

@@ -300,3 +300,17 @@ where
         d.deserialize_map(V_(PhantomData))
     }
 }
+
+/// A count ≥ 1 (`draws: 1000`), at most [`MAX_COUNT`].
+pub fn opt_positive_count<'de, D: Deserializer<'de>>(d: D) -> Result<Option<usize>, D::Error> {
+    let n = u64::deserialize(d)?;
+    if n == 0 || n > MAX_COUNT as u64 {
+        return Err(serde::de::Error::custom(format!(
+            "expected a count from 1 to {MAX_COUNT}, found {n}"
+        )));
+    }
+    Ok(Some(n as usize))
+}
+
+/// The largest count a tolerance file may ask for (draws of a population).
+pub const MAX_COUNT: usize = 10_000_000;
