@@ -43,7 +43,9 @@ fn enumerate(robot: &Robot, pose: &paratol::analysis::Pose) -> Vec<[f64; 5]> {
     let settings = PoseSettings::new(SourceSet::All);
     (0..1usize << n)
         .map(|m| {
-            let s: Vec<f64> = (0..n).map(|i| if m >> i & 1 == 1 { 1.0 } else { -1.0 }).collect();
+            let s: Vec<f64> = (0..n)
+                .map(|i| if m >> i & 1 == 1 { 1.0 } else { -1.0 })
+                .collect();
             let one = single(robot, &gbox.vertex(&s));
             let p = one.pose(pose.assembly.clone());
             let margin = assembly_margin(&one, &p, &settings).expect("margin");
@@ -62,7 +64,10 @@ fn enumerate(robot: &Robot, pose: &paratol::analysis::Pose) -> Vec<[f64; 5]> {
 }
 
 fn max_col(rows: &[[f64; 5]], k: usize) -> f64 {
-    rows.iter().map(|r| r[k]).filter(|v| !v.is_nan()).fold(f64::NEG_INFINITY, f64::max)
+    rows.iter()
+        .map(|r| r[k])
+        .filter(|v| !v.is_nan())
+        .fold(f64::NEG_INFINITY, f64::max)
 }
 
 fn worst_at(robot: &Robot, pose: &paratol::analysis::Pose) -> WorstPose {
@@ -78,14 +83,28 @@ fn check_against_vertices(robot: &Robot, pose: &paratol::analysis::Pose) {
     let t_max = max_col(&rows, 0);
     assert_eq!(w.margin.status, WorstStatus::Certified, "{:?}", w.margin);
     let slack = 1e-6 * t_max;
-    assert!(w.margin.lb <= t_max + slack, "LB {} > vertices' max {t_max}", w.margin.lb);
-    assert!(w.margin.ub >= t_max - slack, "UB {} < vertices' max {t_max}", w.margin.ub);
+    assert!(
+        w.margin.lb <= t_max + slack,
+        "LB {} > vertices' max {t_max}",
+        w.margin.lb
+    );
+    assert!(
+        w.margin.ub >= t_max - slack,
+        "UB {} < vertices' max {t_max}",
+        w.margin.ub
+    );
     assert!(w.margin.ub - w.margin.lb <= MARGIN_GAP * w.margin.lb + slack);
     let worst_robot = single(robot, &w.robot);
     let p = worst_robot.pose(pose.assembly.clone());
     let settings = PoseSettings::new(SourceSet::All);
-    let t = assembly_margin(&worst_robot, &p, &settings).expect("margin").value;
-    assert!((t - w.margin.lb).abs() <= 1e-6 * t, "worst robot t* {t}, LB {}", w.margin.lb);
+    let t = assembly_margin(&worst_robot, &p, &settings)
+        .expect("margin")
+        .value;
+    assert!(
+        (t - w.margin.lb).abs() <= 1e-6 * t,
+        "worst robot t* {t}, LB {}",
+        w.margin.lb
+    );
     if w.margin.every_robot() == EveryRobot::Yes {
         // Every robot assembles rigidly: the set of the worst case holds every vertex's
         // set, so its bounds cover the vertices' maxima, and its LB (a robot and a
@@ -95,8 +114,16 @@ fn check_against_vertices(robot: &Robot, pose: &paratol::analysis::Pose) {
             let (v_lb, v_ub) = (max_col(&rows, k), max_col(&rows, k + 1));
             let gap = gaps[k / 2];
             assert!(b.status.is_certified(), "{:?}", b.status);
-            assert!(b.ub >= v_lb - 1e-12, "UB {} below a vertex's LB {v_lb}", b.ub);
-            assert!(b.lb <= v_ub + gap, "LB {} above the vertices' UB {v_ub}", b.lb);
+            assert!(
+                b.ub >= v_lb - 1e-12,
+                "UB {} below a vertex's LB {v_lb}",
+                b.ub
+            );
+            assert!(
+                b.lb <= v_ub + gap,
+                "LB {} above the vertices' UB {v_ub}",
+                b.lb
+            );
         }
     }
 }
@@ -112,8 +139,186 @@ fn five_bar_worst_case_equals_its_64_vertices() {
 #[test]
 fn spherical_manipulator_worst_case_equals_its_512_vertices() {
     let robot = load("tests/fixtures/spm_3rrr_worst.yaml");
-    assert_eq!(GeometricBox::of(&robot.model, &robot.layout).components.len(), 9);
+    assert_eq!(
+        GeometricBox::of(&robot.model, &robot.layout)
+            .components
+            .len(),
+        9
+    );
     let pose = robot.initial_pose();
     assert!(pose.assembly.converged);
     check_against_vertices(&robot, &pose);
+}
+
+/// `analyze --geometric-errors worst` writes the worst robot; analysed again at its pose
+/// (mode single, from the file alone) it has t* = the worst case's LB.
+#[test]
+fn the_worst_robot_file_reproduces_the_lower_bound() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let out = tmp.path().join("worst");
+    let sidecar = format!("{root}/tolerances/five_bar.yaml");
+    let run = common::run(
+        tmp.path(),
+        &[
+            "analyze",
+            &sidecar,
+            "--geometric-errors",
+            "worst",
+            "--no-plots",
+            "--out",
+            out.to_str().expect("utf-8"),
+        ],
+    );
+    assert_eq!(
+        run.status.code(),
+        Some(1),
+        "the five-bar misses its requirement: {}",
+        common::text(&run.stderr)
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("summary"))
+            .expect("json");
+    let at = &summary["worst_case"]["worst_robot_at"];
+    let lb = at["value"].as_f64().expect("LB");
+    let (x, y) = (
+        at["at"]["x_m"].as_f64().expect("x"),
+        at["at"]["y_m"].as_f64().expect("y"),
+    );
+    assert!(lb > 1.0, "some five-bar robot must be forced: {lb}");
+    let robot_file = out.join("worst_robot.yaml");
+    let again = tmp.path().join("again");
+    let run = common::run(
+        tmp.path(),
+        &[
+            "analyze",
+            robot_file.to_str().expect("utf-8"),
+            "--at",
+            &format!("x={x}m,y={y}m"),
+            "--out",
+            again.to_str().expect("utf-8"),
+        ],
+    );
+    assert!(run.status.code().is_some(), "{}", common::text(&run.stderr));
+    let csv = std::fs::read_to_string(again.join("results.csv")).expect("results.csv");
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let row: Vec<&str> = lines.next().expect("row").split(',').collect();
+    let k = head
+        .iter()
+        .position(|h| *h == "assembly_margin")
+        .expect("column");
+    let t: f64 = row[k].parse().expect("t*");
+    assert!((t - lb).abs() <= 1e-7 * lb, "worst robot t* {t}, LB {lb}");
+    assert!(
+        !head.contains(&"worst_assembly_margin_lb"),
+        "the robot file is a single draw"
+    );
+}
+
+#[test]
+fn worst_case_with_clearances_only_is_a_usage_error() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let sidecar = format!("{root}/tolerances/five_bar.yaml");
+    let run = common::run(
+        tmp.path(),
+        &[
+            "analyze",
+            &sidecar,
+            "--geometric-errors",
+            "worst",
+            "--sources",
+            "clearances",
+        ],
+    );
+    assert_eq!(run.status.code(), Some(2));
+    assert!(
+        common::text(&run.stderr).contains("no worst case"),
+        "{}",
+        common::text(&run.stderr)
+    );
+}
+
+fn requirement(summary: &serde_json::Value) -> &serde_json::Value {
+    summary["requirements"]
+        .as_array()
+        .expect("requirements")
+        .iter()
+        .find(|r| r["name"] == "assemble_every_robot")
+        .expect("assemble_every_robot checked")
+}
+
+/// `assemble: every_robot`: met on the spherical manipulator (t*_max ≈ 0.14), failed on
+/// the five-bar (LB > 1), and a usage error without mode worst.
+#[test]
+fn every_robot_requirement_is_met_failed_or_refused() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let spm = format!("{root}/tests/fixtures/spm_3rrr_worst.yaml");
+    let out = tmp.path().join("spm");
+    let run = common::run(
+        tmp.path(),
+        &[
+            "analyze",
+            &spm,
+            "--no-plots",
+            "--out",
+            out.to_str().expect("utf-8"),
+        ],
+    );
+    assert_eq!(run.status.code(), Some(0), "{}", common::text(&run.stderr));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("summary"))
+            .expect("json");
+    let r = requirement(&s);
+    assert_eq!(r["met"], true);
+    assert!(r["value"].as_f64().expect("UB") < 1.0);
+
+    let five = tmp.path().join("five_every.yaml");
+    std::fs::write(
+        &five,
+        format!(
+            "extends: {root}/tolerances/five_bar.yaml\ngeometric_errors: {{mode: worst}}\n\
+             requirements: {{assemble: every_robot}}\n"
+        ),
+    )
+    .expect("write");
+    let out = tmp.path().join("five");
+    let run = common::run(
+        tmp.path(),
+        &[
+            "analyze",
+            five.to_str().expect("utf-8"),
+            "--no-plots",
+            "--out",
+            out.to_str().expect("utf-8"),
+        ],
+    );
+    assert_eq!(run.status.code(), Some(1));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("summary"))
+            .expect("json");
+    let r = requirement(&s);
+    assert_eq!(r["met"], false);
+    assert!(
+        r.get("undecided").is_none(),
+        "LB > 1 somewhere: failed, not undecided"
+    );
+
+    let run = common::run(
+        tmp.path(),
+        &[
+            "analyze",
+            five.to_str().expect("utf-8"),
+            "--geometric-errors",
+            "single",
+        ],
+    );
+    assert_eq!(run.status.code(), Some(2));
+    assert!(
+        common::text(&run.stderr).contains("every_robot"),
+        "{}",
+        common::text(&run.stderr)
+    );
 }

@@ -56,7 +56,9 @@ fn write_outputs(
 pub fn run(args: Args) -> Outcome {
     let mut model = super::load_with_platform(&args.sidecar, args.robot.as_deref())?;
     model.apply_population(&args.population);
-    super::single_draw_only(&model, "analyze")?;
+    if model.population.mode != paratol::model::GeomMode::Worst {
+        super::single_draw_only(&model, "analyze")?;
+    }
     let robot = Robot::new(model);
     let model = &robot.model;
     paratol::analysis::worst::check_request(model, &source_sets(args.sources))?;

@@ -96,7 +96,11 @@ pub fn run(args: Args) -> Outcome {
     paratol::batch::apply_population(&mut inputs, &args.population);
     for d in &inputs {
         if let Ok(m) = &d.model {
-            super::single_draw_only(m, "batch")?;
+            if m.population.mode != paratol::model::GeomMode::Worst {
+                super::single_draw_only(m, "batch")?;
+            }
+            let sets = super::analyze::studies(args.sources).sets();
+            paratol::analysis::worst::check_request(m, &sets)?;
         }
     }
     if inputs.is_empty() {

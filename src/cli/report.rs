@@ -175,5 +175,8 @@ fn print_worst(w: &paratol::analysis::worst::WorstPose, in_unit: fn(f64) -> Stri
             b.socps
         );
     }
-    out!("    worst robot written out by --out as worst_robot.yaml ({:.2} s)", w.seconds);
+    out!(
+        "    worst robot written out by --out as worst_robot.yaml ({:.2} s)",
+        w.seconds
+    );
 }

@@ -232,8 +232,27 @@ struct GeomMap {
     distribution: Option<super::Distribution>,
 }
 
+/// A screw, or `null` for none: a file that `extends:` one with bounds fixes the error
+/// with `{min: null, max: null, value: [..]}` (the maps merge key by key), as
+/// `worst_robot.yaml` does.
 fn opt_screw<'de, D: Deserializer<'de>>(d: D) -> Result<Option<[f64; 6]>, D::Error> {
-    v::screw(d).map(Some)
+    struct S;
+    impl<'de> Visitor<'de> for S {
+        type Value = Option<[f64; 6]>;
+        fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+            f.write_str("6 values [RX RY RZ TX TY TZ] or null")
+        }
+        fn visit_none<E: de::Error>(self) -> Result<Self::Value, E> {
+            Ok(None)
+        }
+        fn visit_unit<E: de::Error>(self) -> Result<Self::Value, E> {
+            Ok(None)
+        }
+        fn visit_some<D2: Deserializer<'de>>(self, d: D2) -> Result<Self::Value, D2::Error> {
+            v::screw(d).map(Some)
+        }
+    }
+    d.deserialize_option(S)
 }
 
 struct GeomVisitor;

@@ -273,6 +273,9 @@ pub struct GeometricBox {
     pub radius: Vec<f64>,
     /// One name per stack entry (`geometric:<joint>:RX`).
     pub names: Vec<String>,
+    /// The box's bounds over the whole stack.
+    pub lo: DVector<f64>,
+    pub hi: DVector<f64>,
 }
 
 impl GeometricBox {
@@ -286,14 +289,17 @@ impl GeometricBox {
             components,
             radius,
             names: layout.geometric_names(model),
+            lo,
+            hi,
         }
     }
 
-    /// The robot at a vertex: the stack with bounded component i at centre + sᵢ·radius.
+    /// The robot at a vertex: the stack with bounded component i at its upper bound
+    /// where sᵢ > 0, at its lower bound elsewhere (the bounds exactly as given).
     pub fn vertex(&self, signs: &[f64]) -> DVector<f64> {
         let mut g = self.centre.clone();
-        for ((&c, &r), &s) in self.components.iter().zip(&self.radius).zip(signs) {
-            g[c] += s * r;
+        for (&c, &s) in self.components.iter().zip(signs) {
+            g[c] = if s > 0.0 { self.hi[c] } else { self.lo[c] };
         }
         g
     }
@@ -382,7 +388,8 @@ pub fn affine_problem(
     for j in 0..lay.blocks {
         let eq: Vec<(Vec<(usize, f64)>, f64)> = (0..r)
             .map(|i| {
-                let mut e: Vec<(usize, f64)> = (0..n).map(|c| (lay.x(j, c), data.a[(i, c)])).collect();
+                let mut e: Vec<(usize, f64)> =
+                    (0..n).map(|c| (lay.x(j, c), data.a[(i, c)])).collect();
                 if let (0, Some(k)) = (j, k) {
                     e.extend((0..p).map(|m| (lay.mu(m), k[(i, m)])));
                 }
@@ -401,7 +408,10 @@ pub fn affine_problem(
             let u = lay.u(kb, j);
             if bound.cols.len() == 1 {
                 let x = lay.x(j, bound.cols[0]);
-                let pair = [(vec![(x, 1.0), (u, -1.0)], 0.0), (vec![(x, -1.0), (u, -1.0)], 0.0)];
+                let pair = [
+                    (vec![(x, 1.0), (u, -1.0)], 0.0),
+                    (vec![(x, -1.0), (u, -1.0)], 0.0),
+                ];
                 rows.block(&pair, Cone::Nonneg(2));
             } else {
                 let mut soc = vec![(vec![(u, -1.0)], 0.0)];

@@ -91,6 +91,9 @@ pub struct WorstSummary {
     pub max_position_error_lb_m: Option<f64>,
     pub max_position_error_ub_m: Option<f64>,
     pub max_position_error_at: Option<Argmax>,
+    /// The largest LB and its pose: the robot `worst_robot.yaml` writes out has t* = this
+    /// value there.
+    pub worst_robot_at: Option<Argmax>,
 }
 
 impl WorstSummary {
@@ -109,7 +112,10 @@ pub fn certified(w: &WorstPose) -> bool {
 }
 
 /// The largest non-NaN `field` over the poses with a worst case, and where.
-fn max_of(result: &SweepResult, field: impl Fn(&WorstPose) -> f64) -> (Option<f64>, Option<Argmax>) {
+fn max_of(
+    result: &SweepResult,
+    field: impl Fn(&WorstPose) -> f64,
+) -> (Option<f64>, Option<Argmax>) {
     let mut best: Option<(f64, &PoseRecord)> = None;
     for r in &result.records {
         if let Some(w) = of(r) {
@@ -138,7 +144,7 @@ pub fn summary(result: &SweepResult) -> Option<WorstSummary> {
     let poses: Vec<&WorstPose> = result.records.iter().filter_map(of).collect();
     let count = |e: EveryRobot| poses.iter().filter(|w| w.margin.every_robot() == e).count();
     let certified_poses = poses.iter().filter(|w| certified(w)).count();
-    let (lb, _) = max_of(result, |w| w.margin.lb);
+    let (lb, lb_at) = max_of(result, |w| w.margin.lb);
     let (ub, ub_at) = max_of(result, |w| w.margin.ub);
     let (o_lb, _) = max_of(result, |w| w.orientation.lb);
     let (o_ub, o_at) = max_of(result, |w| w.orientation.ub);
@@ -161,6 +167,7 @@ pub fn summary(result: &SweepResult) -> Option<WorstSummary> {
         max_position_error_lb_m: p_lb,
         max_position_error_ub_m: p_ub,
         max_position_error_at: p_at,
+        worst_robot_at: lb_at,
     })
 }
 
@@ -189,7 +196,11 @@ pub fn every_robot_check(
     if !model.requirements.every_robot {
         return None;
     }
-    let reachable: Vec<&PoseRecord> = result.records.iter().filter(|r| r.analysis.is_some()).collect();
+    let reachable: Vec<&PoseRecord> = result
+        .records
+        .iter()
+        .filter(|r| r.analysis.is_some())
+        .collect();
     let outcomes: Vec<Option<EveryRobot>> = reachable
         .iter()
         .map(|r| of(r).map(|w| w.margin.every_robot()))

@@ -77,7 +77,13 @@ fn bound_face(
         return Ok(inc.evaluate_vertex(data, fixed, settings)?.ub);
     }
     let b0 = rhs_at(data, fixed);
-    let value = evaluate_affine(data, &b0, &data.e.select_columns(free.iter()), None, settings)?;
+    let value = evaluate_affine(
+        data,
+        &b0,
+        &data.e.select_columns(free.iter()),
+        None,
+        settings,
+    )?;
     inc.socps += 1;
     if value.y.len() == data.a.nrows() {
         let ey = data.e.transpose() * &value.y;
@@ -114,7 +120,11 @@ pub fn branch_and_bound(
     let mut dropped = f64::NEG_INFINITY;
     heap.push(Node { ub, fixed: root });
     let finish = |heap: &BinaryHeap<Node>, dropped: f64, lb: f64, search, nodes| FaceBound {
-        ub: heap.peek().map_or(f64::NEG_INFINITY, |n| n.ub).max(dropped).max(lb),
+        ub: heap
+            .peek()
+            .map_or(f64::NEG_INFINITY, |n| n.ub)
+            .max(dropped)
+            .max(lb),
         search,
         nodes,
     };
