@@ -35,6 +35,27 @@ pub struct DesignInput {
     spec: Option<DesignSpec>,
     /// Boxed: a [`Model`] is large, and a table of 100 000 designs holds one slot each.
     model: OnceLock<Box<std::result::Result<Model, Error>>>,
+    /// The command line's population choices and source sets, applied to the model when
+    /// it is loaded ([`apply_request`]).
+    request: Option<Box<Request>>,
+}
+
+/// What the command line asks of every design beyond its file: `--geometric-errors`,
+/// `--draws`, `--seed` and the source sets, checked against each design's model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Request {
+    pub population: crate::model::PopulationOverride,
+    pub sets: Vec<crate::problem::SourceSet>,
+}
+
+impl Request {
+    /// The model with the command line's population choices, or the usage error of a
+    /// combination that does not make sense (mode `worst` with clearances only, …).
+    fn apply(&self, mut m: Model) -> std::result::Result<Model, Error> {
+        m.apply_population(&self.population);
+        crate::analysis::worst::check_request(&m, &self.sets)?;
+        Ok(m)
+    }
 }
 
 impl DesignInput {
@@ -54,6 +75,7 @@ impl DesignInput {
             input,
             spec: None,
             model: OnceLock::from(Box::new(model)),
+            request: None,
         }
     }
 
@@ -61,9 +83,13 @@ impl DesignInput {
     /// design `--resume` takes from its folder, or one of another shard, costs no load.
     pub fn model(&self) -> &std::result::Result<Model, Error> {
         self.model.get_or_init(|| {
-            Box::new(match &self.spec {
+            let model = match &self.spec {
                 Some(spec) => spec.load(),
                 None => Err(Error::Usage(format!("design `{}`: no input", self.name))),
+            };
+            Box::new(match &self.request {
+                Some(r) => model.and_then(|m| r.apply(m)),
+                None => model,
             })
         })
     }
@@ -119,6 +145,7 @@ pub fn design_inputs_in(
                 identity,
                 spec: None,
                 model: OnceLock::new(),
+                request: None,
             }
         })
         .collect();
@@ -147,6 +174,25 @@ pub fn from_spec(spec: DesignSpec) -> DesignInput {
         input,
         spec: Some(spec),
         model: OnceLock::new(),
+        request: None,
+    }
+}
+
+/// The command line's request over every design: applied when each model is loaded (a
+/// model loaded already is updated now), and part of each design's input and identity,
+/// so its hash, `--resume` and the batch id tell runs with other choices apart.
+pub fn apply_request(inputs: &mut [DesignInput], request: &Request) {
+    let tag = format!("\n# command line: {:?}\n", request.population);
+    for d in inputs {
+        if let Some(slot) = d.model.get_mut() {
+            let taken = std::mem::replace(slot.as_mut(), Err(Error::Usage(String::new())));
+            **slot = taken.and_then(|m| request.apply(m));
+        }
+        d.request = Some(Box::new(request.clone()));
+        if !request.population.is_empty() {
+            d.input.extend_from_slice(tag.as_bytes());
+            d.identity = sha256_hex(format!("{}{tag}", d.identity).as_bytes());
+        }
     }
 }
 

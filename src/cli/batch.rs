@@ -21,6 +21,7 @@ pub struct Args {
     pub resume: bool,
     pub plots: bool,
     pub quiet: bool,
+    pub population: paratol::model::PopulationOverride,
 }
 
 /// Designs the ranked summary lists before "… N more".
@@ -92,7 +93,14 @@ pub fn run(args: Args) -> Outcome {
     // Usage errors before any work: the shard, the designs' names, the table.
     let shard = args.shard.as_deref().map(str::parse::<Shard>).transpose()?;
     let whole = shard.unwrap_or(Shard::WHOLE);
-    let inputs = design_inputs_in(&args.designs, args.variants.as_deref(), whole)?;
+    let mut inputs = design_inputs_in(&args.designs, args.variants.as_deref(), whole)?;
+    paratol::batch::apply_request(
+        &mut inputs,
+        &paratol::batch::input::Request {
+            population: args.population,
+            sets: super::analyze::studies(args.sources).sets(),
+        },
+    );
     if inputs.is_empty() {
         anyhow::bail!("no designs: give tolerance files, or --variants TABLE.csv");
     }

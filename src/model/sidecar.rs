@@ -148,12 +148,19 @@ pub struct BeamSpec {
     pub to: Option<String>,
 }
 
-/// `geometric_errors: {seed: N}`.
+/// `geometric_errors: {seed: N, mode: single|worst|draws, draws: N, distribution: uniform|normal}`.
 #[derive(Debug, Clone, Copy, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GeomSettings {
     #[serde(default)]
     pub seed: u64,
+    #[serde(default)]
+    pub mode: super::GeomMode,
+    /// How many robots `mode: draws` analyses (at least 1).
+    #[serde(default, deserialize_with = "v::opt_positive_count")]
+    pub draws: Option<usize>,
+    #[serde(default)]
+    pub distribution: super::Distribution,
 }
 
 /// A platform coordinate key of `workspace.prescribe`.
@@ -192,9 +199,9 @@ pub struct GapsSpec {
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RequirementsSpec {
-    /// `everywhere` (= 1) or a fraction in (0, 1].
+    /// `everywhere` (= 1), `every_robot` or a fraction in (0, 1].
     #[serde(default, deserialize_with = "super::sidecar_specs::assemble")]
-    pub assemble: Option<f64>,
+    pub assemble: Option<super::sidecar_specs::AssembleSpec>,
     #[serde(default, deserialize_with = "v::opt_nonneg_length")]
     pub max_position_error: Option<f64>,
     #[serde(default, deserialize_with = "v::opt_nonneg_angle")]

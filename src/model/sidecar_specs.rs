@@ -71,8 +71,13 @@ pub struct AxiStiffness {
 pub enum GeomErrorSpec {
     /// A fixed (measured) screw.
     Fixed([f64; 6]),
-    /// Each component drawn uniformly in [min, max].
-    Bounds { min: [f64; 6], max: [f64; 6] },
+    /// Each component drawn in [min, max] (uniformly unless `distribution` says otherwise),
+    /// or, under `geometric_errors: {mode: worst}`, free in it.
+    Bounds {
+        min: [f64; 6],
+        max: [f64; 6],
+        distribution: Option<super::Distribution>,
+    },
 }
 
 /// A grid coordinate: one value or an inclusive range (kind checked later).
@@ -234,10 +239,31 @@ struct GeomMap {
     min: Option<[f64; 6]>,
     #[serde(default, deserialize_with = "opt_screw")]
     max: Option<[f64; 6]>,
+    #[serde(default)]
+    distribution: Option<super::Distribution>,
 }
 
+/// A screw, or `null` for none: a file that `extends:` one with bounds fixes the error
+/// with `{min: null, max: null, value: [..]}` (the maps merge key by key), as
+/// `worst_robot.yaml` does.
 fn opt_screw<'de, D: Deserializer<'de>>(d: D) -> Result<Option<[f64; 6]>, D::Error> {
-    v::screw(d).map(Some)
+    struct S;
+    impl<'de> Visitor<'de> for S {
+        type Value = Option<[f64; 6]>;
+        fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+            f.write_str("6 values [RX RY RZ TX TY TZ] or null")
+        }
+        fn visit_none<E: de::Error>(self) -> Result<Self::Value, E> {
+            Ok(None)
+        }
+        fn visit_unit<E: de::Error>(self) -> Result<Self::Value, E> {
+            Ok(None)
+        }
+        fn visit_some<D2: Deserializer<'de>>(self, d: D2) -> Result<Self::Value, D2::Error> {
+            v::screw(d).map(Some)
+        }
+    }
+    d.deserialize_option(S)
 }
 
 struct GeomVisitor;
@@ -254,6 +280,11 @@ impl<'de> Visitor<'de> for GeomVisitor {
     }
     fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<GeomErrorSpec, A::Error> {
         let m = GeomMap::deserialize(MapAccessDeserializer::new(map))?;
+        if m.value.is_some() && m.distribution.is_some() {
+            return Err(de::Error::custom(
+                "`distribution` goes with `min` and `max`; a `value` is a measured error",
+            ));
+        }
         match (m.value, m.min, m.max) {
             (Some(value), None, None) => Ok(GeomErrorSpec::Fixed(value)),
             (None, Some(min), Some(max)) => {
@@ -265,7 +296,11 @@ impl<'de> Visitor<'de> for GeomVisitor {
                         max[i]
                     )));
                 }
-                Ok(GeomErrorSpec::Bounds { min, max })
+                Ok(GeomErrorSpec::Bounds {
+                    min,
+                    max,
+                    distribution: m.distribution,
+                })
             }
             _ => Err(de::Error::custom(
                 "give either `value` or both `min` and `max`",
@@ -323,32 +358,43 @@ impl<'de> Deserialize<'de> for GridSpec {
     }
 }
 
-/// `assemble: everywhere` (= 1) or a fraction in (0, 1].
-pub fn assemble<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+/// `requirements: {assemble: …}`: a fraction of the reachable grid (`everywhere` = 1),
+/// or `every_robot` (every robot of the geometric-error box assembles at every pose,
+/// mode `worst`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AssembleSpec {
+    Fraction(f64),
+    EveryRobot,
+}
+
+/// `assemble: everywhere` (= 1), `every_robot`, or a fraction in (0, 1].
+pub fn assemble<'de, D: Deserializer<'de>>(d: D) -> Result<Option<AssembleSpec>, D::Error> {
     struct A;
     impl<'de> Visitor<'de> for A {
-        type Value = f64;
+        type Value = AssembleSpec;
         fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-            f.write_str("`everywhere` or a fraction in (0, 1]")
+            f.write_str("`everywhere`, `every_robot` or a fraction in (0, 1]")
         }
-        fn visit_f64<E: de::Error>(self, x: f64) -> Result<f64, E> {
+        fn visit_f64<E: de::Error>(self, x: f64) -> Result<AssembleSpec, E> {
             if x > 0.0 && x <= 1.0 {
-                Ok(x)
+                Ok(AssembleSpec::Fraction(x))
             } else {
                 Err(E::custom(format!(
                     "assemble: {x} is not in (0, 1]; use `everywhere` or a fraction such as 0.9"
                 )))
             }
         }
-        fn visit_i64<E: de::Error>(self, x: i64) -> Result<f64, E> {
+        fn visit_i64<E: de::Error>(self, x: i64) -> Result<AssembleSpec, E> {
             self.visit_f64(x as f64)
         }
-        fn visit_u64<E: de::Error>(self, x: u64) -> Result<f64, E> {
+        fn visit_u64<E: de::Error>(self, x: u64) -> Result<AssembleSpec, E> {
             self.visit_f64(x as f64)
         }
-        fn visit_str<E: de::Error>(self, x: &str) -> Result<f64, E> {
-            if x.trim() == "everywhere" {
-                return Ok(1.0);
+        fn visit_str<E: de::Error>(self, x: &str) -> Result<AssembleSpec, E> {
+            match x.trim() {
+                "everywhere" => return Ok(AssembleSpec::Fraction(1.0)),
+                "every_robot" => return Ok(AssembleSpec::EveryRobot),
+                _ => {}
             }
             let q = Quantity::parse(x).map_err(E::custom)?;
             self.visit_f64(q.si(Kind::Dimensionless).map_err(E::custom)?)
