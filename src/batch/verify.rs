@@ -160,6 +160,34 @@ fn max(a: Option<f64>, b: Option<f64>) -> Option<f64> {
     }
 }
 
+/// One source set's summary.json, checked to hold its pose counts, with as many
+/// results.csv rows as it has poses.
+fn summary_of(
+    dir: &Path,
+    studies: Studies,
+    set: crate::problem::SourceSet,
+) -> Result<serde_json::Value, Mismatch> {
+    let folder = studies.folder(Path::new(""), set);
+    let rel = |f: &str| folder.join(f).to_string_lossy().replace('\\', "/");
+    let (sum_rel, csv_rel) = (rel("summary.json"), rel("results.csv"));
+    let s: serde_json::Value = serde_json::from_slice(&read(dir, &sum_rel)?)
+        .map_err(|e| bad(&sum_rel, format!("not a summary: {e}")))?;
+    let count = |k: &str| s.get(k).and_then(serde_json::Value::as_u64);
+    let (Some(poses), Some(_), Some(_)) = (count("poses"), count("reachable"), count("certified"))
+    else {
+        return Err(bad(&sum_rel, "no pose counts"));
+    };
+    let rows = csv::Reader::from_reader(&read(dir, &csv_rel)?[..])
+        .records()
+        .try_fold(0u64, |n, r| r.map(|_| n + 1))
+        .map_err(|e| bad(&csv_rel, e.to_string()))?;
+    if rows != poses {
+        let why = format!("{rows} rows, but {sum_rel} has {poses} poses");
+        return Err(bad(&csv_rel, why));
+    }
+    Ok(s)
+}
+
 /// The row's figures and verdicts are those of the folder's summaries and tables.
 fn check_tables(dir: &Path, row: &DesignRow, studies: Studies) -> Result<(), Mismatch> {
     let (mut certified, mut reachable, mut all_certified) = (0u64, 0u64, true);
@@ -167,33 +195,9 @@ fn check_tables(dir: &Path, row: &DesignRow, studies: Studies) -> Result<(), Mis
     let mut assemble: Option<f64> = None;
     let mut verdicts = BTreeMap::new();
     for set in studies.sets() {
-        let folder = studies.folder(Path::new(""), set);
-        let sum_rel = folder
-            .join("summary.json")
-            .to_string_lossy()
-            .replace('\\', "/");
-        let csv_rel = folder
-            .join("results.csv")
-            .to_string_lossy()
-            .replace('\\', "/");
-        let s: serde_json::Value = serde_json::from_slice(&read(dir, &sum_rel)?)
-            .map_err(|e| bad(&sum_rel, format!("not a summary: {e}")))?;
-        let count = |k: &str| s.get(k).and_then(serde_json::Value::as_u64);
-        let (Some(poses), Some(r), Some(c)) =
-            (count("poses"), count("reachable"), count("certified"))
-        else {
-            return Err(bad(&sum_rel, "no pose counts"));
-        };
-        let rows = csv::Reader::from_reader(&read(dir, &csv_rel)?[..])
-            .records()
-            .try_fold(0u64, |n, r| r.map(|_| n + 1))
-            .map_err(|e| bad(&csv_rel, e.to_string()))?;
-        if rows != poses {
-            return Err(bad(
-                &csv_rel,
-                format!("{rows} rows, but {sum_rel} has {poses} poses"),
-            ));
-        }
+        let s = summary_of(dir, studies, set)?;
+        let count = |k: &str| s.get(k).and_then(serde_json::Value::as_u64).unwrap_or(0);
+        let (r, c) = (count("reachable"), count("certified"));
         reachable += r;
         certified += c;
         all_certified &= s.get("all_certified").and_then(serde_json::Value::as_bool) == Some(true);
