@@ -162,3 +162,40 @@ fn ten_radians_of_play_on_a_motor_are_warned_about() {
     let (_, v) = check_json(dir.path(), "robot.yaml");
     assert_eq!(v["warnings"], serde_json::json!([]), "{v}");
 }
+
+#[test]
+fn small_cli_items_on_the_stewart_head() {
+    // `actuated:` takes patterns (the fixture writes "leg?_p"); one matching nothing fails.
+    let dir = setup(|u| u, |y| y.replace("\"leg?_p\"", "\"legs?_p\""));
+    let out = run(dir.path(), &["check", "robot.yaml"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("pattern `legs?_p` matches no moving joint"),
+        "{}",
+        text(&out.stderr)
+    );
+    // `--frames` takes names separated by spaces as well as commas.
+    let dir = setup(|u| u, |y| y);
+    let out = run(
+        dir.path(),
+        &["check", "robot.yaml", "--frames", "platform", "body"],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let t = text(&out.stdout);
+    assert!(
+        t.contains("frame `body`") && t.contains("platform `platform`"),
+        "{t}"
+    );
+    // `analyze --at` says which requirement made it exit 1.
+    let dir = setup(
+        |u| u,
+        |y| format!("{y}requirements: {{max_position_error: 1 um}}\n"),
+    );
+    let out = run(dir.path(), &["analyze", "robot.yaml", "--at", "z=400mm"]);
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+    let t = text(&out.stdout);
+    assert!(
+        t.contains("requirement max_position_error NOT met at this pose"),
+        "{t}"
+    );
+}

@@ -1,7 +1,6 @@
 //! `paratol analyze`: the sweep (or one pose with --at), results.csv,
 //! summary.json and the pictures.
 
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use paratol::analysis::{analyse_pose, sweep_assembled, PoseSettings, Robot};
@@ -72,11 +71,15 @@ pub fn run(args: Args) -> Outcome {
     let assemblies = assemble_grid(model, &grid);
     for set in source_sets(args.sources) {
         let settings = PoseSettings::new(set);
-        let bar = progress_bar(grid.poses.len() as u64, args.quiet, set);
-        let tick = || bar.as_ref().map_or((), |b| b.inc(1));
+        let bar = super::progress::Progress::new(
+            grid.poses.len() as u64,
+            args.quiet,
+            format!("sources: {}", set.name()),
+        );
+        let tick = || bar.as_ref().map_or((), |b| b.inc());
         let result = sweep_assembled(&robot, &assemblies, &settings, threads, &tick)?;
         if let Some(b) = bar {
-            b.finish_and_clear();
+            b.finish();
         }
         studies.push((set, result));
     }
@@ -126,20 +129,6 @@ pub fn run(args: Args) -> Outcome {
     }
     super::output::committed(&out)?;
     Ok(summaries.iter().all(|(_, s)| met(s)))
-}
-
-fn progress_bar(total: u64, quiet: bool, set: SourceSet) -> Option<indicatif::ProgressBar> {
-    if quiet || !std::io::stderr().is_terminal() {
-        return None;
-    }
-    let bar = indicatif::ProgressBar::new(total);
-    let style = indicatif::ProgressStyle::with_template(
-        "{msg} [{bar:30}] {pos}/{len} poses, {per_sec}, {eta} left",
-    )
-    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
-    bar.set_style(style.progress_chars("=> "));
-    bar.set_message(format!("sources: {}", set.name()));
-    Some(bar)
 }
 
 /// A maximum for the summary line: `none` when no pose gives one.
@@ -199,6 +188,25 @@ fn print_summary(s: &results::Summary, dir: &Path) {
     }
 }
 
+/// Why `analyze --at` exits 1: each requirement the pose misses, or its bounds not proven.
+fn say_unmet(s: &results::Summary, set: SourceSet) {
+    for r in s.requirements.iter().filter(|r| !r.met) {
+        out!(
+            "requirement {} NOT met at this pose (sources {}): value {}, limit {:.4e} (exit code 1)",
+            r.name,
+            set.name(),
+            r.value.map_or("none".into(), |v| format!("{v:.4e}")),
+            r.limit
+        );
+    }
+    if !s.all_certified {
+        out!(
+            "the bounds at this pose are NOT certified (sources {}; exit code 1)",
+            set.name()
+        );
+    }
+}
+
 /// One pose: a readable report of every figure; the one-row files with --out.
 fn run_at(robot: &Robot, args: &Args, at: &str, out: &Path) -> Outcome {
     let model = &robot.model;
@@ -238,14 +246,18 @@ fn run_at(robot: &Robot, args: &Args, at: &str, out: &Path) -> Outcome {
             output.start_writing();
             let dir = folder(output.root(), args.sources, set);
             let written = write_outputs(model, &result, set, &dir);
-            ok &= met(&written.map_err(|e| super::output::shown(output, e))?);
+            let s = written.map_err(|e| super::output::shown(output, e))?;
+            say_unmet(&s, set);
+            ok &= met(&s);
             super::interrupt::checkpoint(&format!(
                 "while writing; {} is left as it was",
                 out.display()
             ))?;
             output.start_computing();
         } else {
-            ok &= met(&results::summary(model, &result, set.name()));
+            let s = results::summary(model, &result, set.name());
+            say_unmet(&s, set);
+            ok &= met(&s);
         }
     }
     if let Some(output) = output {

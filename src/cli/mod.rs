@@ -23,6 +23,7 @@ pub mod init;
 pub mod interrupt;
 pub mod merge;
 pub mod output;
+pub mod progress;
 pub mod report;
 pub mod study;
 
@@ -71,8 +72,9 @@ pub enum Command {
         #[arg(long)]
         json: bool,
         /// Print the poses of the platform and of the closure frames at the initial
-        /// pose; with names (links, joints or closures, comma-separated), only those.
-        #[arg(long, num_args = 0..=1, value_delimiter = ',', value_name = "NAMES")]
+        /// pose; with names (links, joints or closures, separated by commas or spaces),
+        /// only those.
+        #[arg(long, num_args = 0.., value_delimiter = ',', value_name = "NAMES")]
         frames: Option<Vec<String>>,
     },
     /// A starter tolerance file for a URDF: closures, platform, actuators, templates.

@@ -174,8 +174,9 @@ fn actuated(cx: &Ctx, names: &[String]) -> Result<Vec<JointRole>> {
         })
         .collect();
     let key = cx.key_used(&["actuated", "name_mot"]);
-    for name in names {
-        let keys = [key, name.as_str()];
+    for (name, written) in super::load_match::expand_joint_patterns(cx, key, names)? {
+        let name = &name;
+        let keys = [key, written.as_str()];
         let Some(j) = tree.joint_index(name) else {
             return Err(cx.err(
                 &keys,

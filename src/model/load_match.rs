@@ -157,3 +157,35 @@ mod tests {
         assert!(!glob_match("j?", "j"));
     }
 }
+
+/// A list of joint names in which glob patterns (`*`, `?`) stand for every moving joint
+/// they match, in tree order: (joint name, the entry as written). A pattern that matches
+/// no moving joint is an error at its entry.
+pub(super) fn expand_joint_patterns(
+    cx: &super::load::Ctx,
+    key: &str,
+    names: &[String],
+) -> crate::error::Result<Vec<(String, String)>> {
+    let mut out = Vec::new();
+    for name in names {
+        if !is_pattern(name) {
+            out.push((name.clone(), name.clone()));
+            continue;
+        }
+        let found: Vec<(String, String)> = cx
+            .tree
+            .joints
+            .iter()
+            .filter(|j| j.kind.is_moving() && j.group.is_none() && glob_match(name, &j.name))
+            .map(|j| (j.name.clone(), name.clone()))
+            .collect();
+        if found.is_empty() {
+            return Err(cx.err(
+                &[key, name],
+                format!("{key}: pattern `{name}` matches no moving joint"),
+            ));
+        }
+        out.extend(found);
+    }
+    Ok(out)
+}
