@@ -142,22 +142,6 @@ impl<'k> Keys<'k> {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::glob_match;
-
-    #[test]
-    fn globs_match_like_a_shell() {
-        assert!(glob_match("leg?_inner_*", "leg1_inner_a"));
-        assert!(glob_match("leg?_inner_*", "leg2_inner_"));
-        assert!(!glob_match("leg?_inner_*", "leg10_inner_a"));
-        assert!(glob_match("*", ""));
-        assert!(glob_match("a*b*c", "axxbyyc"));
-        assert!(!glob_match("a*b*c", "axxbyy"));
-        assert!(!glob_match("j?", "j"));
-    }
-}
-
 /// A list of joint names in which glob patterns (`*`, `?`) stand for every moving joint
 /// they match, in tree order: (joint name, the entry as written). A pattern that matches
 /// no moving joint is an error at its entry.
@@ -188,4 +172,20 @@ pub(super) fn expand_joint_patterns(
         out.extend(found);
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::glob_match;
+
+    #[test]
+    fn globs_match_like_a_shell() {
+        assert!(glob_match("leg?_inner_*", "leg1_inner_a"));
+        assert!(glob_match("leg?_inner_*", "leg2_inner_"));
+        assert!(!glob_match("leg?_inner_*", "leg10_inner_a"));
+        assert!(glob_match("*", ""));
+        assert!(glob_match("a*b*c", "axxbyyc"));
+        assert!(!glob_match("a*b*c", "axxbyy"));
+        assert!(!glob_match("j?", "j"));
+    }
 }

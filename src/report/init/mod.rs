@@ -6,6 +6,7 @@
 
 pub mod choose;
 pub mod detect;
+pub mod hints;
 pub mod yaml;
 
 use nalgebra::{DVector, Isometry3};
@@ -56,7 +57,7 @@ pub struct Proposal {
     /// Remarks for the file's header (mimic joints, ignored constraints, …).
     pub warnings: Vec<String>,
     /// Leaf frames that could close a loop but are apart at q = 0: (a, b, distance m),
-    /// nearest first (see [`detect::near_misses`]); `init --close A~B` closes them.
+    /// nearest first (see [`hints::near_misses`]); `init --close A~B` closes them.
     pub near_misses: Vec<(String, String, f64)>,
 }
 
@@ -84,7 +85,7 @@ pub fn propose_closing(
     close: &[(String, String)],
 ) -> Result<Proposal, String> {
     let data = Data::new(&Model::from_tree(tree.clone()));
-    detect::asked(&tree, &data, close)?;
+    hints::asked(&tree, &data, close)?;
     Ok(proposal(tree, text, close))
 }
 
@@ -110,12 +111,12 @@ fn proposal(tree: Tree, text: &str, close: &[(String, String)]) -> Proposal {
     }
     let (mut cands, w) = detect::from_constraints(&model.tree, &urdf_xml::constraints(text));
     warnings.extend(w);
-    let (gazebo, w) = detect::from_gazebo(&model.tree);
+    let (gazebo, w) = hints::from_gazebo(&model.tree);
     cands.extend(gazebo);
     warnings.extend(w);
     cands.extend(detect::by_name(&model.tree));
     // Checked by `propose_closing`.
-    cands.extend(detect::asked(&model.tree, &data, close).unwrap_or_default());
+    cands.extend(hints::asked(&model.tree, &data, close).unwrap_or_default());
     // Closure points off their links' origins (URDF+ offsets) belong to the robot's size.
     let length = cands
         .iter()
@@ -137,7 +138,7 @@ fn proposal(tree: Tree, text: &str, close: &[(String, String)]) -> Proposal {
     ));
     let used: Vec<usize> = cands.iter().flat_map(|c| [c.a_link, c.b_link]).collect();
     let near_misses =
-        detect::near_misses(&model.tree, &data, &used, COINCIDENCE * length, NEAR_MISSES)
+        hints::near_misses(&model.tree, &data, &used, COINCIDENCE * length, NEAR_MISSES)
             .into_iter()
             .map(|(a, b, d)| {
                 (
