@@ -2,8 +2,8 @@
 //!
 //! t* is convex in s, so its maximum over the box is the larger of its maxima over the
 //! two opposite faces sᵢ = ±1: a node fixes some components at a bound and leaves the
-//! others free, and its children fix one more (the free one of largest ‖eᵢ‖, the rows
-//! being whitened so that ‖eᵢ‖ measures its effect on t*). A node's bound is the
+//! others free, and its children fix one more (the free one with the largest share of
+//! the clearance budgets that bind in the node's bound). A node's bound is the
 //! affine-rule bound ([`super::gauge::evaluate_affine`]): one conic solve whose clearance
 //! states x⁽⁰⁾ + Σ sᵢx⁽ⁱ⁾ close every robot of the face within t·C. It is exact once every
 //! component is fixed (one robot) and far tighter than adding the components' own
@@ -26,6 +26,8 @@ struct Node {
     ub: f64,
     /// ±1 where fixed, 0 where free.
     fixed: Vec<f64>,
+    /// The free component to fix next (None for a single robot).
+    branch: Option<usize>,
 }
 
 impl PartialEq for Node {
@@ -64,17 +66,19 @@ pub struct FaceBound {
     pub nodes: usize,
 }
 
-/// The bound of one face, offering the robots its solve points at to `inc`.
+/// The bound of one face and the free component to fix next (the one with the largest
+/// share of the binding clearance budgets), offering the robots its solve points at to
+/// `inc`.
 fn bound_face(
     data: &GaugeData,
     fixed: &[f64],
     inc: &mut Incumbent,
     settings: &SolveSettings,
-) -> Result<f64> {
+) -> Result<(f64, Option<usize>)> {
     let free: Vec<usize> = (0..fixed.len()).filter(|&i| fixed[i] == 0.0).collect();
     if free.is_empty() {
         // One robot: its own t*, exact to the solver's accuracy.
-        return Ok(inc.evaluate_vertex(data, fixed, settings)?.ub);
+        return Ok((inc.evaluate_vertex(data, fixed, settings)?.ub, None));
     }
     let b0 = rhs_at(data, fixed);
     let value = evaluate_affine(
@@ -96,7 +100,16 @@ fn bound_face(
             .collect();
         inc.offer_vertex(data, start, &value.y, settings)?;
     }
-    Ok(value.ub)
+    let size = |k: usize| data.e.column(free[k]).norm();
+    let branch = (0..free.len())
+        .max_by(|&a, &b| {
+            let share = |k: usize| value.shares.get(k).copied().unwrap_or(0.0);
+            share(a)
+                .total_cmp(&share(b))
+                .then(size(a).total_cmp(&size(b)))
+        })
+        .map(|k| free[k]);
+    Ok((value.ub, branch))
 }
 
 /// Runs the branch and bound to an absolute gap `gap(lb)` (a function of the current LB),
@@ -108,17 +121,16 @@ pub fn branch_and_bound(
     max_nodes: usize,
     settings: &SolveSettings,
 ) -> Result<FaceBound> {
-    let nb = data.e.ncols();
-    // Branch on the largest effects first.
-    let mut order: Vec<usize> = (0..nb).collect();
-    let size: Vec<f64> = data.e.column_iter().map(|c| c.norm()).collect();
-    order.sort_by(|&i, &j| size[j].total_cmp(&size[i]));
-    let root = vec![0.0; nb];
-    let ub = bound_face(data, &root, inc, settings)?;
+    let root = vec![0.0; data.e.ncols()];
+    let (ub, branch) = bound_face(data, &root, inc, settings)?;
     let mut nodes = 1;
     let mut heap = BinaryHeap::new();
     let mut dropped = f64::NEG_INFINITY;
-    heap.push(Node { ub, fixed: root });
+    heap.push(Node {
+        ub,
+        fixed: root,
+        branch,
+    });
     let finish = |heap: &BinaryHeap<Node>, dropped: f64, lb: f64, search, nodes| FaceBound {
         ub: heap
             .peek()
@@ -136,7 +148,7 @@ pub fn branch_and_bound(
             let why = "a face's bound could not be proven (its solve failed)".to_string();
             return Ok(finish(&heap, dropped, inc.lb, Search::Stopped(why), nodes));
         }
-        let Some(&branch) = order.iter().find(|&&i| top.fixed[i] == 0.0) else {
+        let Some(branch) = top.branch else {
             // A single robot whose proven t* interval is wider than the gap.
             let why = format!(
                 "a single robot's t* is bounded only to [{:e}, {:e}]: the solver's accuracy \
@@ -154,10 +166,15 @@ pub fn branch_and_bound(
             let mut fixed = node.fixed.clone();
             fixed[branch] = s;
             // A child's bound is proven for the child only; the parent's still covers it.
-            let ub = bound_face(data, &fixed, inc, settings)?.min(node.ub);
+            let (ub, next) = bound_face(data, &fixed, inc, settings)?;
+            let ub = ub.min(node.ub);
             nodes += 1;
             if ub - inc.lb > gap(inc.lb) {
-                heap.push(Node { ub, fixed });
+                heap.push(Node {
+                    ub,
+                    fixed,
+                    branch: next,
+                });
             } else {
                 dropped = dropped.max(ub);
             }

@@ -30,6 +30,9 @@ pub struct GaugeValue {
     pub lb: f64,
     /// The point of P from the solve's multipliers (r'; empty when none).
     pub y: DVector<f64>,
+    /// Affine rule only: each direction's share of the binding clearance budgets,
+    /// Σ over the bounds within 1 % of t of ‖x⁽ʲ⁾ₖ‖/βₖ (what fixing it can gain).
+    pub shares: Vec<f64>,
 }
 
 /// Evaluates `gauge_problem(data, b, k)` with certified bounds (module doc).
@@ -47,6 +50,7 @@ pub fn evaluate(
             ub: 0.0,
             lb: 0.0,
             y: DVector::zeros(r),
+            shares: Vec::new(),
         });
     }
     let problem = gauge_problem(data, b, k);
@@ -58,6 +62,7 @@ pub fn evaluate(
             ub: f64::INFINITY,
             lb: 0.0,
             y: DVector::zeros(0),
+            shares: Vec::new(),
         });
     }
     let ub = upper_bound(data, b, k, &sol.x[..n], &sol.x[n + 1..]);
@@ -79,6 +84,7 @@ pub fn evaluate(
         ub,
         lb,
         y,
+        shares: Vec::new(),
     })
 }
 
@@ -130,9 +136,12 @@ pub fn evaluate_affine(
             ub: f64::INFINITY,
             lb: 0.0,
             y: DVector::zeros(0),
+            shares: Vec::new(),
         });
     }
     let mut use_k = vec![0.0; data.bounds.len()];
+    // ‖x⁽ʲ⁾ₖ‖/βₖ per block (rows) and bound (columns).
+    let mut usage = DMatrix::zeros(lay.blocks, data.bounds.len());
     let mut slack = 0.0;
     for j in 0..lay.blocks {
         let mut rhs = if j == 0 {
@@ -151,8 +160,10 @@ pub fn evaluate_affine(
             (0..n).map(|c| sol.x[lay.x(j, c)]),
         ));
         slack += (&data.a * &x - &rhs).norm();
-        for (u, b) in use_k.iter_mut().zip(&data.bounds) {
-            *u += b.cols.iter().map(|&c| x[c] * x[c]).sum::<f64>().sqrt();
+        for (kb, (u, b)) in use_k.iter_mut().zip(&data.bounds).enumerate() {
+            let norm = b.cols.iter().map(|&c| x[c] * x[c]).sum::<f64>().sqrt();
+            *u += norm;
+            usage[(j, kb)] = norm / b.bound;
         }
     }
     let scale = use_k
@@ -161,6 +172,12 @@ pub fn evaluate_affine(
         .map(|(u, b)| u / b.bound)
         .fold(0.0, f64::max);
     let ub = (scale + slack * data.polar_radius) * (1.0 + 64.0 * f64::EPSILON * lay.blocks as f64);
+    let binding: Vec<usize> = (0..data.bounds.len())
+        .filter(|&kb| use_k[kb] / data.bounds[kb].bound >= 0.99 * scale)
+        .collect();
+    let shares = (1..lay.blocks)
+        .map(|j| binding.iter().map(|&kb| usage[(j, kb)]).sum())
+        .collect();
     let y = DVector::from_iterator(r, sol.z[..r].iter().map(|z| -z));
     let h = data.clearance_support(&(data.a.transpose() * &y));
     let y = if h > 0.0 && h.is_finite() {
@@ -173,5 +190,6 @@ pub fn evaluate_affine(
         ub: if ub.is_finite() { ub } else { f64::INFINITY },
         lb: 0.0,
         y,
+        shares,
     })
 }

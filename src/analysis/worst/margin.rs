@@ -15,6 +15,11 @@ use crate::Result;
 /// digits of it.
 pub const MARGIN_GAP: f64 = 1e-3;
 
+/// The most faces one pose's branch and bound bounds (each one conic solve of the
+/// affine rule, whose size grows with the bounded components): the IRSbot-2's 72
+/// components take ~0.35 s a face on one core.
+pub const WORST_MAX_FACES: usize = 200;
+
 /// How the worst-case margin of one pose ended.
 #[derive(Debug, Clone, PartialEq)]
 pub enum WorstStatus {

@@ -41,7 +41,8 @@ pub fn analyse_worst(
     let clock = Instant::now();
     let gbox = GeometricBox::of(model, layout);
     let data = assembly_gauge(model, layout, lin, &gbox);
-    let margin = worst_margin(&data, &settings.solve, settings.solve.max_socps)?;
+    let cap = settings.solve.max_socps.min(super::margin::WORST_MAX_FACES);
+    let margin = worst_margin(&data, &settings.solve, cap)?;
     let robot = gbox.vertex(&margin.signs);
     let parts = [ErrorPart::Orientation, ErrorPart::Position];
     let [me_o, me_p] = max_errors_box(model, layout, lin, &gbox, parts);
