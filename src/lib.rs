@@ -8,6 +8,7 @@ pub mod graph;
 pub mod kin;
 pub mod linear;
 pub mod model;
+pub mod population;
 pub mod problem;
 pub mod report;
 pub mod solve;
