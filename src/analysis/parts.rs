@@ -382,6 +382,16 @@ pub fn assembly_margin(
 
 /// The assembly problem solved, with its retries (`layout_col` left empty).
 fn solve_margin(asm: &problem::AssemblyProblem, settings: &PoseSettings) -> Result<Margin> {
+    Ok(solve_margin_with_duals(asm, settings)?.0)
+}
+
+/// [`solve_margin`] with the duals of the reduced closure rows (`asm.equalities`, in
+/// Clarabel's sign: t* = −bᵀz) when the margin is verified: a population of robots at
+/// one pose keeps them to bound the t* of the others (`crate::population`).
+pub fn solve_margin_with_duals(
+    asm: &problem::AssemblyProblem,
+    settings: &PoseSettings,
+) -> Result<(Margin, Option<Vec<f64>>)> {
     let mut sol = solve::solve(&asm.problem, &settings.solve)?;
     let mut socps = 1;
     // A stall (insufficient progress) is retried with shorter interior-point steps, then
@@ -410,6 +420,8 @@ fn solve_margin(asm: &problem::AssemblyProblem, settings: &PoseSettings) -> Resu
         sol = solve::solve(&asm.problem, &looser)?;
         socps += 1;
     }
+    let rows = asm.equalities.a.nrows();
+    let duals = verified(&sol).then(|| sol.z[..rows].to_vec());
     let (value, status, point) = if verified(&sol) {
         let t = sol.x[sol.x.len() - 1].max(0.0);
         (t, MarginStatus::Solver(sol.status), sol.x)
@@ -420,13 +432,14 @@ fn solve_margin(asm: &problem::AssemblyProblem, settings: &PoseSettings) -> Resu
     } else {
         (f64::NAN, MarginStatus::Solver(sol.status), Vec::new())
     };
-    Ok(Margin {
+    let margin = Margin {
         value,
         status,
         socps,
         point,
         layout_col: Vec::new(),
-    })
+    };
+    Ok((margin, duals))
 }
 
 /// The assembly solution as a point of the max-error problem `me` (inside the assembly

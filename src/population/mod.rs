@@ -8,4 +8,5 @@
 
 pub mod curve;
 pub mod draw;
+pub mod margin_bounds;
 pub mod stats;

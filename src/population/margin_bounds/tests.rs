@@ -1,0 +1,65 @@
+use nalgebra::DVector;
+
+use super::*;
+use crate::analysis::{parts, PoseSettings, Robot};
+use crate::model::rng::SplitMix64;
+use crate::problem::{self, select, SourceSet};
+
+/// Random right-hand sides around the pose's own: each bound brackets the solver's t*,
+/// and a kept reference makes the bounds tight at its own right-hand side.
+fn brackets_the_solver(path: &str, samples: usize) {
+    let robot = Robot::load(path.as_ref(), None).unwrap();
+    let pose = robot.initial_pose();
+    assert!(pose.assembly.converged);
+    let settings = PoseSettings::new(SourceSet::All);
+    let (model, layout) = (&robot.model, &robot.layout);
+    let mut asm = problem::assembly(model, layout, &pose.lin, SourceSet::All);
+    let (_, clearances) = select::select(model, layout, false);
+    let rows = asm.equalities.a.nrows();
+    let mut mb = MarginBounds::new(&asm.equalities.a, &clearances);
+    let mut rng = SplitMix64::new(5);
+    let base = -&pose.lin.closure_geometric;
+    let scale = base.amax();
+    for i in 0..samples {
+        let rhs = DVector::from_fn(base.len(), |j, _| {
+            base[j] * rng.uniform(-2.0, 2.0) + scale * rng.uniform(-0.1, 0.1)
+        });
+        let b = asm.equalities.map.transpose() * &rhs;
+        asm.problem.b[..rows].copy_from_slice(b.as_slice());
+        let (margin, duals) = parts::solve_margin_with_duals(&asm, &settings).unwrap();
+        let t = margin.value;
+        assert!(t.is_finite() && t > 0.0, "{path}: t* {t}");
+        let (lo, hi) = mb.bounds(&b);
+        assert!(
+            lo <= t * (1.0 + 1e-6),
+            "{path} #{i}: lower {lo} above t* {t}"
+        );
+        assert!(
+            t <= hi * (1.0 + 1e-6),
+            "{path} #{i}: upper {hi} below t* {t}"
+        );
+        if i < samples / 2 {
+            let z = duals.expect("a verified margin has duals");
+            mb.add_reference(&b, &z, &margin.point);
+            // Tight at a reference's own right-hand side (and at a multiple of it).
+            for s in [1.0, 3.0] {
+                let (lo, hi) = mb.bounds(&(&b * s));
+                assert!(
+                    lo >= s * t * (1.0 - 1e-6),
+                    "{path}: reference lower {lo} vs {t}"
+                );
+                assert!(
+                    hi <= s * t * (1.0 + 1e-6),
+                    "{path}: reference upper {hi} vs {t}"
+                );
+            }
+        }
+    }
+    assert!(mb.references() > 0);
+}
+
+#[test]
+fn margin_bounds_bracket_the_solver_on_the_five_bar_and_the_irsbot2() {
+    brackets_the_solver("tolerances/five_bar.yaml", 16);
+    brackets_the_solver("tolerances/irsbot2.yaml", 16);
+}
