@@ -9,4 +9,5 @@
 pub mod curve;
 pub mod draw;
 pub mod margin_bounds;
+pub mod refine;
 pub mod stats;

@@ -1,0 +1,135 @@
+//! Order statistics of values known only as intervals, made exact by evaluating as few
+//! of them as possible: the r-th smallest value lies between the r-th smallest lower
+//! bound and the r-th smallest upper bound, and only the values whose interval meets
+//! that range can be it.
+
+/// One value: exact (lo = hi) or bracketed; `done` once evaluated (an evaluation that
+/// failed leaves it unknown: −∞ to +∞, and it is not tried again).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bracket {
+    pub lo: f64,
+    pub hi: f64,
+    pub done: bool,
+}
+
+impl Bracket {
+    pub fn exact(v: f64) -> Bracket {
+        if v.is_nan() {
+            Bracket {
+                lo: f64::NEG_INFINITY,
+                hi: f64::INFINITY,
+                done: true,
+            }
+        } else {
+            Bracket {
+                lo: v,
+                hi: v,
+                done: true,
+            }
+        }
+    }
+
+    pub fn between(lo: f64, hi: f64) -> Bracket {
+        if lo == hi {
+            return Bracket::exact(lo);
+        }
+        Bracket {
+            lo,
+            hi,
+            done: false,
+        }
+    }
+
+    /// The exact value, NaN when unknown.
+    pub fn value(&self) -> f64 {
+        if self.lo == self.hi {
+            self.lo
+        } else {
+            f64::NAN
+        }
+    }
+}
+
+/// The r-th smallest (1-based) of `lo` values.
+fn rth(values: impl Iterator<Item = f64>, r: usize) -> f64 {
+    let mut v: Vec<f64> = values.collect();
+    let (_, x, _) = v.select_nth_unstable_by(r - 1, f64::total_cmp);
+    *x
+}
+
+/// The r-th smallest value (1-based rank) of `items`, evaluating with `eval` (which
+/// returns the exact value, NaN when it cannot) the brackets that could hold it, in index
+/// order. NaN when values that could not be evaluated leave it undecided.
+pub fn order_statistic(
+    items: &mut [Bracket],
+    rank: usize,
+    eval: &mut dyn FnMut(usize) -> f64,
+) -> f64 {
+    assert!(rank >= 1 && rank <= items.len(), "rank within the sample");
+    loop {
+        let a = rth(items.iter().map(|b| b.lo), rank);
+        let b = rth(items.iter().map(|b| b.hi), rank);
+        if a == b {
+            return a;
+        }
+        let candidates: Vec<usize> = (0..items.len())
+            .filter(|&k| {
+                let it = &items[k];
+                !it.done && it.lo <= b && it.hi >= a
+            })
+            .collect();
+        if candidates.is_empty() {
+            return f64::NAN;
+        }
+        for k in candidates {
+            items[k] = Bracket::exact(eval(k));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn evaluates_only_what_can_be_the_order_statistic() {
+        // True values 0..100, known to ±3 (and a few exactly).
+        let truth: Vec<f64> = (0..100).map(|i| i as f64).collect();
+        let mut items: Vec<Bracket> = truth
+            .iter()
+            .map(|&v| Bracket::between(v - 3.0, v + 3.0))
+            .collect();
+        let mut calls = 0;
+        let mut eval = |k: usize| {
+            calls += 1;
+            truth[k]
+        };
+        let v = order_statistic(&mut items, 90, &mut eval);
+        assert_eq!(v, 89.0);
+        assert!(calls <= 13, "{calls} evaluations");
+        // Another rank reuses what is known.
+        let w = order_statistic(&mut items, 50, &mut |k| truth[k]);
+        assert_eq!(w, 49.0);
+        // Exact values everywhere need no evaluation.
+        let mut exact: Vec<Bracket> = truth.iter().map(|&v| Bracket::exact(v)).collect();
+        assert_eq!(order_statistic(&mut exact, 1, &mut |_| panic!()), 0.0);
+    }
+
+    #[test]
+    fn a_value_that_cannot_be_evaluated_leaves_the_statistic_undecided() {
+        let mut items = vec![
+            Bracket::exact(1.0),
+            Bracket::between(0.0, 5.0),
+            Bracket::exact(3.0),
+        ];
+        let v = order_statistic(&mut items, 2, &mut |_| f64::NAN);
+        assert!(v.is_nan());
+        // Where the unknown value cannot matter, the statistic is still exact.
+        let mut items = vec![
+            Bracket::exact(1.0),
+            Bracket::between(10.0, 50.0),
+            Bracket::exact(3.0),
+        ];
+        assert_eq!(order_statistic(&mut items, 1, &mut |_| f64::NAN), 1.0);
+    }
+}
