@@ -219,10 +219,18 @@ pub(super) fn gaps(spec: Option<&GapsSpec>) -> Gaps {
 
 pub(super) fn requirements(spec: Option<&RequirementsSpec>) -> Requirements {
     let s = spec.cloned().unwrap_or_default();
+    let limit = |l: Option<super::sidecar_limits::LimitSpec>| l.map(|l| l.limit);
+    let level = |l: Option<super::sidecar_limits::LimitSpec>| l.and_then(|l| l.quantile);
     Requirements {
         assemble_fraction: s.assemble,
-        max_position_error: s.max_position_error,
-        max_orientation_error: s.max_orientation_error,
-        max_energy: s.max_energy,
+        max_position_error: limit(s.max_position_error),
+        max_orientation_error: limit(s.max_orientation_error),
+        max_energy: limit(s.max_energy),
+        quantiles: super::LimitQuantiles {
+            position: level(s.max_position_error),
+            orientation: level(s.max_orientation_error),
+            energy: level(s.max_energy),
+        },
+        yield_fraction: s.yield_fraction,
     }
 }

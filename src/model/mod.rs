@@ -22,6 +22,7 @@ mod merged;
 pub mod rng;
 mod scale;
 pub mod sidecar;
+pub mod sidecar_limits;
 mod sidecar_specs;
 pub mod sidecar_values;
 pub mod text_input;
@@ -313,6 +314,20 @@ pub struct Requirements {
     pub max_position_error: Option<f64>,
     pub max_orientation_error: Option<f64>,
     pub max_energy: Option<f64>,
+    /// The quantile each of the three limits above applies to over a population (None:
+    /// every robot), see docs/population.md.
+    pub quantiles: LimitQuantiles,
+    /// `yield:` — the fraction of a population's robots that must meet the other
+    /// requirements (met when the lower end of its 95 % interval reaches it).
+    pub yield_fraction: Option<f64>,
+}
+
+/// The quantile levels of the error and energy limits of [`Requirements`].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct LimitQuantiles {
+    pub position: Option<f64>,
+    pub orientation: Option<f64>,
+    pub energy: Option<f64>,
 }
 
 /// Where the model's inputs came from.

@@ -9,6 +9,7 @@
 use serde::Deserialize;
 
 use super::sidecar_values::{self as v, Ordered};
+use super::sidecar_limits::LimitSpec;
 use super::units::Quantity;
 
 pub use super::sidecar_specs::{
@@ -189,10 +190,18 @@ pub struct RequirementsSpec {
     /// `everywhere` (= 1) or a fraction in (0, 1].
     #[serde(default, deserialize_with = "super::sidecar_specs::assemble")]
     pub assemble: Option<f64>,
-    #[serde(default, deserialize_with = "v::opt_nonneg_length")]
-    pub max_position_error: Option<f64>,
-    #[serde(default, deserialize_with = "v::opt_nonneg_angle")]
-    pub max_orientation_error: Option<f64>,
-    #[serde(default, deserialize_with = "v::opt_nonneg_energy")]
-    pub max_energy: Option<f64>,
+    /// A limit, or `{limit, quantile}` for a population (docs/population.md).
+    #[serde(default, deserialize_with = "super::sidecar_limits::length_limit")]
+    pub max_position_error: Option<LimitSpec>,
+    #[serde(default, deserialize_with = "super::sidecar_limits::angle_limit")]
+    pub max_orientation_error: Option<LimitSpec>,
+    #[serde(default, deserialize_with = "super::sidecar_limits::energy_limit")]
+    pub max_energy: Option<LimitSpec>,
+    /// The fraction of a population's robots that must meet the other requirements.
+    #[serde(
+        default,
+        rename = "yield",
+        deserialize_with = "super::sidecar_limits::yield_fraction"
+    )]
+    pub yield_fraction: Option<f64>,
 }

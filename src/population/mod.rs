@@ -9,5 +9,8 @@
 pub mod curve;
 pub mod draw;
 pub mod margin_bounds;
+pub mod pose;
 pub mod refine;
+pub mod robots;
+pub mod run;
 pub mod stats;

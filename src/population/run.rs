@@ -1,0 +1,423 @@
+//! The population over the grid, in four passes, each spread over poses or robots
+//! with every result a function of (pose, robot) only, so the figures do not depend on
+//! the thread count:
+//!
+//! 1. per pose: the shared parts once, then each robot's t* bounded, and solved only
+//!    when the bounds do not decide whether it assembles;
+//! 2. per robot: its largest t* over the grid (the yield and the yield curve), solving
+//!    the poses whose bounds could exceed the largest value known;
+//! 3. per pose: the quantiles of t* and E*, solving only the robots that can be the
+//!    order statistics;
+//! 4. per pose: the first `error_draws` robots analysed in full (the certified error
+//!    bounds, link stress, E*), as `analysis::analyse_pose` would analyse that robot.
+
+use std::time::Instant;
+
+use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
+
+use super::pose::{decided, PoseShared};
+use super::refine::{order_statistic, Bracket};
+use super::robots::Robots;
+use super::stats::{order_interval, quantile_rank, Quantile, CONFIDENCE};
+use crate::analysis::parts::{self, PoseSettings};
+use crate::analysis::{Robot, ASSEMBLY_TOLERANCE};
+use crate::kin::{forward_kinematics, Assembly, Data, Grid};
+use crate::linear::linear_model;
+use crate::sweep::PoseStatus;
+use crate::Result;
+
+/// The quantile levels every population reports.
+pub const LEVELS: [f64; 3] = [0.5, 0.9, 0.99];
+
+/// Robots solved at every pose before the bounds decide the others: their duals and
+/// primal points adapt the bounds to the population's right-hand sides.
+pub const WARM_UP: usize = 4;
+
+/// How large a population to analyse.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Sizes {
+    /// Robots whose assembly (t*, E*) is analysed.
+    pub draws: usize,
+    /// The first robots also analysed in full (errors, stress).
+    pub error_draws: usize,
+}
+
+/// One robot fully analysed at one pose.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Full {
+    pub margin: f64,
+    pub energy: f64,
+    pub orientation_ub: f64,
+    pub position_ub: f64,
+    /// Largest von Mises stress over the beams, Pa (0 without beams).
+    pub stress: f64,
+    pub status: PoseStatus,
+}
+
+/// The robots at one reachable pose.
+#[derive(Debug, Clone)]
+pub struct PoseDraws {
+    /// t* of each robot: exact where solved or decided without a solve, else bounded.
+    pub margin: Vec<Bracket>,
+    /// Whether each robot assembles rigidly (None: its solve failed).
+    pub assembles: Vec<Option<bool>>,
+    /// t* and E* quantiles at [`LEVELS`].
+    pub margin_quantiles: Vec<Quantile>,
+    pub energy_quantiles: Vec<Quantile>,
+    /// The first `error_draws` robots, analysed in full.
+    pub full: Vec<Full>,
+    /// Assembly solves (margin) and energy solves this pose needed.
+    pub margin_solves: usize,
+    pub energy_solves: usize,
+}
+
+/// A population analysed over the grid.
+#[derive(Debug, Clone)]
+pub struct PopulationResult {
+    pub robots: Robots,
+    pub sizes: Sizes,
+    pub columns: Vec<String>,
+    pub coords: Vec<Vec<f64>>,
+    /// Per grid pose (None: not reachable).
+    pub poses: Vec<Option<PoseDraws>>,
+    /// Per robot: its largest t* over the reachable poses (NaN when a solve it needs
+    /// failed).
+    pub worst: Vec<f64>,
+    pub elapsed_s: f64,
+}
+
+/// Analyse the population of `robot` (its `geometric_errors:` seed and laws) over the
+/// grid's nominal `assemblies`; `progress` is called once per pose of each pass.
+pub fn population(
+    robot: &Robot,
+    assemblies: &[Option<Assembly>],
+    sizes: Sizes,
+    settings: &PoseSettings,
+    pool: &rayon::ThreadPool,
+    progress: &(dyn Fn() + Sync),
+) -> Result<PopulationResult> {
+    let clock = Instant::now();
+    let (model, layout) = (&robot.model, &robot.layout);
+    let grid = Grid::new(model)?;
+    let robots = Robots::of(model, layout, sizes.draws);
+    let all: Vec<usize> = (0..sizes.draws).collect();
+    let g = robots.matrix(&all);
+    // Pass 1.
+    let first: Vec<Result<Option<(PoseShared, Vec<Bracket>, usize)>>> = pool.install(|| {
+        assemblies
+            .par_iter()
+            .map(|a| {
+                let out = match a {
+                    Some(a) if a.converged => first_pass(robot, a, &g, settings).map(Some),
+                    _ => Ok(None),
+                };
+                progress();
+                out
+            })
+            .collect()
+    });
+    let mut shared = Vec::with_capacity(first.len());
+    let mut margins = Vec::with_capacity(first.len());
+    let mut solves = Vec::with_capacity(first.len());
+    for r in first {
+        match r? {
+            Some((s, m, n)) => {
+                shared.push(Some(s));
+                margins.push(Some(m));
+                solves.push(n);
+            }
+            None => {
+                shared.push(None);
+                margins.push(None);
+                solves.push(0);
+            }
+        }
+    }
+    // Pass 2.
+    let worst_pass: Vec<Result<(f64, Vec<(usize, f64)>)>> = pool.install(|| {
+        (0..sizes.draws)
+            .into_par_iter()
+            .map(|k| worst_of(&shared, &margins, &g, k, settings))
+            .collect()
+    });
+    let mut worst = Vec::with_capacity(sizes.draws);
+    for (k, r) in worst_pass.into_iter().enumerate() {
+        let (w, solved) = r?;
+        worst.push(w);
+        for (p, t) in solved {
+            if let Some(m) = margins[p].as_mut() {
+                m[k] = Bracket::exact(t);
+                solves[p] += 1;
+            }
+        }
+    }
+    // Passes 3 and 4.
+    let third: Vec<Result<Option<PoseDraws>>> = pool.install(|| {
+        (0..assemblies.len())
+            .into_par_iter()
+            .map(|p| {
+                let out = match (&shared[p], &margins[p], &assemblies[p]) {
+                    (Some(s), Some(m), Some(a)) => {
+                        let d = PoseWork {
+                            robot,
+                            shared: s,
+                            assembly: a,
+                            g: &g,
+                            settings,
+                        };
+                        d.finish(m.clone(), solves[p], sizes).map(Some)
+                    }
+                    _ => Ok(None),
+                };
+                progress();
+                out
+            })
+            .collect()
+    });
+    let poses = third.into_iter().collect::<Result<Vec<_>>>()?;
+    Ok(PopulationResult {
+        robots,
+        sizes,
+        columns: grid.column_names(model),
+        coords: grid.poses.iter().map(|p| p.coords.clone()).collect(),
+        poses,
+        worst,
+        elapsed_s: clock.elapsed().as_secs_f64(),
+    })
+}
+
+/// Pass 1 at one pose: the shared parts, every robot's t* bracket (exact where solved),
+/// and the number of solves.
+fn first_pass(
+    robot: &Robot,
+    assembly: &Assembly,
+    g: &DMatrix<f64>,
+    settings: &PoseSettings,
+) -> Result<(PoseShared, Vec<Bracket>, usize)> {
+    let (model, layout) = (&robot.model, &robot.layout);
+    let mut data = Data::new(model);
+    forward_kinematics(model, &mut data, &assembly.q);
+    let lin = linear_model(model, &data, layout);
+    let mut shared = PoseShared::new(model, layout, lin);
+    let rhs = shared.right_hand_sides(g);
+    let mut out = Vec::with_capacity(g.ncols());
+    let mut solves = 0;
+    for k in 0..g.ncols() {
+        let b = shared.reduced(&rhs.column(k).into_owned());
+        let m = shared.bounds_of(b.as_ref());
+        let bracket = match b {
+            Some(b) if m.lo != m.hi && (k < WARM_UP || decided(m.lo, m.hi).is_none()) => {
+                solves += 1;
+                Bracket::exact(shared.solve_and_learn(&b, settings)?)
+            }
+            _ => Bracket::between(m.lo, m.hi),
+        };
+        out.push(bracket);
+    }
+    Ok((shared, out, solves))
+}
+
+/// The reduced right-hand side of robot k at a pose (None: the closures cannot hold).
+fn reduced_of(shared: &PoseShared, g: &DMatrix<f64>, k: usize) -> Option<DVector<f64>> {
+    let rhs = shared.right_hand_sides(&g.column(k).into_owned());
+    shared.reduced(&rhs.column(0).into_owned())
+}
+
+/// Robot k's t* at a pose, solved (NaN when the solve failed or the closures cannot
+/// hold — the latter is ∞ and never reaches here: its bracket is exact).
+fn solve_at(
+    shared: &PoseShared,
+    g: &DMatrix<f64>,
+    k: usize,
+    settings: &PoseSettings,
+) -> Result<f64> {
+    match reduced_of(shared, g, k) {
+        None => Ok(f64::INFINITY),
+        Some(b) => Ok(shared.solve(&b, settings)?.0.value),
+    }
+}
+
+/// Pass 2 for robot k: its largest t* over the poses, and the (pose, t*) it solved.
+/// Exact to the solver's accuracy: every pose whose upper bound exceeds the largest
+/// solved value (by more than that accuracy) is solved.
+fn worst_of(
+    shared: &[Option<PoseShared>],
+    margins: &[Option<Vec<Bracket>>],
+    g: &DMatrix<f64>,
+    k: usize,
+    settings: &PoseSettings,
+) -> Result<(f64, Vec<(usize, f64)>)> {
+    let mut at: Vec<(usize, Bracket)> = margins
+        .iter()
+        .enumerate()
+        .filter_map(|(p, m)| m.as_ref().map(|m| (p, m[k])))
+        .collect();
+    let mut solved = Vec::new();
+    loop {
+        let Some(&(i, top)) = at
+            .iter()
+            .filter(|(_, b)| !b.lo.is_nan())
+            .max_by(|a, b| a.1.lo.total_cmp(&b.1.lo))
+        else {
+            return Ok((f64::NAN, solved));
+        };
+        if !top.done && top.lo != top.hi {
+            let p = i;
+            let t = solve_at(shared[p].as_ref().expect("reachable"), g, k, settings)?;
+            solved.push((p, t));
+            if let Some(e) = at.iter_mut().find(|(q, _)| *q == p) {
+                e.1 = Bracket::exact(t);
+            }
+            continue;
+        }
+        let best = top.lo;
+        let open: Vec<usize> = at
+            .iter()
+            .filter(|(_, b)| !b.done && b.lo != b.hi && b.hi > best * (1.0 + ASSEMBLY_TOLERANCE))
+            .map(|(p, _)| *p)
+            .collect();
+        if open.is_empty() {
+            let unknown = at.iter().any(|(_, b)| b.value().is_nan() && b.done);
+            return Ok((if unknown { f64::NAN } else { best }, solved));
+        }
+        for p in open {
+            let t = solve_at(shared[p].as_ref().expect("reachable"), g, k, settings)?;
+            solved.push((p, t));
+            if let Some(e) = at.iter_mut().find(|(q, _)| *q == p) {
+                e.1 = Bracket::exact(t);
+            }
+        }
+    }
+}
+
+/// What passes 3 and 4 read at one pose.
+struct PoseWork<'a> {
+    robot: &'a Robot,
+    shared: &'a PoseShared,
+    assembly: &'a Assembly,
+    g: &'a DMatrix<f64>,
+    settings: &'a PoseSettings,
+}
+
+impl PoseWork<'_> {
+    fn finish(&self, mut margin: Vec<Bracket>, solves: usize, sizes: Sizes) -> Result<PoseDraws> {
+        let mut margin_solves = solves;
+        let mut err = None;
+        let mut eval_margin = |k: usize| {
+            margin_solves += 1;
+            solve_at(self.shared, self.g, k, self.settings).unwrap_or_else(|e| {
+                err.get_or_insert(e);
+                f64::NAN
+            })
+        };
+        let margin_quantiles = quantiles(&mut margin, &mut eval_margin);
+        if let Some(e) = err.take() {
+            return Err(e);
+        }
+        let assembles: Vec<Option<bool>> = margin.iter().map(|b| assembles(*b)).collect();
+        let mut energy: Vec<Bracket> = assembles
+            .iter()
+            .map(|a| match a {
+                Some(true) => Bracket::exact(0.0),
+                _ => Bracket::between(0.0, f64::INFINITY),
+            })
+            .collect();
+        let mut energy_solves = 0;
+        let mut eval_energy = |k: usize| {
+            energy_solves += 1;
+            self.energy_of(k).unwrap_or_else(|e| {
+                err.get_or_insert(e);
+                f64::NAN
+            })
+        };
+        let energy_quantiles = quantiles(&mut energy, &mut eval_energy);
+        if let Some(e) = err {
+            return Err(e);
+        }
+        let full = (0..sizes.error_draws.min(sizes.draws))
+            .map(|k| self.full(k))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(PoseDraws {
+            margin,
+            assembles,
+            margin_quantiles,
+            energy_quantiles,
+            full,
+            margin_solves,
+            energy_solves,
+        })
+    }
+
+    /// Robot k's E* at this pose (it does not assemble rigidly).
+    fn energy_of(&self, k: usize) -> Result<f64> {
+        let (model, layout) = (&self.robot.model, &self.robot.layout);
+        let lin = self.shared.lin.with_geometric(&self.g.column(k).into_owned());
+        Ok(parts::elastic_state(model, layout, &lin, self.settings)?.energy)
+    }
+
+    /// Robot k analysed in full at this pose.
+    fn full(&self, k: usize) -> Result<Full> {
+        let (model, layout) = (&self.robot.model, &self.robot.layout);
+        let mut data = Data::new(model);
+        forward_kinematics(model, &mut data, &self.assembly.q);
+        let lin = self.shared.lin.with_geometric(&self.g.column(k).into_owned());
+        let a = parts::analyse_linear(model, &self.robot.graph, layout, &data, &lin, self.settings)?;
+        Ok(Full {
+            margin: a.assembly_margin,
+            energy: a.energy,
+            orientation_ub: a.orientation.ub,
+            position_ub: a.position.ub,
+            stress: a.beam_stress.iter().map(|s| s.1).fold(0.0, f64::max),
+            status: a.status(),
+        })
+    }
+}
+
+/// Whether a robot of t* bracket `b` assembles (None: unknown).
+fn assembles(b: Bracket) -> Option<bool> {
+    if b.lo == b.hi {
+        return (!b.lo.is_nan()).then_some(b.lo <= 1.0 + ASSEMBLY_TOLERANCE);
+    }
+    decided(b.lo, b.hi)
+}
+
+/// The quantiles at [`LEVELS`] of bracketed values, each with its order-statistic
+/// interval, evaluating what they need. The interval's ends take the unknown values at
+/// their extremes (see `stats::quantile`).
+pub fn quantiles(items: &mut [Bracket], eval: &mut dyn FnMut(usize) -> f64) -> Vec<Quantile> {
+    let n = items.len();
+    if n == 0 {
+        return Vec::new();
+    }
+    let rth = |items: &[Bracket], f: fn(&Bracket) -> f64, r: usize| {
+        let mut v: Vec<f64> = items.iter().map(f).collect();
+        v.sort_by(f64::total_cmp);
+        v[r - 1]
+    };
+    LEVELS
+        .iter()
+        .map(|&level| {
+            let value = order_statistic(items, quantile_rank(level, n), eval);
+            let (l, u) = order_interval(level, n, CONFIDENCE);
+            let lo = if l == 0 {
+                f64::NEG_INFINITY
+            } else {
+                order_statistic(items, l, eval);
+                rth(items, |b| b.lo, l)
+            };
+            let hi = if u > n {
+                f64::INFINITY
+            } else {
+                order_statistic(items, u, eval);
+                rth(items, |b| b.hi, u)
+            };
+            Quantile {
+                level,
+                value,
+                lo,
+                hi,
+            }
+        })
+        .collect()
+}
