@@ -14,3 +14,5 @@ pub mod refine;
 pub mod robots;
 pub mod run;
 pub mod stats;
+pub mod summary;
+pub mod verdicts;

@@ -63,6 +63,12 @@ impl PoseShared {
         }
     }
 
+    /// No closure mismatch enters the right-hand sides: t* is then homogeneous of degree
+    /// 1 in the geometric errors (the yield curve holds).
+    pub fn mismatch_free(&self) -> bool {
+        self.lin.closure_mismatch.iter().all(|&v| v == 0.0)
+    }
+
     /// Closure right-hand sides −(G g + mismatch) of the robots `g` (columns), m_c × n.
     pub fn right_hand_sides(&self, g: &DMatrix<f64>) -> DMatrix<f64> {
         let mut rhs = &self.lin.closure_geometric_matrix * g;

@@ -84,6 +84,9 @@ pub struct PopulationResult {
     /// Per robot: its largest t* over the reachable poses (NaN when a solve it needs
     /// failed).
     pub worst: Vec<f64>,
+    /// No closure mismatch at any reachable pose: t* scales with the geometric errors
+    /// and the yield curve holds.
+    pub homogeneous: bool,
     pub elapsed_s: f64,
 }
 
@@ -176,6 +179,7 @@ pub fn population(
             .collect()
     });
     let poses = third.into_iter().collect::<Result<Vec<_>>>()?;
+    let homogeneous = shared.iter().flatten().all(PoseShared::mismatch_free);
     Ok(PopulationResult {
         robots,
         sizes,
@@ -183,6 +187,7 @@ pub fn population(
         coords: grid.poses.iter().map(|p| p.coords.clone()).collect(),
         poses,
         worst,
+        homogeneous,
         elapsed_s: clock.elapsed().as_secs_f64(),
     })
 }

@@ -7,6 +7,8 @@ pub mod error_report;
 pub mod frames;
 pub mod init;
 pub mod plot;
+pub mod population;
+pub mod population_plots;
 pub mod results;
 pub mod study_files;
 pub mod study_plots;

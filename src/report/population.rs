@@ -1,0 +1,297 @@
+//! The files of a population (`geometric_errors: {mode: draws}`): `population.csv` (one
+//! row per grid pose), `yield_curve.csv`, `summary.json`, the maps and the curve's
+//! picture. Columns and fields: docs/population.md.
+
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use super::results::num;
+use super::study_files::pretty;
+use super::write_atomic;
+use crate::model::Model;
+use crate::population::curve::{yield_curve, CurvePoint};
+use crate::population::run::{PopulationResult, LEVELS};
+use crate::population::stats::{Fraction, Quantile};
+use crate::population::summary::{grid_stats, pose_stats, GridStats, PoseStats};
+use crate::Result;
+
+/// The figures of population.csv, each with a quantile at every level.
+const FIGURES: [&str; 5] = [
+    "t_star",
+    "energy_J",
+    "orientation_error_ub_rad",
+    "position_error_ub_m",
+    "max_von_mises_Pa",
+];
+
+/// `q50`, `q90`, `q99`.
+fn level_tag(level: f64) -> String {
+    format!("q{}", (level * 100.0).round())
+}
+
+/// The header of population.csv.
+pub fn header(result: &PopulationResult) -> Vec<String> {
+    let mut h = result.columns.clone();
+    h.extend(
+        [
+            "reachable",
+            "robots",
+            "assemble_fraction",
+            "assemble_fraction_lo",
+            "assemble_fraction_hi",
+            "assembly_unknown",
+        ]
+        .map(String::from),
+    );
+    for f in FIGURES {
+        for l in LEVELS {
+            let t = level_tag(l);
+            h.extend([format!("{f}_{t}"), format!("{f}_{t}_lo"), format!("{f}_{t}_hi")]);
+        }
+    }
+    h.extend(
+        ["error_robots", "error_not_certified", "margin_solves", "energy_solves"].map(String::from),
+    );
+    h
+}
+
+fn quantile_cells(out: &mut Vec<String>, q: &[Quantile]) {
+    for l in 0..LEVELS.len() {
+        match q.get(l) {
+            Some(q) => out.extend([num(q.value), num(q.lo), num(q.hi)]),
+            None => out.extend(std::iter::repeat_n(String::new(), 3)),
+        }
+    }
+}
+
+/// population.csv as text.
+pub fn population_csv(result: &PopulationResult, stats: &[Option<PoseStats>]) -> Result<String> {
+    let to_err = |e: csv::Error| crate::Error::Usage(format!("cannot format population.csv: {e}"));
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let header = header(result);
+    w.write_record(&header).map_err(to_err)?;
+    for (p, coords) in result.coords.iter().enumerate() {
+        let mut row: Vec<String> = coords.iter().map(|&v| num(v)).collect();
+        match (&stats[p], &result.poses[p]) {
+            (Some(s), Some(d)) => {
+                row.push("true".into());
+                row.push(d.assembles.len().to_string());
+                match s.assembles {
+                    Some(f) => row.extend([num(f.value), num(f.lo), num(f.hi)]),
+                    None => row.extend(std::iter::repeat_n(String::new(), 3)),
+                }
+                row.push(s.unknown.to_string());
+                for q in [&s.margin, &s.energy, &s.orientation_ub, &s.position_ub, &s.stress] {
+                    quantile_cells(&mut row, q);
+                }
+                row.push(d.full.len().to_string());
+                row.push(s.not_certified.to_string());
+                row.push(d.margin_solves.to_string());
+                row.push(d.energy_solves.to_string());
+            }
+            _ => {
+                row.push("false".into());
+                row.resize(header.len(), String::new());
+            }
+        }
+        w.write_record(&row).map_err(to_err)?;
+    }
+    let bytes = w.into_inner().map_err(|e| crate::Error::Usage(format!("cannot format population.csv: {e}")))?;
+    Ok(String::from_utf8_lossy(&bytes).into_owned())
+}
+
+/// yield_curve.csv as text: `scale, yield, yield_lo, yield_hi, robots_assembling, robots`.
+pub fn curve_csv(curve: &[CurvePoint]) -> String {
+    let mut s = String::from("scale,yield,yield_lo,yield_hi,robots_assembling,robots\n");
+    for p in curve {
+        let y = p.yield_;
+        s.push_str(&format!(
+            "{},{},{},{},{},{}\n",
+            num(p.scale),
+            num(y.value),
+            num(y.lo),
+            num(y.hi),
+            y.count,
+            y.n
+        ));
+    }
+    s
+}
+
+/// A fraction with its 95 % interval, as JSON.
+#[derive(Debug, Clone, Serialize)]
+pub struct FractionJson {
+    pub count: usize,
+    pub n: usize,
+    pub value: f64,
+    pub lo: f64,
+    pub hi: f64,
+}
+
+impl From<Fraction> for FractionJson {
+    fn from(f: Fraction) -> Self {
+        FractionJson {
+            count: f.count,
+            n: f.n,
+            value: f.value,
+            lo: f.lo,
+            hi: f.hi,
+        }
+    }
+}
+
+/// A quantile as JSON: null where it is unknown or unbounded (the interval's open end).
+#[derive(Debug, Clone, Serialize)]
+pub struct QuantileJson {
+    pub level: f64,
+    pub value: Option<f64>,
+    pub lo: Option<f64>,
+    pub hi: Option<f64>,
+}
+
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+fn quantiles_json(q: &[Quantile]) -> Vec<QuantileJson> {
+    q.iter()
+        .map(|q| QuantileJson {
+            level: q.level,
+            value: finite(q.value),
+            lo: finite(q.lo),
+            hi: finite(q.hi),
+        })
+        .collect()
+}
+
+/// One requirement over the population, as JSON.
+#[derive(Debug, Clone, Serialize)]
+pub struct RequirementJson {
+    pub name: String,
+    pub limit: f64,
+    pub quantile: Option<f64>,
+    pub meeting: Option<FractionJson>,
+    pub value: Option<f64>,
+    pub met: bool,
+}
+
+/// summary.json of a population.
+#[derive(Debug, Clone, Serialize)]
+pub struct PopulationSummary {
+    /// `draws`.
+    pub geometric_errors: &'static str,
+    pub seed: u64,
+    pub draws: usize,
+    pub error_draws: usize,
+    /// Geometric components drawn (the others are fixed `value:` errors).
+    pub drawn_components: usize,
+    pub poses: usize,
+    pub reachable: usize,
+    /// Robots that assemble at every reachable pose.
+    #[serde(rename = "yield")]
+    pub yield_: Option<FractionJson>,
+    pub unknown_robots: usize,
+    /// Assembling (pose, robot) pairs over the known ones.
+    pub assemble_fraction: Option<f64>,
+    /// The smallest per-pose assembly fraction.
+    pub min_pose_assemble_fraction: Option<f64>,
+    pub worst_t_star: Vec<QuantileJson>,
+    #[serde(rename = "worst_energy_J")]
+    pub worst_energy_j: Vec<QuantileJson>,
+    pub worst_orientation_error_ub_rad: Vec<QuantileJson>,
+    pub worst_position_error_ub_m: Vec<QuantileJson>,
+    #[serde(rename = "worst_max_von_mises_Pa")]
+    pub worst_max_von_mises_pa: Vec<QuantileJson>,
+    /// The yield curve holds (no closure mismatch enters the right-hand sides).
+    pub yield_curve: bool,
+    /// The largest geometric-tolerance scale at which 99 % of the drawn robots assemble
+    /// everywhere (null: none, or no curve).
+    pub scale_for_99_percent_yield: Option<f64>,
+    pub margin_solves: usize,
+    pub energy_solves: usize,
+    pub elapsed_s: f64,
+    pub requirements: Vec<RequirementJson>,
+}
+
+/// The summary of `result` with its grid statistics.
+pub fn summary(result: &PopulationResult, grid: &GridStats, stats: &[Option<PoseStats>]) -> PopulationSummary {
+    let reachable = result.poses.iter().flatten().count();
+    let min_fraction = stats
+        .iter()
+        .flatten()
+        .filter_map(|s| s.assembles.map(|f| f.value))
+        .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.min(v))));
+    PopulationSummary {
+        geometric_errors: "draws",
+        seed: result.robots.seed,
+        draws: result.sizes.draws,
+        error_draws: result.sizes.error_draws.min(result.sizes.draws),
+        drawn_components: result.robots.bounded(),
+        poses: result.poses.len(),
+        reachable,
+        yield_: grid.yield_.map(Into::into),
+        unknown_robots: grid.unknown,
+        assemble_fraction: grid.assemble_fraction,
+        min_pose_assemble_fraction: min_fraction,
+        worst_t_star: quantiles_json(&grid.worst_margin),
+        worst_energy_j: quantiles_json(&grid.worst_energy),
+        worst_orientation_error_ub_rad: quantiles_json(&grid.worst_orientation_ub),
+        worst_position_error_ub_m: quantiles_json(&grid.worst_position_ub),
+        worst_max_von_mises_pa: quantiles_json(&grid.worst_stress),
+        yield_curve: result.homogeneous,
+        scale_for_99_percent_yield: if result.homogeneous {
+            grid.scale_for_99.filter(|s| s.is_finite())
+        } else {
+            None
+        },
+        margin_solves: result.poses.iter().flatten().map(|p| p.margin_solves).sum(),
+        energy_solves: result.poses.iter().flatten().map(|p| p.energy_solves).sum(),
+        elapsed_s: result.elapsed_s,
+        requirements: grid
+            .requirements
+            .iter()
+            .map(|r| RequirementJson {
+                name: r.name.clone(),
+                limit: r.limit,
+                quantile: r.quantile,
+                meeting: r.meeting.map(Into::into),
+                value: r.value.filter(|v| v.is_finite()),
+                met: r.met,
+            })
+            .collect(),
+    }
+}
+
+/// What [`write_population`] wrote.
+#[derive(Debug, Clone)]
+pub struct Written {
+    pub summary: PopulationSummary,
+    pub files: Vec<PathBuf>,
+    /// Every requirement met and every robot analysed in full certified.
+    pub met: bool,
+}
+
+/// Write population.csv, summary.json and (when the curve holds) yield_curve.csv into
+/// `dir`, each atomically.
+pub fn write_population(model: &Model, result: &PopulationResult, dir: &Path) -> Result<Written> {
+    let stats = pose_stats(result);
+    let grid = grid_stats(result, &model.requirements);
+    let mut files = vec![dir.join("population.csv"), dir.join("summary.json")];
+    write_atomic(&files[0], population_csv(result, &stats)?.as_bytes())?;
+    let summary = summary(result, &grid, &stats);
+    write_atomic(&files[1], &pretty(&summary)?)?;
+    if result.homogeneous {
+        let curve = yield_curve(&result.worst, &[]);
+        let path = dir.join("yield_curve.csv");
+        write_atomic(&path, curve_csv(&curve).as_bytes())?;
+        files.push(path);
+    }
+    let certified = stats.iter().flatten().all(|s| s.not_certified == 0);
+    let met = certified && summary.requirements.iter().all(|r| r.met);
+    Ok(Written {
+        summary,
+        files,
+        met,
+    })
+}
