@@ -225,7 +225,7 @@ fn first_pass(
 
 /// The reduced right-hand side of robot k at a pose (None: the closures cannot hold).
 fn reduced_of(shared: &PoseShared, g: &DMatrix<f64>, k: usize) -> Option<DVector<f64>> {
-    let rhs = shared.right_hand_sides(&g.column(k).into_owned());
+    let rhs = shared.right_hand_sides(&g.columns(k, 1).into_owned());
     shared.reduced(&rhs.column(0).into_owned())
 }
 

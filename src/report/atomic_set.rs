@@ -47,7 +47,16 @@ enum Entry {
 }
 
 fn classify(name: &str) -> Entry {
-    let ours = ["results.csv", "summary.json", "panels", "clearances"];
+    let ours = [
+        "results.csv",
+        "summary.json",
+        "panels",
+        "clearances",
+        "population.csv",
+        "yield_curve.csv",
+        "yield_curve.svg",
+        "yield_curve.png",
+    ];
     let picture = name.ends_with("_fig5.svg") || name.ends_with("_fig5.png");
     let stray = name.starts_with('.') && name.contains(".tmp");
     // A design folder of `paratol batch` also holds its row and input hash.
