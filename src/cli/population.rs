@@ -66,7 +66,13 @@ pub fn run(robot: &Robot, args: &Args, out: &Path) -> Outcome {
     let result = population(robot, &assemblies, sizes, &settings, &pool, &|| {})?;
     let clearances = if args.sources == Sources::Both {
         let settings = PoseSettings::new(SourceSet::Clearances);
-        Some(sweep_assembled(robot, &assemblies, &settings, threads, &|| {})?)
+        Some(sweep_assembled(
+            robot,
+            &assemblies,
+            &settings,
+            threads,
+            &|| {},
+        )?)
     } else {
         None
     };
@@ -84,7 +90,10 @@ pub fn run(robot: &Robot, args: &Args, out: &Path) -> Outcome {
     }
     if args.plots {
         let stats = paratol::population::summary::pose_stats(&result);
-        files.extend(write_maps(model, &stats, &root).map_err(|e| super::output::shown(&output, e.into()))?);
+        files.extend(
+            write_maps(model, &stats, &root)
+                .map_err(|e| super::output::shown(&output, e.into()))?,
+        );
         if result.homogeneous {
             let curve = yield_curve(&result.worst, &[]);
             files.extend(
@@ -147,11 +156,14 @@ fn print_summary(s: &PopulationSummary, dir: &Path) {
         out!(
             "  requirement {}{}: {} (limit {:.4e}, value {}, robots meeting it {})",
             r.name,
-            r.quantile.map_or(String::new(), |q| format!(" at {:.0}%", 100.0 * q)),
+            r.quantile
+                .map_or(String::new(), |q| format!(" at {:.0}%", 100.0 * q)),
             if r.met { "met" } else { "NOT met" },
             r.limit,
             r.value.map_or("none".into(), |v| format!("{v:.4e}")),
-            r.meeting.as_ref().map_or("none".into(), |m| format!("{} of {}", m.count, m.n))
+            r.meeting
+                .as_ref()
+                .map_or("none".into(), |m| format!("{} of {}", m.count, m.n))
         );
     }
 }

@@ -357,7 +357,10 @@ impl PoseWork<'_> {
     /// Robot k's E* at this pose (it does not assemble rigidly).
     fn energy_of(&self, k: usize) -> Result<f64> {
         let (model, layout) = (&self.robot.model, &self.robot.layout);
-        let lin = self.shared.lin.with_geometric(&self.g.column(k).into_owned());
+        let lin = self
+            .shared
+            .lin
+            .with_geometric(&self.g.column(k).into_owned());
         Ok(parts::elastic_state(model, layout, &lin, self.settings)?.energy)
     }
 
@@ -366,8 +369,12 @@ impl PoseWork<'_> {
         let (model, layout) = (&self.robot.model, &self.robot.layout);
         let mut data = Data::new(model);
         forward_kinematics(model, &mut data, &self.assembly.q);
-        let lin = self.shared.lin.with_geometric(&self.g.column(k).into_owned());
-        let a = parts::analyse_linear(model, &self.robot.graph, layout, &data, &lin, self.settings)?;
+        let lin = self
+            .shared
+            .lin
+            .with_geometric(&self.g.column(k).into_owned());
+        let a =
+            parts::analyse_linear(model, &self.robot.graph, layout, &data, &lin, self.settings)?;
         Ok(Full {
             margin: a.assembly_margin,
             energy: a.energy,

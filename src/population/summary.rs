@@ -64,10 +64,7 @@ pub struct GridStats {
 
 /// Quantiles at [`LEVELS`] of a plain sample (empty for an empty one).
 fn levels(values: &[f64]) -> Vec<Quantile> {
-    LEVELS
-        .iter()
-        .filter_map(|&l| quantile(values, l))
-        .collect()
+    LEVELS.iter().filter_map(|&l| quantile(values, l)).collect()
 }
 
 /// Per-pose statistics, in grid order (None: not reachable).
@@ -127,7 +124,10 @@ fn worst_figures(result: &PopulationResult) -> Vec<[f64; 4]> {
 /// The grid statistics and the requirement verdicts.
 pub fn grid_stats(result: &PopulationResult, req: &Requirements) -> GridStats {
     let worst = &result.worst;
-    let assembling = worst.iter().filter(|&&r| curve::assembles_at(r, 1.0)).count();
+    let assembling = worst
+        .iter()
+        .filter(|&&r| curve::assembles_at(r, 1.0))
+        .count();
     let figures = worst_figures(result);
     let column = |i: usize| figures.iter().map(|f| f[i]).collect::<Vec<f64>>();
     let (mut pairs, mut known) = (0usize, 0usize);

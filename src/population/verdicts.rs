@@ -62,7 +62,9 @@ pub fn verdicts(
         _ => curve::assembles_at(result.worst[k], 1.0),
     };
     if let Some(f) = assemble {
-        let count = (0..result.sizes.draws).filter(|&k| meets_assembly(k)).count();
+        let count = (0..result.sizes.draws)
+            .filter(|&k| meets_assembly(k))
+            .count();
         let meeting = Fraction::of(count, result.sizes.draws);
         out.push(RequirementYield {
             name: "assemble".into(),

@@ -47,11 +47,21 @@ pub fn header(result: &PopulationResult) -> Vec<String> {
     for f in FIGURES {
         for l in LEVELS {
             let t = level_tag(l);
-            h.extend([format!("{f}_{t}"), format!("{f}_{t}_lo"), format!("{f}_{t}_hi")]);
+            h.extend([
+                format!("{f}_{t}"),
+                format!("{f}_{t}_lo"),
+                format!("{f}_{t}_hi"),
+            ]);
         }
     }
     h.extend(
-        ["error_robots", "error_not_certified", "margin_solves", "energy_solves"].map(String::from),
+        [
+            "error_robots",
+            "error_not_certified",
+            "margin_solves",
+            "energy_solves",
+        ]
+        .map(String::from),
     );
     h
 }
@@ -82,7 +92,13 @@ pub fn population_csv(result: &PopulationResult, stats: &[Option<PoseStats>]) ->
                     None => row.extend(std::iter::repeat_n(String::new(), 3)),
                 }
                 row.push(s.unknown.to_string());
-                for q in [&s.margin, &s.energy, &s.orientation_ub, &s.position_ub, &s.stress] {
+                for q in [
+                    &s.margin,
+                    &s.energy,
+                    &s.orientation_ub,
+                    &s.position_ub,
+                    &s.stress,
+                ] {
                     quantile_cells(&mut row, q);
                 }
                 row.push(d.full.len().to_string());
@@ -97,7 +113,9 @@ pub fn population_csv(result: &PopulationResult, stats: &[Option<PoseStats>]) ->
         }
         w.write_record(&row).map_err(to_err)?;
     }
-    let bytes = w.into_inner().map_err(|e| crate::Error::Usage(format!("cannot format population.csv: {e}")))?;
+    let bytes = w
+        .into_inner()
+        .map_err(|e| crate::Error::Usage(format!("cannot format population.csv: {e}")))?;
     Ok(String::from_utf8_lossy(&bytes).into_owned())
 }
 
@@ -215,7 +233,11 @@ pub struct PopulationSummary {
 }
 
 /// The summary of `result` with its grid statistics.
-pub fn summary(result: &PopulationResult, grid: &GridStats, stats: &[Option<PoseStats>]) -> PopulationSummary {
+pub fn summary(
+    result: &PopulationResult,
+    grid: &GridStats,
+    stats: &[Option<PoseStats>],
+) -> PopulationSummary {
     let reachable = result.poses.iter().flatten().count();
     let min_fraction = stats
         .iter()

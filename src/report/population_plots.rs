@@ -30,9 +30,15 @@ fn axes(model: &Model) -> Option<[(Vec<f64>, String); 2]> {
             }
         };
         if angle {
-            (values.iter().map(|x| x.to_degrees()).collect(), format!("{name} [deg]"))
+            (
+                values.iter().map(|x| x.to_degrees()).collect(),
+                format!("{name} [deg]"),
+            )
         } else {
-            (values.iter().map(|x| x * 1e3).collect(), format!("{name} [mm]"))
+            (
+                values.iter().map(|x| x * 1e3).collect(),
+                format!("{name} [mm]"),
+            )
         }
     };
     let (x, y) = (one(&axes[0]), one(&axes[1]));
@@ -76,25 +82,50 @@ pub fn write_maps(model: &Model, stats: &[Option<PoseStats>], dir: &Path) -> Res
         .iter()
         .map(|s| s.as_ref().and_then(|s| s.assembles.map(|f| f.value)))
         .collect();
-    let t99 = stats.iter().map(|s| s.as_ref().and_then(|s| q99(&s.margin))).collect();
+    let t99 = stats
+        .iter()
+        .map(|s| s.as_ref().and_then(|s| q99(&s.margin)))
+        .collect();
     let mut panels = vec![
         (
             "population_assemble_fraction",
-            panel("Fraction of robots that assemble", "fraction [-]", fraction, Some(0.99), false),
+            panel(
+                "Fraction of robots that assemble",
+                "fraction [-]",
+                fraction,
+                Some(0.99),
+                false,
+            ),
         ),
         (
             "population_t_star_q99",
-            panel("t* of 99 % of the robots", "t* q99 [-] (≤ 1 assembles)", t99, Some(1.0), false),
+            panel(
+                "t* of 99 % of the robots",
+                "t* q99 [-] (≤ 1 assembles)",
+                t99,
+                Some(1.0),
+                false,
+            ),
         ),
     ];
     if stats.iter().flatten().any(|s| !s.position_ub.is_empty()) {
         let p99 = stats
             .iter()
-            .map(|s| s.as_ref().and_then(|s| q99(&s.position_ub)).map(|v| v * 1e6))
+            .map(|s| {
+                s.as_ref()
+                    .and_then(|s| q99(&s.position_ub))
+                    .map(|v| v * 1e6)
+            })
             .collect();
         panels.push((
             "population_position_q99",
-            panel("Max position error UB of 99 % of the robots", "UB q99 [µm]", p99, None, false),
+            panel(
+                "Max position error UB of 99 % of the robots",
+                "UB q99 [µm]",
+                p99,
+                None,
+                false,
+            ),
         ));
     }
     let mut written = Vec::new();
@@ -118,8 +149,10 @@ pub fn write_curve(curve: &[CurvePoint], stem: &Path) -> Result<Vec<PathBuf>> {
         let path = path.to_path_buf();
         move |message: String| Error::Plot { path, message }
     };
-    let text = super::plot::svg_string(CURVE_SIZE, |root| draw_curve(root, curve)).map_err(fail(&svg))?;
-    let bytes = super::plot::png_bytes(CURVE_SIZE, |root| draw_curve(root, curve)).map_err(fail(&png))?;
+    let text =
+        super::plot::svg_string(CURVE_SIZE, |root| draw_curve(root, curve)).map_err(fail(&svg))?;
+    let bytes =
+        super::plot::png_bytes(CURVE_SIZE, |root| draw_curve(root, curve)).map_err(fail(&png))?;
     super::write_atomic(&svg, text.as_bytes())?;
     super::write_atomic(&png, &bytes)?;
     Ok(vec![svg, png])
@@ -137,7 +170,10 @@ fn draw_curve<DB: DrawingBackend>(
         _ => (-1.0, 1.0),
     };
     let mut chart = ChartBuilder::on(root)
-        .caption("Yield against the scale of the geometric tolerances", ("sans-serif", 24))
+        .caption(
+            "Yield against the scale of the geometric tolerances",
+            ("sans-serif", 24),
+        )
         .margin(16)
         .x_label_area_size(48)
         .y_label_area_size(64)
@@ -163,14 +199,25 @@ fn draw_curve<DB: DrawingBackend>(
     };
     let band = viridis(0.8).mix(0.35);
     for f in [|p: &CurvePoint| p.yield_.lo, |p: &CurvePoint| p.yield_.hi] {
-        chart.draw_series(LineSeries::new(step(f), band.stroke_width(2))).map_err(e)?;
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                step(f),
+                band.stroke_width(2),
+            )))
+            .map_err(e)?;
     }
     chart
-        .draw_series(LineSeries::new(step(|p| p.yield_.value), viridis(0.2).stroke_width(3)))
+        .draw_series(std::iter::once(PathElement::new(
+            step(|p| p.yield_.value),
+            viridis(0.2).stroke_width(3),
+        )))
         .map_err(e)?
         .label("yield (95 % Wilson band)");
     chart
-        .draw_series(LineSeries::new([(0.0, 0.0), (0.0, 1.02)], BLACK.stroke_width(1)))
+        .draw_series(std::iter::once(PathElement::new(
+            vec![(0.0, 0.0), (0.0, 1.02)],
+            BLACK.stroke_width(1),
+        )))
         .map_err(e)?
         .label("s = 1");
     chart
