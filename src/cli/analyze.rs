@@ -24,6 +24,9 @@ pub struct Args {
     pub plots: bool,
     pub quiet: bool,
     pub population: paratol::model::PopulationOverride,
+    /// With `mode: draws`: the first N robots are also analysed in full (error bounds,
+    /// stress).
+    pub error_draws: Option<usize>,
 }
 
 /// The library's name for the `--sources` choice.
@@ -56,10 +59,16 @@ fn write_outputs(
 pub fn run(args: Args) -> Outcome {
     let mut model = super::load_with_platform(&args.sidecar, args.robot.as_deref())?;
     model.apply_population(&args.population);
-    super::single_draw_only(&model, "analyze")?;
+    let draws = model.population.mode == paratol::model::GeomMode::Draws;
+    if !draws {
+        super::single_draw_only(&model, "analyze")?;
+    }
     let robot = Robot::new(model);
     let model = &robot.model;
     let (stem, out) = super::output_folder(&args.sidecar, args.out.as_deref());
+    if draws {
+        return super::population::run(&robot, &args, &out);
+    }
     if let Some(at) = &args.at {
         return run_at(&robot, &args, at, &out);
     }

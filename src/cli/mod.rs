@@ -23,6 +23,7 @@ pub mod init;
 pub mod interrupt;
 pub mod merge;
 pub mod output;
+pub mod population;
 pub mod report;
 pub mod study;
 
@@ -159,6 +160,10 @@ pub enum Command {
         quiet: bool,
         #[command(flatten)]
         population: PopulationArgs,
+        /// With `--draws` (mode draws): also analyse the first N robots in full — the
+        /// certified error bounds and the link stress (default 0: assembly and energy only).
+        #[arg(long, value_name = "N")]
+        error_draws: Option<usize>,
     },
     /// The tolerance study: the largest uniform scale of the geometric errors at which
     /// the robot assembles everywhere, and the clearance scale that meets an accuracy
@@ -266,6 +271,7 @@ pub fn run(cli: Cli) -> Outcome {
             no_plots,
             quiet,
             population,
+            error_draws,
         } => analyze::run(analyze::Args {
             sidecar,
             robot,
@@ -276,6 +282,7 @@ pub fn run(cli: Cli) -> Outcome {
             plots: !no_plots,
             quiet,
             population: population.overrides(),
+            error_draws,
         }),
         Command::Study {
             sidecar,
