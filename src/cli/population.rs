@@ -29,7 +29,7 @@ pub fn sizes(robot: &Robot, error_draws: Option<usize>) -> anyhow::Result<Sizes>
     })?;
     Ok(Sizes {
         draws,
-        error_draws: error_draws.unwrap_or(0).min(draws),
+        error_draws: error_draws.or(spec.error_draws).unwrap_or(0).min(draws),
     })
 }
 

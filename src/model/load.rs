@@ -352,6 +352,7 @@ fn population_spec(g: Option<super::sidecar::GeomSettings>) -> super::Population
         draws: g.draws,
         distribution: g.distribution,
         seed: g.seed,
+        error_draws: g.error_draws,
     }
 }
 

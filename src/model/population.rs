@@ -88,6 +88,9 @@ pub struct PopulationSpec {
     pub distribution: Distribution,
     /// Seed of the single draw and of the population's draws.
     pub seed: u64,
+    /// How many of the drawn robots are also analysed in full: the certified error
+    /// bounds and the link stress (`None`: none; `--error-draws N` overrides it).
+    pub error_draws: Option<usize>,
 }
 
 /// The command line's choices over a file's `geometric_errors:` (each `None` keeps the

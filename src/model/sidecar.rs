@@ -156,6 +156,9 @@ pub struct GeomSettings {
     pub draws: Option<usize>,
     #[serde(default)]
     pub distribution: super::Distribution,
+    /// How many of the drawn robots are also analysed in full (error bounds, stress).
+    #[serde(default, deserialize_with = "v::opt_positive_count")]
+    pub error_draws: Option<usize>,
 }
 
 /// A platform coordinate key of `workspace.prescribe`.
