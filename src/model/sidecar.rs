@@ -8,8 +8,8 @@
 
 use serde::Deserialize;
 
-use super::sidecar_values::{self as v, Ordered};
 use super::sidecar_limits::LimitSpec;
+use super::sidecar_values::{self as v, Ordered};
 use super::units::Quantity;
 
 pub use super::sidecar_specs::{

@@ -189,7 +189,7 @@ impl MarginBounds {
 /// (each normalised: the null space does not depend on the columns' units). Singular
 /// values at the rounding level of the largest count as zero: a direction the passives
 /// barely move stays out of the basis, which keeps every dual point of it exact.
-fn null_of_transpose(a: &DMatrix<f64>, passive: &[usize]) -> DMatrix<f64> {
+pub(super) fn null_of_transpose(a: &DMatrix<f64>, passive: &[usize]) -> DMatrix<f64> {
     let r = a.nrows();
     if passive.is_empty() {
         return DMatrix::identity(r, r);

@@ -4,6 +4,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use super::energy_bounds::EnergyBounds;
 use super::margin_bounds::MarginBounds;
 use crate::analysis::parts::{self, PoseSettings};
 use crate::analysis::ASSEMBLY_TOLERANCE;
@@ -29,6 +30,8 @@ pub struct PoseShared {
     kept: DMatrix<f64>,
     row_weights: DVector<f64>,
     pub bounds: MarginBounds,
+    /// Bounds on E* (None without elastic columns).
+    pub energy: Option<EnergyBounds>,
 }
 
 /// t* of one robot at one pose, exact (solved or decided without a closure) or bounded.
@@ -54,7 +57,9 @@ impl PoseShared {
         let kept = DMatrix::from_fn(map.nrows(), map.ncols(), |r, k| {
             map[(r, k)] * unit / w.rows[r]
         });
+        let energy = EnergyBounds::new(model, layout, &lin);
         PoseShared {
+            energy,
             lin,
             asm,
             kept,

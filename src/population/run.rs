@@ -321,10 +321,16 @@ impl PoseWork<'_> {
             return Err(e);
         }
         let assembles: Vec<Option<bool>> = margin.iter().map(|b| assembles(*b)).collect();
+        let rhs = self.shared.right_hand_sides(self.g);
         let mut energy: Vec<Bracket> = assembles
             .iter()
-            .map(|a| match a {
-                Some(true) => Bracket::exact(0.0),
+            .enumerate()
+            .map(|(k, a)| match (a, &self.shared.energy) {
+                (Some(true), _) => Bracket::exact(0.0),
+                (Some(false), Some(e)) => {
+                    let (lo, hi) = e.bounds(&rhs.column(k).into_owned(), margin[k].hi);
+                    Bracket::between(lo, hi)
+                }
                 _ => Bracket::between(0.0, f64::INFINITY),
             })
             .collect();
