@@ -65,7 +65,7 @@ impl EnergyBounds {
         for (first, k) in &blocks {
             let ce = c.columns(*first, 6);
             let kinv = k.try_inverse()?;
-            g += &ce * kinv * ce.transpose();
+            g += ce * kinv * ce.transpose();
         }
         let h = &p * g * p.transpose();
         let h = 0.5 * (&h + h.transpose());

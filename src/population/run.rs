@@ -90,6 +90,12 @@ pub struct PopulationResult {
     pub elapsed_s: f64,
 }
 
+/// Pass 1's result at one pose: the shared parts, each robot's t*, the solves.
+type FirstPass = (PoseShared, Vec<Bracket>, usize);
+
+/// Pass 2's result for one robot: its worst t*, and the (pose, t*) it solved.
+type WorstPass = (f64, Vec<(usize, f64)>);
+
 /// Analyse the population of `robot` (its `geometric_errors:` seed and laws) over the
 /// grid's nominal `assemblies`; `progress` is called once per pose of each pass.
 pub fn population(
@@ -107,7 +113,7 @@ pub fn population(
     let all: Vec<usize> = (0..sizes.draws).collect();
     let g = robots.matrix(&all);
     // Pass 1.
-    let first: Vec<Result<Option<(PoseShared, Vec<Bracket>, usize)>>> = pool.install(|| {
+    let first: Vec<Result<Option<FirstPass>>> = pool.install(|| {
         assemblies
             .par_iter()
             .map(|a| {
@@ -138,7 +144,7 @@ pub fn population(
         }
     }
     // Pass 2.
-    let worst_pass: Vec<Result<(f64, Vec<(usize, f64)>)>> = pool.install(|| {
+    let worst_pass: Vec<Result<WorstPass>> = pool.install(|| {
         (0..sizes.draws)
             .into_par_iter()
             .map(|k| worst_of(&shared, &margins, &g, k, settings))
@@ -199,7 +205,7 @@ fn first_pass(
     assembly: &Assembly,
     g: &DMatrix<f64>,
     settings: &PoseSettings,
-) -> Result<(PoseShared, Vec<Bracket>, usize)> {
+) -> Result<FirstPass> {
     let (model, layout) = (&robot.model, &robot.layout);
     let mut data = Data::new(model);
     forward_kinematics(model, &mut data, &assembly.q);
@@ -252,7 +258,7 @@ fn worst_of(
     g: &DMatrix<f64>,
     k: usize,
     settings: &PoseSettings,
-) -> Result<(f64, Vec<(usize, f64)>)> {
+) -> Result<WorstPass> {
     let mut at: Vec<(usize, Bracket)> = margins
         .iter()
         .enumerate()

@@ -200,6 +200,9 @@ pub struct Summary {
     pub orientation_gap_rad: f64,
     pub position_gap_m: f64,
     pub geometric_error_seed: Option<u64>,
+    /// `single_draw`: these figures describe one robot (the seeded draw of the bounds,
+    /// or the fixed `value:` errors), not the population the tolerances allow.
+    pub geometric_errors: &'static str,
     pub requirements: Vec<RequirementCheck>,
 }
 
@@ -316,6 +319,7 @@ pub fn summary(model: &Model, result: &SweepResult, sources: &str) -> Summary {
         orientation_gap_rad: model.gaps.orientation,
         position_gap_m: model.gaps.position,
         geometric_error_seed: model.seed,
+        geometric_errors: "single_draw",
         requirements: requirement_checks(model, fraction, [max_e, max_o, max_p]),
     }
 }
