@@ -385,7 +385,7 @@ fn solve_margin(asm: &problem::AssemblyProblem, settings: &PoseSettings) -> Resu
     Ok(solve_margin_with_duals(asm, settings)?.0)
 }
 
-/// [`solve_margin`] with the duals of the reduced closure rows (`asm.equalities`, in
+/// The assembly problem solved with its retries (as [`assembly_margin`] does), with the duals of the reduced closure rows (`asm.equalities`, in
 /// Clarabel's sign: t* = −bᵀz) when the margin is verified: a population of robots at
 /// one pose keeps them to bound the t* of the others (`crate::population`).
 pub fn solve_margin_with_duals(
