@@ -153,3 +153,59 @@ fn the_yield_curve_agrees_with_separate_runs_at_three_scales() {
         );
     }
 }
+
+#[path = "common/mod.rs"]
+mod common;
+
+#[test]
+fn analyze_writes_the_population_and_refuses_what_makes_no_sense() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("pop");
+    let file = root.join("tolerances/five_bar.yaml");
+    let (file, out_s) = (file.to_str().unwrap(), out.to_str().unwrap());
+    // Clearances only: the draws would change nothing.
+    let bad = common::run(
+        root,
+        &[
+            "analyze",
+            file,
+            "--draws",
+            "8",
+            "--sources",
+            "clearances",
+            "--out",
+            out_s,
+        ],
+    );
+    assert_eq!(bad.status.code(), Some(2), "{}", common::text(&bad.stderr));
+    assert!(common::text(&bad.stderr).contains("--sources clearances"));
+    assert!(!out.exists(), "nothing written on bad input");
+    let ok = common::run(
+        root,
+        &[
+            "analyze",
+            file,
+            "--draws",
+            "8",
+            "--error-draws",
+            "2",
+            "--no-plots",
+            "--out",
+            out_s,
+        ],
+    );
+    // The five-bar misses its position requirement: exit 1, with every file written.
+    assert_eq!(ok.status.code(), Some(1), "{}", common::text(&ok.stderr));
+    let csv = std::fs::read_to_string(out.join("population.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    assert!(header.contains(&"assemble_fraction_lo") && header.contains(&"t_star_q99_hi"));
+    assert_eq!(csv.lines().count(), 1 + 25, "one row per grid pose");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["geometric_errors"], "draws");
+    assert_eq!(summary["draws"], 8);
+    assert_eq!(summary["yield"]["n"], 8);
+    let curve = std::fs::read_to_string(out.join("yield_curve.csv")).unwrap();
+    assert!(curve.starts_with("scale,yield,yield_lo,yield_hi"));
+}
