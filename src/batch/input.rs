@@ -54,6 +54,14 @@ impl Request {
     fn apply(&self, mut m: Model) -> std::result::Result<Model, Error> {
         m.apply_population(&self.population);
         crate::analysis::worst::check_request(&m, &self.sets)?;
+        if m.population.mode == crate::model::GeomMode::Draws {
+            return Err(Error::Usage(format!(
+                "{}: `batch` does not run populations of robots (`geometric_errors: {{mode: \
+                 draws}}`); run `paratol analyze --draws N` on the design, or use mode \
+                 `single` or `worst` in a batch",
+                m.sources.sidecar.display()
+            )));
+        }
         Ok(m)
     }
 }

@@ -23,6 +23,9 @@ pub struct Args {
     pub plots: bool,
     pub quiet: bool,
     pub population: paratol::model::PopulationOverride,
+    /// With `mode: draws`: the first N robots are also analysed in full (error bounds,
+    /// stress).
+    pub error_draws: Option<usize>,
 }
 
 /// The library's name for the `--sources` choice.
@@ -55,13 +58,16 @@ fn write_outputs(
 pub fn run(args: Args) -> Outcome {
     let mut model = super::load_with_platform(&args.sidecar, args.robot.as_deref())?;
     model.apply_population(&args.population);
-    if model.population.mode != paratol::model::GeomMode::Worst {
-        super::single_draw_only(&model, "analyze")?;
-    }
+    // Every mode runs here: `single` and `worst` through the sweep below, `draws` as a
+    // population.
+    let draws = model.population.mode == paratol::model::GeomMode::Draws;
     let robot = Robot::new(model);
     let model = &robot.model;
     paratol::analysis::worst::check_request(model, &source_sets(args.sources))?;
     let (stem, out) = super::output_folder(&args.sidecar, args.out.as_deref());
+    if draws {
+        return super::population::run(&robot, &args, &out);
+    }
     if let Some(at) = &args.at {
         return run_at(&robot, &args, at, &out);
     }

@@ -19,6 +19,7 @@ pub mod interrupt;
 pub mod merge;
 pub mod output;
 pub mod progress;
+pub mod population;
 pub mod report;
 pub mod study;
 
@@ -160,6 +161,10 @@ pub enum Command {
         quiet: bool,
         #[command(flatten)]
         population: PopulationArgs,
+        /// With `--draws` (mode draws): also analyse the first N robots in full — the
+        /// certified error bounds and the link stress (default 0: assembly and energy only).
+        #[arg(long, value_name = "N")]
+        error_draws: Option<usize>,
     },
     /// The tolerance study: the largest uniform scale of the geometric errors at which
     /// the robot assembles everywhere, and the clearance scale that meets an accuracy
@@ -272,6 +277,7 @@ pub fn run(cli: Cli) -> Outcome {
             no_plots,
             quiet,
             population,
+            error_draws,
         } => analyze::run(analyze::Args {
             sidecar,
             robot,
@@ -282,6 +288,7 @@ pub fn run(cli: Cli) -> Outcome {
             plots: !no_plots,
             quiet,
             population: population.overrides(),
+            error_draws,
         }),
         Command::Study {
             sidecar,

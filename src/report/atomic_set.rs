@@ -94,6 +94,10 @@ fn classify(name: &str) -> Entry {
         "panels",
         "clearances",
         "worst_robot.yaml",
+        "population.csv",
+        "yield_curve.csv",
+        "yield_curve.svg",
+        "yield_curve.png",
     ];
     let picture = [
         "_fig5.svg",

@@ -8,6 +8,8 @@ pub mod error_report;
 pub mod frames;
 pub mod init;
 pub mod plot;
+pub mod population;
+pub mod population_plots;
 pub mod results;
 pub mod results_worst;
 pub mod study_files;
