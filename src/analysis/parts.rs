@@ -36,11 +36,11 @@ pub struct PoseSettings {
 pub const SWEEP_MAX_SOCPS: usize = 1000;
 
 impl PoseSettings {
-    /// The settings a sweep uses: the solver's defaults with [`SWEEP_MAX_SOCPS`].
+    /// The settings a sweep uses: [`SolveSettings::sweep`] with [`SWEEP_MAX_SOCPS`].
     pub fn new(sources: SourceSet) -> PoseSettings {
         let solve = SolveSettings {
             max_socps: SWEEP_MAX_SOCPS,
-            ..SolveSettings::default()
+            ..SolveSettings::sweep()
         };
         PoseSettings {
             sources,
@@ -382,8 +382,17 @@ pub fn assembly_margin(
 
 /// The assembly problem solved, with its retries (`layout_col` left empty).
 fn solve_margin(asm: &problem::AssemblyProblem, settings: &PoseSettings) -> Result<Margin> {
+    let verified = |sol: &solve::Solution| {
+        sol.status.is_solved()
+            && solve::check::violation_at_scale(&asm.problem, &sol.x) <= ASSEMBLY_TOLERANCE
+    };
     let mut sol = solve::solve(&asm.problem, &settings.solve)?;
     let mut socps = 1;
+    if !settings.solve.refinement && !verified(&sol) && !sol.status.is_primal_infeasible() {
+        // Unrefined KKT solves can stall where the refined ones converge.
+        sol = solve::solve(&asm.problem, &settings.solve.refined())?;
+        socps += 1;
+    }
     // A stall (insufficient progress) is retried with shorter interior-point steps, then
     // also looser: t* is a margin, not a certificate, and 1e-8 of it decides `assembles`.
     // A "solved" point is taken only if it meets the constraints (relative to the rows'
@@ -392,10 +401,6 @@ fn solve_margin(asm: &problem::AssemblyProblem, settings: &PoseSettings) -> Resu
     // (a clearance of 6283 rad beside one of 20 µm) Clarabel ends `AlmostSolved` at
     // t* = 3.8e-7 with closures violated by 100 %, which would call a pose that needs
     // t* = 1.3 assembled.
-    let verified = |sol: &solve::Solution| {
-        sol.status.is_solved()
-            && solve::check::violation_at_scale(&asm.problem, &sol.x) <= ASSEMBLY_TOLERANCE
-    };
     for (tol, step) in ASSEMBLY_RETRIES {
         if verified(&sol) || sol.status.is_primal_infeasible() {
             break;
@@ -405,6 +410,7 @@ fn solve_margin(asm: &problem::AssemblyProblem, settings: &PoseSettings) -> Resu
             tol_gap_rel: tol,
             tol_feas: tol,
             max_step_fraction: step,
+            refinement: true,
             ..settings.solve.clone()
         };
         sol = solve::solve(&asm.problem, &looser)?;
@@ -563,6 +569,15 @@ fn solve_energy(
         &at_tolerance(&settings.solve, ENERGY_TOLERANCE, None),
     )?;
     let mut socps = 1;
+    if !settings.solve.refinement
+        && sol.status != Status::Solved
+        && !sol.status.is_primal_infeasible()
+    {
+        // Unrefined KKT solves can stall where the refined ones converge.
+        let refined = at_tolerance(&settings.solve.refined(), ENERGY_TOLERANCE, None);
+        sol = solve::solve(&en.problem, &refined)?;
+        socps += 1;
+    }
     for (tol, step) in ENERGY_RETRIES {
         if sol.status == Status::Solved || sol.status.is_primal_infeasible() {
             break;
@@ -598,12 +613,15 @@ fn at_tolerance(base: &SolveSettings, tol: f64, step: Option<f64>) -> SolveSetti
         tol_gap_rel: base.tol_gap_rel.min(tol),
         tol_feas: base.tol_feas.min(tol),
         max_step_fraction: step.unwrap_or(base.max_step_fraction),
+        refinement: base.refinement || step.is_some(),
         ..base.clone()
     }
 }
 
-/// Retries of a bound that stopped short of its gap: (solver tolerance, mesh turn in rad).
-const RETRIES: [(f64, f64); 3] = [(1e-10, 0.3), (1e-8, 0.0), (1e-10, 0.7)];
+/// Retries of a bound that stopped short of its gap: (support tolerance, mesh turn in
+/// rad). `None`: a hundred times away from the first run's tolerance (looser from 1e-10,
+/// tighter from the sweep's 1e-8), so no retry repeats the first run.
+const RETRIES: [(Option<f64>, f64); 3] = [(Some(1e-10), 0.3), (None, 0.0), (Some(1e-10), 0.7)];
 
 /// The branch and bound, retried from a turned mesh and at another solver tolerance when
 /// it stops short of the gap: the support SOCPs of thin feasible sets sometimes stall at
@@ -622,10 +640,14 @@ fn certified_bound(
         if !matches!(best.status, BoundStatus::NotConverged(_)) {
             break;
         }
+        let first = settings.support_tol;
+        let tol = tol.unwrap_or(if first <= 1e-9 {
+            first * 100.0
+        } else {
+            first / 100.0
+        });
         let retry_settings = SolveSettings {
-            tol_gap_abs: tol,
-            tol_gap_rel: tol,
-            tol_feas: tol,
+            support_tol: tol,
             mesh_turn: turn,
             ..settings.clone()
         };

@@ -72,6 +72,7 @@ pub fn tight(settings: &PoseSettings) -> PoseSettings {
             tol_gap_abs: TIGHT,
             tol_gap_rel: TIGHT,
             tol_feas: TIGHT,
+            support_tol: TIGHT,
             ..settings.solve.clone()
         },
         cache: settings.cache.clone(),
@@ -187,6 +188,7 @@ impl<'a> Retrying<'a> {
                     tol_gap_abs: tol,
                     tol_gap_rel: tol,
                     tol_feas: tol,
+                    support_tol: tol,
                     max_step_fraction: step,
                     ..self.base.clone()
                 };

@@ -149,13 +149,16 @@ impl KeyHasher {
             variable_bound,
             mesh_turn,
             max_step_fraction,
+            support_tol,
+            refinement,
         } = s;
         self.f64(*tol_gap_abs).f64(*tol_gap_rel).f64(*tol_feas);
         self.u64(u64::from(*max_iter));
         self.bool(time_limit_s.is_some())
             .f64(time_limit_s.unwrap_or(0.0));
         self.bool(*verbose).usize(*max_socps).f64(*variable_bound);
-        self.f64(*mesh_turn).f64(*max_step_fraction)
+        self.f64(*mesh_turn).f64(*max_step_fraction);
+        self.f64(*support_tol).bool(*refinement)
     }
 
     pub fn finish(&self) -> Key {

@@ -40,6 +40,15 @@ pub struct SolveSettings {
     /// A solve that stalls on a badly conditioned problem often passes with a shorter
     /// step; the retries use that.
     pub max_step_fraction: f64,
+    /// Gap and feasibility tolerance of the support SOCPs of the branch and bound (scaled
+    /// units, in place of the three tolerances above). Their upper bound is weak duality
+    /// at whatever dual the solver stops at and their points count only once checked, so
+    /// this trades SOCP iterations against cell splits, never a certificate.
+    pub support_tol: f64,
+    /// Iterative refinement of the KKT solves in [`solve`](super::solve) (the margin and
+    /// energy problems). Off, a solve that does not end `Solved` is retried by the
+    /// callers with it on.
+    pub refinement: bool,
 }
 
 impl Default for SolveSettings {
@@ -55,9 +64,17 @@ impl Default for SolveSettings {
             variable_bound: 1e3,
             mesh_turn: 0.0,
             max_step_fraction: 0.99,
+            support_tol: 1e-10,
+            refinement: true,
         }
     }
 }
+
+/// [`SolveSettings::support_tol`] of [`SolveSettings::sweep`]. Measured on the IRSbot-2
+/// study (both source sets, 1122 poses): 1e-8 in place of 1e-10 saves a sixth of the
+/// CPU with every bound still certified and within its gap of the 1e-10 one; 1e-7 loses
+/// certificates (the duals become too loose for the small cells) and triples the SOCPs.
+pub const SWEEP_SUPPORT_TOL: f64 = 1e-8;
 
 impl SolveSettings {
     /// The defaults with the given gap and feasibility tolerances, checked.
@@ -66,10 +83,31 @@ impl SolveSettings {
             tol_gap_abs: tol_gap,
             tol_gap_rel: tol_gap,
             tol_feas,
+            support_tol: tol_gap,
             ..SolveSettings::default()
         };
         s.validate()?;
         Ok(s)
+    }
+
+    /// The settings of the workspace analyses: the defaults with the support tolerance
+    /// [`SWEEP_SUPPORT_TOL`] and no iterative refinement in the margin and energy solves
+    /// (their callers retry a solve that does not end `Solved` with it; the energy state's
+    /// error is proven from the point whatever the solve's accuracy).
+    pub fn sweep() -> SolveSettings {
+        SolveSettings {
+            support_tol: SWEEP_SUPPORT_TOL,
+            refinement: false,
+            ..SolveSettings::default()
+        }
+    }
+
+    /// This with iterative refinement on (a retry of a solve that stalled without it).
+    pub fn refined(&self) -> SolveSettings {
+        SolveSettings {
+            refinement: true,
+            ..self.clone()
+        }
     }
 
     /// Every tolerance finite and > 0, limits ≥ 1, `variable_bound` ≥ 1.
@@ -78,6 +116,7 @@ impl SolveSettings {
             ("tol_gap_abs", self.tol_gap_abs),
             ("tol_gap_rel", self.tol_gap_rel),
             ("tol_feas", self.tol_feas),
+            ("support_tol", self.support_tol),
         ];
         for (key, v) in positive {
             if !(v.is_finite() && v > 0.0) {
@@ -125,6 +164,7 @@ impl SolveSettings {
             presolve_enable: false,
             input_sparse_dropzeros: false,
             max_step_fraction: self.max_step_fraction,
+            iterative_refinement_enable: self.refinement,
             ..clarabel::solver::DefaultSettings::default()
         }
     }
@@ -138,9 +178,22 @@ impl SolveSettings {
     /// A solve that does not end `Solved` without it is repeated with it
     /// ([`SupportOracle`](super::SupportOracle)): on ill-conditioned sets the unrefined
     /// steps can stall where the refined ones converge.
+    /// Their tolerances are [`Self::support_tol`].
     pub(crate) fn to_clarabel_support(&self) -> clarabel::solver::DefaultSettings<f64> {
         clarabel::solver::DefaultSettings {
             iterative_refinement_enable: false,
+            ..self.to_clarabel_support_refined()
+        }
+    }
+
+    /// [`Self::to_clarabel_support`] with iterative refinement (the repeat of a solve
+    /// that did not end `Solved` without it).
+    pub(crate) fn to_clarabel_support_refined(&self) -> clarabel::solver::DefaultSettings<f64> {
+        clarabel::solver::DefaultSettings {
+            tol_gap_abs: self.support_tol,
+            tol_gap_rel: self.support_tol,
+            tol_feas: self.support_tol,
+            iterative_refinement_enable: true,
             ..self.to_clarabel()
         }
     }

@@ -126,8 +126,11 @@ impl SupportOracle {
             // Without refinement the KKT solves are less accurate; a solve that does not
             // end `Solved` is repeated, and every later one made, with it.
             let scaling = self.session.scaling().clone();
-            self.session =
-                Session::with_clarabel(&self.feasible, scaling, self.settings.to_clarabel())?;
+            self.session = Session::with_clarabel(
+                &self.feasible,
+                scaling,
+                self.settings.to_clarabel_support_refined(),
+            )?;
             self.refined = true;
             self.session.set_q(&self.q)?;
             self.session.solve_into(&mut self.sol);
