@@ -167,7 +167,7 @@ fn print_worst(w: &paratol::analysis::worst::WorstPose, in_unit: fn(f64) -> Stri
         ("position", &w.position, um as fn(f64) -> String),
     ] {
         out!(
-            "    max {what} error over the {} : {} ≤ max ≤ {} ({}, {} SOCPs)",
+            "    max {what} error over the {}: {} ≤ max ≤ {} ({}, {} SOCPs)",
             covers.replace('_', " "),
             unit(b.lb),
             unit(b.ub),
