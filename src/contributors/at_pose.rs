@@ -73,6 +73,8 @@ pub fn tight(settings: &PoseSettings) -> PoseSettings {
             tol_gap_rel: TIGHT,
             tol_feas: TIGHT,
             support_tol: TIGHT,
+            // Differentiated solves need every digit (no unrefined KKT steps).
+            refinement: true,
             ..settings.solve.clone()
         },
         cache: settings.cache.clone(),

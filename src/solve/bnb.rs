@@ -13,8 +13,9 @@
 //! the vertices may exceed the one at the centre by more than that factor
 //! (`tests/certificate_bounds.rs` has such a set).
 //! Vertices are shared between neighbouring triangles, so a split costs at most three
-//! SOCPs. LB is the largest ‖Gx* + g‖ at the SOCP solutions x* (feasible to the solver's
-//! tolerance). The triangle with the largest bound is split into four until
+//! SOCPs. LB is the largest ‖Gx* + g‖ at the SOCP solutions x*, each first moved into
+//! the set ([`repair`](mod@super::repair)): a solver's point is feasible only to its
+//! tolerance, which on a thin set reaches above the maximum. The triangle with the largest bound is split into four until
 //! UB − LB ≤ gap, UB = the largest bound of any live or discarded triangle.
 //!
 //! A search seeded by a known feasible point (outside the assembly zone: the energy
@@ -31,6 +32,7 @@
 //! other infeasibility claim leaves the search `NotConverged` with the bounds proven so
 //! far (the cell stays open).
 
+use super::repair::Repairer;
 use super::sphere::{cell_bound, Mesh};
 use super::{SolveSettings, SupportOracle};
 use crate::error::{Error, Result};
@@ -131,6 +133,8 @@ struct Search {
     oracle: SupportOracle,
     /// The feasible set, to check the points that set the lower bound.
     feasible: ConicProblem,
+    /// Moves the lower bound's points into a product-of-simple-sets feasible set.
+    repairer: Option<Repairer>,
     mesh: Mesh,
     h: Vec<Option<f64>>,
     max_socps: usize,
@@ -192,15 +196,9 @@ impl Search {
             )));
         }
         let norm = (s.v[0].powi(2) + s.v[1].powi(2) + s.v[2].powi(2)).sqrt();
-        // The lower bound must be attained: only points that meet every constraint to
-        // FEASIBLE_TOL count (an AlmostSolved SOCP may stop well outside the set).
-        let attained = norm > self.lb
-            && super::check::violation(&self.feasible, self.oracle.last_x()) <= FEASIBLE_TOL;
-        if attained {
-            self.lb = norm;
-            self.v_at_lb = s.v;
-            self.x_at_lb.clear();
-            self.x_at_lb.extend_from_slice(self.oracle.last_x());
+        if norm > self.lb {
+            let x = self.oracle.last_x().to_vec();
+            self.accept(&x, s.v, norm);
         }
         self.set_h(i, s.ub);
         Ok(s.ub)
@@ -231,11 +229,31 @@ impl Search {
     /// Takes `x` as the incumbent if it is feasible and better.
     fn offer(&mut self, x: &[f64], p: &NormProblem) {
         let (v, norm) = image(p, x);
-        if norm > self.lb && super::check::violation(&self.feasible, x) <= FEASIBLE_TOL {
-            self.lb = norm;
+        if norm > self.lb {
+            self.accept(x, v, norm);
+        }
+    }
+
+    /// The lower bound must be attained. On a product of simple sets a point counts once
+    /// [`Repairer`] has moved it into the set, at the value it proves (a solver's point
+    /// meets the constraints only to its tolerance, and on a thin set that tolerance
+    /// reaches far above the maximum). Otherwise only points that meet every constraint
+    /// to [`FEASIBLE_TOL`] count (an AlmostSolved SOCP may stop well outside the set).
+    fn accept(&mut self, x: &[f64], v: [f64; 3], norm: f64) {
+        let (x, v, value) = match &self.repairer {
+            Some(r) => match r.repair(x) {
+                Some(p) => (p.x, p.v, p.value),
+                None => return,
+            },
+            None if super::check::violation(&self.feasible, x) <= FEASIBLE_TOL => {
+                (x.to_vec(), v, norm)
+            }
+            None => return,
+        };
+        if value > self.lb {
+            self.lb = value;
             self.v_at_lb = v;
-            self.x_at_lb.clear();
-            self.x_at_lb.extend_from_slice(x);
+            self.x_at_lb = x;
         }
     }
 
@@ -363,6 +381,7 @@ pub fn max_norm_seeded(
     let mut search = Search {
         oracle,
         feasible: problem.feasible.clone(),
+        repairer: Repairer::new(problem),
         h: vec![None; mesh.dirs.len()],
         mesh,
         max_socps: settings.max_socps,
@@ -372,6 +391,18 @@ pub fn max_norm_seeded(
         cells: 0,
         symmetric,
     };
+    if let Some(r) = search.repairer.as_mut() {
+        // The points a solver's point may be shrunk toward (each checked on entry).
+        let n = problem.feasible.n();
+        for x in known
+            .iter()
+            .copied()
+            .chain(seeds.iter().map(|x| x.as_slice()))
+        {
+            r.add_reference(x);
+        }
+        r.add_reference(&vec![0.0; n]);
+    }
     if let Some(x) = known.filter(|x| x.len() == problem.feasible.n()) {
         search.offer(x, problem);
     }

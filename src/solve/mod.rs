@@ -32,6 +32,8 @@ pub mod check;
 pub mod clarabel_backend;
 pub mod energy_state;
 pub mod point;
+pub mod product;
+pub mod repair;
 pub mod scaling;
 pub mod seed;
 pub mod settings;
