@@ -18,8 +18,8 @@ pub mod init;
 pub mod interrupt;
 pub mod merge;
 pub mod output;
-pub mod progress;
 pub mod population;
+pub mod progress;
 pub mod report;
 pub mod study;
 
