@@ -126,7 +126,8 @@ fn huge_rotation_clearance_certifies_with_clearances_only() {
     let a = analyse(&model, SourceSet::Clearances);
     assert_honest(&model, &a);
     assert_eq!(a.status(), PoseStatus::Certified, "{}", report(&a));
-    assert!(a.orientation.lb >= 6283.0, "{}", report(&a));
+    // LB is the value a point moved into the set proves, less its rounding margin.
+    assert!(a.orientation.lb >= 6283.0 * (1.0 - 1e-13), "{}", report(&a));
 }
 
 /// The same robot with every source: the assembly solve ends `AlmostSolved` at

@@ -564,25 +564,17 @@ fn solve_energy(
     // The multipliers (the wrenches) and the deformations converge more slowly than the
     // objective when stiffnesses span many decades (IRSbot-2: 1 to 1e8 N·m/rad), so this
     // solve runs to tighter gaps than the others.
-    let mut sol = solve::solve(
-        &en.problem,
-        &at_tolerance(&settings.solve, ENERGY_TOLERANCE, None),
-    )?;
+    // Always refined: unrefined, the energies agree to 1e-10 but the held state and the
+    // wrenches move by 5e-6 relative (IRSbot-2), which the contributions' finite
+    // differences and the bounds certified for that state would inherit.
+    let refined = settings.solve.refined();
+    let mut sol = solve::solve(&en.problem, &at_tolerance(&refined, ENERGY_TOLERANCE, None))?;
     let mut socps = 1;
-    if !settings.solve.refinement
-        && sol.status != Status::Solved
-        && !sol.status.is_primal_infeasible()
-    {
-        // Unrefined KKT solves can stall where the refined ones converge.
-        let refined = at_tolerance(&settings.solve.refined(), ENERGY_TOLERANCE, None);
-        sol = solve::solve(&en.problem, &refined)?;
-        socps += 1;
-    }
     for (tol, step) in ENERGY_RETRIES {
         if sol.status == Status::Solved || sol.status.is_primal_infeasible() {
             break;
         }
-        sol = solve::solve(&en.problem, &at_tolerance(&settings.solve, tol, Some(step)))?;
+        sol = solve::solve(&en.problem, &at_tolerance(&refined, tol, Some(step)))?;
         socps += 1;
     }
     let proven = (sol.status == Status::Solved && sol.primal_objective.max(0.0).is_finite())

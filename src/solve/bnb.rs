@@ -135,6 +135,8 @@ struct Search {
     feasible: ConicProblem,
     /// Moves the lower bound's points into a product-of-simple-sets feasible set.
     repairer: Option<Repairer>,
+    /// Solver points above LB not yet repaired: (‖Gx + g‖, x, Gx + g).
+    pending: Vec<(f64, Vec<f64>, [f64; 3])>,
     mesh: Mesh,
     h: Vec<Option<f64>>,
     max_socps: usize,
@@ -198,7 +200,13 @@ impl Search {
         let norm = (s.v[0].powi(2) + s.v[1].powi(2) + s.v[2].powi(2)).sqrt();
         if norm > self.lb {
             let x = self.oracle.last_x().to_vec();
-            self.accept(&x, s.v, norm);
+            if self.repairer.is_some() {
+                // Repaired only when LB is needed (`settle`): a few per bound, not one
+                // per point that raises it.
+                self.pending.push((norm, x, s.v));
+            } else {
+                self.accept(&x, s.v, norm);
+            }
         }
         self.set_h(i, s.ub);
         Ok(s.ub)
@@ -254,6 +262,27 @@ impl Search {
             self.lb = value;
             self.v_at_lb = v;
             self.x_at_lb = x;
+        }
+    }
+
+    /// The largest norm among the points not yet repaired (−∞ when none).
+    fn pending_norm(&self) -> f64 {
+        self.pending
+            .iter()
+            .map(|p| p.0)
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    /// Repairs the pending points from the largest norm down, until none left could
+    /// raise LB (a repair only lowers a point's value below its norm).
+    fn settle(&mut self) {
+        let mut pending = std::mem::take(&mut self.pending);
+        pending.sort_by(|a, b| b.0.total_cmp(&a.0));
+        for (norm, x, v) in pending {
+            if norm <= self.lb {
+                break;
+            }
+            self.accept(&x, v, norm);
         }
     }
 
@@ -382,6 +411,7 @@ pub fn max_norm_seeded(
         oracle,
         feasible: problem.feasible.clone(),
         repairer: Repairer::new(problem),
+        pending: Vec::new(),
         h: vec![None; mesh.dirs.len()],
         mesh,
         max_socps: settings.max_socps,
@@ -418,6 +448,7 @@ pub fn max_norm_seeded(
     let mut heap = BinaryHeap::new();
     let mut ub_dropped = f64::NEG_INFINITY;
     let outcome = run(&mut search, start, gap, &mut heap, &mut ub_dropped);
+    search.settle();
     let ub_live = heap.peek().map_or(f64::NEG_INFINITY, |c| c.bound);
     let (status, lb, ub) = match outcome {
         Ok(()) => (
@@ -467,6 +498,9 @@ fn run(
         }
     }
     while let Some(top) = heap.peek() {
+        if top.bound.max(*ub_dropped) - s.lb.max(s.pending_norm()) <= gap {
+            s.settle();
+        }
         if top.bound.max(*ub_dropped) - s.lb <= gap {
             return Ok(());
         }

@@ -98,21 +98,18 @@ impl Repairer {
         }
     }
 
-    /// The best of [`Self::repair_held`] and, for each reference point c, the point
+    /// [`Self::repair_active`]; where it fails, the best, for each reference point c, of
     /// c + λ(y − c) with y the projection of `x` onto the equalities and λ ≤ 1 the
     /// largest that keeps every simple set (both ends on the equalities, so is the
-    /// point): on a set with room around c a solver's point loses only what its
-    /// tolerance put it outside.
+    /// point); where that fails too, [`Self::repair_held`].
     pub fn repair(&self, x: &[f64]) -> Option<Repaired> {
-        let mut best = self.repair_held(x);
+        // The projection onto the touched boundaries first: it moves a solver's point by
+        // what its tolerance put it outside, so nothing else can do much better, and each
+        // candidate costs a few small SVDs (it runs for every point that raises LB).
         if let Some(r) = self.repair_active(x) {
-            if best.as_ref().is_none_or(|b| r.value > b.value) {
-                best = Some(r);
-            }
+            return Some(r);
         }
-        if self.references.is_empty() {
-            return best;
-        }
+        let mut best: Option<Repaired> = None;
         let all = vec![false; self.product.sets.len()];
         let mut y = x.to_vec();
         for _ in 0..3 {
@@ -141,7 +138,7 @@ impl Repairer {
                 }
             }
         }
-        best
+        best.or_else(|| self.repair_held(x))
     }
 
     /// `x` moved into the set with its proven value (see the module doc): the sets it
@@ -197,11 +194,20 @@ impl Repairer {
     /// Gauss–Newton steps on [`Self::active_system`] until its residuals are rounding.
     fn newton(&self, y: &mut [f64], active: &[bool]) -> Option<()> {
         let n = y.len();
+        let mut last = f64::INFINITY;
         for _ in 0..ROUNDS {
             let (jac, res, tol) = self.active_system(y, active);
-            if res.iter().zip(&tol).all(|(r, t)| r.abs() <= *t) {
+            let worst = res
+                .iter()
+                .zip(&tol)
+                .map(|(r, t)| r.abs() / t)
+                .fold(0.0, f64::max);
+            // Done at rounding, or once a step no longer halves the residual (rounding
+            // of the steps themselves).
+            if worst <= 1.0 || worst > 0.5 * last {
                 break;
             }
+            last = worst;
             let scaled = DMatrix::from_fn(jac.nrows(), n, |r, j| jac[(r, j)] * self.scale[j]);
             let cut = ROUNDING * scaled.amax();
             let w = scaled.svd(true, true).solve(&(-res), cut).ok()?;

@@ -45,9 +45,10 @@ pub struct SolveSettings {
     /// at whatever dual the solver stops at and their points count only once checked, so
     /// this trades SOCP iterations against cell splits, never a certificate.
     pub support_tol: f64,
-    /// Iterative refinement of the KKT solves in [`solve`](super::solve) (the margin and
-    /// energy problems). Off, a solve that does not end `Solved` is retried by the
-    /// callers with it on.
+    /// Iterative refinement of the KKT solves in [`solve`](super::solve). Off (the sweep's
+    /// assembly-margin solves), a solve that does not end `Solved` is retried by the
+    /// caller with it on; the energy solve always refines (its multipliers are the
+    /// closure wrenches).
     pub refinement: bool,
 }
 
@@ -91,9 +92,9 @@ impl SolveSettings {
     }
 
     /// The settings of the workspace analyses: the defaults with the support tolerance
-    /// [`SWEEP_SUPPORT_TOL`] and no iterative refinement in the margin and energy solves
-    /// (their callers retry a solve that does not end `Solved` with it; the energy state's
-    /// error is proven from the point whatever the solve's accuracy).
+    /// [`SWEEP_SUPPORT_TOL`] and no iterative refinement in the assembly-margin solves
+    /// (retried with it when they do not end `Solved`; t* moves by 1e-8 relative at most,
+    /// against the 1e-7 that decides `assembles`).
     pub fn sweep() -> SolveSettings {
         SolveSettings {
             support_tol: SWEEP_SUPPORT_TOL,
