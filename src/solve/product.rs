@@ -11,13 +11,13 @@ use crate::problem::{Cone, ConicProblem};
 /// One simple set over its own variables.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Simple {
-    /// ‖(coef[k] · x[cols[k]])ₖ‖ ≤ radius.
+    /// ‖(coefₖ · x_colsₖ)ₖ‖ ≤ radius.
     Ball {
         cols: Vec<usize>,
         coef: Vec<f64>,
         radius: f64,
     },
-    /// lo ≤ x[col] ≤ hi.
+    /// lo ≤ x_col ≤ hi.
     Interval { col: usize, lo: f64, hi: f64 },
 }
 

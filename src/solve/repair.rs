@@ -165,7 +165,7 @@ impl Repairer {
     }
 
     /// `x` moved onto the boundaries it touches: the sets it leaves or nearly touches
-    /// (within [`NEAR`] of their size) are held on their boundaries by Gauss–Newton
+    /// (within 1e-6 of their size) are held on their boundaries by Gauss–Newton
     /// steps on the equalities and those boundary equations together (least-norm in the
     /// scaled units), which converge from a solver's point where holding the sets fixed
     /// leaves too few variables for the equalities (a thin set, every loaded contact on
