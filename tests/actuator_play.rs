@@ -1,4 +1,4 @@
-//! Actuator play (issue 8, finding 1): with nothing but axial play on the actuators, the
+//! Actuator play: with nothing but axial play on the actuators, the
 //! certified max pose error is max over the play box of |J δq|, J = d(platform)/d(actuators)
 //! of the nonlinear model (loops closed numerically for perturbed actuator values, central
 //! differences). The maximum of a convex norm over a box is at a vertex: all 2^k are tried.

@@ -1,4 +1,4 @@
-//! CAD exports (issue 8, finding 2, Build 1 and 2): closures that meet only to within
+//! CAD exports: closures that meet only to within
 //! `closure_tolerance` load, report the dof and mobility of the ideal mechanism, and carry
 //! their mismatch into the analyses as a measured error at the cut.
 

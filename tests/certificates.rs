@@ -1,5 +1,4 @@
-//! What a run certifies, and what it says when it does not (issue 10 finding 3, issue 8
-//! finding 4): a robot whose support SOCPs once all failed now certifies every pose; a
+//! What a run certifies, and what it says when it does not: a robot whose support SOCPs once all failed now certifies every pose; a
 //! robot with no certified pose and a grid with no reachable pose exit 1 and say so.
 
 use std::path::{Path, PathBuf};

@@ -1,4 +1,4 @@
-//! Designs without copying files (issue 9, Build 2): `extends:` chains and
+//! Designs without copying files: `extends:` chains and
 //! variant-table overrides. An override changes exactly the value it names
 //! (one test per path form, the loaded model compared field by field with the
 //! base's); errors name the file and line a bad value was written in, or the

@@ -1,4 +1,4 @@
-//! Fuzzing the inputs (issue 10, Build 7): generated URDF + tolerance-file
+//! Fuzzing the inputs: generated URDF + tolerance-file
 //! pairs through load and `check`, with a fixed seed, bounded in count so that
 //! CI runs it in seconds. Each case runs under `catch_unwind`; a panic fails the
 //! test with the case's index (regenerate it with `fuzz_support::case`), a case

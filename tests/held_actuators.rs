@@ -1,4 +1,4 @@
-//! Actuators keep the values the tolerance file gives them (issue 8, finding 5 / Build 5):
+//! Actuators keep the values the tolerance file gives them:
 //! in the initial assembly (`workspace.initial`), and at every pose of a joint-space grid
 //! that does not sweep them; the "held at 0" warning is given exactly when it is true.
 

@@ -1,5 +1,5 @@
 #![cfg(target_os = "linux")]
-//! Output sets written whole or not at all (issue 10, finding 9): `analyze --out DIR`
+//! Output sets written whole or not at all: `analyze --out DIR`
 //! interrupted by SIGINT / SIGTERM at random moments over a folder holding another
 //! design's results leaves DIR holding one complete set, old or new, and no temporary
 //! file beside it; two runs into one folder do not mix (the second is refused, naming the

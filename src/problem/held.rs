@@ -5,8 +5,7 @@
 //! Nothing else is held: every clearance ranges over its whole set (the paper's set
 //! literally). An earlier version also held the clearances whose contacts carried load,
 //! on the strength of complementary slackness; that is exact only at an exact
-//! primal–dual pair, and with the solver's ε-optimal pair it made upper bounds invalid
-//! (issue 10, finding 1).
+//! primal–dual pair, and with the solver's ε-optimal pair it made upper bounds invalid.
 
 /// The elastic state of a pose that does not assemble rigidly, held while the clearances
 /// range.
