@@ -344,26 +344,13 @@ impl OutputSet {
     /// Where `path`, a file inside [`OutputSet::root`], ends up once committed, as the
     /// user named the output folder.
     pub fn final_path(&self, path: &Path) -> PathBuf {
-        match path.strip_prefix(&self.tmp) {
-            Ok(rest) => self.shown.join(rest),
-            Err(_) => path.to_path_buf(),
-        }
+        final_path(&self.tmp, &self.shown, path)
     }
 
     /// `e` with a path inside [`OutputSet::root`] replaced by its final place, so a write
     /// failure names the file the user asked for.
     pub fn explain(&self, e: Error) -> Error {
-        match e {
-            Error::Write { path, reason } => Error::Write {
-                path: self.final_path(&path),
-                reason,
-            },
-            Error::Plot { path, message } => Error::Plot {
-                path: self.final_path(&path),
-                message,
-            },
-            e => e,
-        }
+        explain(&self.tmp, &self.shown, e)
     }
 
     /// The paths to remove if the process must stop before the set is committed: the
@@ -492,6 +479,29 @@ fn reason_io(e: std::ffi::NulError) -> std::io::Error {
 #[cfg(not(target_os = "linux"))]
 fn exchange(_: &Path, _: &Path) -> std::io::Result<()> {
     Err(std::io::ErrorKind::Unsupported.into())
+}
+
+/// `path` under the temporary folder `tmp`, named at its final place under `shown`.
+pub(crate) fn final_path(tmp: &Path, shown: &Path, path: &Path) -> PathBuf {
+    match path.strip_prefix(tmp) {
+        Ok(rest) => shown.join(rest),
+        Err(_) => path.to_path_buf(),
+    }
+}
+
+/// `e` naming the final place (under `shown`) of a file written under `tmp`.
+pub(crate) fn explain(tmp: &Path, shown: &Path, e: Error) -> Error {
+    match e {
+        Error::Write { path, reason } => Error::Write {
+            path: final_path(tmp, shown, &path),
+            reason,
+        },
+        Error::Plot { path, message } => Error::Plot {
+            path: final_path(tmp, shown, &path),
+            message,
+        },
+        e => e,
+    }
 }
 
 #[cfg(test)]

@@ -49,25 +49,12 @@ impl Staged {
 
     /// `path` inside [`Staged::root`] as the user will find it.
     pub fn final_path(&self, path: &Path) -> PathBuf {
-        match path.strip_prefix(&self.tmp) {
-            Ok(rest) => self.shown.join(rest),
-            Err(_) => path.to_path_buf(),
-        }
+        super::set::final_path(&self.tmp, &self.shown, path)
     }
 
     /// `e` naming the final place of the file it is about.
     pub fn explain(&self, e: Error) -> Error {
-        match e {
-            Error::Write { path, reason } => Error::Write {
-                path: self.final_path(&path),
-                reason,
-            },
-            Error::Plot { path, message } => Error::Plot {
-                path: self.final_path(&path),
-                message,
-            },
-            e => e,
-        }
+        super::set::explain(&self.tmp, &self.shown, e)
     }
 
     /// Put the folder in place of what the staged set held under its name.

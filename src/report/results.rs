@@ -246,18 +246,23 @@ fn argmax(
             }
         }
     }
-    match best {
-        None => (None, None),
-        Some((v, r)) => {
-            let at = result
-                .columns
-                .iter()
-                .zip(&r.coords)
-                .map(|(c, &x)| (c.clone(), serde_json::json!(x)))
-                .collect();
-            (Some(v), Some(Argmax { value: v, at }))
-        }
-    }
+    located(result, best)
+}
+
+/// A maximum and the grid coordinates of its pose (`None` over no pose).
+pub(crate) fn located(
+    result: &SweepResult,
+    best: Option<(f64, &PoseRecord)>,
+) -> (Option<f64>, Option<Argmax>) {
+    best.map_or((None, None), |(v, r)| {
+        let at = result
+            .columns
+            .iter()
+            .zip(&r.coords)
+            .map(|(c, &x)| (c.clone(), serde_json::json!(x)))
+            .collect();
+        (Some(v), Some(Argmax { value: v, at }))
+    })
 }
 
 /// The requirement checks of the tolerance file against the sweep's figures.

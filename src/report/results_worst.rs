@@ -125,15 +125,7 @@ fn max_of(
             }
         }
     }
-    best.map_or((None, None), |(v, r)| {
-        let at = result
-            .columns
-            .iter()
-            .zip(&r.coords)
-            .map(|(c, &x)| (c.clone(), serde_json::json!(x)))
-            .collect();
-        (Some(v), Some(Argmax { value: v, at }))
-    })
+    super::results::located(result, best)
 }
 
 /// The `worst_case` summary, None when the rows carry no worst case.
