@@ -143,7 +143,11 @@ pub fn run(args: Args) -> Outcome {
 
 /// A maximum for the summary line: `none` when no pose gives one.
 fn value(v: Option<f64>, unit: &str) -> String {
-    v.map_or("none".into(), |v| format!("{v:.4e} {unit}"))
+    match v {
+        None => "none".into(),
+        Some(v) if unit.is_empty() => format!("{v:.4e}"),
+        Some(v) => format!("{v:.4e} {unit}"),
+    }
 }
 
 /// What the summary line says about the certificates.
