@@ -184,12 +184,7 @@ impl Product {
             .iter()
             .map(|set| match set {
                 Simple::Ball { cols, coef, radius } => {
-                    let norm = cols
-                        .iter()
-                        .zip(coef)
-                        .map(|(&c, a)| (a * x[c]).powi(2))
-                        .sum::<f64>()
-                        .sqrt();
+                    let norm = ball_norm(cols, coef, x);
                     if norm <= *radius {
                         return false;
                     }
@@ -252,12 +247,7 @@ impl Product {
             .iter()
             .map(|set| match set {
                 Simple::Ball { cols, coef, radius } => {
-                    let norm = cols
-                        .iter()
-                        .zip(coef)
-                        .map(|(&c, a)| (a * x[c]).powi(2))
-                        .sum::<f64>()
-                        .sqrt();
+                    let norm = ball_norm(cols, coef, x);
                     norm >= radius * (1.0 - frac)
                 }
                 Simple::Interval { col, lo, hi } => {
@@ -271,17 +261,19 @@ impl Product {
     /// Whether `x` lies in every simple set (exactly, in floating point).
     pub fn inside(&self, x: &[f64]) -> bool {
         self.sets.iter().all(|set| match set {
-            Simple::Ball { cols, coef, radius } => {
-                cols.iter()
-                    .zip(coef)
-                    .map(|(&c, a)| (a * x[c]).powi(2))
-                    .sum::<f64>()
-                    .sqrt()
-                    <= *radius
-            }
+            Simple::Ball { cols, coef, radius } => ball_norm(cols, coef, x) <= *radius,
             Simple::Interval { col, lo, hi } => *lo <= x[*col] && x[*col] <= *hi,
         })
     }
+}
+
+/// ‖(coef_i · x[cols_i])_i‖: the norm a ball set bounds by its radius.
+fn ball_norm(cols: &[usize], coef: &[f64], x: &[f64]) -> f64 {
+    cols.iter()
+        .zip(coef)
+        .map(|(&c, a)| (a * x[c]).powi(2))
+        .sum::<f64>()
+        .sqrt()
 }
 
 #[cfg(test)]

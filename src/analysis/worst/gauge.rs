@@ -35,6 +35,20 @@ pub struct GaugeValue {
     pub shares: Vec<f64>,
 }
 
+impl GaugeValue {
+    /// A solve that proves nothing (unbounded, infeasible or non-finite output): UB = +∞,
+    /// LB = 0, no dual point.
+    fn unproven(status: Status) -> GaugeValue {
+        GaugeValue {
+            status,
+            ub: f64::INFINITY,
+            lb: 0.0,
+            y: DVector::zeros(0),
+            shares: Vec::new(),
+        }
+    }
+}
+
 /// Evaluates `gauge_problem(data, b, k)` with certified bounds (module doc).
 pub fn evaluate(
     data: &GaugeData,
@@ -57,13 +71,7 @@ pub fn evaluate(
     let sol = solve::solve(&problem, settings)?;
     let finite = sol.x.iter().chain(&sol.z).all(|v| v.is_finite());
     if !finite || sol.status.is_primal_infeasible() || sol.status.is_dual_infeasible() {
-        return Ok(GaugeValue {
-            status: sol.status,
-            ub: f64::INFINITY,
-            lb: 0.0,
-            y: DVector::zeros(0),
-            shares: Vec::new(),
-        });
+        return Ok(GaugeValue::unproven(sol.status));
     }
     let ub = upper_bound(data, b, k, &sol.x[..n], &sol.x[n + 1..]);
     let y = DVector::from_iterator(r, sol.z[..r].iter().map(|z| -z));
@@ -131,13 +139,7 @@ pub fn evaluate_affine(
     let sol = solve::solve(&problem, settings)?;
     let finite = sol.x.iter().chain(&sol.z).all(|v| v.is_finite());
     if !finite || sol.status.is_primal_infeasible() || sol.status.is_dual_infeasible() {
-        return Ok(GaugeValue {
-            status: sol.status,
-            ub: f64::INFINITY,
-            lb: 0.0,
-            y: DVector::zeros(0),
-            shares: Vec::new(),
-        });
+        return Ok(GaugeValue::unproven(sol.status));
     }
     let mut use_k = vec![0.0; data.bounds.len()];
     // ‖x⁽ʲ⁾ₖ‖/βₖ per block (rows) and bound (columns).
