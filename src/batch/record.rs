@@ -20,6 +20,18 @@ pub enum DesignStatus {
 }
 
 impl DesignStatus {
+    /// The status of a design that ran: not certified before requirements failed,
+    /// which come before ok.
+    pub fn of_run(all_certified: bool, requirements_met: bool) -> DesignStatus {
+        if !all_certified {
+            DesignStatus::NotCertified
+        } else if !requirements_met {
+            DesignStatus::RequirementsFailed
+        } else {
+            DesignStatus::Ok
+        }
+    }
+
     /// The text of the `status` column.
     pub fn name(self) -> &'static str {
         match self {

@@ -93,13 +93,7 @@ pub fn design_row(input: &DesignInput, studies: &[Study<'_>], input_hash: &str) 
         }));
     }
     let met = requirements.iter().all(|r| r.met);
-    let status = if !all_certified {
-        DesignStatus::NotCertified
-    } else if !met {
-        DesignStatus::RequirementsFailed
-    } else {
-        DesignStatus::Ok
-    };
+    let status = DesignStatus::of_run(all_certified, met);
     let (max_assembly_margin, worst_assembly_margin_at) = split(margin);
     let (max_energy_j, worst_energy_at) = split(energy);
     let (max_orientation_error_ub_rad, worst_orientation_at) = split(orient);

@@ -242,13 +242,7 @@ fn check_tables(dir: &Path, row: &DesignRow, studies: Studies) -> Result<(), Mis
                 .is_some_and(|(l2, v2, m2)| same(*l, *l2) && same(*v, *v2) && m == m2)
         });
     let met = verdicts.values().all(|(_, _, m)| *m == Some(true));
-    let status = if !all_certified {
-        DesignStatus::NotCertified
-    } else if !met {
-        DesignStatus::RequirementsFailed
-    } else {
-        DesignStatus::Ok
-    };
+    let status = DesignStatus::of_run(all_certified, met);
     let fraction = (reachable > 0).then(|| certified as f64 / reachable as f64);
     let figures = same(row.max_energy_j, energy)
         && same(row.max_orientation_error_ub_rad, orient)

@@ -200,6 +200,14 @@ pub fn from_constraints(tree: &Tree, cs: &[UrdfConstraint]) -> (Vec<Candidate>, 
     (out, warnings)
 }
 
+/// The leaf links (no child joint) that no closure uses yet: where an open loop's cut
+/// frames sit.
+pub(super) fn free_leaves(tree: &Tree, used: &[usize]) -> Vec<usize> {
+    (1..tree.links.len())
+        .filter(|&l| tree.links[l].child_joints.is_empty() && !used.contains(&l))
+        .collect()
+}
+
 /// Do links `a` and `b` move relative to each other (a moving joint on the tree
 /// path between them)?
 pub(super) fn can_move_apart(tree: &Tree, a: usize, b: usize) -> bool {
@@ -222,9 +230,7 @@ pub fn coincident(
     tol_m: f64,
     tol_rad: f64,
 ) -> Vec<Candidate> {
-    let leaves: Vec<usize> = (1..tree.links.len())
-        .filter(|&l| tree.links[l].child_joints.is_empty() && !used.contains(&l))
-        .collect();
+    let leaves = free_leaves(tree, used);
     let mut pairs = Vec::new();
     for (i, &a) in leaves.iter().enumerate() {
         for &b in &leaves[i + 1..] {

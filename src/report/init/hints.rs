@@ -4,7 +4,7 @@
 
 use nalgebra::{Isometry3, Unit, Vector3};
 
-use super::detect::{can_move_apart, resolve, Candidate, Detection, KindHint};
+use super::detect::{can_move_apart, free_leaves, resolve, Candidate, Detection, KindHint};
 use crate::kin::Data;
 use crate::model::Tree;
 
@@ -48,9 +48,7 @@ pub fn near_misses(
     tol_m: f64,
     count: usize,
 ) -> Vec<(usize, usize, f64)> {
-    let leaves: Vec<usize> = (1..tree.links.len())
-        .filter(|&l| tree.links[l].child_joints.is_empty() && !used.contains(&l))
-        .collect();
+    let leaves = free_leaves(tree, used);
     let mut pairs = Vec::new();
     for (i, &a) in leaves.iter().enumerate() {
         for &b in &leaves[i + 1..] {
