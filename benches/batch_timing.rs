@@ -1,4 +1,4 @@
-//! The batch benchmark of issue 9: the IRSbot-2 variant table — 3 bearing grades × 2
+//! The batch benchmark: the IRSbot-2 variant table — 3 bearing grades × 2
 //! flexure stiffnesses × 2 geometric-error grades = 12 designs made from
 //! `tolerances/irsbot2.yaml` — both source sets over the full grid, two ways:
 //!

@@ -142,7 +142,7 @@ fn closure_frames_moved_apart_by_a_third_of_a_micron_change_bounds_only_to_first
 
 #[test]
 fn a_mismatch_above_the_tolerance_fails_and_a_looser_tolerance_loads_it() {
-    // 1 nm rounding of hand-written offsets (finding 2: residual 2.8e-10 m) loads.
+    // 1 nm rounding of hand-written offsets (residual 2.8e-10 m) loads.
     let rounded = five_bar(2.8e-10, "").unwrap();
     initial_mobility(&rounded);
     // 5 µm is above the default (1 µm for this 0.47 m robot): not assembled, and the

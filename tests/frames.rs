@@ -1,5 +1,5 @@
-//! `check --frames` against closed forms, and the small items of issue 8's
-//! finding 8 through the binary: idle actuated joints, `<mimic>`, URDF line
+//! `check --frames` against closed forms, and small user-facing behaviours through the
+//! binary: idle actuated joints, `<mimic>`, URDF line
 //! numbers, `--json` on error, grid values without float noise.
 
 use std::path::Path;

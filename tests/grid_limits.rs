@@ -1,4 +1,4 @@
-//! The panics and the silent wrong result of issue 10, finding 6, kept as regression
+//! Grids too large to build (once a panic and a silently wrong result), kept as regression
 //! tests: grids whose size overflows or would not fit in memory are refused at load with
 //! the file, the line of the workspace block and the count (also with `--at`, which does
 //! not build the grid); a `base:` with no legs gets a graph instead of an index out of

@@ -1,6 +1,6 @@
-//! Clearances far beyond the robot's scale (issue 10 finding 3, the status defect found
-//! after it): a set that is known to be non-empty is never called `infeasible`, and its
-//! lower bound is finite.
+//! Clearances far beyond the robot's scale, and a status defect they once exposed: a set
+//! that is known to be non-empty is never called `infeasible`, and its lower bound is
+//! finite.
 
 use std::path::{Path, PathBuf};
 

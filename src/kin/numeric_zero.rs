@@ -19,7 +19,7 @@
 //! other poses and before the final polish); the smallest signal is 3.2e-4 (Gepetto planar
 //! delta, L = 0.123 m, zero line 8.1e-6), then 3.1e-3 (digit_like). After the passive
 //! elimination of `problem::eliminate` the remainder of exactly absorbed actuator play is
-//! 7.9e-16 of σ_ref (five-bar, issue 8 finding 1). A CAD export of a 3-RRR spherical
+//! 7.9e-16 of σ_ref (five-bar with motor play, tests/fixtures/five_bar_motor_play.yaml). A CAD export of a 3-RRR spherical
 //! manipulator whose axes miss the centre by 0.07–0.34 µm (tests/fixtures/spm_3rrr_cad.urdf,
 //! L = 0.141 m) has three spurious values 1.2e-6, 5.4e-7, 2.3e-7 against a zero line of
 //! 7.1e-6 and a smallest signal of 0.51. [`ROUNDING`] sits 350× above the noise; the
