@@ -28,6 +28,7 @@
 //! ```
 
 pub mod cache;
+pub mod effectors;
 pub mod parts;
 pub mod worst;
 

@@ -8,6 +8,7 @@ use std::time::Instant;
 
 use nalgebra::{DVector, Vector6};
 
+use super::effectors::max_over;
 use super::cache::{bound_key, energy_key, margin_key, memo, EnergySolution};
 use crate::graph::Graph;
 use crate::kin::Data;
@@ -128,6 +129,9 @@ pub struct PoseAnalysis {
     /// The worst case over the geometric-error box (mode `worst`, all sources); the
     /// figures above are then those of the single draw.
     pub worst: Option<Box<super::worst::WorstPose>>,
+    /// Each end effector's bounds when `platform:` names several (empty for one);
+    /// `orientation` and `position` above are then their maxima over the frames.
+    pub effectors: Vec<super::effectors::EffectorBounds>,
 }
 
 impl PoseAnalysis {
@@ -207,23 +211,24 @@ pub fn analyse_linear(
     let beam_stress = beam_stress(model, layout, elastic);
     timings.energy = clock.elapsed().as_secs_f64();
 
-    // Maximum orientation and position error, over one feasible set built once.
-    let clock = Instant::now();
-    let parts = [ErrorPart::Orientation, ErrorPart::Position];
-    let [me_o, me_p] = problem::max_errors(
-        model,
-        layout,
-        lin,
-        settings.sources,
-        parts,
-        state.held.as_ref(),
-    );
-    let orientation = bound_over(model, &me_o, parts[0], &margin, &state, settings)?;
-    timings.orientation = clock.elapsed().as_secs_f64();
-    let clock = Instant::now();
-    let position = bound_over(model, &me_p, parts[1], &margin, &state, settings)?;
-    timings.position = clock.elapsed().as_secs_f64();
+    // Maximum orientation and position error of each end effector, over one feasible
+    // set built once per frame; the pose's figures are the maxima over the frames.
+    let (mut per_o, mut per_p) = (Vec::new(), Vec::new());
+    for lk in super::effectors::effector_models(lin) {
+        let clock = Instant::now();
+        let parts = [ErrorPart::Orientation, ErrorPart::Position];
+        let [me_o, me_p] =
+            problem::max_errors(model, layout, &lk, settings.sources, parts, state.held.as_ref());
+        per_o.push(bound_over(model, &me_o, parts[0], &margin, &state, settings)?);
+        timings.orientation += clock.elapsed().as_secs_f64();
+        let clock = Instant::now();
+        per_p.push(bound_over(model, &me_p, parts[1], &margin, &state, settings)?);
+        timings.position += clock.elapsed().as_secs_f64();
+    }
+    let orientation = max_over(&per_o.iter().collect::<Vec<_>>());
+    let position = max_over(&per_p.iter().collect::<Vec<_>>());
     socps += orientation.socps + position.socps;
+    let effectors = super::effectors::named(model, per_o, per_p);
     let held = state.held.clone();
     let worst = worst_case(model, layout, lin, settings)?;
     socps += worst.as_ref().map_or(0, |w| w.socps);
@@ -243,6 +248,7 @@ pub fn analyse_linear(
         held,
         timings,
         worst,
+        effectors,
     })
 }
 
@@ -266,7 +272,8 @@ fn worst_case(
 /// clearances and passive motions, outside it the same with the elastic state of
 /// `state` held. The branch and bound is retried from a turned mesh and at other
 /// solver tolerances when it stops short of the model's gap (three retries); the
-/// assembly solution seeds the lower bound (checked before use).
+/// assembly solution seeds the lower bound (checked before use). With several end
+/// effectors, the maximum over them ([`super::effectors::max_over`]).
 pub fn max_error(
     model: &Model,
     layout: &Layout,
@@ -277,8 +284,12 @@ pub fn max_error(
     settings: &PoseSettings,
 ) -> Result<ErrorBound> {
     let held = state.held.as_ref();
-    let me = problem::max_error(model, layout, lin, settings.sources, part, held);
-    bound_over(model, &me, part, margin, state, settings)
+    let mut per = Vec::new();
+    for lk in super::effectors::effector_models(lin) {
+        let me = problem::max_error(model, layout, &lk, settings.sources, part, held);
+        per.push(bound_over(model, &me, part, margin, state, settings)?);
+    }
+    Ok(max_over(&per.iter().collect::<Vec<_>>()))
 }
 
 /// [`max_error`] over its problem `me`, built from the same pose, margin and state.

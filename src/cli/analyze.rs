@@ -194,6 +194,16 @@ fn print_summary(s: &results::Summary, dir: &Path) {
     if let Some(w) = &s.worst_case {
         print_worst(w);
     }
+    for e in &s.end_effectors {
+        out!(
+            "  end effector `{}`: max orientation error ≤ {}; max position error ≤ {}; {} of {} certified",
+            e.name,
+            value(e.max_orientation_error_ub_rad, "rad"),
+            value(e.max_position_error_ub_m, "m"),
+            e.certified,
+            s.reachable
+        );
+    }
     for r in &s.requirements {
         out!(
             "  requirement {}: {} (limit {:.4e}, value {})",

@@ -52,6 +52,10 @@ pub fn describe(model: &Model, g: &Graph) -> String {
             path_text(model, &g.platform_path)
         );
     }
+    for p in &model.extra_platforms {
+        let path = graph::path_from_base(model, p.link);
+        out += &format!("end effector `{}`: {}\n", p.name, path_text(model, &path));
+    }
     out
 }
 

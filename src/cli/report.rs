@@ -133,6 +133,22 @@ pub fn print_pose(model: &Model, r: &PoseRecord, set: SourceSet, at: &str) {
             out!("    worst case, largest variables:\n{}", worst_case(b));
         }
     }
+    if !a.effectors.is_empty() {
+        out!("  per end effector (the bounds above are the maxima over them):");
+    }
+    for e in &a.effectors {
+        let (o, p) = (&e.orientation, &e.position);
+        out!(
+            "    {:<24} orientation {} ≤ max ≤ {} ({}); position {} ≤ max ≤ {} ({})",
+            e.name,
+            urad(o.lb),
+            urad(o.ub),
+            o.status,
+            um(p.lb),
+            um(p.ub),
+            p.status
+        );
+    }
     if let Some(w) = &a.worst {
         print_worst(w, in_unit);
     }

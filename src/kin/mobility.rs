@@ -162,11 +162,18 @@ pub fn mobility(model: &Model, data: &Data) -> Mobility {
         redundant_actuators: None,
         warnings,
     };
-    let Some(p) = &model.platform else {
+    let platforms = model.platforms();
+    if platforms.is_empty() {
         return out;
-    };
+    }
+    // Every end effector's rows stacked (6 per frame): the mobility is the dimension of
+    // their joint motion, and an idle joint moves none of them.
     let rows6: Vec<f64> = (0..6).map(|k| zero.screw_row(k)).collect();
-    let jp = weighted(&platform_jacobian(model, data, p), &rows6, &cols);
+    let mut jp = DMatrix::zeros(6 * platforms.len(), n);
+    for (k, p) in platforms.iter().enumerate() {
+        let rows = weighted(&platform_jacobian(model, data, p), &rows6, &cols);
+        jp.rows_mut(6 * k, 6).copy_from(&rows);
+    }
     // The platform rows are judged against their own unprojected scale.
     let p_line = zero.line(largest_singular(&jp), 1.0);
     out.mobility = Some(rank_at(&(&jp * &null_c), p_line));
@@ -186,11 +193,11 @@ pub fn mobility(model: &Model, data: &Data) -> Mobility {
     out.locked_mobility = Some(rank_at(&(&jp * &null_l), p_line));
     // Closures kept and the platform still: the platform rows brought to the closure scale.
     let jp_scale = largest_singular(&jp);
-    let mut still = DMatrix::zeros(jc.nrows() + 6, n);
+    let mut still = DMatrix::zeros(jc.nrows() + jp.nrows(), n);
     still.rows_mut(0, jc.nrows()).copy_from(&jc);
     if jp_scale > 0.0 {
         still
-            .rows_mut(jc.nrows(), 6)
+            .rows_mut(jc.nrows(), jp.nrows())
             .copy_from(&(&jp * (scale / jp_scale)));
     }
     let (_, null_i) = rank_and_null_at(&still, zero.line(scale, 1.0));

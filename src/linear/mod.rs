@@ -144,6 +144,9 @@ pub struct LinearModel {
     pub platform_geometric_matrix: DMatrix<f64>,
     /// Platform origin (base frame).
     pub platform_point: Vector3<f64>,
+    /// The rows of the end effectors after the first (`Model::extra_platforms`, same
+    /// order); [`LinearModel::at_effector`] swaps one in for `platform`.
+    pub extra_platforms: Vec<EffectorRows>,
 }
 
 /// Σ over the sources moving `link` of M_{F←s}, base axes at `o_f`: the 6 × n rows over
@@ -151,7 +154,7 @@ pub struct LinearModel {
 /// `layout.geometric` order) with their product by the model's errors, summed source by
 /// source as before the matrix existed (the single robot's figures keep their last
 /// bits); sources for which `skip` holds are left out.
-fn frame_rows(
+pub(crate) fn frame_rows(
     model: &Model,
     data: &Data,
     layout: &Layout,
@@ -217,6 +220,10 @@ impl LinearModel {
         out.closure_geometric = &self.closure_geometric_matrix * g + &self.closure_mismatch;
         out.platform_geometric =
             Vector6::from_iterator((&self.platform_geometric_matrix * g).iter().copied());
+        for e in &mut out.extra_platforms {
+            e.platform_geometric =
+                Vector6::from_iterator((&e.platform_geometric_matrix * g).iter().copied());
+        }
         out
     }
 }
@@ -301,8 +308,11 @@ pub fn linear_model(model: &Model, data: &Data, layout: &Layout) -> LinearModel 
         platform_geometric,
         platform_geometric_matrix,
         platform_point,
+        extra_platforms: effectors::extra_rows(model, data, layout),
     }
 }
 mod coupling;
+mod effectors;
+pub use effectors::EffectorRows;
 #[cfg(test)]
 mod tests;

@@ -218,10 +218,12 @@ pub(super) fn resolve(
     };
     super::load_limits::lengths(&cx, &file)?;
     let base = load_closures::base(&cx, file.base.as_deref())?;
-    let platform = match file.platform.as_deref() {
-        Some(name) => Some(load_closures::frame(&cx, name, &["platform", name], None)?),
-        None => None,
+    let mut platforms = match &file.platform {
+        Some(list) => super::load_platforms::platforms(&cx, &list.0)?,
+        None => Vec::new(),
     };
+    let extra_platforms = platforms.split_off(platforms.len().min(1));
+    let platform = platforms.pop();
     let closures = load_closures::closures(&cx, &file)?;
     let JointData {
         roles,
@@ -257,6 +259,7 @@ pub(super) fn resolve(
     let mut model = Model {
         base,
         platform,
+        extra_platforms,
         closures,
         roles,
         clearance,

@@ -52,8 +52,9 @@ impl Model {
 /// ([`MAX_NAME_LEN`]), so that no message or lookup works on a 10 MB name.
 fn name_lengths(cx: &Ctx, file: &SidecarFile) -> Result<()> {
     let mut names: Vec<(&str, &str)> = Vec::new();
-    for (key, v) in [("base", &file.base), ("platform", &file.platform)] {
-        names.extend(v.iter().map(|n| (key, n.as_str())));
+    names.extend(file.base.iter().map(|n| ("base", n.as_str())));
+    if let Some(list) = &file.platform {
+        names.extend(list.0.iter().map(|n| ("platform", n.as_str())));
     }
     for c in &file.closures {
         let parts = [Some(&c.a), Some(&c.b), c.name.as_ref()];

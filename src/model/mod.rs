@@ -19,6 +19,7 @@ mod load_limits;
 mod load_links;
 mod load_match;
 mod load_patterns;
+mod load_platforms;
 mod load_workspace;
 mod merged;
 pub mod population;
@@ -404,8 +405,12 @@ pub struct Model {
     pub tree: Tree,
     /// The base link (the URDF root unless the file says otherwise).
     pub base: usize,
-    /// The frame whose pose error is reported (required by analyze/export).
+    /// The frame whose pose error is reported (required by analyze/export): the first
+    /// end effector of `platform:` (docs/tolerance-file.md, "Several end effectors").
     pub platform: Option<Frame>,
+    /// The end effectors after the first, in file order (a list or pattern in
+    /// `platform:`); empty for a robot with one platform frame.
+    pub extra_platforms: Vec<Frame>,
     pub closures: Vec<Closure>,
     pub roles: Vec<JointRole>,
     /// Clearance sets in the aligned joint frame.
@@ -508,6 +513,7 @@ impl Model {
             tree,
             base: 0,
             platform: None,
+            extra_platforms: Vec::new(),
             closures: Vec::new(),
             roles,
             clearance: vec![None; nj],
@@ -529,6 +535,21 @@ impl Model {
     }
 
     /// The frame of a link, identity offset.
+    /// Every end effector: `platform` then `extra_platforms` (empty without a platform).
+    pub fn platforms(&self) -> Vec<&Frame> {
+        self.platform.iter().chain(&self.extra_platforms).collect()
+    }
+
+    /// The same model with end effector `k` (an index of [`Model::platforms`]) as its only
+    /// platform: what a single-frame file naming that frame loads to.
+    pub fn with_platform(&self, k: usize) -> Model {
+        let mut m = self.clone();
+        let frame = self.platforms()[k].clone();
+        m.platform = Some(frame);
+        m.extra_platforms.clear();
+        m
+    }
+
     pub fn link_frame(&self, link: usize) -> Frame {
         Frame {
             name: self.tree.links[link].name.clone(),

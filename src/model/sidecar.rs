@@ -23,7 +23,8 @@ pub struct SidecarFile {
     /// URDF path, relative to the sidecar's folder.
     pub robot: Option<String>,
     pub base: Option<String>,
-    pub platform: Option<String>,
+    /// One frame, a pattern, or a list of frames and patterns (several end effectors).
+    pub platform: Option<v::NameList>,
     #[serde(default)]
     pub closures: Vec<ClosureSpec>,
     /// Extended-URDF form: pairs of frame names.

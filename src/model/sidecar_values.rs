@@ -314,3 +314,39 @@ pub fn opt_positive_count<'de, D: Deserializer<'de>>(d: D) -> Result<Option<usiz
 
 /// The largest count a tolerance file may ask for (draws of a population).
 pub const MAX_COUNT: usize = 10_000_000;
+
+/// A name or a list of names (`platform: foot` or `platform: [foot_l, foot_r]`), in
+/// file order. A visitor rather than an untagged enum, so a wrong value keeps its line.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct NameList(pub Vec<String>);
+
+impl<'de> Deserialize<'de> for NameList {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V_;
+        impl<'de> Visitor<'de> for V_ {
+            type Value = NameList;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                write!(f, "a frame name, a pattern, or a list of them")
+            }
+            fn visit_str<E: de::Error>(self, s: &str) -> Result<NameList, E> {
+                Ok(NameList(vec![s.to_string()]))
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<NameList, A::Error> {
+                let mut out = Vec::new();
+                while let Some(s) = seq.next_element::<String>()? {
+                    if out.len() >= MAX_ENTRIES {
+                        return Err(de::Error::custom(format!(
+                            "more than {MAX_ENTRIES} names in one list"
+                        )));
+                    }
+                    out.push(s);
+                }
+                if out.is_empty() {
+                    return Err(de::Error::custom("an empty list: name at least one frame"));
+                }
+                Ok(NameList(out))
+            }
+        }
+        d.deserialize_any(V_)
+    }
+}

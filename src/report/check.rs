@@ -18,7 +18,7 @@ use crate::model::{JointRole, Model};
 pub enum Failure {
     /// With the actuators locked the platform can still move.
     NotControllable,
-    /// An actuated joint moves while every closure holds and the platform stays still.
+    /// An actuated joint moves while every closure holds and every end effector stays still.
     IdleActuator,
 }
 
@@ -97,7 +97,10 @@ pub struct CheckReport {
     pub fixed: Vec<String>,
     pub legs: Vec<LegReport>,
     pub closures: Vec<ClosureReport>,
+    /// The first end effector (the frame of `workspace.prescribe`).
     pub platform: Option<String>,
+    /// Every end effector of `platform:`, in file order (the first is `platform`).
+    pub platforms: Vec<String>,
     pub platform_path: Vec<String>,
     pub error_sources: ErrorSources,
     pub initial_pose: InitialPose,
@@ -146,19 +149,36 @@ fn verdict(model: &Model, mob: &Mobility, idle_actuated: &[usize]) -> (Vec<Failu
             .iter()
             .map(|n| format!("`{n}`"))
             .collect();
-        warnings.push(format!(
-            "actuated joint(s) {} idle: they move no end effector; with every other actuator \
-             locked they still move while every closure holds and the platform stays still \
-             (a closure between the wrong frames, or a missing one, leaves a leg open; or the \
-             joint is not an actuator)",
-            list.join(", ")
-        ));
+        warnings.push(idle_message(model, &list.join(", ")));
     }
     if model.platform.is_none() {
         warnings
             .push("no `platform:` in the tolerance file: `analyze` and `export` need one".into());
     }
     (failures, warnings)
+}
+
+/// Why actuators are idle, judged against every end effector of `platform:`: with one
+/// frame, the hint that a robot with several (feet, fingers) lists them all.
+fn idle_message(model: &Model, list: &str) -> String {
+    let frames = model.platforms();
+    let judged = match frames.len() {
+        0 | 1 => "the platform stays still".to_string(),
+        n => format!("all {n} end effectors of `platform:` stay still"),
+    };
+    let mut text = format!(
+        "actuated joint(s) {list} idle: they move no end effector at all; with every other \
+         actuator locked they still move while every closure holds and {judged} (a closure \
+         between the wrong frames, or a missing one, leaves a leg open; or the joint is not \
+         an actuator)"
+    );
+    if frames.len() == 1 {
+        text.push_str(
+            "; if the robot has several end effectors (the feet of a legged robot, the \
+             fingers of a gripper), list them all in `platform:`",
+        );
+    }
+    text
 }
 
 /// The report of an assembled initial pose `init` (its placements in `data`) with
@@ -223,6 +243,7 @@ pub fn check_report(
             .collect(),
         closures,
         platform: model.platform.as_ref().map(|p| p.name.clone()),
+        platforms: model.platforms().iter().map(|p| p.name.clone()).collect(),
         platform_path: names(model, &g.platform_path),
         error_sources: error_sources(model),
         initial_pose: InitialPose {

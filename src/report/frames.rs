@@ -129,7 +129,10 @@ pub fn frames_report(
             assembled,
             platform,
             closures: all,
-            frames: Vec::new(),
+            // The end effectors after the first (docs/tolerance-file.md).
+            frames: (model.extra_platforms.iter())
+                .map(|p| frame_pose(model, data, p))
+                .collect(),
         });
     }
     let mut report = FramesReport {
@@ -143,6 +146,10 @@ pub fn frames_report(
             |c: &ClosureFrames| c.name == *name || c.a.name == *name || c.b.name == *name;
         let hits: Vec<&ClosureFrames> = all.iter().filter(|c| in_closure(c)).collect();
         let is_platform = platform.as_ref().is_some_and(|p| p.name == *name);
+        if let Some(p) = model.extra_platforms.iter().find(|p| p.name == *name) {
+            report.frames.push(frame_pose(model, data, p));
+            continue;
+        }
         if is_platform {
             report.platform = platform.clone();
         }

@@ -11,6 +11,7 @@ pub mod plot;
 pub mod population;
 pub mod population_plots;
 pub mod results;
+pub mod results_effectors;
 pub mod results_worst;
 pub mod study_files;
 pub mod study_plots;

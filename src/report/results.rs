@@ -42,7 +42,7 @@ pub fn num(v: f64) -> String {
     }
 }
 
-fn safe(name: &str) -> String {
+pub(crate) fn safe(name: &str) -> String {
     name.chars()
         .map(|c| {
             if c.is_ascii_alphanumeric() || c == '_' {
@@ -153,12 +153,14 @@ pub fn results_csv(model: &Model, result: &SweepResult) -> crate::Result<String>
     if worst {
         h.extend(super::results_worst::COLUMNS.iter().map(|s| s.to_string()));
     }
+    h.extend(super::results_effectors::header(model));
     w.write_record(h).map_err(to_err)?;
     for r in &result.records {
         let mut cells = row(model, r);
         if worst {
             cells.extend(super::results_worst::cells(r));
         }
+        cells.extend(super::results_effectors::cells(model, r));
         w.write_record(cells).map_err(to_err)?;
     }
     let bytes = w
@@ -216,6 +218,10 @@ pub struct Summary {
     /// The worst case over the geometric-error box (mode `worst`, all sources).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub worst_case: Option<super::results_worst::WorstSummary>,
+    /// Each end effector's figures when `platform:` names several (absent for one);
+    /// the maxima and requirements above are then over every frame.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub end_effectors: Vec<super::results_effectors::EffectorSummary>,
 }
 
 /// One requirement of the sidecar and whether the sweep meets it (`value` null when no
@@ -348,5 +354,6 @@ pub fn summary(model: &Model, result: &SweepResult, sources: &str) -> Summary {
         geometric_errors: "single_draw",
         requirements,
         worst_case,
+        end_effectors: super::results_effectors::summary(model, result),
     }
 }

@@ -6,6 +6,7 @@ use std::time::Instant;
 use nalgebra::DVector;
 
 use super::margin::{worst_margin, WorstMargin};
+use crate::analysis::effectors::max_over;
 use crate::analysis::parts::{bound_of, certified_bound, no_bound, ErrorBound, PoseSettings};
 use crate::linear::{Layout, LinearModel};
 use crate::model::Model;
@@ -45,9 +46,16 @@ pub fn analyse_worst(
     let margin = worst_margin(&data, &settings.solve, cap)?;
     let robot = gbox.vertex(&margin.signs);
     let parts = [ErrorPart::Orientation, ErrorPart::Position];
-    let [me_o, me_p] = max_errors_box(model, layout, lin, &gbox, parts);
-    let orientation = worst_error(model, layout, &me_o, parts[0], &gbox, settings)?;
-    let position = worst_error(model, layout, &me_p, parts[1], &gbox, settings)?;
+    // Each end effector's worst case, and their maximum (docs/tolerance-file.md,
+    // "Several end effectors").
+    let (mut per_o, mut per_p) = (Vec::new(), Vec::new());
+    for lk in crate::analysis::effectors::effector_models(lin) {
+        let [me_o, me_p] = max_errors_box(model, layout, &lk, &gbox, parts);
+        per_o.push(worst_error(model, layout, &me_o, parts[0], &gbox, settings)?);
+        per_p.push(worst_error(model, layout, &me_p, parts[1], &gbox, settings)?);
+    }
+    let orientation = max_over(&per_o.iter().collect::<Vec<_>>());
+    let position = max_over(&per_p.iter().collect::<Vec<_>>());
     Ok(WorstPose {
         socps: margin.socps + orientation.socps + position.socps,
         margin,
