@@ -1,0 +1,293 @@
+//! Several end effectors (docs/tolerance-file.md, "Several end effectors"): a biped with
+//! its torso fixed and both feet as end effectors (the vendored Gepetto Digit-like robot),
+//! a four-legged robot on linear actuators with every foot one (`platform:` a pattern), and
+//! a two-finger gripper, each analysed in one run.
+//!
+//! The per-frame figures are checked independently: each frame's bounds equal those of a
+//! single-frame model of that frame; the pose's figures (the contract columns) are the
+//! maxima over the frames; the biped's foot errors equal the vertex maximum of |J δq| over
+//! its motors' play box, J from finite differences of the nonlinear model; the gripper's
+//! equal the closed form of its URDF header.
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{DMatrix, DVector, Vector3};
+
+use paratol::analysis::{analyse_pose, PoseAnalysis, PoseSettings, Robot};
+use paratol::kin::{assemble, mobility, AssemblyOptions, Data, Prescribed};
+use paratol::model::{load, Model};
+use paratol::problem::SourceSet;
+
+mod common;
+use common::{run, text};
+
+fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures")
+        .join(name)
+}
+
+/// The model's initial pose analysed with every source.
+fn analysed(model: Model) -> (Robot, PoseAnalysis, DVector<f64>) {
+    let robot = Robot::new(model);
+    let pose = robot.initial_pose();
+    assert!(pose.assembly.converged, "the initial pose assembles");
+    let a = analyse_pose(&robot, &pose, &PoseSettings::new(SourceSet::All)).expect("analysed");
+    let q = pose.assembly.q.clone();
+    (robot, a, q)
+}
+
+/// Each frame's bounds are those of the single-frame model of that frame, bit for bit,
+/// and the pose's bounds are their maxima.
+fn assert_per_frame_matches_single_runs(robot: &Robot, a: &PoseAnalysis) {
+    let frames = robot.model.platforms().len();
+    assert_eq!(a.effectors.len(), frames, "one entry per end effector");
+    for (k, e) in a.effectors.iter().enumerate() {
+        assert_eq!(e.name, robot.model.platforms()[k].name);
+        let (_, single, _) = analysed(robot.model.with_platform(k));
+        assert!(single.effectors.is_empty(), "a single frame has no per-frame entries");
+        for (what, per, one) in [
+            ("orientation", &e.orientation, &single.orientation),
+            ("position", &e.position, &single.position),
+        ] {
+            assert_eq!(
+                (per.lb, per.ub, &per.status),
+                (one.lb, one.ub, &one.status),
+                "{}: {what} differs from the single-frame run",
+                e.name
+            );
+        }
+    }
+    let max = |f: fn(&paratol::analysis::effectors::EffectorBounds) -> f64| {
+        a.effectors.iter().map(f).fold(f64::NEG_INFINITY, f64::max)
+    };
+    assert_eq!(a.orientation.lb, max(|e| e.orientation.lb));
+    assert_eq!(a.orientation.ub, max(|e| e.orientation.ub));
+    assert_eq!(a.position.lb, max(|e| e.position.lb));
+    assert_eq!(a.position.ub, max(|e| e.position.ub));
+    assert!(a.status().is_certified(), "{}", a.status());
+}
+
+/// Each frame's rotation (from its nominal, base axes) and origin displacement with the
+/// actuators at `values`, loops closed from `q`.
+fn frames_at(model: &Model, q: &DVector<f64>, values: &[(usize, f64)]) -> Vec<[Vector3<f64>; 2]> {
+    let nominal = {
+        let mut data = Data::new(model);
+        paratol::kin::forward_kinematics(model, &mut data, q);
+        model.platforms().iter().map(|p| data.frame(p)).collect::<Vec<_>>()
+    };
+    let mut data = Data::new(model);
+    let held: Vec<Prescribed> = values.iter().map(|&(j, v)| Prescribed::Joint(j, v)).collect();
+    let opts = AssemblyOptions {
+        tolerance: 1e-13,
+        ..AssemblyOptions::default()
+    };
+    assert!(assemble(model, &mut data, q, &held, &opts).converged, "the loops close");
+    model
+        .platforms()
+        .iter()
+        .zip(&nominal)
+        .map(|(p, t0)| {
+            let t = data.frame(p);
+            let turn = (t.rotation * t0.rotation.inverse()).scaled_axis();
+            [turn, t.translation.vector - t0.translation.vector]
+        })
+        .collect()
+}
+
+/// Per frame, J (6 × actuators: rotation rows, then position) by central differences.
+fn nonlinear_jacobians(model: &Model, q: &DVector<f64>, h: f64) -> Vec<DMatrix<f64>> {
+    let act: Vec<(usize, f64)> = model
+        .actuated()
+        .into_iter()
+        .map(|j| (j, q[model.tree.joints[j].q_index.expect("moves")]))
+        .collect();
+    let mut jac = vec![DMatrix::zeros(6, act.len()); model.platforms().len()];
+    for i in 0..act.len() {
+        let (mut plus, mut minus) = (act.clone(), act.clone());
+        plus[i].1 += h;
+        minus[i].1 -= h;
+        let (fp, fm) = (frames_at(model, q, &plus), frames_at(model, q, &minus));
+        for (k, j) in jac.iter_mut().enumerate() {
+            for r in 0..6 {
+                j[(r, i)] = (fp[k][r / 3][r % 3] - fm[k][r / 3][r % 3]) / (2.0 * h);
+            }
+        }
+    }
+    jac
+}
+
+/// max over the vertices of the box |δq_i| ≤ play of ‖rows · δq‖, over the columns that
+/// move the frame (the other leg's motors do not).
+fn vertex_max(rows: &DMatrix<f64>, play: f64) -> f64 {
+    let scale = rows.amax();
+    let cols: Vec<usize> = (0..rows.ncols())
+        .filter(|&c| rows.column(c).amax() > 1e-6 * scale)
+        .collect();
+    let m = rows.select_columns(cols.iter());
+    (0..1usize << cols.len())
+        .map(|bits| {
+            let dq = DVector::from_fn(cols.len(), |i, _| {
+                if bits >> i & 1 == 1 {
+                    play
+                } else {
+                    -play
+                }
+            });
+            (&m * dq).norm()
+        })
+        .fold(0.0, f64::max)
+}
+
+fn assert_within(what: &str, (lb, ub): (f64, f64), expected: f64, gap: f64) {
+    // Central differences at h = 1e-6 rad: O(h²) truncation, O(1e-13 / h) rounding.
+    let slack = gap + 1e-6 * expected;
+    assert!(
+        lb <= expected + slack && ub >= expected - slack,
+        "{what}: [{lb}, {ub}] misses {expected}"
+    );
+}
+
+#[test]
+fn biped_feet_are_certified_per_frame_and_match_the_nonlinear_model() {
+    let model = load(&fixture("digit_2legs_feet.yaml"), None).expect("loads");
+    let (robot, a, q) = analysed(model);
+    let model = &robot.model;
+    let mut data = Data::new(model);
+    paratol::kin::forward_kinematics(model, &mut data, &q);
+    let m = mobility(model, &data);
+    // robots/EXPECTED.md: dof 12, 6 at each foot.
+    assert_eq!(
+        (m.dof, m.mobility, m.locked_mobility),
+        (12, Some(12), Some(0))
+    );
+    assert!(m.idle_actuators.is_empty(), "{:?}", m.idle_actuators);
+    assert_per_frame_matches_single_runs(&robot, &a);
+    let play = 1e-3;
+    for (e, jac) in a.effectors.iter().zip(nonlinear_jacobians(model, &q, 1e-6)) {
+        let position = vertex_max(&jac.rows(3, 3).into_owned(), play);
+        let orientation = vertex_max(&jac.rows(0, 3).into_owned(), play);
+        let (o, p) = (&e.orientation, &e.position);
+        assert_within(&e.name, (p.lb, p.ub), position, model.gaps.position);
+        assert_within(&e.name, (o.lb, o.ub), orientation, model.gaps.orientation);
+        assert!(position > 1e3 * model.gaps.position, "the play shows");
+    }
+}
+
+#[test]
+fn biped_check_passes_with_both_feet_and_names_the_fix_with_one() {
+    let dir = fixture("");
+    let both = run(&dir, &["check", "digit_2legs_feet.yaml"]);
+    assert_eq!(both.status.code(), Some(0), "{}", text(&both.stdout));
+    assert!(text(&both.stdout).contains("dof 12, mobility 12 (actuators free), 0 (locked)"));
+    // The same robot with one foot: the other leg's motors move no end effector at all.
+    let tmp = tempfile::tempdir().expect("a temporary folder");
+    let urdf = fixture("../data/third_party/gepetto/digit_like_2legs/robot.urdf");
+    let yaml = std::fs::read_to_string(fixture("digit_2legs_feet.yaml")).expect("reads");
+    let one = yaml
+        .replace("platform: [foot, foot_left]", "platform: foot")
+        .replace(
+            "robot: ../data/third_party/gepetto/digit_like_2legs/robot.urdf",
+            &format!("robot: {}", urdf.display()),
+        );
+    std::fs::write(tmp.path().join("one.yaml"), one).expect("writes");
+    let out = run(tmp.path(), &["check", "one.yaml"]);
+    let said = text(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{said}");
+    assert!(said.contains("`motor_knee_left`"), "{said}");
+    assert!(said.contains("they move no end effector at all"), "{said}");
+    assert!(said.contains("list them all in `platform:`"), "{said}");
+}
+
+#[test]
+fn quadruped_every_foot_in_one_run_with_per_frame_columns() {
+    let model = load(&fixture("quadruped_linear.yaml"), None).expect("loads");
+    let names: Vec<String> = model.platforms().iter().map(|p| p.name.clone()).collect();
+    assert_eq!(names, ["foot_fl", "foot_fr", "foot_hl", "foot_hr"]);
+    let (robot, a, q) = analysed(model);
+    let mut data = Data::new(&robot.model);
+    paratol::kin::forward_kinematics(&robot.model, &mut data, &q);
+    let m = mobility(&robot.model, &data);
+    // The URDF header's count: 2 per leg.
+    assert_eq!(
+        (m.dof, m.mobility, m.locked_mobility, m.redundant_rows),
+        (8, Some(8), Some(0), 8)
+    );
+    assert_per_frame_matches_single_runs(&robot, &a);
+
+    // The CLI: check exits 0; results.csv keeps the contract columns as the maxima and
+    // adds six per frame; summary.json has one object per frame.
+    let dir = fixture("");
+    assert_eq!(
+        run(&dir, &["check", "quadruped_linear.yaml"]).status.code(),
+        Some(0)
+    );
+    let tmp = tempfile::tempdir().expect("a temporary folder");
+    let out_dir = tmp.path().join("out");
+    let out_arg = out_dir.to_str().expect("utf-8");
+    let analyze = run(&dir, &["analyze", "quadruped_linear.yaml", "--out", out_arg]);
+    assert_eq!(analyze.status.code(), Some(0), "{}", text(&analyze.stderr));
+    let csv = std::fs::read_to_string(out_dir.join("results.csv")).expect("results.csv");
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let row: Vec<f64> = lines
+        .next()
+        .expect("one row")
+        .split(',')
+        .map(|c| c.parse().unwrap_or(f64::NAN))
+        .collect();
+    let col = |name: &str| {
+        let i = header.iter().position(|h| *h == name);
+        row[i.unwrap_or_else(|| panic!("no column {name}"))]
+    };
+    for part in [
+        "orientation_error_lb_rad",
+        "orientation_error_ub_rad",
+        "position_error_lb_m",
+        "position_error_ub_m",
+    ] {
+        let per: Vec<f64> = names.iter().map(|f| col(&format!("ee_{f}_{part}"))).collect();
+        assert_eq!(col(part), per.iter().copied().fold(f64::NEG_INFINITY, f64::max));
+    }
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out_dir.join("summary.json")).expect("summary.json"),
+    )
+    .expect("JSON");
+    let frames = summary["end_effectors"].as_array().expect("end_effectors");
+    assert_eq!(frames.len(), 4);
+    for (f, e) in names.iter().zip(frames) {
+        assert_eq!(e["name"], *f);
+        assert_eq!(e["certified"], 1);
+        assert_eq!(
+            e["max_position_error_ub_m"].as_f64(),
+            Some(col(&format!("ee_{f}_position_error_ub_m")))
+        );
+    }
+}
+
+#[test]
+fn gripper_fingertips_meet_the_closed_form() {
+    let model = load(&fixture("mimic_gripper_fingers.yaml"), None).expect("loads");
+    let (robot, a, q) = analysed(model);
+    let mut data = Data::new(&robot.model);
+    paratol::kin::forward_kinematics(&robot.model, &mut data, &q);
+    let m = mobility(&robot.model, &data);
+    assert_eq!(
+        (m.dof, m.mobility, m.locked_mobility),
+        (1, Some(1), Some(0))
+    );
+    assert_per_frame_matches_single_runs(&robot, &a);
+    // The URDF header: play c on the motor moves each tip by c·|tip − pivot|.
+    let (l1, l2, bend): (f64, f64, f64) = (0.06, 0.03, 0.5);
+    let expected = 1e-3 * (l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * bend.cos()).sqrt();
+    for e in &a.effectors {
+        let p = &e.position;
+        assert_within(&e.name, (p.lb, p.ub), expected, robot.model.gaps.position);
+        assert!(p.ub - p.lb <= robot.model.gaps.position);
+    }
+    let dir = fixture("");
+    assert_eq!(
+        run(&dir, &["check", "mimic_gripper_fingers.yaml"]).status.code(),
+        Some(0)
+    );
+}
