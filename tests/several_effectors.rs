@@ -45,7 +45,10 @@ fn assert_per_frame_matches_single_runs(robot: &Robot, a: &PoseAnalysis) {
     for (k, e) in a.effectors.iter().enumerate() {
         assert_eq!(e.name, robot.model.platforms()[k].name);
         let (_, single, _) = analysed(robot.model.with_platform(k));
-        assert!(single.effectors.is_empty(), "a single frame has no per-frame entries");
+        assert!(
+            single.effectors.is_empty(),
+            "a single frame has no per-frame entries"
+        );
         for (what, per, one) in [
             ("orientation", &e.orientation, &single.orientation),
             ("position", &e.position, &single.position),
@@ -74,15 +77,25 @@ fn frames_at(model: &Model, q: &DVector<f64>, values: &[(usize, f64)]) -> Vec<[V
     let nominal = {
         let mut data = Data::new(model);
         paratol::kin::forward_kinematics(model, &mut data, q);
-        model.platforms().iter().map(|p| data.frame(p)).collect::<Vec<_>>()
+        model
+            .platforms()
+            .iter()
+            .map(|p| data.frame(p))
+            .collect::<Vec<_>>()
     };
     let mut data = Data::new(model);
-    let held: Vec<Prescribed> = values.iter().map(|&(j, v)| Prescribed::Joint(j, v)).collect();
+    let held: Vec<Prescribed> = values
+        .iter()
+        .map(|&(j, v)| Prescribed::Joint(j, v))
+        .collect();
     let opts = AssemblyOptions {
         tolerance: 1e-13,
         ..AssemblyOptions::default()
     };
-    assert!(assemble(model, &mut data, q, &held, &opts).converged, "the loops close");
+    assert!(
+        assemble(model, &mut data, q, &held, &opts).converged,
+        "the loops close"
+    );
     model
         .platforms()
         .iter()
@@ -127,13 +140,16 @@ fn vertex_max(rows: &DMatrix<f64>, play: f64) -> f64 {
     let m = rows.select_columns(cols.iter());
     (0..1usize << cols.len())
         .map(|bits| {
-            let dq = DVector::from_fn(cols.len(), |i, _| {
-                if bits >> i & 1 == 1 {
-                    play
-                } else {
-                    -play
-                }
-            });
+            let dq = DVector::from_fn(
+                cols.len(),
+                |i, _| {
+                    if bits >> i & 1 == 1 {
+                        play
+                    } else {
+                        -play
+                    }
+                },
+            );
             (&m * dq).norm()
         })
         .fold(0.0, f64::max)
@@ -225,7 +241,10 @@ fn quadruped_every_foot_in_one_run_with_per_frame_columns() {
     let tmp = tempfile::tempdir().expect("a temporary folder");
     let out_dir = tmp.path().join("out");
     let out_arg = out_dir.to_str().expect("utf-8");
-    let analyze = run(&dir, &["analyze", "quadruped_linear.yaml", "--out", out_arg]);
+    let analyze = run(
+        &dir,
+        &["analyze", "quadruped_linear.yaml", "--out", out_arg],
+    );
     assert_eq!(analyze.status.code(), Some(0), "{}", text(&analyze.stderr));
     let csv = std::fs::read_to_string(out_dir.join("results.csv")).expect("results.csv");
     let mut lines = csv.lines();
@@ -246,8 +265,14 @@ fn quadruped_every_foot_in_one_run_with_per_frame_columns() {
         "position_error_lb_m",
         "position_error_ub_m",
     ] {
-        let per: Vec<f64> = names.iter().map(|f| col(&format!("ee_{f}_{part}"))).collect();
-        assert_eq!(col(part), per.iter().copied().fold(f64::NEG_INFINITY, f64::max));
+        let per: Vec<f64> = names
+            .iter()
+            .map(|f| col(&format!("ee_{f}_{part}")))
+            .collect();
+        assert_eq!(
+            col(part),
+            per.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        );
     }
     let summary: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(out_dir.join("summary.json")).expect("summary.json"),
@@ -287,7 +312,34 @@ fn gripper_fingertips_meet_the_closed_form() {
     }
     let dir = fixture("");
     assert_eq!(
-        run(&dir, &["check", "mimic_gripper_fingers.yaml"]).status.code(),
+        run(&dir, &["check", "mimic_gripper_fingers.yaml"])
+            .status
+            .code(),
         Some(0)
+    );
+}
+
+#[test]
+fn contributions_are_taken_at_the_frame_of_the_maximum() {
+    use paratol::contributors::{contributions, Figure};
+    let model = load(&fixture("digit_2legs_feet.yaml"), None).expect("loads");
+    let robot = Robot::new(model);
+    let settings = PoseSettings::new(SourceSet::All);
+    let sweep = paratol::analysis::sweep(&robot, &settings, 1, &|| {}).expect("sweep");
+    let a = sweep.records[0].analysis.as_ref().expect("reachable");
+    // The left foot's position error is the larger (robots differ left and right).
+    let left = &a.effectors[1].position;
+    assert!(left.ub > a.effectors[0].position.ub + robot.model.gaps.position);
+    let c = contributions(&robot, &sweep, &settings).expect("contributions");
+    let f = c.figure(Figure::Position);
+    assert_eq!(f.end_effector.as_deref(), Some("foot_left"));
+    // h(û) at s = 1 is the left foot's maximum (within its gap): the support solves range
+    // over that frame's error, not the first frame's.
+    let h = f.support.expect("a support value");
+    assert!(
+        (left.lb - 1e-9 * left.ub..=left.ub + 1e-9 * left.ub).contains(&h),
+        "h = {h}, left foot in [{}, {}]",
+        left.lb,
+        left.ub
     );
 }

@@ -8,8 +8,8 @@ use std::time::Instant;
 
 use nalgebra::{DVector, Vector6};
 
-use super::effectors::max_over;
 use super::cache::{bound_key, energy_key, margin_key, memo, EnergySolution};
+use super::effectors::max_over;
 use crate::graph::Graph;
 use crate::kin::Data;
 use crate::linear::{linear_model, Layout, LinearModel, SourceKind};
@@ -217,12 +217,22 @@ pub fn analyse_linear(
     for lk in super::effectors::effector_models(lin) {
         let clock = Instant::now();
         let parts = [ErrorPart::Orientation, ErrorPart::Position];
-        let [me_o, me_p] =
-            problem::max_errors(model, layout, &lk, settings.sources, parts, state.held.as_ref());
-        per_o.push(bound_over(model, &me_o, parts[0], &margin, &state, settings)?);
+        let [me_o, me_p] = problem::max_errors(
+            model,
+            layout,
+            &lk,
+            settings.sources,
+            parts,
+            state.held.as_ref(),
+        );
+        per_o.push(bound_over(
+            model, &me_o, parts[0], &margin, &state, settings,
+        )?);
         timings.orientation += clock.elapsed().as_secs_f64();
         let clock = Instant::now();
-        per_p.push(bound_over(model, &me_p, parts[1], &margin, &state, settings)?);
+        per_p.push(bound_over(
+            model, &me_p, parts[1], &margin, &state, settings,
+        )?);
         timings.position += clock.elapsed().as_secs_f64();
     }
     let orientation = max_over(&per_o.iter().collect::<Vec<_>>());

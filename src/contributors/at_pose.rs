@@ -38,6 +38,9 @@ pub struct Scaled {
     /// The elastic state the max-error problems hold (None inside the assembly zone or
     /// with sources `clearances`).
     pub held: Option<Held>,
+    /// The end effector (index of `Model::platforms`) whose error the support solves
+    /// range over: the frame of the figure's maximum (docs/tolerance-file.md).
+    pub effector: usize,
 }
 
 /// Why a scaled pose gave no value.
@@ -107,6 +110,7 @@ pub fn scaled_pose(
         model,
         lin,
         held,
+        effector: 0,
     }))
 }
 
@@ -118,10 +122,14 @@ fn max_error_set(
     settings: &PoseSettings,
     part: ErrorPart,
 ) -> std::result::Result<problem::MaxErrorProblem, Failure> {
+    let lin = match s.lin.effectors() {
+        1 => std::borrow::Cow::Borrowed(&s.lin),
+        _ => std::borrow::Cow::Owned(s.lin.at_effector(s.effector)),
+    };
     let me = problem::max_error(
         &s.model,
         layout,
-        &s.lin,
+        &lin,
         settings.sources,
         part,
         s.held.as_ref(),

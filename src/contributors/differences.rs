@@ -40,7 +40,7 @@ pub(super) fn scaled_values(
     layout: &Layout,
     data: &Data,
     settings: &PoseSettings,
-    asked: &[(Figure, Option<[f64; 3]>)],
+    asked: &[(Figure, Option<[f64; 3]>, usize)],
     socps: &mut usize,
 ) -> Result<Values> {
     let mut jobs: Vec<(usize, f64, Scope)> = vec![(usize::MAX, 1.0, Scope::Whole)];
@@ -98,15 +98,16 @@ fn figures(
     layout: &Layout,
     data: &Data,
     settings: &PoseSettings,
-    asked: &[(Figure, Option<[f64; 3]>)],
+    asked: &[(Figure, Option<[f64; 3]>, usize)],
     n: &mut usize,
 ) -> Result<Figures> {
-    let s = match scaled_pose(m, layout, data, settings, n)? {
+    let mut s = match scaled_pose(m, layout, data, settings, n)? {
         Err(f) => return Ok(vec![Err(f); asked.len()]),
         Ok(s) => s,
     };
     let mut v = Vec::with_capacity(asked.len());
-    for &(figure, dir) in asked {
+    for &(figure, dir, effector) in asked {
+        s.effector = effector;
         v.push(match (figure.part(), dir) {
             (Some(part), Some(u)) => support_value(&s, layout, settings, part, u, n)?,
             _ if s.margin.is_finite() => Ok(s.margin),

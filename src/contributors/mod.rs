@@ -127,9 +127,9 @@ pub fn contributions(
             .into_iter()
             .filter(|&k| figures[k].outcome == FigureOutcome::Computed)
             .collect();
-        let asked: Vec<(Figure, Option<[f64; 3]>)> = at
+        let asked: Vec<(Figure, Option<[f64; 3]>, usize)> = at
             .iter()
-            .map(|&k| (figures[k].figure, figures[k].direction))
+            .map(|&k| (figures[k].figure, figures[k].direction, figures[k].effector))
             .collect();
         let values = differences::scaled_values(model, layout, &data, &tight, &asked, &mut socps)?;
         for (i, &k) in at.iter().enumerate() {

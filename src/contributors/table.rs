@@ -208,6 +208,8 @@ mod tests {
                 pose: Some(0),
                 at: Vec::new(),
                 direction: None,
+                end_effector: None,
+                effector: 0,
                 support: None,
                 sum: None,
                 outcome: FigureOutcome::Computed,

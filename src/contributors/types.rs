@@ -74,6 +74,13 @@ pub struct FigureSensitivity {
     pub at: Vec<(String, f64)>,
     /// û, the worst direction (base axes; errors only).
     pub direction: Option<[f64; 3]>,
+    /// With several end effectors, the frame whose error is the figure's maximum (the
+    /// one differentiated); absent for one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub end_effector: Option<String>,
+    /// Its index in `Model::platforms` (0 for one frame).
+    #[serde(skip)]
+    pub effector: usize,
     /// The value differentiated at s = 1: h(û) (≈ F within the gap) or t*.
     pub support: Option<f64>,
     /// Σ of the contributions (Euler: = `support` for errors when every tolerance is in a

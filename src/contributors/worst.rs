@@ -33,6 +33,8 @@ pub(super) fn worst(figure: Figure, sweep: &SweepResult, model: &Model) -> Figur
         pose: None,
         at: Vec::new(),
         direction: None,
+        end_effector: None,
+        effector: 0,
         support: None,
         sum: None,
         outcome: FigureOutcome::NoPose,
@@ -75,6 +77,15 @@ pub(super) fn worst(figure: Figure, sweep: &SweepResult, model: &Model) -> Figur
         Figure::Orientation => model.gaps.orientation,
         _ => model.gaps.position,
     };
+    // Several end effectors: the frame whose bound is the maximum (its LB is the pose's).
+    let per = a.effectors.iter().map(|e| match figure {
+        Figure::Orientation => &e.orientation,
+        _ => &e.position,
+    });
+    if let Some(k) = per.clone().position(|b| b.lb == bound.lb) {
+        out.effector = k;
+        out.end_effector = Some(a.effectors[k].name.clone());
+    }
     let w = bound.vector;
     let norm = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
     let positive = norm > 0.0;
@@ -100,7 +111,7 @@ pub(super) fn sharpen(
     if !at.iter().any(|&k| needs(&figures[k])) {
         return Ok(());
     }
-    let base = match scaled_pose(model.clone(), layout, data, settings, socps)? {
+    let mut base = match scaled_pose(model.clone(), layout, data, settings, socps)? {
         Ok(b) => b,
         Err(e) => {
             for &k in at {
@@ -114,6 +125,7 @@ pub(super) fn sharpen(
         let (Some(part), Some(u)) = (figures[k].figure.part(), figures[k].direction) else {
             continue;
         };
+        base.effector = figures[k].effector;
         match at_pose::refine_direction(&base, layout, settings, part, u, socps)? {
             Ok((u, _)) => figures[k].direction = Some(u),
             Err(e) => figures[k].outcome = FigureOutcome::Failed(e.to_string()),

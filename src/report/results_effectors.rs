@@ -110,7 +110,11 @@ pub fn summary(model: &Model, result: &SweepResult) -> Vec<EffectorSummary> {
             let (max_p, p_at) = max_of(result, k, ub(|e| &e.position));
             let certified = (result.records.iter())
                 .filter_map(|r| r.analysis.as_ref())
-                .filter(|a| a.effectors.get(k).is_some_and(|e| certified(e, a.held.is_some())))
+                .filter(|a| {
+                    a.effectors
+                        .get(k)
+                        .is_some_and(|e| certified(e, a.held.is_some()))
+                })
                 .count();
             let req = &model.requirements;
             let mut requirements = Vec::new();

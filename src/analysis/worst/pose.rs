@@ -51,8 +51,12 @@ pub fn analyse_worst(
     let (mut per_o, mut per_p) = (Vec::new(), Vec::new());
     for lk in crate::analysis::effectors::effector_models(lin) {
         let [me_o, me_p] = max_errors_box(model, layout, &lk, &gbox, parts);
-        per_o.push(worst_error(model, layout, &me_o, parts[0], &gbox, settings)?);
-        per_p.push(worst_error(model, layout, &me_p, parts[1], &gbox, settings)?);
+        per_o.push(worst_error(
+            model, layout, &me_o, parts[0], &gbox, settings,
+        )?);
+        per_p.push(worst_error(
+            model, layout, &me_p, parts[1], &gbox, settings,
+        )?);
     }
     let orientation = max_over(&per_o.iter().collect::<Vec<_>>());
     let position = max_over(&per_p.iter().collect::<Vec<_>>());
