@@ -110,6 +110,18 @@ fn three_shards_merged_equal_the_whole_batch_and_a_broken_design_is_its_own_row(
             "{f}"
         );
     }
+    // Each design's summaries too: no timing in them (it is in timings.csv).
+    for design in ["play10", "play20", "play40", "play5"] {
+        for f in ["summary.json", "clearances/summary.json"] {
+            let (w, m) = (
+                dir.join("whole").join(design),
+                dir.join("merged").join(design),
+            );
+            let whole_text = read(&w.join(f));
+            assert!(!whole_text.contains("elapsed_s"), "{design}/{f}");
+            assert_eq!(whole_text, read(&m.join(f)), "{design}/{f}");
+        }
+    }
     // The shards hold every 3rd design: shard 2 has designs 1 and 4 (0-based).
     let s2 = rows(&read(&dir.join("s2/batch.csv")));
     let names: Vec<&str> = s2.iter().map(|r| r["design"].as_str()).collect();
@@ -314,6 +326,33 @@ fn sigterm_stops_between_poses_and_leaves_only_finished_designs() {
         );
     }
     assert!(!dir.join(".run.lock").exists());
+}
+
+#[test]
+fn progress_lines_on_a_non_terminal_stderr_unless_quiet() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let file = design(dir, "one", 10.0, 2, 100.0);
+    let batch = |extra: &[&str]| {
+        let mut a = vec!["batch", file.as_str(), "--out", "out"];
+        a.extend_from_slice(extra);
+        // A line at every pose instead of every 5 s, so a short run shows them.
+        let o = Command::new(env!("CARGO_BIN_EXE_paratol"))
+            .args(&a)
+            .current_dir(dir)
+            .env("PARATOL_PROGRESS_EVERY", "0")
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+        text(&o.stderr)
+    };
+    let lines = batch(&[]);
+    let counts: Vec<&str> = lines.lines().filter(|l| l.starts_with("batch: ")).collect();
+    assert!(counts.len() >= 2, "{lines}");
+    assert!(counts[0].starts_with("batch: 1/"), "{lines}");
+    assert!(counts.iter().all(|l| l.contains(" poses in ")), "{lines}");
+    let quiet = batch(&["--quiet"]);
+    assert!(!quiet.contains("poses in"), "{quiet}");
 }
 
 #[test]

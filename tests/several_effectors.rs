@@ -343,3 +343,41 @@ fn contributions_are_taken_at_the_frame_of_the_maximum() {
         left.ub
     );
 }
+
+#[test]
+fn export_without_at_gives_the_initial_pose_problem_of_each_end_effector() {
+    use paratol::problem::NormProblem;
+    use paratol::solve::max_norm;
+    // The biped file has no workspace: `export` without --at takes its initial pose.
+    let model = load(&fixture("digit_2legs_feet.yaml"), None).expect("loads");
+    let (robot, a, _) = analysed(model);
+    let dir = fixture("");
+    let export = |extra: &[&str]| {
+        let mut args = vec!["export", "digit_2legs_feet.yaml", "--problem", "position"];
+        args.extend_from_slice(extra);
+        run(&dir, &args)
+    };
+    let none = export(&[]);
+    assert_eq!(none.status.code(), Some(2));
+    assert!(
+        text(&none.stderr).contains("--effector NAME"),
+        "{}",
+        text(&none.stderr)
+    );
+    let gap = robot.model.gaps.position;
+    let settings = PoseSettings::new(SourceSet::All).solve;
+    for e in &a.effectors {
+        let out = export(&["--effector", &e.name]);
+        assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+        let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+        let symmetric = json["symmetric"].as_bool().expect("`symmetric`");
+        let p: NormProblem = serde_json::from_value(json).expect("a norm problem");
+        let b = max_norm(&p, gap, symmetric, &settings).expect("bound");
+        // Both pairs are certified to the gap around the same maximum.
+        assert!(
+            b.lb <= e.position.ub + gap && e.position.lb <= b.ub + gap,
+            "{}",
+            e.name
+        );
+    }
+}

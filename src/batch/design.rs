@@ -17,7 +17,7 @@ use crate::error::Result;
 use crate::kin::Grid;
 use crate::problem::SourceSet;
 use crate::report::atomic::stage::Staged;
-use crate::report::study_files::{write_tables, Studies};
+use crate::report::study_files::{write_tables_timed, Studies};
 use crate::sweep::SweepResult;
 
 /// What every design of a run shares.
@@ -150,7 +150,10 @@ fn write_studies(
     let mut summaries = Vec::new();
     for (s, result) in done {
         let dir = cx.studies.folder(root, *s);
-        summaries.push(write_tables(model, result, *s, &dir).map_err(|e| set.explain(e))?);
+        // Untimed: a design's folder is the same bytes whether run at once, in shards or
+        // resumed (its time is in timings.csv).
+        let written = write_tables_timed(model, result, *s, &dir, false);
+        summaries.push(written.map_err(|e| set.explain(e))?);
     }
     if cx.plots {
         let mut between = || Ok::<(), crate::Error>(());

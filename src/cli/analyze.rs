@@ -188,7 +188,7 @@ fn print_summary(s: &results::Summary, dir: &Path) {
         value(s.max_position_error_ub_m, "m"),
         certificates(s),
         s.socp_solves,
-        s.elapsed_s,
+        s.elapsed_s.unwrap_or_default(),
         dir.display()
     );
     if let Some(w) = &s.worst_case {

@@ -30,6 +30,8 @@ const SHOWN: usize = 20;
 /// The bar over every pose of the designs to compute; `designs k/n` in its message.
 struct Bar {
     bar: Option<indicatif::ProgressBar>,
+    /// On a non-terminal stderr (a log, a CI job): a line every few seconds.
+    lines: Option<super::progress::Lines>,
     total: std::sync::atomic::AtomicUsize,
     done: std::sync::atomic::AtomicUsize,
 }
@@ -45,8 +47,11 @@ impl Bar {
             bar.set_style(style.progress_chars("=> "));
             bar
         });
+        let terminal = std::io::stderr().is_terminal();
+        let lines = (!quiet && !terminal).then(|| super::progress::Lines::new(0, "batch".into()));
         Bar {
             bar,
+            lines,
             total: 0.into(),
             done: 0.into(),
         }
@@ -68,12 +73,18 @@ impl Progress for Bar {
         if let Some(b) = &self.bar {
             b.set_length(poses);
         }
+        if let Some(l) = &self.lines {
+            l.set_total(poses);
+        }
         self.message();
     }
 
     fn pose(&self) {
         if let Some(b) = &self.bar {
             b.inc(1);
+        }
+        if let Some(l) = &self.lines {
+            l.inc();
         }
     }
 
@@ -121,6 +132,9 @@ pub fn run(args: Args) -> Outcome {
     let outcome = run_batch(&inputs, &options, &out, &bar);
     if let Some(b) = &bar.bar {
         b.finish_and_clear();
+    }
+    if let Some(l) = &bar.lines {
+        l.finish();
     }
     super::interrupt::checkpoint(&format!(
         "{} holds the designs finished so far; --resume goes on from there",

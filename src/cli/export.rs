@@ -6,17 +6,25 @@ use std::path::Path;
 use anyhow::{bail, Context};
 
 use paratol::analysis::parts::{assembly_margin, elastic_state, ElasticState, PoseSettings};
-use paratol::kin::assemble_at;
 use paratol::kin::Data;
+use paratol::kin::{assemble_at, assemble_initial};
 use paratol::linear::{linear_model, Layout};
 use paratol::problem::{self, ErrorPart, SourceSet};
 
 use super::{coords::parse_at, Outcome, ProblemKind, Sources};
 
+/// Which pose and which end effector to export.
+pub struct Request<'a> {
+    /// `--at`; None: the initial pose of the file's `workspace.initial`.
+    pub at: Option<&'a str>,
+    /// `--effector`: needed for an error problem when `platform:` names several frames.
+    pub effector: Option<&'a str>,
+}
+
 pub fn run(
     sidecar: &Path,
     robot: Option<&Path>,
-    at: &str,
+    request: Request,
     kind: ProblemKind,
     sources: Sources,
 ) -> Outcome {
@@ -35,18 +43,36 @@ pub fn run(
             bail!("export prints one problem: use --sources all or --sources clearances")
         }
     };
-    let (_, prescribed) = parse_at(&model, at)?;
+    let effector = effector(&model, sidecar, request.effector, kind)?;
     let mut data = Data::new(&model);
-    let a = assemble_at(&model, &mut data, &prescribed);
+    let (a, pose) = match request.at {
+        Some(at) => {
+            let (_, prescribed) = parse_at(&model, at)?;
+            (
+                assemble_at(&model, &mut data, &prescribed),
+                format!("--at {at}"),
+            )
+        }
+        None => (
+            assemble_initial(&model, &mut data),
+            "the initial pose".to_string(),
+        ),
+    };
     if !a.converged {
         bail!(
-            "--at {at}: the pose is unreachable (closure residual {:.3e} m, {:.3e} rad)",
+            "{pose}: the pose is unreachable (closure residual {:.3e} m, {:.3e} rad)",
             a.residual_m,
             a.residual_rad
         );
     }
+    // The pose of the assembly (assemble_initial leaves `data` where its solve stopped).
+    paratol::kin::forward_kinematics(&model, &mut data, &a.q);
     let layout = Layout::new(&model);
     let lin = linear_model(&model, &data, &layout);
+    let lin = match lin.effectors() {
+        1 => lin,
+        _ => lin.at_effector(effector),
+    };
     let json = match kind {
         ProblemKind::Assembly => {
             serde_json::to_value(problem::assembly(&model, &layout, &lin, sources).problem)?
@@ -91,4 +117,33 @@ pub fn run(
         serde_json::to_string(&json).context("cannot print the problem")?
     );
     Ok(true)
+}
+
+/// The end effector an error problem is taken at: the only one, or `--effector`'s (an
+/// index of `Model::platforms`). Several frames and no `--effector` is a usage error.
+fn effector(
+    model: &paratol::model::Model,
+    sidecar: &Path,
+    name: Option<&str>,
+    kind: ProblemKind,
+) -> anyhow::Result<usize> {
+    let names: Vec<&str> = model.platforms().iter().map(|p| p.name.as_str()).collect();
+    let error_problem = matches!(kind, ProblemKind::Orientation | ProblemKind::Position);
+    match name {
+        Some(n) => names.iter().position(|p| *p == n).with_context(|| {
+            format!(
+                "--effector {n}: not an end effector of {} (its `platform:` names {})",
+                sidecar.display(),
+                names.join(", ")
+            )
+        }),
+        None if error_problem && names.len() > 1 => bail!(
+            "{}: `platform:` names {} end effectors ({}); choose the one whose problem is \
+             printed with --effector NAME",
+            sidecar.display(),
+            names.len(),
+            names.join(", ")
+        ),
+        None => Ok(0),
+    }
 }

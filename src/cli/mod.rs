@@ -234,10 +234,15 @@ pub enum Command {
         sidecar: PathBuf,
         #[arg(long)]
         robot: Option<PathBuf>,
+        /// The pose (workspace coordinates); without it, the initial pose.
         #[arg(long)]
-        at: String,
+        at: Option<String>,
         #[arg(long, value_enum)]
         problem: ProblemKind,
+        /// With several end effectors, the frame whose orientation / position problem is
+        /// printed.
+        #[arg(long)]
+        effector: Option<String>,
         #[arg(long, value_enum, default_value = "all")]
         sources: Sources,
     },
@@ -334,8 +339,15 @@ pub fn run(cli: Cli) -> Outcome {
             robot,
             at,
             problem,
+            effector,
             sources,
-        } => export::run(&sidecar, robot.as_deref(), &at, problem, sources),
+        } => {
+            let pose = export::Request {
+                at: at.as_deref(),
+                effector: effector.as_deref(),
+            };
+            export::run(&sidecar, robot.as_deref(), pose, problem, sources)
+        }
     }
 }
 

@@ -187,7 +187,10 @@ pub struct Summary {
     pub max_energy_j: Option<f64>,
     pub max_orientation_error_ub_rad: Option<f64>,
     pub max_position_error_ub_m: Option<f64>,
-    pub elapsed_s: f64,
+    /// Seconds of the run; absent in a batch design's folder, whose bytes must not depend
+    /// on the machine's speed (docs/batch.md: the time is in `timings.csv`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub elapsed_s: Option<f64>,
     pub socp_solves: usize,
     pub sources: String,
     /// Reachable poses whose bounds are proven (`certified` or
@@ -336,7 +339,7 @@ pub fn summary(model: &Model, result: &SweepResult, sources: &str) -> Summary {
         max_energy_j: max_e,
         max_orientation_error_ub_rad: max_o,
         max_position_error_ub_m: max_p,
-        elapsed_s: result.elapsed_s,
+        elapsed_s: Some(result.elapsed_s),
         socp_solves: result.socps,
         sources: sources.into(),
         certified,

@@ -67,12 +67,28 @@ pub fn write_tables(
     set: SourceSet,
     dir: &Path,
 ) -> crate::Result<Summary> {
+    write_tables_timed(model, result, set, dir, true)
+}
+
+/// [`write_tables`]; with `timed` false the written `summary.json` has no `elapsed_s`
+/// (a batch design's folder: the same bytes on any machine, sharded or not).
+pub fn write_tables_timed(
+    model: &Model,
+    result: &SweepResult,
+    set: SourceSet,
+    dir: &Path,
+    timed: bool,
+) -> crate::Result<Summary> {
     write_atomic(
         &dir.join("results.csv"),
         results::results_csv(model, result)?.as_bytes(),
     )?;
     let summary = results::summary(model, result, set.name());
-    write_atomic(&dir.join("summary.json"), &pretty(&summary)?)?;
+    let written = Summary {
+        elapsed_s: summary.elapsed_s.filter(|_| timed),
+        ..summary.clone()
+    };
+    write_atomic(&dir.join("summary.json"), &pretty(&written)?)?;
     if let Some(text) = worst_robot(model, result) {
         write_atomic(&dir.join("worst_robot.yaml"), text.as_bytes())?;
     }
