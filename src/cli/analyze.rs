@@ -188,11 +188,21 @@ fn print_summary(s: &results::Summary, dir: &Path) {
         value(s.max_position_error_ub_m, "m"),
         certificates(s),
         s.socp_solves,
-        s.elapsed_s,
+        s.elapsed_s.unwrap_or_default(),
         dir.display()
     );
     if let Some(w) = &s.worst_case {
         print_worst(w);
+    }
+    for e in &s.end_effectors {
+        out!(
+            "  end effector `{}`: max orientation error ≤ {}; max position error ≤ {}; {} of {} certified",
+            e.name,
+            value(e.max_orientation_error_ub_rad, "rad"),
+            value(e.max_position_error_ub_m, "m"),
+            e.certified,
+            s.reachable
+        );
     }
     for r in &s.requirements {
         out!(
