@@ -196,7 +196,10 @@ pub fn apply_request(inputs: &mut [DesignInput], request: &Request) {
             let taken = std::mem::replace(slot.as_mut(), Err(Error::Usage(String::new())));
             **slot = taken.and_then(|m| request.apply(m));
         }
-        d.request = Some(Box::new(request.clone()));
+        // A row of another shard (no spec, no model) is never loaded: no request kept.
+        if d.spec.is_some() || d.model.get().is_some() {
+            d.request = Some(Box::new(request.clone()));
+        }
         if !request.population.is_empty() {
             d.input.extend_from_slice(tag.as_bytes());
             d.identity = sha256_hex(format!("{}{tag}", d.identity).as_bytes());
@@ -225,7 +228,7 @@ pub fn check_name(name: &str) -> std::result::Result<(), String> {
 /// Every design name is a plain folder name and no two designs share one: checked before
 /// any work, since each design's results go to `DIR/<name>/`.
 pub fn check_names(inputs: &[DesignInput]) -> Result<()> {
-    let mut seen: std::collections::HashMap<&str, &DesignInput> = Default::default();
+    let mut seen: HashMap<&str, &DesignInput> = HashMap::with_capacity(inputs.len());
     for d in inputs {
         let n = d.name.as_str();
         if let Err(m) = check_name(n) {

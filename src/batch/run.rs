@@ -87,11 +87,19 @@ pub fn run_batch(
         return Err(Error::Usage("no designs to check".into()));
     }
     super::input::check_names(inputs)?;
+    let shard = options.shard.unwrap_or(Shard::WHOLE);
+    // Only the shard's designs are hashed: the others are never looked at here.
     let hashes: Vec<String> = inputs
         .iter()
-        .map(|d| input_hash(d, options.studies, options.plots))
+        .enumerate()
+        .map(|(i, d)| {
+            if shard.holds(i) {
+                input_hash(d, options.studies, options.plots)
+            } else {
+                String::new()
+            }
+        })
         .collect();
-    let shard = options.shard.unwrap_or(Shard::WHOLE);
     let staging = Staging::Kept {
         resume: options.resume,
     };

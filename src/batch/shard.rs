@@ -3,7 +3,7 @@
 
 use super::input::DesignInput;
 use crate::error::{Error, Result};
-use crate::model::digest::hash_parts;
+use crate::model::digest::{hash_parts, Parts};
 use crate::report::study_files::Studies;
 
 /// One shard of a batch (1 ≤ k ≤ n); `1/1` is the whole batch.
@@ -61,13 +61,17 @@ impl std::str::FromStr for Shard {
 pub fn batch_id(inputs: &[DesignInput], studies: Studies, plots: bool) -> String {
     let version = concat!("paratol ", env!("CARGO_PKG_VERSION"));
     let options = format!("{version}\n{}\nplots {plots}", studies.names().join(","));
-    let mut parts: Vec<Vec<u8>> = vec![options.into_bytes()];
+    let mut h = Parts::default();
+    h.part(options.as_bytes());
+    let mut part = String::new();
     for d in inputs {
+        use std::fmt::Write;
+        part.clear();
         let row = d.variant_row.map_or(String::new(), |r| r.to_string());
-        parts.push(format!("{}\n{}\n{row}\n{}", d.name, d.file, d.identity).into_bytes());
+        let _ = write!(part, "{}\n{}\n{row}\n{}", d.name, d.file, d.identity);
+        h.part(part.as_bytes());
     }
-    let refs: Vec<&[u8]> = parts.iter().map(|p| p.as_slice()).collect();
-    hash_parts(&refs)[..32].to_string()
+    h.hex()[..32].to_string()
 }
 
 /// The input hash of one design: what its folder depends on (the tool's version, the

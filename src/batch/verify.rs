@@ -73,14 +73,49 @@ fn read(dir: &Path, rel: &str) -> Result<Vec<u8>, Mismatch> {
 
 /// The digest list of the folder `dir`, as written into `files.sha256`.
 pub fn digests(dir: &Path) -> Result<String, Mismatch> {
+    Ok(read_all(dir)?.0)
+}
+
+/// The bytes of a verified folder's files that are parsed after the digests (row,
+/// hash, summaries, tables): each file is read once, so what is checked against the row
+/// is what was hashed.
+pub struct Files(BTreeMap<String, Vec<u8>>);
+
+impl Files {
+    fn get(&self, rel: &str) -> Result<&[u8], Mismatch> {
+        self.0
+            .get(rel)
+            .map(Vec::as_slice)
+            .ok_or_else(|| bad(rel, "missing from the folder"))
+    }
+}
+
+/// Whether the verification parses `rel` after hashing it (the pictures are only hashed).
+fn parsed(rel: &str) -> bool {
+    rel == ROW_FILE
+        || rel == HASH_FILE
+        || rel.ends_with("summary.json")
+        || rel.ends_with("results.csv")
+}
+
+/// The digest list of `dir` and the bytes of its [`parsed`] files.
+fn read_all(dir: &Path) -> Result<(String, Files), Mismatch> {
     let mut list = Vec::new();
     files(dir, "", &mut list)?;
     list.sort();
     let mut text = String::new();
+    let mut kept = BTreeMap::new();
     for rel in list {
-        text.push_str(&format!("{}  {rel}\n", sha256_hex(&read(dir, &rel)?)));
+        let bytes = read(dir, &rel)?;
+        text.push_str(&sha256_hex(&bytes));
+        text.push_str("  ");
+        text.push_str(&rel);
+        text.push('\n');
+        if parsed(&rel) {
+            kept.insert(rel, bytes);
+        }
     }
-    Ok(text)
+    Ok((text, Files(kept)))
 }
 
 /// A digest list as a map file → digest.
@@ -91,13 +126,14 @@ fn listed(text: &str) -> BTreeMap<&str, &str> {
         .collect()
 }
 
-/// The folder's files are exactly those of its digest list, with those digests.
-pub fn check_digests(dir: &Path) -> Result<(), Mismatch> {
+/// The folder's files are exactly those of its digest list, with those digests; the
+/// bytes of those read back then.
+pub fn check_digests(dir: &Path) -> Result<Files, Mismatch> {
     let recorded = read(dir, DIGESTS_FILE)?;
     let recorded = String::from_utf8_lossy(&recorded).into_owned();
-    let now = digests(dir)?;
+    let (now, bytes) = read_all(dir)?;
     if recorded == now {
-        return Ok(());
+        return Ok(bytes);
     }
     let (was, is) = (listed(&recorded), listed(&now));
     let changed = was
@@ -119,10 +155,10 @@ pub fn verified_row(
     hash: Option<&str>,
     studies: Studies,
 ) -> Result<DesignRow, Mismatch> {
-    check_digests(dir)?;
-    let row: DesignRow = serde_json::from_slice(&read(dir, ROW_FILE)?)
+    let files = check_digests(dir)?;
+    let row: DesignRow = serde_json::from_slice(files.get(ROW_FILE)?)
         .map_err(|e| bad(ROW_FILE, format!("not a paratol row: {e}")))?;
-    let recorded = String::from_utf8_lossy(&read(dir, HASH_FILE)?)
+    let recorded = String::from_utf8_lossy(files.get(HASH_FILE)?)
         .trim()
         .to_string();
     if recorded != row.input_hash || hash.is_some_and(|h| h != recorded) {
@@ -132,7 +168,7 @@ pub fn verified_row(
         ));
     }
     if row.status != DesignStatus::InputError {
-        check_tables(dir, &row, studies)?;
+        check_tables(&files, &row, studies)?;
     }
     Ok(row)
 }
@@ -163,21 +199,21 @@ fn max(a: Option<f64>, b: Option<f64>) -> Option<f64> {
 /// One source set's summary.json, checked to hold its pose counts, with as many
 /// results.csv rows as it has poses.
 fn summary_of(
-    dir: &Path,
+    files: &Files,
     studies: Studies,
     set: crate::problem::SourceSet,
 ) -> Result<serde_json::Value, Mismatch> {
     let folder = studies.folder(Path::new(""), set);
     let rel = |f: &str| folder.join(f).to_string_lossy().replace('\\', "/");
     let (sum_rel, csv_rel) = (rel("summary.json"), rel("results.csv"));
-    let s: serde_json::Value = serde_json::from_slice(&read(dir, &sum_rel)?)
+    let s: serde_json::Value = serde_json::from_slice(files.get(&sum_rel)?)
         .map_err(|e| bad(&sum_rel, format!("not a summary: {e}")))?;
     let count = |k: &str| s.get(k).and_then(serde_json::Value::as_u64);
     let (Some(poses), Some(_), Some(_)) = (count("poses"), count("reachable"), count("certified"))
     else {
         return Err(bad(&sum_rel, "no pose counts"));
     };
-    let rows = csv::Reader::from_reader(&read(dir, &csv_rel)?[..])
+    let rows = csv::Reader::from_reader(files.get(&csv_rel)?)
         .records()
         .try_fold(0u64, |n, r| r.map(|_| n + 1))
         .map_err(|e| bad(&csv_rel, e.to_string()))?;
@@ -189,13 +225,13 @@ fn summary_of(
 }
 
 /// The row's figures and verdicts are those of the folder's summaries and tables.
-fn check_tables(dir: &Path, row: &DesignRow, studies: Studies) -> Result<(), Mismatch> {
+fn check_tables(files: &Files, row: &DesignRow, studies: Studies) -> Result<(), Mismatch> {
     let (mut certified, mut reachable, mut all_certified) = (0u64, 0u64, true);
     let (mut energy, mut orient, mut pos) = (None, None, None);
     let mut assemble: Option<f64> = None;
     let mut verdicts = BTreeMap::new();
     for set in studies.sets() {
-        let s = summary_of(dir, studies, set)?;
+        let s = summary_of(files, studies, set)?;
         let count = |k: &str| s.get(k).and_then(serde_json::Value::as_u64).unwrap_or(0);
         let (r, c) = (count("reachable"), count("certified"));
         reachable += r;

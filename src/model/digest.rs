@@ -1,79 +1,52 @@
-//! SHA-256 (FIPS 180-4), for the input hash of a design and the id of a batch (one
+//! SHA-256 (FIPS 180-4, the `sha2` crate), for the input hash of a design and the id of a batch (one
 //! digest for both, [`crate::model::design::DesignSpec::input_hash`] and the batch rows): a
 //! content hash that is the same on every machine and every run, so `--resume` and
 //! `merge` can compare what they find with what they would compute.
 
-const K: [u32; 64] = [
-    0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1, 0x923f82a4, 0xab1c5ed5,
-    0xd807aa98, 0x12835b01, 0x243185be, 0x550c7dc3, 0x72be5d74, 0x80deb1fe, 0x9bdc06a7, 0xc19bf174,
-    0xe49b69c1, 0xefbe4786, 0x0fc19dc6, 0x240ca1cc, 0x2de92c6f, 0x4a7484aa, 0x5cb0a9dc, 0x76f988da,
-    0x983e5152, 0xa831c66d, 0xb00327c8, 0xbf597fc7, 0xc6e00bf3, 0xd5a79147, 0x06ca6351, 0x14292967,
-    0x27b70a85, 0x2e1b2138, 0x4d2c6dfc, 0x53380d13, 0x650a7354, 0x766a0abb, 0x81c2c92e, 0x92722c85,
-    0xa2bfe8a1, 0xa81a664b, 0xc24b8b70, 0xc76c51a3, 0xd192e819, 0xd6990624, 0xf40e3585, 0x106aa070,
-    0x19a4c116, 0x1e376c08, 0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a, 0x5b9cca4f, 0x682e6ff3,
-    0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208, 0x90befffa, 0xa4506ceb, 0xbef9a3f7, 0xc67178f2,
-];
+use sha2::{Digest, Sha256};
 
-fn compress(state: &mut [u32; 8], block: &[u8]) {
-    let mut w = [0u32; 64];
-    for (i, c) in block.chunks_exact(4).enumerate() {
-        w[i] = u32::from_be_bytes([c[0], c[1], c[2], c[3]]);
+/// 32 digest bytes as 64 lowercase hex digits.
+fn hex(bytes: &[u8]) -> String {
+    const DIGITS: &[u8; 16] = b"0123456789abcdef";
+    let mut s = String::with_capacity(2 * bytes.len());
+    for b in bytes {
+        s.push(DIGITS[usize::from(b >> 4)] as char);
+        s.push(DIGITS[usize::from(b & 15)] as char);
     }
-    for i in 16..64 {
-        let s0 = w[i - 15].rotate_right(7) ^ w[i - 15].rotate_right(18) ^ (w[i - 15] >> 3);
-        let s1 = w[i - 2].rotate_right(17) ^ w[i - 2].rotate_right(19) ^ (w[i - 2] >> 10);
-        w[i] = w[i - 16]
-            .wrapping_add(s0)
-            .wrapping_add(w[i - 7])
-            .wrapping_add(s1);
-    }
-    let mut v = *state;
-    for i in 0..64 {
-        let [a, b, c, d, e, f, g, h] = v;
-        let s1 = e.rotate_right(6) ^ e.rotate_right(11) ^ e.rotate_right(25);
-        let ch = (e & f) ^ (!e & g);
-        let t1 = h
-            .wrapping_add(s1)
-            .wrapping_add(ch)
-            .wrapping_add(K[i])
-            .wrapping_add(w[i]);
-        let s0 = a.rotate_right(2) ^ a.rotate_right(13) ^ a.rotate_right(22);
-        let maj = (a & b) ^ (a & c) ^ (b & c);
-        let t2 = s0.wrapping_add(maj);
-        v = [t1.wrapping_add(t2), a, b, c, d.wrapping_add(t1), e, f, g];
-    }
-    for (s, x) in state.iter_mut().zip(v) {
-        *s = s.wrapping_add(x);
-    }
+    s
 }
 
 /// The SHA-256 digest of `data`, as 64 lowercase hex digits.
 pub fn sha256_hex(data: &[u8]) -> String {
-    let mut state: [u32; 8] = [
-        0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a, 0x510e527f, 0x9b05688c, 0x1f83d9ab,
-        0x5be0cd19,
-    ];
-    let mut padded = data.to_vec();
-    padded.push(0x80);
-    while padded.len() % 64 != 56 {
-        padded.push(0);
-    }
-    padded.extend_from_slice(&((data.len() as u64).wrapping_mul(8)).to_be_bytes());
-    for block in padded.chunks_exact(64) {
-        compress(&mut state, block);
-    }
-    state.iter().map(|w| format!("{w:08x}")).collect()
+    hex(&Sha256::digest(data))
 }
 
 /// Hash of several parts, each length-prefixed so that no two different lists give the
 /// same byte stream.
 pub fn hash_parts(parts: &[&[u8]]) -> String {
-    let mut all = Vec::new();
+    let mut h = Parts::default();
     for p in parts {
-        all.extend_from_slice(&(p.len() as u64).to_le_bytes());
-        all.extend_from_slice(p);
+        h.part(p);
     }
-    sha256_hex(&all)
+    h.hex()
+}
+
+/// [`hash_parts`] fed one part at a time (a batch id over 100 000 designs is hashed
+/// without holding every part).
+#[derive(Default)]
+pub struct Parts(Sha256);
+
+impl Parts {
+    /// Append one length-prefixed part.
+    pub fn part(&mut self, p: &[u8]) {
+        self.0.update((p.len() as u64).to_le_bytes());
+        self.0.update(p);
+    }
+
+    /// The digest of the parts so far, as 64 lowercase hex digits.
+    pub fn hex(self) -> String {
+        hex(&self.0.finalize())
+    }
 }
 
 #[cfg(test)]
@@ -96,5 +69,12 @@ mod tests {
             "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1"
         );
         assert_ne!(hash_parts(&[b"ab", b"c"]), hash_parts(&[b"a", b"bc"]));
+        // The length prefixes, little-endian u64, then the bytes.
+        let mut stream = Vec::new();
+        for p in [&b"ab"[..], b"c"] {
+            stream.extend_from_slice(&(p.len() as u64).to_le_bytes());
+            stream.extend_from_slice(p);
+        }
+        assert_eq!(hash_parts(&[b"ab", b"c"]), sha256_hex(&stream));
     }
 }

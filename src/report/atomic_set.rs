@@ -429,12 +429,26 @@ fn sync_dir(dir: &Path) {
 
 /// Flush every file under `dir`, then the folders: the pictures are written without a
 /// sync of their own, and a set must be on disk whole before it replaces the old one.
+/// On Linux one `syncfs` of the set's file system does it: a resumed set of 10 000
+/// design folders (hard links, whose inodes changed) would otherwise cost ~100 000
+/// `fsync` calls, each a journal commit.
 pub fn sync_tree(dir: &Path) {
+    #[cfg(target_os = "linux")]
+    if let Ok(f) = std::fs::File::open(dir) {
+        if rustix::fs::syncfs(&f).is_ok() {
+            return;
+        }
+    }
+    sync_each(dir);
+}
+
+/// [`sync_tree`] file by file, then folder by folder.
+fn sync_each(dir: &Path) {
     if let Ok(list) = std::fs::read_dir(dir) {
         for e in list.flatten() {
             let path = e.path();
             match e.file_type().map_or(Kind::Special, fs::of_type) {
-                Kind::Dir => sync_tree(&path),
+                Kind::Dir => sync_each(&path),
                 Kind::File => {
                     if let Ok(f) = std::fs::File::open(&path) {
                         let _ = f.sync_all();
@@ -450,30 +464,8 @@ pub fn sync_tree(dir: &Path) {
 /// Swap the names of two folders atomically (Linux 3.15+, most local file systems).
 #[cfg(target_os = "linux")]
 fn exchange(a: &Path, b: &Path) -> std::io::Result<()> {
-    use std::os::unix::ffi::OsStrExt;
-    let c = |p: &Path| std::ffi::CString::new(p.as_os_str().as_bytes()).map_err(reason_io);
-    let (a, b) = (c(a)?, c(b)?);
-    // SAFETY: two valid NUL-terminated paths, relative to the current folder.
-    let r = unsafe {
-        libc::syscall(
-            libc::SYS_renameat2,
-            libc::AT_FDCWD,
-            a.as_ptr(),
-            libc::AT_FDCWD,
-            b.as_ptr(),
-            libc::RENAME_EXCHANGE,
-        )
-    };
-    if r == 0 {
-        Ok(())
-    } else {
-        Err(std::io::Error::last_os_error())
-    }
-}
-
-#[cfg(target_os = "linux")]
-fn reason_io(e: std::ffi::NulError) -> std::io::Error {
-    std::io::Error::new(std::io::ErrorKind::InvalidInput, e)
+    use rustix::fs::{renameat_with, RenameFlags, CWD};
+    renameat_with(CWD, a, CWD, b, RenameFlags::EXCHANGE).map_err(std::io::Error::from)
 }
 
 #[cfg(not(target_os = "linux"))]
