@@ -7,10 +7,12 @@
 //! keyed by *all* the data a computation reads can be handed back instead of recomputed,
 //! bit for bit.
 //!
-//! * [`Key`]: 128 bits over the exact bit patterns of the data (P, q, A, b, cones, the
-//!   variable scales, the solver settings, gaps, seeds…), built with a [`KeyHasher`]. The
-//!   caller feeds everything the computation reads besides the key's tag; two different
-//!   inputs share a key with probability ~2⁻¹²⁸ (two independent 64-bit SipHash-1-3 states).
+//! * [`Key`]: the exact bit patterns of the data (P, q, A, b, cones, the variable scales,
+//!   the solver settings, gaps, seeds…), built with a [`KeyHasher`]. The caller feeds
+//!   everything the computation reads besides the key's tag. A 128-bit digest of the words
+//!   (two independent 64-bit SipHash-1-3 states) indexes the map, but two keys are equal
+//!   only when all their words are: a hit, a certified bound among them, never rests on a
+//!   digest that merely collides.
 //! * [`Cache`]: key → value (any `Clone + Send + Sync` type), bounded in bytes (oldest
 //!   entries evicted first). [`Cache::get_or_compute`] runs a computation at most once per
 //!   key at a time: a second thread asking for a key in progress waits for the first.
@@ -27,15 +29,41 @@ use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use super::SolveSettings;
 use crate::problem::{Cone, ConicProblem, Csc, NormProblem};
 
-/// A 128-bit digest of a computation's inputs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct Key(pub u128);
+/// A computation's inputs, word for word, with their 128-bit digest (the map's hash).
+#[derive(Debug, Clone)]
+pub struct Key {
+    digest: u128,
+    words: Arc<[u64]>,
+}
+
+impl PartialEq for Key {
+    fn eq(&self, other: &Key) -> bool {
+        self.digest == other.digest && self.words == other.words
+    }
+}
+
+impl Eq for Key {}
+
+impl std::hash::Hash for Key {
+    fn hash<H: Hasher>(&self, state: &mut H) {
+        state.write_u128(self.digest);
+    }
+}
+
+impl Key {
+    /// Bytes the key's words take in the cache.
+    fn bytes(&self) -> usize {
+        vec_bytes(&self.words)
+    }
+}
 
 /// Builds a [`Key`]: every value is fed with its length first (prefix-free), floats by
 /// their bit patterns (−0.0 ≠ 0.0, each NaN payload its own).
 pub struct KeyHasher {
     a: DefaultHasher,
     b: DefaultHasher,
+    /// Every word fed, compared in full on a hit.
+    words: Vec<u64>,
 }
 
 impl KeyHasher {
@@ -44,6 +72,7 @@ impl KeyHasher {
         let mut h = KeyHasher {
             a: DefaultHasher::new(),
             b: DefaultHasher::new(),
+            words: Vec::new(),
         };
         // Different first words: the two states never see the same stream.
         h.a.write_u64(0x9e37_79b9_7f4a_7c15);
@@ -55,6 +84,7 @@ impl KeyHasher {
     pub fn u64(&mut self, v: u64) -> &mut Self {
         self.a.write_u64(v);
         self.b.write_u64(v.rotate_left(29) ^ 0x5851_f42d_4c95_7f2d);
+        self.words.push(v);
         self
     }
 
@@ -162,7 +192,10 @@ impl KeyHasher {
     }
 
     pub fn finish(&self) -> Key {
-        Key(u128::from(self.a.finish()) << 64 | u128::from(self.b.finish()))
+        Key {
+            digest: u128::from(self.a.finish()) << 64 | u128::from(self.b.finish()),
+            words: self.words.as_slice().into(),
+        }
     }
 }
 
@@ -280,7 +313,7 @@ impl Cache {
                     inner = self.ready.wait(inner).unwrap_or_else(|e| e.into_inner());
                 }
                 None => {
-                    inner.map.insert(key, Slot::Pending);
+                    inner.map.insert(key.clone(), Slot::Pending);
                     break;
                 }
             }
@@ -290,7 +323,7 @@ impl Cache {
         drop(inner);
         let mut guard = PendingGuard {
             cache: self,
-            key,
+            key: key.clone(),
             armed: owns_slot,
         };
         let value = compute()?;
@@ -303,7 +336,7 @@ impl Cache {
     }
 
     fn store<T: Clone + Send + Sync + Footprint + 'static>(&self, key: Key, value: &T) {
-        let bytes = value.footprint() + std::mem::size_of::<T>() + 64;
+        let bytes = value.footprint() + std::mem::size_of::<T>() + 64 + key.bytes();
         let mut inner = self.lock();
         if bytes > self.capacity {
             inner.map.remove(&key);
@@ -311,7 +344,7 @@ impl Cache {
         }
         inner
             .map
-            .insert(key, Slot::Ready(Arc::new(value.clone()), bytes));
+            .insert(key.clone(), Slot::Ready(Arc::new(value.clone()), bytes));
         inner.order.push_back(key);
         inner.stats.bytes += bytes;
         while inner.stats.bytes > self.capacity {
@@ -368,7 +401,8 @@ mod tests {
 
     #[test]
     fn computes_once_per_key_and_evicts_the_oldest_past_the_bound() {
-        let cache = Cache::new(3 * (8 * 100 + std::mem::size_of::<Blob>() + 64));
+        let key_bytes = key("x", &[1.0]).bytes();
+        let cache = Cache::new(3 * (8 * 100 + std::mem::size_of::<Blob>() + 64 + key_bytes));
         let runs = AtomicUsize::new(0);
         let get = |k: f64| {
             cache
@@ -391,13 +425,30 @@ mod tests {
         // An error is returned and never stored.
         let k = key("x", &[9.0]);
         assert_eq!(
-            cache.get_or_compute::<Blob, _>(k, || Err("bad")),
+            cache.get_or_compute::<Blob, _>(k.clone(), || Err("bad")),
             Err("bad")
         );
         assert_eq!(
             cache.get_or_compute(k, || Ok::<_, ()>(Blob(vec![]))),
             Ok(Blob(vec![]))
         );
+    }
+
+    #[test]
+    fn a_digest_collision_is_not_a_hit() {
+        let cache = Cache::new(1 << 20);
+        let a = key("x", &[1.0]);
+        // Another input under the same digest (as a collision would give).
+        let forged = Key {
+            digest: a.digest,
+            words: key("x", &[2.0]).words,
+        };
+        assert_ne!(a, forged);
+        let get = |k: Key, v: f64| cache.get_or_compute(k, || Ok::<_, ()>(Blob(vec![v])));
+        assert_eq!(get(a.clone(), 1.0), Ok(Blob(vec![1.0])));
+        assert_eq!(get(forged, 2.0), Ok(Blob(vec![2.0])));
+        assert_eq!(get(a, 3.0), Ok(Blob(vec![1.0])));
+        assert_eq!((cache.stats().hits, cache.stats().misses), (1, 2));
     }
 
     #[test]
