@@ -122,25 +122,10 @@ pub fn quoted(text: &str) -> String {
     }
 }
 
-/// Edit distance between `a` and `b` when it is at most `budget`, else `None`.
+/// Edit distance between `a` and `b` (in characters) when it is at most `budget`, else
+/// `None`; the callers bound the lengths, so the full table is small.
 fn levenshtein_within(a: &str, b: &str, budget: usize) -> Option<usize> {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut prev = row[0];
-        row[0] = i + 1;
-        let mut low = row[0];
-        for (j, cb) in b.iter().enumerate() {
-            let cur = row[j + 1];
-            row[j + 1] = (prev + usize::from(ca != *cb)).min(row[j] + 1).min(cur + 1);
-            low = low.min(row[j + 1]);
-            prev = cur;
-        }
-        if low > budget {
-            return None;
-        }
-    }
-    Some(row[b.len()]).filter(|&d| d <= budget)
+    Some(strsim::levenshtein(a, b)).filter(|&d| d <= budget)
 }
 
 #[cfg(test)]

@@ -13,25 +13,10 @@ use crate::error::{quoted, suggestion, Result};
 /// so this bounds that work at (patterns × names); real files have a handful.
 pub const MAX_PATTERNS: usize = 1000;
 
-/// Does `name` match the glob `pattern` (`*`, `?`)?
+/// Does `name` match the glob `pattern` (`*` any run of characters, `?` one
+/// character, nothing else special)?
 pub fn glob_match(pattern: &str, name: &str) -> bool {
-    let p: Vec<char> = pattern.chars().collect();
-    let n: Vec<char> = name.chars().collect();
-    // reach[j]: the pattern prefix read so far matches name[..j].
-    let mut reach = vec![false; n.len() + 1];
-    reach[0] = true;
-    for &pc in &p {
-        let mut next = vec![false; n.len() + 1];
-        for j in 0..=n.len() {
-            match pc {
-                '*' => next[j] = reach[j] || (j > 0 && next[j - 1]),
-                '?' => next[j] = j > 0 && reach[j - 1],
-                c => next[j] = j > 0 && reach[j - 1] && n[j - 1] == c,
-            }
-        }
-        reach = next;
-    }
-    reach[n.len()]
+    wildmatch::WildMatch::new(pattern).matches(name)
 }
 
 pub fn is_pattern(key: &str) -> bool {
