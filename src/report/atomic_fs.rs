@@ -146,11 +146,11 @@ fn opened(path: &Path, e: std::io::Error) -> Error {
     }
 }
 
-/// The open `file` (named `path`) is a regular file.
-fn regular(file: &File, path: &Path) -> Result<()> {
+/// The open `file` (named `path`) is a regular file; its length.
+fn regular(file: &File, path: &Path) -> Result<u64> {
     let m = file.metadata().map_err(|e| opened(path, e))?;
     match of_type(m.file_type()) {
-        Kind::File => Ok(()),
+        Kind::File => Ok(m.len()),
         k => Err(refused(path, k)),
     }
 }
@@ -169,8 +169,10 @@ pub fn read_result(path: &Path, limit: u64) -> Result<Vec<u8>> {
             Error::Write { reason, .. } => io(reason),
             other => other,
         })?;
-    regular(&file, path)?;
-    let mut bytes = Vec::new();
+    let len = regular(&file, path)?;
+    // Sized from the file's length (a few reads, not a probe per doubling); the take
+    // still bounds a file that grows meanwhile.
+    let mut bytes = Vec::with_capacity(len.min(limit).saturating_add(1) as usize);
     file.take(limit + 1).read_to_end(&mut bytes).map_err(io)?;
     if bytes.len() as u64 > limit {
         return Err(io(std::io::Error::other(format!(

@@ -3,6 +3,7 @@
 //! file is optional; a missing or unreadable one is described, never an error, so a
 //! report can always be written.
 
+use std::collections::HashSet;
 use std::path::{Component, Path, PathBuf};
 
 /// The contributors table's name inside a design's folder.
@@ -72,14 +73,35 @@ fn folder(dir: &Path, design: &str) -> Option<PathBuf> {
     }
 }
 
+/// The regular files of a design folder (`dir/<design>/`), as paths relative to `dir`
+/// (`/`-separated): the folder and its `panels/` and `clearances/` subfolders listed once
+/// each, so a report of 10 000 designs costs three listings a design, not a probe of
+/// every file it might hold. A link is not a file here.
+fn listing(dir: &Path, design: &str) -> HashSet<String> {
+    let mut found = HashSet::new();
+    for sub in ["", "panels/", "clearances/"] {
+        let Ok(entries) = std::fs::read_dir(dir.join(format!("{design}/{sub}"))) else {
+            continue;
+        };
+        for e in entries.flatten() {
+            if e.file_type().is_ok_and(|t| t.is_file()) {
+                if let Ok(name) = e.file_name().into_string() {
+                    found.insert(format!("{design}/{sub}{name}"));
+                }
+            }
+        }
+    }
+    found
+}
+
 /// `stem.svg` when present (vector: sharp on screen and paper), else `stem.png`.
-fn picture(dir: &Path, rel_stem: &str) -> Option<Picture> {
+fn picture(dir: &Path, files: &HashSet<String>, rel_stem: &str) -> Option<Picture> {
     [("svg", "image/svg+xml"), ("png", "image/png")]
         .into_iter()
         .find_map(|(ext, mime)| {
             let rel = format!("{rel_stem}.{ext}");
             let path = dir.join(&rel);
-            path.is_file().then(|| Picture {
+            files.contains(&rel).then(|| Picture {
                 bytes: std::fs::read(&path).map_err(|e| e.to_string()),
                 rel,
                 mime,
@@ -87,8 +109,8 @@ fn picture(dir: &Path, rel_stem: &str) -> Option<Picture> {
         })
 }
 
-fn table(path: &Path) -> Table {
-    if !path.is_file() {
+fn table(path: &Path, present: bool) -> Table {
+    if !present {
         return Table::Absent;
     }
     let read = || -> Result<Table, csv::Error> {
@@ -104,14 +126,15 @@ fn table(path: &Path) -> Table {
 }
 
 /// The stems (relative to `dir`) of the combined figures in `dir/<name>/`, sorted.
-fn figures(dir: &Path, name: &str) -> Vec<String> {
-    let Ok(entries) = std::fs::read_dir(dir.join(name)) else {
-        return Vec::new();
-    };
-    let mut stems: Vec<String> = entries
-        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+fn figures(files: &HashSet<String>, name: &str) -> Vec<String> {
+    let top = format!("{name}/");
+    let mut stems: Vec<String> = files
+        .iter()
         .filter_map(|f| {
-            let stem = f.strip_suffix(".svg").or_else(|| f.strip_suffix(".png"))?;
+            let own = f.strip_prefix(&top).filter(|f| !f.contains('/'))?;
+            let stem = own
+                .strip_suffix(".svg")
+                .or_else(|| own.strip_suffix(".png"))?;
             stem.ends_with("_fig5").then(|| format!("{name}/{stem}"))
         })
         .collect();
@@ -131,25 +154,27 @@ pub fn design_files(dir: &Path, design: &str) -> DesignFiles {
             tables: Vec::new(),
         };
     };
-    let mut maps: Vec<Picture> = figures(dir, design)
+    let files = listing(dir, design);
+    let mut maps: Vec<Picture> = figures(&files, design)
         .iter()
-        .filter_map(|stem| picture(dir, stem))
+        .filter_map(|stem| picture(dir, &files, stem))
         .collect();
     if maps.is_empty() {
         maps = PANELS
             .iter()
-            .filter_map(|p| picture(dir, &format!("{design}/panels/{p}")))
+            .filter_map(|p| picture(dir, &files, &format!("{design}/panels/{p}")))
             .collect();
     }
+    let contributors = format!("{design}/{CONTRIBUTORS_CSV}");
     DesignFiles {
         folder: Some(design.to_string()),
-        chart: picture(dir, &format!("{design}/{CONTRIBUTORS_CHART}")),
-        contributors: table(&path.join(CONTRIBUTORS_CSV)),
+        chart: picture(dir, &files, &format!("{design}/{CONTRIBUTORS_CHART}")),
+        contributors: table(&path.join(CONTRIBUTORS_CSV), files.contains(&contributors)),
         maps,
         tables: TABLES
             .iter()
-            .filter(|t| path.join(t).is_file())
             .map(|t| format!("{design}/{t}"))
+            .filter(|t| files.contains(t))
             .collect(),
     }
 }
