@@ -87,7 +87,7 @@ fn analyse(cx: &Context<'_>, input: &DesignInput) -> Analysed {
 
 /// The contributions of each tolerance group to each study's figures, written to
 /// `contributors.csv` in `root` with their bar chart (`contributors.svg`, `.png`: the
-/// report shows it with or without `--plots`), on the batch's pool (they re-solve the
+/// report shows it with or without `--plots`; drawn with the `plots` feature), on the batch's pool (they re-solve the
 /// worst poses).
 fn contributors(
     cx: &Context<'_>,
@@ -104,6 +104,8 @@ fn contributors(
             .collect::<Result<Vec<_>>>()
     })?;
     crate::contributors::write_csv(&root.join("contributors.csv"), &sets)?;
+    // Without the `plots` feature the report shows the table alone.
+    #[cfg(feature = "plots")]
     crate::report::contributors_chart::write_chart(&root.join("contributors"), &sets)?;
     Ok(sets)
 }
@@ -152,6 +154,7 @@ fn write_studies(
         let dir = cx.studies.folder(root, *s);
         summaries.push(write_tables(model, result, *s, &dir).map_err(|e| set.explain(e))?);
     }
+    #[cfg(feature = "plots")]
     if cx.plots {
         let mut between = || Ok::<(), crate::Error>(());
         let drawn =

@@ -30,6 +30,7 @@ pub struct BatchOptions {
     pub jobs: usize,
     pub shard: Option<Shard>,
     pub resume: bool,
+    /// Draw each design's pictures (needs the `plots` feature: an error without it).
     pub plots: bool,
 }
 
@@ -85,6 +86,11 @@ pub fn run_batch(
 ) -> Result<BatchOutcome> {
     if inputs.is_empty() {
         return Err(Error::Usage("no designs to check".into()));
+    }
+    if options.plots && !cfg!(feature = "plots") {
+        return Err(Error::Usage(
+            "pictures asked for, but paratol was built without its `plots` feature".into(),
+        ));
     }
     super::input::check_names(inputs)?;
     let hashes: Vec<String> = inputs

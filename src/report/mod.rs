@@ -1,19 +1,24 @@
-//! Outputs: CSV rows, JSON summaries, pictures.
+//! Outputs: CSV rows, JSON summaries, pictures (the pictures with the `plots` feature).
 pub mod atomic;
 pub mod batch_report;
 pub mod check;
+#[cfg(feature = "plots")]
 pub mod contributors_chart;
 pub mod csv_cell;
 pub mod error_report;
 pub mod frames;
 pub mod init;
+#[cfg(feature = "plots")]
 pub mod plot;
 pub mod population;
+#[cfg(feature = "plots")]
 pub mod population_plots;
 pub mod results;
 pub mod results_worst;
 pub mod study_files;
+#[cfg(feature = "plots")]
 pub mod study_plots;
+#[cfg(feature = "plots")]
 pub mod worst_plots;
 pub mod worst_robot;
 
