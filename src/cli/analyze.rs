@@ -3,13 +3,13 @@
 
 use std::path::{Path, PathBuf};
 
-use paratol::analysis::{analyse_pose, sweep_assembled, PoseSettings, Robot};
+use paratol::analysis::{sweep_assembled, PoseSettings, Robot};
 use paratol::kin::assemble_grid;
 use paratol::model::Model;
 use paratol::problem::SourceSet;
 use paratol::report::results;
 use paratol::report::study_files::{met, write_tables, Studies};
-use paratol::sweep::{PoseRecord, SweepResult};
+use paratol::sweep::SweepResult;
 
 use super::{coords::parse_at, Outcome, Sources};
 
@@ -259,9 +259,6 @@ fn run_at(robot: &Robot, args: &Args, at: &str, out: &Path) -> Outcome {
     let model = &robot.model;
     let (coords, prescribed) = parse_at(model, at)?;
     let pose = robot.pose_at(&prescribed);
-    let assembly = &pose.assembly;
-    // One pose: the column names only, not the whole grid.
-    let columns = paratol::kin::grid::column_names(model);
     let output = match args.out {
         Some(_) => Some(super::output::begin(out)?),
         None => None,
@@ -269,24 +266,7 @@ fn run_at(robot: &Robot, args: &Args, at: &str, out: &Path) -> Outcome {
     let mut ok = true;
     for set in source_sets(args.sources) {
         let settings = PoseSettings::new(set);
-        let clock = std::time::Instant::now();
-        let analysis = if assembly.converged {
-            Some(analyse_pose(robot, &pose, &settings)?)
-        } else {
-            None
-        };
-        let record = PoseRecord {
-            coords: coords.clone(),
-            reachable: assembly.converged,
-            assembly: Some(assembly.clone()),
-            analysis,
-        };
-        let result = SweepResult {
-            columns: columns.clone(),
-            socps: record.analysis.as_ref().map_or(0, |a| a.socps),
-            records: vec![record],
-            elapsed_s: clock.elapsed().as_secs_f64(),
-        };
+        let result = paratol::sweep::at::pose_result(robot, &pose, &coords, &settings)?;
         super::report::print_pose(model, &result.records[0], set, at);
         // Exit 1 when the pose is not certified, with or without --out.
         if let Some(output) = &output {

@@ -2,6 +2,7 @@
 pub mod atomic;
 pub mod batch_report;
 pub mod check;
+pub mod check_assembly;
 #[cfg(feature = "plots")]
 pub mod contributors_chart;
 pub mod csv_cell;

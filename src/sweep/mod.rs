@@ -3,6 +3,7 @@
 //! [`crate::analysis`], the nominal assembly in [`crate::kin`]; their old paths here are
 //! re-exported.
 
+pub mod at;
 pub mod run;
 pub mod status;
 pub mod study;
