@@ -48,6 +48,10 @@ __version__: str = _native.__version__
 
 PathLike = Union[str, "os.PathLike[str]"]
 
+# pandas 3 reads every float exactly by default (and deprecates `float_precision`);
+# before it, the round-trip parser is the exact one.
+_EXACT_FLOATS = int(pd.__version__.split(".")[0]) >= 3
+
 
 def read_table(text_or_path: Union[str, "os.PathLike[str]", io.StringIO]) -> pd.DataFrame:
     """A paratol CSV table (results.csv, population.csv, batch.csv, …) as a DataFrame.
@@ -56,6 +60,8 @@ def read_table(text_or_path: Union[str, "os.PathLike[str]", io.StringIO]) -> pd.
     text); an empty cell is NaN. ``read_table("out/irsbot2/results.csv")`` equals the
     DataFrame :meth:`Robot.sweep` returns for the same run, value for value.
     """
+    if _EXACT_FLOATS:
+        return pd.read_csv(text_or_path)
     return pd.read_csv(text_or_path, float_precision="round_trip")
 
 

@@ -151,10 +151,13 @@ pub enum Command {
         #[arg(long)]
         at: Option<String>,
         /// Worker threads (default: all cores).
-        #[arg(long)]
+        #[arg(long, value_name = "N")]
         threads: Option<usize>,
+        /// Draw the pictures (the default).
+        #[arg(long, overrides_with = "no_plots")]
+        plots: bool,
         /// Do not draw the pictures.
-        #[arg(long)]
+        #[arg(long, overrides_with = "plots")]
         no_plots: bool,
         /// No progress bar.
         #[arg(long)]
@@ -181,7 +184,7 @@ pub enum Command {
         #[arg(long)]
         accuracy: Option<String>,
         /// Worker threads (default: all cores).
-        #[arg(long)]
+        #[arg(long, value_name = "N")]
         threads: Option<usize>,
         #[command(flatten)]
         population: PopulationArgs,
@@ -201,18 +204,21 @@ pub enum Command {
         out: Option<PathBuf>,
         #[arg(long, value_enum, default_value = "all")]
         sources: Sources,
-        /// Worker threads (default: all cores).
-        #[arg(long)]
-        jobs: Option<usize>,
+        /// Worker threads (default: all cores); `--jobs` is the old spelling.
+        #[arg(long, value_name = "N", alias = "jobs")]
+        threads: Option<usize>,
         /// Only the designs i (0-based, batch order) with i mod N = K − 1, e.g. `2/8`.
         #[arg(long, value_name = "K/N")]
         shard: Option<String>,
         /// Skip designs whose folder holds a complete set with the same input hash.
         #[arg(long)]
         resume: bool,
-        /// Draw each design's pictures.
-        #[arg(long)]
+        /// Draw each design's pictures (default: the tables and the contributor chart only).
+        #[arg(long, overrides_with = "no_plots")]
         plots: bool,
+        /// Do not draw the pictures (the default).
+        #[arg(long, overrides_with = "plots")]
+        no_plots: bool,
         /// No progress bar, no summary.
         #[arg(long)]
         quiet: bool,
@@ -274,6 +280,7 @@ pub fn run(cli: Cli) -> Outcome {
             sources,
             at,
             threads,
+            plots: _,
             no_plots,
             quiet,
             population,
@@ -310,10 +317,11 @@ pub fn run(cli: Cli) -> Outcome {
             variants,
             out,
             sources,
-            jobs,
+            threads,
             shard,
             resume,
             plots,
+            no_plots: _,
             quiet,
             population,
         } => batch::run(batch::Args {
@@ -321,7 +329,7 @@ pub fn run(cli: Cli) -> Outcome {
             variants,
             out,
             sources,
-            jobs,
+            jobs: threads,
             shard,
             resume,
             plots,
