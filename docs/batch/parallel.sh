@@ -4,7 +4,7 @@
 #
 #   PARATOL_SHARDS=3 bash docs/batch/parallel.sh designs/*.yaml --variants designs/doe.csv
 #
-# Arguments: the designs and options of `paratol batch`, except --shard, --out and --jobs.
+# Arguments: the designs and options of `paratol batch`, except --shard, --out and --threads (or --jobs).
 # Environment:
 #   PARATOL             the paratol binary (default: `paratol` on PATH)
 #   PARATOL_SHARDS      N, the number of shards (default: the number of cores)
@@ -36,11 +36,11 @@ done
 case $runner in
 parallel)
     parallel -q --line-buffer "$paratol" batch "$@" --shard {}/"$n" --out "$shards"/{} \
-        --jobs "$jobs" --quiet ::: $(seq 1 "$n") || true
+        --threads "$jobs" --quiet ::: $(seq 1 "$n") || true
     ;;
 xargs)
     seq 1 "$n" | xargs -P "$n" -I{} "$paratol" batch "$@" --shard {}/"$n" --out "$shards"/{} \
-        --jobs "$jobs" --quiet || true
+        --threads "$jobs" --quiet || true
     ;;
 *)
     echo "parallel.sh: PARATOL_RUNNER is $runner; expected parallel or xargs" >&2

@@ -6,7 +6,7 @@
 #   sbatch --dependency=afterok:${jid%%;*} --export=ALL,PARATOL_SHARDS=8 docs/batch/merge.sh out/batch
 #
 # Arguments: the designs and options of `paratol batch`, except --shard and --out, which
-# this script sets (and --jobs, set from the task's CPUs). Environment:
+# this script sets (and --threads, set from the task's CPUs). Environment:
 #   PARATOL             the paratol binary (default: `paratol` on PATH)
 #   PARATOL_SHARDS      N, the number of shards (default: the array's task count)
 #   PARATOL_SHARDS_DIR  the shards' parent folder (default: shards); task K writes K/ in it
@@ -35,8 +35,8 @@ if ! [[ $k =~ ^[0-9]+$ && $n =~ ^[0-9]+$ ]] || ((k < 1 || k > n)); then
 fi
 
 jobs=()
-if [[ -n ${SLURM_CPUS_PER_TASK:-} && " $* " != *" --jobs "* && " $* " != *" --jobs="* ]]; then
-    jobs=(--jobs "$SLURM_CPUS_PER_TASK")
+if [[ -n ${SLURM_CPUS_PER_TASK:-} && " $* " != *" --threads "* && " $* " != *" --threads="* && " $* " != *" --jobs "* && " $* " != *" --jobs="* ]]; then
+    jobs=(--threads "$SLURM_CPUS_PER_TASK")
 fi
 
 dir=$shards/$k

@@ -172,3 +172,23 @@ def test_readme_python_quick_start(monkeypatch, capsys):
     exec(compile(block, "README.md (Python quick start)", "exec"), {"__name__": "__main__"})
     printed = capsys.readouterr().out
     assert printed.splitlines()[0] == "2" and "bad.yaml 1 bad.yaml:1:" in printed
+
+
+def test_cli_flags_one_spelling(tmp_path):
+    """--threads on every command that runs workers (batch's --jobs a hidden alias), and
+    --plots / --no-plots on analyze and batch, the last one given winning."""
+    for command in ("analyze", "study", "batch"):
+        shown = run_cli(command, "--help").stdout
+        assert "--threads <N>" in shown and "--jobs" not in shown, command
+    for command in ("analyze", "batch"):
+        shown = run_cli(command, "--help").stdout
+        assert "--plots" in shown and "--no-plots" in shown, command
+    five_bar = "tolerances/five_bar.yaml"
+    done = run_cli("batch", five_bar, "--out", str(tmp_path / "b"), "--jobs", "1", "--quiet",
+                   "--plots", "--no-plots")
+    assert done.returncode in (0, 1), done.stderr
+    assert not list((tmp_path / "b" / "five_bar").glob("*fig5*"))
+    done = run_cli("analyze", five_bar, "--out", str(tmp_path / "a"), "--threads", "1",
+                   "--quiet", "--no-plots", "--plots")
+    assert done.returncode in (0, 1), done.stderr
+    assert list((tmp_path / "a").glob("*fig5*.png"))

@@ -204,7 +204,8 @@ pub enum Command {
         out: Option<PathBuf>,
         #[arg(long, value_enum, default_value = "all")]
         sources: Sources,
-        /// Worker threads (default: all cores); `--jobs` is the old spelling.
+        // `--jobs`, the old spelling, is a hidden alias: one spelling shown across commands.
+        /// Worker threads (default: all cores).
         #[arg(long, value_name = "N", alias = "jobs")]
         threads: Option<usize>,
         /// Only the designs i (0-based, batch order) with i mod N = K − 1, e.g. `2/8`.
