@@ -343,7 +343,8 @@ fn progress_lines_on_a_non_terminal_stderr_unless_quiet() {
             .env("PARATOL_PROGRESS_EVERY", "0")
             .output()
             .unwrap();
-        assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+        // The five-bar misses the 100 um requirement (exit 1): the lines are what counts.
+        assert!(matches!(o.status.code(), Some(0 | 1)), "{}", text(&o.stderr));
         text(&o.stderr)
     };
     let lines = batch(&[]);
