@@ -29,5 +29,5 @@ kept=$(mktemp "$root/target/release/.paratol.kept.XXXXXX")
 mv -f "$bin" "$kept"
 trap 'mv -f "$kept" "$bin"' EXIT
 cp "$old" "$bin"
-"$exe" --test-threads=1 $filter 2>&1 | grep -E '^test |^test result'
+"$exe" --test-threads=1 $filter 2>&1 | grep -E -A2 '^test |^test result|panicked at'
 exit "${PIPESTATUS[0]}"
