@@ -92,6 +92,8 @@ pub struct NormBound {
     pub socps: usize,
     /// Spherical triangles bounded.
     pub cells: usize,
+    /// Support evaluations the dedicated solver could not prove, solved by Clarabel.
+    pub fallbacks: usize,
 }
 
 /// Relative constraint violation up to which a support SOCP's solution counts as a
@@ -386,7 +388,9 @@ pub fn max_norm_seeded(
     if let Some(x) = super::point::single_point(problem) {
         return Ok(super::point::at_single_point(problem, x));
     }
-    let oracle = SupportOracle::new(problem, settings)?;
+    let mut oracle = SupportOracle::new(problem, settings)?;
+    // A vertex's h enters every cell bound around it: an error well inside the gap.
+    oracle.set_target(gap / 64.0);
     if symmetric && problem.norm_offset.iter().any(|&g| g != 0.0) {
         return Err(Error::Usage(
             "max_norm: a symmetric set needs a zero norm_offset".into(),
@@ -476,6 +480,7 @@ pub fn max_norm_seeded(
         v_at_lb: search.v_at_lb,
         socps: search.oracle.socps,
         cells: search.cells,
+        fallbacks: search.oracle.fallbacks,
     })
 }
 

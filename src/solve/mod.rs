@@ -30,6 +30,7 @@ pub mod bnb;
 pub mod cache;
 pub mod check;
 pub mod clarabel_backend;
+pub mod dual;
 pub mod energy_state;
 pub mod point;
 pub mod product;

@@ -64,6 +64,7 @@ pub fn at_single_point(problem: &NormProblem, x: Vec<f64>) -> NormBound {
             v_at_lb: v,
             socps: 0,
             cells: 0,
+            fallbacks: 0,
         }
     } else {
         NormBound {
@@ -74,6 +75,7 @@ pub fn at_single_point(problem: &NormProblem, x: Vec<f64>) -> NormBound {
             v_at_lb: [f64::NAN; 3],
             socps: 0,
             cells: 0,
+            fallbacks: 0,
         }
     }
 }

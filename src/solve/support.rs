@@ -26,10 +26,16 @@
 //! clearance beside 20 µm ones it is returned for sets that hold the origin.
 
 use super::check::check_norm_problem;
+use super::dual::DualSolver;
 use super::scaling::Scaling;
 use super::{Session, Solution, SolveSettings, Status};
 use crate::error::Result;
 use crate::problem::{Cone, ConicProblem, NormProblem};
+
+/// The relative accuracy floor of the dedicated solver when the caller sets an absolute
+/// target: a few hundred roundings of the objective's magnitude, below which its Newton
+/// steps are rounding.
+const DUAL_FLOOR: f64 = 1e-13;
 
 /// One support-function value.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -72,6 +78,16 @@ pub struct SupportOracle {
     feasible: ConicProblem,
     settings: SolveSettings,
     refined: bool,
+    /// The dedicated solver where the set is a product of simple sets ([`dual`](mod@super::dual)).
+    dual: Option<DualSolver>,
+    /// The dual solver's last primal point, and whether the last evaluation was its.
+    dual_x: Vec<f64>,
+    last_dual: bool,
+    /// The absolute accuracy (SI) the caller needs of h; 0 for the relative
+    /// [`SolveSettings::support_tol`].
+    target: f64,
+    /// Evaluations the dedicated solver could not prove to its target, solved by Clarabel.
+    pub fallbacks: usize,
 }
 
 impl SupportOracle {
@@ -111,11 +127,73 @@ impl SupportOracle {
             feasible: f.clone(),
             settings: settings.clone(),
             refined: false,
+            dual: DualSolver::new(f),
+            dual_x: Vec::new(),
+            last_dual: false,
+            target: 0.0,
+            fallbacks: 0,
+        })
+    }
+
+    /// The same oracle with Clarabel only (no dedicated solver): the reference the
+    /// dedicated solver is checked against.
+    pub fn without_dual(mut self) -> SupportOracle {
+        self.dual = None;
+        self
+    }
+
+    /// Whether the last evaluation came from the dedicated solver.
+    pub fn last_was_dual(&self) -> bool {
+        self.last_dual
+    }
+
+    /// The absolute accuracy (SI) each later evaluation needs (the branch and bound's gap
+    /// over a safety factor): the dedicated solver stops there, not at a fixed tolerance.
+    pub fn set_target(&mut self, abs: f64) {
+        self.target = abs;
+    }
+
+    /// Newton steps of the dedicated solver so far (0 without one).
+    pub fn dual_steps(&self) -> usize {
+        self.dual.as_ref().map_or(0, |d| d.steps)
+    }
+
+    /// h(u) by the dedicated solver: None when there is none or it cannot prove the
+    /// target (the caller falls back to Clarabel).
+    fn eval_dual(&mut self, u: [f64; 3]) -> Option<SupportValue> {
+        let d = self.dual.as_mut()?;
+        let w: Vec<f64> = (0..self.q.len())
+            .map(|j| u[0] * self.g[0][j] + u[1] * self.g[1][j] + u[2] * self.g[2][j])
+            .collect();
+        // With a target from the caller, the floor is what f64 rounding allows.
+        let rel = if self.target > 0.0 {
+            DUAL_FLOOR
+        } else {
+            self.settings.support_tol
+        };
+        let Some(s) = d.solve(&w, self.target, rel) else {
+            self.fallbacks += 1;
+            return None;
+        };
+        let ug = dot(&u, &self.offset);
+        let ub = ug + s.ub + 4.0 * f64::EPSILON * (ug.abs() + s.ub.abs());
+        let v = [0, 1, 2].map(|i| dot(&self.g[i], &s.x) + self.offset[i]);
+        self.dual_x = s.x;
+        Some(SupportValue {
+            status: Status::Solved,
+            ub,
+            v,
         })
     }
 
     /// h(u) for a unit vector u (any non-zero u works: h is positively homogeneous).
     pub fn eval(&mut self, u: [f64; 3]) -> Result<SupportValue> {
+        if let Some(value) = self.eval_dual(u) {
+            self.socps += 1;
+            self.last_dual = true;
+            return Ok(value);
+        }
+        self.last_dual = false;
         for (j, q) in self.q.iter_mut().enumerate() {
             *q = -(u[0] * self.g[0][j] + u[1] * self.g[1][j] + u[2] * self.g[2][j]);
         }
@@ -161,7 +239,11 @@ impl SupportOracle {
 
     /// The last SOCP's primal solution x* (SI, length n).
     pub fn last_x(&self) -> &[f64] {
-        &self.sol.x
+        if self.last_dual {
+            &self.dual_x
+        } else {
+            &self.sol.x
+        }
     }
 
     /// Whether the last SOCP's dual proves F empty (a Farkas certificate checked by weak

@@ -1,0 +1,373 @@
+//! A dedicated support solver for a feasible set that is an affine slice of a product of
+//! simple sets ([`Product`]): h(w) = max wᵀx subject to A x = b, x ∈ S₁ × … × S_k.
+//!
+//! # The dual and why its bound is a proof
+//!
+//! For any multipliers λ (one per equality row) and any feasible x,
+//! wᵀx = (w − Aᵀλ)ᵀx + bᵀλ ≤ σ(w − Aᵀλ) + bᵀλ, σ the closed-form support function of the
+//! product (a norm per ball, a vertex per interval). So φ(λ) = bᵀλ + σ(w − Aᵀλ) bounds
+//! h(w) from above at every λ, whatever the accuracy of the method that chose λ: the
+//! bound is evaluated directly in SI from the problem's own A and b, with a rounding
+//! margin from the largest |xⱼ| each simple set allows (no assumed variable bound).
+//!
+//! # The method
+//!
+//! φ is a sum of norms of affine functions of λ (m variables, one per closure row left
+//! after the passive elimination, 10 on the IRSbot-2). It is minimised by a barrier
+//! method: each norm ‖pᵢ‖ becomes tᵢ ≥ ‖pᵢ‖ with the second-order cone's barrier
+//! −log(tᵢ² − ‖pᵢ‖²), and tᵢ is eliminated in closed form, which leaves a
+//! self-concordant function ψ_τ of λ alone whose damped Newton steps are m × m dense
+//! solves. Along the path τ → ∞ the minimiser of ψ_τ carries a primal point strictly
+//! inside every simple set and on the equalities up to the Newton residual, whose value
+//! is within about k/τ of φ (k simple sets). The path is followed until that primal–dual
+//! gap is below the target the branch and bound asks for; the caller repairs the primal
+//! point onto the equalities for its lower bound ([`repair`](mod@super::repair)).
+//! Variables are scaled by the problem's typical magnitudes and each simple set is
+//! written as a unit ball, so the data are O(1) whatever the robot's size.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::product::{Product, Simple};
+use crate::problem::ConicProblem;
+
+/// One simple set in the centred, scaled variables z: ‖zₖ / dₖ‖ ≤ 1 over its columns
+/// (a ball's radius and coefficients, an interval's half-width, folded into d).
+struct Block {
+    cols: Vec<usize>,
+}
+
+/// The outcome of one dual solve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DualSupport {
+    /// A rigorous upper bound on max wᵀx over the feasible set (SI).
+    pub ub: f64,
+    /// The primal point of the path (SI, length n): inside every simple set, on the
+    /// equalities up to the Newton residual.
+    pub x: Vec<f64>,
+    /// Newton steps taken.
+    pub steps: usize,
+}
+
+/// The solver for one feasible set; [`DualSolver::solve`] per objective.
+pub struct DualSolver {
+    product: Product,
+    /// A (m × n) and b (m), SI, the problem's equality rows.
+    a: DMatrix<f64>,
+    b: DVector<f64>,
+    /// Per variable: SI scale sⱼ, centre cⱼ (scaled), half-size dⱼ (scaled; 0 if fixed).
+    scale: Vec<f64>,
+    centre: Vec<f64>,
+    half: Vec<f64>,
+    /// The largest |xⱼ| the simple sets allow (SI), for the rounding margin.
+    reach: Vec<f64>,
+    /// Bt (n × m): row j = dⱼ sⱼ A[:, j]ᵀ / ρ, ρ the row norms (scaled rows).
+    bt: DMatrix<f64>,
+    /// β = (b − A x_c) / ρ, x_c the centre (SI).
+    beta: DVector<f64>,
+    row_norm: Vec<f64>,
+    blocks: Vec<Block>,
+    /// The last solve's multipliers (scaled), the next solve's start.
+    last_y: Option<DVector<f64>>,
+    /// Newton steps of every solve so far.
+    pub steps: usize,
+}
+
+/// Most Newton steps of one solve before it gives up (the caller falls back).
+const MAX_STEPS: usize = 120;
+
+/// How much further along the path a warm start joins it (a factor on τ).
+const WARM: f64 = 100.0;
+
+impl DualSolver {
+    /// The solver for `p`'s feasible set, or None when it is not a product of simple sets.
+    pub fn new(p: &ConicProblem) -> Option<DualSolver> {
+        let product = Product::recognise(p)?;
+        let n = p.n();
+        let dense = p.a.to_dense();
+        let m = product.eq_rows.len();
+        let a = DMatrix::from_fn(m, n, |r, j| dense[(product.eq_rows[r], j)]);
+        let b = DVector::from_iterator(m, product.eq_rows.iter().map(|&i| p.b[i]));
+        let scale: Vec<f64> = p
+            .scale
+            .iter()
+            .map(|s| if *s > 0.0 { *s } else { 1.0 })
+            .collect();
+        let (mut centre, mut half, mut reach) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let mut blocks = Vec::new();
+        for set in &product.sets {
+            match set {
+                Simple::Ball { cols, coef, radius } => {
+                    for (&c, k) in cols.iter().zip(coef) {
+                        half[c] = radius / (k * scale[c]);
+                        reach[c] = radius / k;
+                    }
+                    if *radius > 0.0 {
+                        blocks.push(Block { cols: cols.clone() });
+                    }
+                }
+                Simple::Interval { col, lo, hi } => {
+                    centre[*col] = 0.5 * (lo + hi) / scale[*col];
+                    half[*col] = 0.5 * (hi - lo) / scale[*col];
+                    reach[*col] = lo.abs().max(hi.abs());
+                    if hi > lo {
+                        blocks.push(Block { cols: vec![*col] });
+                    }
+                }
+            }
+        }
+        if half.iter().chain(&centre).any(|v| !v.is_finite()) {
+            return None;
+        }
+        let row_norm: Vec<f64> = (0..m)
+            .map(|r| {
+                let s = (0..n).map(|j| (a[(r, j)] * scale[j]).powi(2)).sum::<f64>();
+                if s > 0.0 {
+                    s.sqrt()
+                } else {
+                    1.0
+                }
+            })
+            .collect();
+        let bt = DMatrix::from_fn(n, m, |j, r| half[j] * scale[j] * a[(r, j)] / row_norm[r]);
+        let xc = DVector::from_fn(n, |j, _| centre[j] * scale[j]);
+        let res = &b - &a * xc;
+        let beta = DVector::from_fn(m, |r, _| res[r] / row_norm[r]);
+        Some(DualSolver {
+            product,
+            a,
+            b,
+            scale,
+            centre,
+            half,
+            reach,
+            bt,
+            beta,
+            row_norm,
+            blocks,
+            last_y: None,
+            steps: 0,
+        })
+    }
+
+    /// Minimises the dual for the objective `w` (SI, length n) until its bound is within
+    /// `tol` (SI) of the path's primal value, or within `rel` of the objective's own
+    /// magnitude (Σ of its terms' sizes) where that is larger; None when the path stalls
+    /// first (rounding at a target below what the data allow, an empty set) — the caller
+    /// then falls back.
+    pub fn solve(&mut self, w: &[f64], tol: f64, rel: f64) -> Option<DualSupport> {
+        let n = self.scale.len();
+        let m = self.beta.len();
+        // p = d∘(ŵ − ...): the objective in the centred unit-ball variables, normalised.
+        let wd: Vec<f64> = (0..n)
+            .map(|j| w[j] * self.scale[j] * self.half[j])
+            .collect();
+        let omega = wd.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        if !omega.is_finite() || !(tol >= 0.0 && rel >= 0.0) {
+            return None;
+        }
+        if omega == 0.0 || m == 0 && self.blocks.is_empty() {
+            return self.finish(w, &DVector::zeros(m), &vec![0.0; n], 0);
+        }
+        let wd: Vec<f64> = wd.iter().map(|v| v / omega).collect();
+        let k = self.blocks.len().max(1) as f64;
+        let mut y = self.last_y.clone().unwrap_or_else(|| DVector::zeros(m));
+        let mut p = vec![0.0; n];
+        let mut z = vec![0.0; n];
+        let magnitude = self.residual(&wd, &y, &mut p).max(1.0);
+        let scale_free: f64 = self.blocks.iter().map(|b| block_norm(b, &wd)).sum();
+        let target = (tol / omega).max(rel * scale_free.max(1.0));
+        if !(target > 0.0) {
+            return None;
+        }
+        // From the last solve's multipliers (a neighbouring direction) the path is
+        // joined further along: its start is already near this optimum.
+        let warm = if self.last_y.is_some() { WARM } else { 1.0 };
+        let mut tau = warm * k / magnitude;
+        let mut steps = 0;
+        loop {
+            let before = steps;
+            let centred = self.centre_at(&wd, &mut y, tau, &mut p, &mut steps)?;
+            let gap = self.primal(&wd, &y, tau, &mut p, &mut z);
+            // Half the target: the primal point is on the equalities only to the Newton
+            // residual, and the certificate adds its rounding margin.
+            if centred && gap <= 0.5 * target {
+                break;
+            }
+            if steps >= MAX_STEPS || tau > 1e20 {
+                return None;
+            }
+            // Longer steps along the path while centring stays cheap.
+            let mu: f64 = if steps - before <= 2 { 30.0 } else { 8.0 };
+            tau *= mu.min((2.0 * gap / target).max(2.0));
+        }
+        self.steps += steps;
+        self.last_y = Some(y.clone());
+        let x: Vec<f64> = (0..n)
+            .map(|j| (self.centre[j] + z[j]) * self.scale[j])
+            .collect();
+        self.finish(w, &y, &x, steps)
+    }
+
+    /// p = d∘(ŵ − Btᵀ-part) per variable at y, and Σ‖p_block‖ (the norms' total).
+    fn residual(&self, wd: &[f64], y: &DVector<f64>, p: &mut [f64]) -> f64 {
+        let by = &self.bt * y;
+        for j in 0..p.len() {
+            p[j] = wd[j] - by[j];
+        }
+        self.blocks.iter().map(|b| block_norm(b, p)).sum()
+    }
+
+    /// Damped Newton steps on ψ_τ from y until the Newton decrement is small; Some(false)
+    /// when the step cap is reached, None when the Hessian fails.
+    fn centre_at(
+        &self,
+        wd: &[f64],
+        y: &mut DVector<f64>,
+        tau: f64,
+        p: &mut [f64],
+        steps: &mut usize,
+    ) -> Option<bool> {
+        let m = y.len();
+        let mut h = DMatrix::zeros(m, m);
+        let mut g = DVector::zeros(m);
+        let mut gb = DVector::zeros(m);
+        while *steps < MAX_STEPS {
+            self.residual(wd, y, p);
+            h.fill(0.0);
+            g.copy_from(&self.beta);
+            g *= tau;
+            for block in &self.blocks {
+                let s = block_norm(block, p);
+                let ts = tau * s;
+                let q = (1.0 + ts * ts).sqrt();
+                let alpha = tau * tau / (1.0 + q);
+                let gamma = alpha * tau * tau / (q * (1.0 + q));
+                gb.fill(0.0);
+                for &j in &block.cols {
+                    let row = self.bt.row(j);
+                    for r in 0..m {
+                        gb[r] += p[j] * row[r];
+                    }
+                    for r in 0..m {
+                        for c in 0..m {
+                            h[(r, c)] += alpha * row[r] * row[c];
+                        }
+                    }
+                }
+                // ∇ψ = τβ − Σ Btᵀ α p; Hess = Σ Btᵀ (αI − γ ppᵀ) Bt.
+                g.axpy(-alpha, &gb, 1.0);
+                h.ger(-gamma, &gb, &gb, 1.0);
+            }
+            let chol = h.clone().cholesky()?;
+            let dy = chol.solve(&(-&g));
+            let lambda2 = -g.dot(&dy);
+            *steps += 1;
+            if !lambda2.is_finite() || lambda2 < 0.0 {
+                return None;
+            }
+            // ψ_τ is finite everywhere (t is eliminated), so a full step is tried first
+            // and halved until it decreases ψ enough (Armijo); the damped step
+            // 1/(1 + λ) of self-concordance theory is the floor.
+            let floor = 1.0 / (1.0 + lambda2.sqrt());
+            let psi0 = self.psi(wd, y, tau, p);
+            let mut t = 1.0;
+            while t > floor {
+                let trial = &*y + &dy * t;
+                if self.psi(wd, &trial, tau, p) <= psi0 - 0.25 * t * lambda2 {
+                    break;
+                }
+                t *= 0.5;
+            }
+            y.axpy(t.max(floor), &dy, 1.0);
+            // Near the path (λ ≤ 0.1) the path's primal point is within a few per cent
+            // of k/τ of the dual value: close enough to test the gap and move on.
+            if lambda2 < 1e-2 {
+                return Some(true);
+            }
+        }
+        Some(false)
+    }
+
+    /// ψ_τ(y) up to a constant: τβᵀy + Σ (qᵢ − log(1 + qᵢ)), qᵢ = √(1 + τ²‖pᵢ‖²)
+    /// (the cone barrier with tᵢ eliminated).
+    fn psi(&self, wd: &[f64], y: &DVector<f64>, tau: f64, p: &mut [f64]) -> f64 {
+        self.residual(wd, y, p);
+        let mut v = tau * self.beta.dot(y);
+        for block in &self.blocks {
+            let ts = tau * block_norm(block, p);
+            let q = (1.0 + ts * ts).sqrt();
+            v += q - q.ln_1p();
+        }
+        v
+    }
+
+    /// The path's primal point z at (y, τ) and the estimated gap φ̂(y) − ŵᵀz (scaled).
+    fn primal(&self, wd: &[f64], y: &DVector<f64>, tau: f64, p: &mut [f64], z: &mut [f64]) -> f64 {
+        let mut phi = self.residual(wd, y, p) + self.beta.dot(y);
+        z.iter_mut().for_each(|v| *v = 0.0);
+        for block in &self.blocks {
+            let ts = tau * block_norm(block, p);
+            let f = tau / (1.0 + (1.0 + ts * ts).sqrt());
+            for &j in &block.cols {
+                // z in the unit ball: u = α p / τ, x̃ − c = d u.
+                z[j] = f * p[j];
+            }
+        }
+        let primal: f64 = wd.iter().zip(z.iter()).map(|(a, b)| a * b).sum();
+        // z misses the equalities by r = β − Btᵀz; the nearest point on them is worth
+        // about yᵀr more (ŵ = p + Bt y), so that is counted before the gap is judged.
+        let mut r = self.beta.clone();
+        for (j, zj) in z.iter().enumerate() {
+            if *zj != 0.0 {
+                r.axpy(-zj, &self.bt.row(j).transpose(), 1.0);
+            }
+        }
+        phi -= primal + y.dot(&r);
+        // z is in unit-ball units; its SI value is rebuilt by the caller via `half`.
+        for (j, v) in z.iter_mut().enumerate() {
+            *v *= self.half[j];
+        }
+        phi
+    }
+
+    /// The rigorous bound at scaled multipliers y (see the module doc), in SI.
+    fn finish(&self, w: &[f64], y: &DVector<f64>, x: &[f64], steps: usize) -> Option<DualSupport> {
+        let n = self.scale.len();
+        let m = y.len();
+        // λ = ω y / ρ in SI: any λ gives a bound; ω only rescales y.
+        let wd_scale = (0..n)
+            .map(|j| (w[j] * self.scale[j] * self.half[j]).abs())
+            .fold(0.0f64, f64::max);
+        let lambda: Vec<f64> = (0..m).map(|r| wd_scale * y[r] / self.row_norm[r]).collect();
+        let gamma = (m as f64 + 4.0) * f64::EPSILON;
+        let mut r = vec![0.0; n];
+        let mut margin = 0.0;
+        for j in 0..n {
+            let (mut v, mut abs) = (w[j], w[j].abs());
+            for (i, l) in lambda.iter().enumerate() {
+                let t = self.a[(i, j)] * l;
+                v -= t;
+                abs += t.abs();
+            }
+            r[j] = v;
+            margin += gamma * abs * self.reach[j];
+        }
+        let (sigma, sigma_abs) = self.product.support(&r);
+        let (mut bl, mut bl_abs) = (0.0, 0.0);
+        for (bi, l) in self.b.iter().zip(&lambda) {
+            bl += bi * l;
+            bl_abs += (bi * l).abs();
+        }
+        let ub = sigma + bl + margin + gamma * (sigma_abs + bl_abs + sigma.abs() + bl.abs());
+        ub.is_finite().then(|| DualSupport {
+            ub,
+            x: x.to_vec(),
+            steps,
+        })
+    }
+}
+
+/// ‖p‖ over a block's columns.
+fn block_norm(b: &Block, p: &[f64]) -> f64 {
+    b.cols.iter().map(|&j| p[j] * p[j]).sum::<f64>().sqrt()
+}
