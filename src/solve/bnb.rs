@@ -199,7 +199,15 @@ impl Search {
                 s.status
             )));
         }
-        let norm = (s.v[0].powi(2) + s.v[1].powi(2) + s.v[2].powi(2)).sqrt();
+        let raw = (s.v[0].powi(2) + s.v[1].powi(2) + s.v[2].powi(2)).sqrt();
+        let mut norm = raw;
+        if self.oracle.last_was_dual() && self.repairer.is_some() {
+            // The dedicated solver's point is off the equalities by its Newton residual
+            // and its free variables lag the touched sets (src/solve/dual.rs): its
+            // repaired value may exceed its raw norm by up to the support's own gap,
+            // so it is ranked by h(u) ≥ u·v, the most the repair can make of it.
+            norm = norm.max(s.ub);
+        }
         if norm > self.lb {
             let x = self.oracle.last_x().to_vec();
             if self.repairer.is_some() {
@@ -207,7 +215,7 @@ impl Search {
                 // per point that raises it.
                 self.pending.push((norm, x, s.v));
             } else {
-                self.accept(&x, s.v, norm);
+                self.accept(&x, s.v, raw);
             }
         }
         self.set_h(i, s.ub);

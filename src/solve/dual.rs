@@ -75,6 +75,9 @@ pub struct DualSolver {
 /// Most Newton steps of one solve before it gives up (the caller falls back).
 const MAX_STEPS: usize = 120;
 
+/// A set the path point fills to within this fraction is taken as touched.
+const SNAP: f64 = 1e-3;
+
 /// How much further along the path a warm start joins it (a factor on τ).
 const WARM: f64 = 100.0;
 
@@ -202,9 +205,12 @@ impl DualSolver {
         }
         self.steps += steps;
         self.last_y = Some(y.clone());
-        let x: Vec<f64> = (0..n)
+        let mut x: Vec<f64> = (0..n)
             .map(|j| (self.centre[j] + z[j]) * self.scale[j])
             .collect();
+        // The equality step may push a set a few roundings out: back inside, so the
+        // point is in every set and on the equalities to that rounding.
+        self.product.pull_inside(&mut x);
         self.finish(w, &y, &x, steps)
     }
 
@@ -323,11 +329,57 @@ impl DualSolver {
             }
         }
         phi -= primal + y.dot(&r);
+        // A set the path point nearly fills is where the maximiser touches it: the point
+        // returned sits on its boundary, so the repair of the lower bound holds it there
+        // and restores the equalities with the others (the path point itself sits about
+        // 1/(τ‖p‖) inside every set, which on a vertex-like maximum is all of the gap).
+        let mut snapped = vec![false; z.len()];
+        for block in &self.blocks {
+            let s = block_norm(block, p);
+            let f = tau / (1.0 + (1.0 + (tau * s).powi(2)).sqrt());
+            if f * s > 1.0 - SNAP && s > 0.0 {
+                for &j in &block.cols {
+                    z[j] = p[j] / s * (1.0 - 4.0 * f64::EPSILON);
+                    snapped[j] = true;
+                }
+            }
+        }
+        self.onto_equalities(z, &snapped);
         // z is in unit-ball units; its SI value is rebuilt by the caller via `half`.
         for (j, v) in z.iter_mut().enumerate() {
             *v *= self.half[j];
         }
         phi
+    }
+
+    /// Moves the variables not `snapped` (unit-ball units) by the least-norm step that
+    /// cancels the equality residual β − Btᵀz; leaves z as it is when they cannot.
+    fn onto_equalities(&self, z: &mut [f64], snapped: &[bool]) {
+        let m = self.beta.len();
+        if m == 0 {
+            return;
+        }
+        let mut r = self.beta.clone();
+        let mut mm = DMatrix::zeros(m, m);
+        for (j, zj) in z.iter().enumerate() {
+            let row = self.bt.row(j).transpose();
+            r.axpy(-zj, &row, 1.0);
+            if !snapped[j] {
+                mm.ger(1.0, &row, &row, 1.0);
+            }
+        }
+        // A relative ridge keeps a rank-deficient set of free variables solvable.
+        let ridge = 1e-14 * mm.diagonal().amax();
+        for i in 0..m {
+            mm[(i, i)] += ridge;
+        }
+        let Some(chol) = mm.cholesky() else { return };
+        let eta = chol.solve(&r);
+        for (j, zj) in z.iter_mut().enumerate() {
+            if !snapped[j] {
+                *zj += self.bt.row(j).transpose().dot(&eta);
+            }
+        }
     }
 
     /// The rigorous bound at scaled multipliers y (see the module doc), in SI.

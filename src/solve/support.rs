@@ -83,8 +83,8 @@ pub struct SupportOracle {
     /// The dual solver's last primal point, and whether the last evaluation was its.
     dual_x: Vec<f64>,
     last_dual: bool,
-    /// The absolute accuracy (SI) the caller needs of h; 0 for the relative
-    /// [`SolveSettings::support_tol`].
+    /// The absolute accuracy (SI) the caller needs of h; 0: Clarabel at
+    /// [`SolveSettings::support_tol`], no dedicated solver.
     target: f64,
     /// Evaluations the dedicated solver could not prove to its target, solved by Clarabel.
     pub fallbacks: usize,
@@ -161,17 +161,17 @@ impl SupportOracle {
     /// h(u) by the dedicated solver: None when there is none or it cannot prove the
     /// target (the caller falls back to Clarabel).
     fn eval_dual(&mut self, u: [f64; 3]) -> Option<SupportValue> {
+        // Only a caller that states its accuracy and repairs the points it keeps (the
+        // branch and bound) gets the dedicated solver: its point is on the equalities to
+        // the Newton residual only, where Clarabel's meets them to its tolerance.
+        if self.target <= 0.0 {
+            return None;
+        }
         let d = self.dual.as_mut()?;
         let w: Vec<f64> = (0..self.q.len())
             .map(|j| u[0] * self.g[0][j] + u[1] * self.g[1][j] + u[2] * self.g[2][j])
             .collect();
-        // With a target from the caller, the floor is what f64 rounding allows.
-        let rel = if self.target > 0.0 {
-            DUAL_FLOOR
-        } else {
-            self.settings.support_tol
-        };
-        let Some(s) = d.solve(&w, self.target, rel) else {
+        let Some(s) = d.solve(&w, self.target, DUAL_FLOOR) else {
             self.fallbacks += 1;
             return None;
         };
