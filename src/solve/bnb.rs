@@ -397,8 +397,10 @@ pub fn max_norm_seeded(
         return Ok(super::point::at_single_point(problem, x));
     }
     let mut oracle = SupportOracle::new(problem, settings)?;
-    // A vertex's h enters every cell bound around it: an error well inside the gap.
-    oracle.set_target(gap / 64.0);
+    if settings.dedicated_support {
+        // A vertex's h enters every cell bound around it: an error well inside the gap.
+        oracle.set_target(gap / 64.0);
+    }
     if symmetric && problem.norm_offset.iter().any(|&g| g != 0.0) {
         return Err(Error::Usage(
             "max_norm: a symmetric set needs a zero norm_offset".into(),

@@ -151,6 +151,7 @@ impl KeyHasher {
             max_step_fraction,
             support_tol,
             refinement,
+            dedicated_support,
         } = s;
         self.f64(*tol_gap_abs).f64(*tol_gap_rel).f64(*tol_feas);
         self.u64(u64::from(*max_iter));
@@ -158,7 +159,8 @@ impl KeyHasher {
             .f64(time_limit_s.unwrap_or(0.0));
         self.bool(*verbose).usize(*max_socps).f64(*variable_bound);
         self.f64(*mesh_turn).f64(*max_step_fraction);
-        self.f64(*support_tol).bool(*refinement)
+        self.f64(*support_tol).bool(*refinement);
+        self.bool(*dedicated_support)
     }
 
     pub fn finish(&self) -> Key {

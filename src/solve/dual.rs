@@ -165,7 +165,7 @@ impl DualSolver {
             .map(|j| w[j] * self.scale[j] * self.half[j])
             .collect();
         let omega = wd.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        if !omega.is_finite() || !(tol >= 0.0 && rel >= 0.0) {
+        if !(omega.is_finite() && tol >= 0.0 && rel >= 0.0) {
             return None;
         }
         if omega == 0.0 || m == 0 && self.blocks.is_empty() {
@@ -179,7 +179,7 @@ impl DualSolver {
         let magnitude = self.residual(&wd, &y, &mut p).max(1.0);
         let scale_free: f64 = self.blocks.iter().map(|b| block_norm(b, &wd)).sum();
         let target = (tol / omega).max(rel * scale_free.max(1.0));
-        if !(target > 0.0) {
+        if target.is_nan() || target <= 0.0 {
             return None;
         }
         // From the last solve's multipliers (a neighbouring direction) the path is

@@ -50,6 +50,11 @@ pub struct SolveSettings {
     /// caller with it on; the energy solve always refines (its multipliers are the
     /// closure wrenches).
     pub refinement: bool,
+    /// Branch and bound: solve the support problems with the dedicated dual solver
+    /// (src/solve/dual.rs) where the set is a product of simple sets, Clarabel only as
+    /// its counted fallback. Off by default: on the IRSbot-2 study it is not yet faster
+    /// than Clarabel (about 30 Newton steps per support value).
+    pub dedicated_support: bool,
 }
 
 impl Default for SolveSettings {
@@ -67,6 +72,7 @@ impl Default for SolveSettings {
             max_step_fraction: 0.99,
             support_tol: 1e-10,
             refinement: true,
+            dedicated_support: false,
         }
     }
 }
