@@ -79,7 +79,10 @@ pub struct SupportOracle {
     settings: SolveSettings,
     refined: bool,
     /// The dedicated solver where the set is a product of simple sets ([`dual`](mod@super::dual)).
+    /// Built on the first [`Self::set_target`] (nothing to pay when it is off).
     dual: Option<DualSolver>,
+    /// [`Self::without_dual`]: never build it.
+    dual_off: bool,
     /// The dual solver's last primal point, and whether the last evaluation was its.
     dual_x: Vec<f64>,
     last_dual: bool,
@@ -127,7 +130,8 @@ impl SupportOracle {
             feasible: f.clone(),
             settings: settings.clone(),
             refined: false,
-            dual: DualSolver::new(f),
+            dual: None,
+            dual_off: false,
             dual_x: Vec::new(),
             last_dual: false,
             target: 0.0,
@@ -139,6 +143,7 @@ impl SupportOracle {
     /// dedicated solver is checked against.
     pub fn without_dual(mut self) -> SupportOracle {
         self.dual = None;
+        self.dual_off = true;
         self
     }
 
@@ -151,6 +156,9 @@ impl SupportOracle {
     /// over a safety factor): the dedicated solver stops there, not at a fixed tolerance.
     pub fn set_target(&mut self, abs: f64) {
         self.target = abs;
+        if self.dual.is_none() && !self.dual_off {
+            self.dual = DualSolver::new(&self.feasible);
+        }
     }
 
     /// Newton steps of the dedicated solver so far (0 without one).
