@@ -92,6 +92,8 @@ pub struct NormBound {
     pub socps: usize,
     /// Spherical triangles bounded.
     pub cells: usize,
+    /// Support evaluations the dedicated solver could not prove, solved by Clarabel.
+    pub fallbacks: usize,
 }
 
 /// Relative constraint violation up to which a support SOCP's solution counts as a
@@ -197,7 +199,15 @@ impl Search {
                 s.status
             )));
         }
-        let norm = (s.v[0].powi(2) + s.v[1].powi(2) + s.v[2].powi(2)).sqrt();
+        let raw = (s.v[0].powi(2) + s.v[1].powi(2) + s.v[2].powi(2)).sqrt();
+        let mut norm = raw;
+        if self.oracle.last_was_dual() && self.repairer.is_some() {
+            // The dedicated solver's point is off the equalities by its Newton residual
+            // and its free variables lag the touched sets (src/solve/dual.rs): its
+            // repaired value may exceed its raw norm by up to the support's own gap,
+            // so it is ranked by h(u) ≥ u·v, the most the repair can make of it.
+            norm = norm.max(s.ub);
+        }
         if norm > self.lb {
             let x = self.oracle.last_x().to_vec();
             if self.repairer.is_some() {
@@ -205,7 +215,7 @@ impl Search {
                 // per point that raises it.
                 self.pending.push((norm, x, s.v));
             } else {
-                self.accept(&x, s.v, norm);
+                self.accept(&x, s.v, raw);
             }
         }
         self.set_h(i, s.ub);
@@ -386,7 +396,11 @@ pub fn max_norm_seeded(
     if let Some(x) = super::point::single_point(problem) {
         return Ok(super::point::at_single_point(problem, x));
     }
-    let oracle = SupportOracle::new(problem, settings)?;
+    let mut oracle = SupportOracle::new(problem, settings)?;
+    if settings.dedicated_support {
+        // A vertex's h enters every cell bound around it: an error well inside the gap.
+        oracle.set_target(gap / 64.0);
+    }
     if symmetric && problem.norm_offset.iter().any(|&g| g != 0.0) {
         return Err(Error::Usage(
             "max_norm: a symmetric set needs a zero norm_offset".into(),
@@ -476,6 +490,7 @@ pub fn max_norm_seeded(
         v_at_lb: search.v_at_lb,
         socps: search.oracle.socps,
         cells: search.cells,
+        fallbacks: search.oracle.fallbacks,
     })
 }
 
