@@ -40,15 +40,21 @@ pub struct MarginBounds {
     /// k × r: Qᵀ.
     qt: DMatrix<f64>,
     /// k × n_u.
-    m: DMatrix<f64>,
+    pub(super) m: DMatrix<f64>,
     /// k × k: (MMᵀ)⁺.
-    mmt_pinv: DMatrix<f64>,
+    pub(super) mmt_pinv: DMatrix<f64>,
     /// Per clearance bound: its first entry in u and its width (1 or 2).
-    groups: Vec<(usize, usize)>,
+    pub(super) groups: Vec<(usize, usize)>,
     /// Per problem column: its entry in u (clearance columns) with β, or None (passive).
     column_u: Vec<Option<(usize, f64)>>,
     refs: Vec<Reference>,
 }
+
+/// Relative width to which [`MarginBounds::bounds`] tightens a bracket with the dense
+/// solver (`population::gauge`): narrow enough that an order statistic's candidates are a
+/// handful of robots among a thousand (t* spreads over tens of percent at a pose), wide
+/// enough to take a few Newton steps.
+pub const COARSE: f64 = 1e-4;
 
 /// Most references a pose keeps (the first solved robots): enough to follow the main
 /// directions of the population's right-hand sides, few enough to stay cheap per draw.
@@ -91,7 +97,7 @@ impl MarginBounds {
     }
 
     /// Σ_B ‖v_B‖ and max_B ‖v_B‖ over the clearance groups of u-space vector `v`.
-    fn norms(&self, v: &DVector<f64>) -> (f64, f64) {
+    pub(super) fn norms(&self, v: &DVector<f64>) -> (f64, f64) {
         let (mut sum, mut max) = (0.0f64, 0.0f64);
         for &(i, w) in &self.groups {
             let e = v.rows(i, w).norm();
@@ -99,6 +105,11 @@ impl MarginBounds {
             max = max.max(e);
         }
         (sum, max)
+    }
+
+    /// c = Qᵀb (k) of the reduced right-hand side `b` (r): what t* is the gauge of.
+    pub fn c_of(&self, b: &DVector<f64>) -> DVector<f64> {
+        &self.qt * b
     }
 
     /// [lower, upper] bounds on t* for the reduced right-hand side `b` (r). The upper
@@ -119,8 +130,14 @@ impl MarginBounds {
         } else {
             0.0
         };
+        // The reference whose dual bounds c best starts the dense solver.
+        let mut start = None;
         for r in &self.refs {
-            lo = lo.max(r.dual.dot(&c));
+            let l = r.dual.dot(&c);
+            if l > lo {
+                lo = l;
+                start = Some(&r.dual);
+            }
         }
         // M u = c to rounding makes u a primal point; else its upper bound is unknown.
         let reached = (&self.m * &u - &c).norm() <= ROUNDING * scale * (c.len() as f64);
@@ -135,7 +152,16 @@ impl MarginBounds {
                 hi = hi.min(self.norms(&(&u + &r.d * alpha)).1);
             }
         }
-        (lo.max(0.0), hi)
+        if hi - lo > COARSE * hi {
+            // Tightened by the dense solver (its best bracket even when it falls short).
+            let mut best = None;
+            let t = self.tighten(&c, start.or(Some(&lambda)), COARSE, &mut best);
+            if let Some(t) = t.or(best) {
+                lo = lo.max(t.lo);
+                hi = hi.min(t.hi);
+            }
+        }
+        (lo.max(0.0), hi.max(lo.max(0.0)))
     }
 
     /// Keep a solved robot: its reduced right-hand side `b`, the equality rows' duals
