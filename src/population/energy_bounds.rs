@@ -30,9 +30,10 @@ pub struct EnergyBounds {
     h_pinv: DMatrix<f64>,
     /// k × k: H.
     h: DMatrix<f64>,
-    /// n_c × m_c: C_cᵀ, and the clearance groups over its rows (first, width, β).
-    cct: DMatrix<f64>,
+    /// The clearance groups over the rows of C_cᵀ and of `at` (first, width, β).
     groups: Vec<(usize, usize, f64)>,
+    /// n_c × k: Aᵀ = C_cᵀ Pᵀ (A = P C_c moves the clearances in the passives' null space).
+    at: DMatrix<f64>,
 }
 
 impl EnergyBounds {
@@ -86,50 +87,86 @@ impl EnergyBounds {
         } else {
             DMatrix::from_rows(&rows)
         };
+        let at = &cct * p.transpose();
         Some(EnergyBounds {
             p,
             h_pinv,
             h,
-            cct,
             groups,
+            at,
         })
     }
 
-    /// [lower, upper] bounds on E* for closure right-hand side `rhs` (m_c) given an
-    /// upper bound `t_hi` of its t* (> 1: the robot does not assemble rigidly).
-    pub fn bounds(&self, rhs: &DVector<f64>, t_hi: f64) -> (f64, f64) {
+    /// [lower, upper] bounds on E* for closure right-hand side `rhs` (m_c), tightened
+    /// to relative width [`COARSE`] where Frank–Wolfe gets there in [`FW_STEPS`] steps.
+    ///
+    /// With v = P rhs and the clearances x in their balls, E* = min_x F(x),
+    /// F(x) = ½ (v − A x)ᵀ H⁺ (v − A x) (the elastic columns close the rest at least
+    /// energy). Each F(x) is an upper bound (x feasible); at w = H⁺(v − A x) weak duality
+    /// gives (wᵀv − σ(w))₊² / (2 wᵀHw) below, σ(w) = Σ_B β_B ‖(Aᵀw)_B‖, and so does
+    /// F(x) − (σ(w) − wᵀA x) (the Frank–Wolfe gap: F is convex). x starts at 0 and moves
+    /// towards the ball vertex of −∇F with the exact line search of the quadratic.
+    pub fn bounds(&self, rhs: &DVector<f64>) -> (f64, f64) {
         let v = &self.p * rhs;
-        let w = &self.h_pinv * &v;
         // H w = v to rounding: the elastic columns close rhs (else E_el is unbounded here
-        // and these bounds say nothing).
-        // H w = v: the elastic columns close rhs, E_el = ½ vᵀw. A remainder at the level
-        // the closures' consistency test allows (rows no variable reaches, see
-        // `problem::select::reduce`) is what the solver drops too; a larger one means
-        // only the clearances reach part of rhs, and E_el gives no upper bound.
-        let reached = (&self.h * &w - &v).norm() <= 10.0 * INCONSISTENT * v.norm();
-        let e_el = 0.5 * v.dot(&w);
-        let hi = if reached && t_hi.is_finite() && t_hi >= 1.0 {
-            (1.0 - 1.0 / t_hi).powi(2) * e_el
-        } else {
-            f64::INFINITY
-        };
-        let y = self.p.transpose() * &w;
-        let s = &self.cct * &y;
-        let sigma: f64 = self
-            .groups
-            .iter()
-            .map(|&(i, n, beta)| beta * s.rows(i, n).norm())
-            .sum();
-        // Weak duality at y = Pᵀw for any w: (yᵀrhs − σ)₊² / (2 yᵀC_eK⁻¹C_eᵀy).
-        let q = w.dot(&(&self.h * &w));
-        let lo = if q > 0.0 {
-            (v.dot(&w) - sigma).max(0.0).powi(2) / (2.0 * q)
-        } else {
-            0.0
-        };
-        (lo, hi.max(lo))
+        // and F gives no upper bound). A remainder at the level the closures' consistency
+        // test allows (rows no variable reaches, see `problem::select::reduce`) is what
+        // the solver drops too.
+        let w0 = &self.h_pinv * &v;
+        let reached = (&self.h * &w0 - &v).norm() <= 10.0 * INCONSISTENT * v.norm();
+        let mut x = DVector::zeros(self.at.nrows());
+        let mut r = v.clone();
+        let mut w = w0;
+        let (mut lo, mut hi) = (0.0f64, f64::INFINITY);
+        for _ in 0..FW_STEPS {
+            let f = 0.5 * r.dot(&w);
+            if reached {
+                hi = hi.min(f);
+            }
+            let s_dir = &self.at * &w;
+            let mut s = DVector::zeros(x.len());
+            let mut sigma = 0.0;
+            for &(i, n, beta) in &self.groups {
+                let e = s_dir.rows(i, n).norm();
+                sigma += beta * e;
+                if e > 0.0 {
+                    s.rows_mut(i, n).copy_from(&(s_dir.rows(i, n) * (beta / e)));
+                }
+            }
+            let q = w.dot(&(&self.h * &w));
+            if q > 0.0 {
+                lo = lo.max((w.dot(&v) - sigma).max(0.0).powi(2) / (2.0 * q));
+            }
+            if reached {
+                lo = lo.max(f - (sigma - s_dir.dot(&x)));
+            }
+            if hi - lo <= COARSE * hi || !reached {
+                break;
+            }
+            let d = &s - &x;
+            let ad = self.at.tr_mul(&d);
+            let had = &self.h_pinv * &ad;
+            let curv = ad.dot(&had);
+            if curv <= 0.0 {
+                break;
+            }
+            let gamma = (ad.dot(&w) / curv).clamp(0.0, 1.0);
+            x += &d * gamma;
+            r -= &ad * gamma;
+            w -= &had * gamma;
+        }
+        (lo.max(0.0), hi.max(lo.max(0.0)))
     }
 }
+
+/// Relative width to which [`EnergyBounds::bounds`] tightens E*'s bracket: as for t*
+/// (`margin_bounds::COARSE`), a handful of candidates per order statistic.
+pub const COARSE: f64 = 1e-4;
+
+/// Frank–Wolfe steps per bracket: its gap falls like 1/steps from a start within
+/// (1/t*)² of E* (the clearances are small against the right-hand side where robots must
+/// be forced), so a few dozen reach [`COARSE`] on the robots that matter.
+pub const FW_STEPS: usize = 40;
 
 #[cfg(test)]
 mod tests {
@@ -140,7 +177,8 @@ mod tests {
     use crate::problem::SourceSet;
 
     /// Robots of the IRSbot-2 and the five-bar at their initial pose: each E* the solver
-    /// finds lies within the bounds (given its own t*), and the bounds are not vacuous.
+    /// finds lies within the bounds (a wrong sign in the dual bound or a primal point
+    /// outside the clearances puts it outside), and the bounds are as tight as promised.
     #[test]
     fn energy_bounds_bracket_the_solver() {
         for path in ["tolerances/irsbot2.yaml", "tolerances/five_bar.yaml"] {
@@ -148,7 +186,8 @@ mod tests {
             let (model, layout) = (&robot.model, &robot.layout);
             let pose = robot.initial_pose();
             let bounds = EnergyBounds::new(model, layout, &pose.lin).expect("elastic columns");
-            let robots = Robots::of(model, layout, 12);
+            let robots = Robots::of(model, layout, 150);
+            let (mut forced, mut tight) = (0, 0);
             let settings = PoseSettings::new(SourceSet::All);
             for k in 0..robots.n {
                 let lin = pose.lin.with_geometric(&robots.draw(k));
@@ -161,7 +200,7 @@ mod tests {
                 let e = elastic_state(model, layout, &lin, &settings)
                     .unwrap()
                     .energy;
-                let (lo, hi) = bounds.bounds(&(-&lin.closure_geometric), t);
+                let (lo, hi) = bounds.bounds(&(-&lin.closure_geometric));
                 assert!(
                     lo <= e * (1.0 + 1e-6),
                     "{path} #{k}: lower {lo} above E* {e}"
@@ -172,6 +211,15 @@ mod tests {
                 );
                 // The elastic columns close every robot here: the upper bound is finite.
                 assert!(hi.is_finite(), "{path} #{k}: [{lo}, {hi}]");
+                forced += 1;
+                tight += usize::from(hi - lo <= COARSE * hi);
+            }
+            // Frank–Wolfe reaches the coarse width on nearly every forced IRSbot-2 (t* of
+            // 15–24: clearances small against the right-hand side); near t* = 1 (the
+            // five-bar) the brackets stay valid but wider, and those robots are solved.
+            assert!(forced > 0, "{path}: no robot must be forced");
+            if path.contains("irsbot2") {
+                assert!(tight * 10 >= forced * 9, "{path}: {tight} of {forced}");
             }
         }
     }

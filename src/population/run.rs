@@ -334,7 +334,7 @@ impl PoseWork<'_> {
             .map(|(k, a)| match (a, &self.shared.energy) {
                 (Some(true), _) => Bracket::exact(0.0),
                 (Some(false), Some(e)) => {
-                    let (lo, hi) = e.bounds(&rhs.column(k).into_owned(), margin[k].hi);
+                    let (lo, hi) = e.bounds(&rhs.column(k).into_owned());
                     Bracket::between(lo, hi)
                 }
                 _ => Bracket::between(0.0, f64::INFINITY),

@@ -121,7 +121,6 @@ fn tightened_brackets_hold_the_solver(path: &str, samples: usize) {
         coarse += usize::from(hi - lo <= COARSE * hi);
     }
     // Nearly every bracket reaches the requested width (the rest are solved).
-    eprintln!("{path}: reached {reached} coarse {coarse} steps {steps}");
     assert!(
         reached >= 2 * samples * 3 / 4,
         "{path}: {reached} of {}",
