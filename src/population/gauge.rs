@@ -150,7 +150,6 @@ impl MarginBounds {
         for step in 0..MAX_STEPS {
             out.steps = step;
             let (grad, hess, g) = self.derivatives(&lambda, &a, mu);
-            let active = (out.hi - out.lo > rel * out.hi).then(|| self.primal_active(&a, c, mu));
             // The gradient's primal point alone tells when this μ's optimum is reached.
             let mut at_mu = f64::INFINITY;
             if let Some(u) = self.primal_from(&g, c) {
@@ -160,6 +159,11 @@ impl MarginBounds {
                     out.point = Some(u);
                 }
             }
+            let stage_end = at_mu - out.lo <= 2.0 * groups * mu * out.lo * at_mu;
+            // The active set's point (an SVD) where the gradient's is not enough: at the
+            // end of each μ stage, and every few steps when a stage drags on.
+            let active = (out.hi - out.lo > rel * out.hi && (stage_end || step % 4 == 3))
+                .then(|| self.primal_active(&a, c, mu));
             if let Some(u) = active.flatten() {
                 let hi = self.norms(&u).1;
                 if hi < out.hi {
@@ -200,7 +204,7 @@ impl MarginBounds {
             }
             // At this μ's optimum the gradient's primal point is within the smoothing
             // error n·μ/σ (relative) of the dual's bound: then, or when stuck, smooth less.
-            if !moved || at_mu - out.lo <= 2.0 * groups * mu * out.lo * at_mu {
+            if !moved || stage_end {
                 if mu <= f64::EPSILON * sigma {
                     break;
                 }
@@ -230,19 +234,19 @@ impl MarginBounds {
         let mu2 = mu * mu;
         let mut g = DVector::zeros(a.len());
         let mut hess = DMatrix::zeros(k, k);
+        let mut ma = DVector::zeros(k);
         for &(i, w) in &self.groups {
             let ab = a.rows(i, w);
             let s = (ab.norm_squared() + mu2).sqrt();
+            // M_B (I/s − a aᵀ/s³) M_Bᵀ as rank-one updates (no allocation per group).
+            ma.fill(0.0);
             for j in 0..w {
                 g[i + j] = ab[j] / s;
+                let col = self.m.column(i + j);
+                hess.ger(1.0 / s, &col, &col, 1.0);
+                ma.axpy(ab[j], &col, 1.0);
             }
-            // Mᵀ rows of the group: M's columns i..i+w. W = I/s − a aᵀ/s³.
-            let mb = self.m.columns(i, w);
-            let mut wmat = DMatrix::from_fn(w, w, |r, q| -ab[r] * ab[q] / (s * s * s));
-            for j in 0..w {
-                wmat[(j, j)] += 1.0 / s;
-            }
-            hess += &mb * wmat * mb.transpose();
+            hess.ger(-1.0 / (s * s * s), &ma, &ma, 1.0);
         }
         (&self.m * &g, hess, g)
     }
