@@ -97,8 +97,9 @@ impl EnergyBounds {
         })
     }
 
-    /// [lower, upper] bounds on E* for closure right-hand side `rhs` (m_c), tightened
-    /// to relative width [`COARSE`] where Frank–Wolfe gets there in [`FW_STEPS`] steps.
+    /// [lower, upper] bounds on E* for closure right-hand side `rhs` (m_c) after at most
+    /// `steps` Frank–Wolfe steps (fewer once the width is [`COARSE`]): [`CHEAP_STEPS`] for
+    /// every robot, [`FW_STEPS`] for those an order statistic may need.
     ///
     /// With v = P rhs and the clearances x in their balls, E* = min_x F(x),
     /// F(x) = ½ (v − A x)ᵀ H⁺ (v − A x) (the elastic columns close the rest at least
@@ -106,7 +107,7 @@ impl EnergyBounds {
     /// gives (wᵀv − σ(w))₊² / (2 wᵀHw) below, σ(w) = Σ_B β_B ‖(Aᵀw)_B‖, and so does
     /// F(x) − (σ(w) − wᵀA x) (the Frank–Wolfe gap: F is convex). x starts at 0 and moves
     /// towards the ball vertex of −∇F with the exact line search of the quadratic.
-    pub fn bounds(&self, rhs: &DVector<f64>) -> (f64, f64) {
+    pub fn bounds(&self, rhs: &DVector<f64>, steps: usize) -> (f64, f64) {
         let v = &self.p * rhs;
         // H w = v to rounding: the elastic columns close rhs (else E_el is unbounded here
         // and F gives no upper bound). A remainder at the level the closures' consistency
@@ -118,7 +119,7 @@ impl EnergyBounds {
         let mut r = v.clone();
         let mut w = w0;
         let (mut lo, mut hi) = (0.0f64, f64::INFINITY);
-        for _ in 0..FW_STEPS {
+        for _ in 0..steps.max(1) {
             let f = 0.5 * r.dot(&w);
             if reached {
                 hi = hi.min(f);
@@ -168,6 +169,10 @@ pub const COARSE: f64 = 1e-4;
 /// be forced), so a few dozen reach [`COARSE`] on the robots that matter.
 pub const FW_STEPS: usize = 40;
 
+/// Frank–Wolfe steps of every robot's first bracket: the first step alone brings it
+/// within about (1/t*)² of E*.
+pub const CHEAP_STEPS: usize = 2;
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -200,7 +205,7 @@ mod tests {
                 let e = elastic_state(model, layout, &lin, &settings)
                     .unwrap()
                     .energy;
-                let (lo, hi) = bounds.bounds(&(-&lin.closure_geometric));
+                let (lo, hi) = bounds.bounds(&(-&lin.closure_geometric), FW_STEPS);
                 assert!(
                     lo <= e * (1.0 + 1e-6),
                     "{path} #{k}: lower {lo} above E* {e}"

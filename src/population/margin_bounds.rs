@@ -112,15 +112,39 @@ impl MarginBounds {
         &self.qt * b
     }
 
-    /// [lower, upper] bounds on t* for the reduced right-hand side `b` (r). The upper
-    /// bound is +∞ when no primal point was found (the clearances may not reach b).
+    /// [lower, upper] bounds on t* for the reduced right-hand side `b` (r), from the
+    /// minimum-norm pair and the references. The upper bound is +∞ when no primal point
+    /// was found (the clearances may not reach b).
     pub fn bounds(&self, b: &DVector<f64>) -> (f64, f64) {
+        let (lo, hi, _) = self.cheap(b);
+        (lo, hi)
+    }
+
+    /// The bounds of [`MarginBounds::bounds`] tightened by the dense solver
+    /// (`population::gauge`) to relative width [`COARSE`] (its tightest bracket where it
+    /// falls short).
+    pub fn tightened(&self, b: &DVector<f64>) -> (f64, f64) {
+        let (mut lo, mut hi, start) = self.cheap(b);
+        if hi - lo > COARSE * hi && lo > 0.0 {
+            let c = &self.qt * b;
+            let mut best = None;
+            let t = self.tighten(&c, start.as_ref(), COARSE, &mut best);
+            if let Some(t) = t.or(best) {
+                lo = lo.max(t.lo);
+                hi = hi.min(t.hi);
+            }
+        }
+        (lo, hi.max(lo))
+    }
+
+    /// The cheap bounds and the dual that gave the lower one (the dense solver's start).
+    fn cheap(&self, b: &DVector<f64>) -> (f64, f64, Option<DVector<f64>>) {
         let c = &self.qt * b;
         let scale = c.norm();
         if scale == 0.0 {
             // Only the passives are needed (or nothing): t* = 0 (the solver's answer
             // to rounding) is decided by a solve.
-            return (0.0, f64::INFINITY);
+            return (0.0, f64::INFINITY, None);
         }
         let lambda = &self.mmt_pinv * &c;
         let u = self.m.transpose() * &lambda;
@@ -139,6 +163,7 @@ impl MarginBounds {
                 start = Some(&r.dual);
             }
         }
+        let start = start.cloned().unwrap_or(lambda);
         // M u = c to rounding makes u a primal point; else its upper bound is unknown.
         let reached = (&self.m * &u - &c).norm() <= ROUNDING * scale * (c.len() as f64);
         let mut hi = if reached {
@@ -152,16 +177,7 @@ impl MarginBounds {
                 hi = hi.min(self.norms(&(&u + &r.d * alpha)).1);
             }
         }
-        if hi - lo > COARSE * hi {
-            // Tightened by the dense solver (its best bracket even when it falls short).
-            let mut best = None;
-            let t = self.tighten(&c, start.or(Some(&lambda)), COARSE, &mut best);
-            if let Some(t) = t.or(best) {
-                lo = lo.max(t.lo);
-                hi = hi.min(t.hi);
-            }
-        }
-        (lo.max(0.0), hi.max(lo.max(0.0)))
+        (lo.max(0.0), hi.max(lo.max(0.0)), Some(start))
     }
 
     /// Keep a solved robot: its reduced right-hand side `b`, the equality rows' duals

@@ -100,6 +100,15 @@ impl PoseShared {
 
     /// Bounds on t* of a robot, from its reduced right-hand side (None: t* = ∞).
     pub fn bounds_of(&self, b: Option<&DVector<f64>>) -> MarginOf {
+        self.bounds_with(b, false)
+    }
+
+    /// [`PoseShared::bounds_of`] tightened by the dense solver (`population::gauge`).
+    pub fn tightened_of(&self, b: Option<&DVector<f64>>) -> MarginOf {
+        self.bounds_with(b, true)
+    }
+
+    fn bounds_with(&self, b: Option<&DVector<f64>>, tight: bool) -> MarginOf {
         match b {
             None => MarginOf {
                 lo: f64::INFINITY,
@@ -112,7 +121,11 @@ impl PoseShared {
                 solved: false,
             },
             Some(b) => {
-                let (lo, hi) = self.bounds.bounds(b);
+                let (lo, hi) = if tight {
+                    self.bounds.tightened(b)
+                } else {
+                    self.bounds.bounds(b)
+                };
                 MarginOf {
                     lo,
                     hi,

@@ -3,12 +3,14 @@
 //! bound and the r-th smallest upper bound, and only the values whose interval meets
 //! that range can be it.
 
-/// One value: exact (lo = hi) or bracketed; `done` once evaluated (an evaluation that
-/// failed leaves it unknown: −∞ to +∞, and it is not tried again).
+/// One value: exact (lo = hi) or bracketed; `tight` once its cheap bracket was tightened
+/// (the next evaluation solves it), `done` once solved (a solve that failed leaves it
+/// unknown: −∞ to +∞, and it is not tried again).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Bracket {
     pub lo: f64,
     pub hi: f64,
+    pub tight: bool,
     pub done: bool,
 }
 
@@ -18,12 +20,14 @@ impl Bracket {
             Bracket {
                 lo: f64::NEG_INFINITY,
                 hi: f64::INFINITY,
+                tight: true,
                 done: true,
             }
         } else {
             Bracket {
                 lo: v,
                 hi: v,
+                tight: true,
                 done: true,
             }
         }
@@ -36,7 +40,16 @@ impl Bracket {
         Bracket {
             lo,
             hi,
+            tight: false,
             done: false,
+        }
+    }
+
+    /// A bracket already tightened: the next evaluation solves it.
+    pub fn tightened(lo: f64, hi: f64) -> Bracket {
+        Bracket {
+            tight: true,
+            ..Bracket::between(lo, hi)
         }
     }
 
@@ -57,13 +70,15 @@ fn rth(values: impl Iterator<Item = f64>, r: usize) -> f64 {
     *x
 }
 
-/// The r-th smallest value (1-based rank) of `items`, evaluating with `eval` (which
-/// returns the exact value, NaN when it cannot) the brackets that could hold it, in index
-/// order. NaN when values that could not be evaluated leave it undecided.
+/// The r-th smallest value (1-based rank) of `items`, evaluating with `eval` the
+/// brackets that could hold it, in index order: given item k's bracket, `eval` returns a
+/// narrower one (tightened, or exact: NaN's bracket when it cannot). Each evaluation must
+/// make progress (a tightened bracket is then solved), so this ends. NaN when values that
+/// could not be evaluated leave it undecided.
 pub fn order_statistic(
     items: &mut [Bracket],
     rank: usize,
-    eval: &mut dyn FnMut(usize) -> f64,
+    eval: &mut dyn FnMut(usize, Bracket) -> Bracket,
 ) -> f64 {
     assert!(rank >= 1 && rank <= items.len(), "rank within the sample");
     loop {
@@ -82,7 +97,7 @@ pub fn order_statistic(
             return f64::NAN;
         }
         for k in candidates {
-            items[k] = Bracket::exact(eval(k));
+            items[k] = eval(k, items[k]);
         }
     }
 }
@@ -100,19 +115,39 @@ mod tests {
             .map(|&v| Bracket::between(v - 3.0, v + 3.0))
             .collect();
         let mut calls = 0;
-        let mut eval = |k: usize| {
+        let mut eval = |k: usize, _: Bracket| {
             calls += 1;
-            truth[k]
+            Bracket::exact(truth[k])
         };
         let v = order_statistic(&mut items, 90, &mut eval);
         assert_eq!(v, 89.0);
         assert!(calls <= 13, "{calls} evaluations");
         // Another rank reuses what is known.
-        let w = order_statistic(&mut items, 50, &mut |k| truth[k]);
+        let w = order_statistic(&mut items, 50, &mut |k, _| Bracket::exact(truth[k]));
         assert_eq!(w, 49.0);
         // Exact values everywhere need no evaluation.
         let mut exact: Vec<Bracket> = truth.iter().map(|&v| Bracket::exact(v)).collect();
-        assert_eq!(order_statistic(&mut exact, 1, &mut |_| panic!()), 0.0);
+        assert_eq!(order_statistic(&mut exact, 1, &mut |_, _| panic!()), 0.0);
+        // A tightening step first, then a solve: both counted, the result exact.
+        let mut items: Vec<Bracket> = truth
+            .iter()
+            .map(|&v| Bracket::between(v - 3.0, v + 3.0))
+            .collect();
+        let (mut tightened, mut solved) = (0, 0);
+        let mut two_step = |k: usize, b: Bracket| {
+            if b.tight {
+                solved += 1;
+                Bracket::exact(truth[k])
+            } else {
+                tightened += 1;
+                Bracket::tightened(truth[k] - 0.1, truth[k] + 0.1)
+            }
+        };
+        assert_eq!(order_statistic(&mut items, 90, &mut two_step), 89.0);
+        assert!(
+            tightened <= 13 && solved <= 3,
+            "{tightened} tightened, {solved} solved"
+        );
     }
 
     #[test]
@@ -122,7 +157,7 @@ mod tests {
             Bracket::between(0.0, 5.0),
             Bracket::exact(3.0),
         ];
-        let v = order_statistic(&mut items, 2, &mut |_| f64::NAN);
+        let v = order_statistic(&mut items, 2, &mut |_, _| Bracket::exact(f64::NAN));
         assert!(v.is_nan());
         // Where the unknown value cannot matter, the statistic is still exact.
         let mut items = vec![
@@ -130,6 +165,9 @@ mod tests {
             Bracket::between(10.0, 50.0),
             Bracket::exact(3.0),
         ];
-        assert_eq!(order_statistic(&mut items, 1, &mut |_| f64::NAN), 1.0);
+        assert_eq!(
+            order_statistic(&mut items, 1, &mut |_, _| Bracket::exact(f64::NAN)),
+            1.0
+        );
     }
 }

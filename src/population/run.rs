@@ -16,6 +16,7 @@ use std::time::Instant;
 use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
 
+use super::energy_bounds::{CHEAP_STEPS, FW_STEPS};
 use super::pose::{decided, PoseShared};
 use super::refine::{order_statistic, Bracket};
 use super::robots::Robots;
@@ -93,8 +94,8 @@ pub struct PopulationResult {
 /// Pass 1's result at one pose: the shared parts, each robot's t*, the solves.
 type FirstPass = (PoseShared, Vec<Bracket>, usize);
 
-/// Pass 2's result for one robot: its worst t*, and the (pose, t*) it solved.
-type WorstPass = (f64, Vec<(usize, f64)>);
+/// Pass 2's result for one robot: its worst t*, and the (pose, bracket) it narrowed.
+type WorstPass = (f64, Vec<(usize, Bracket)>);
 
 /// Analyse the population of `robot` (its `geometric_errors:` seed and laws) over the
 /// grid's nominal `assemblies`; `progress` is called once per pose of each pass.
@@ -156,8 +157,8 @@ pub fn population(
         worst.push(w);
         for (p, t) in solved {
             if let Some(m) = margins[p].as_mut() {
-                m[k] = Bracket::exact(t);
-                solves[p] += 1;
+                m[k] = t;
+                solves[p] += usize::from(t.done);
             }
         }
     }
@@ -216,12 +217,18 @@ fn first_pass(
     let mut solves = 0;
     for k in 0..g.ncols() {
         let b = shared.reduced(&rhs.column(k).into_owned());
-        let m = shared.bounds_of(b.as_ref());
+        let mut m = shared.bounds_of(b.as_ref());
+        let mut tight = false;
+        if k >= WARM_UP && m.lo != m.hi && decided(m.lo, m.hi).is_none() {
+            m = shared.tightened_of(b.as_ref());
+            tight = true;
+        }
         let bracket = match b {
             Some(b) if m.lo != m.hi && (k < WARM_UP || decided(m.lo, m.hi).is_none()) => {
                 solves += 1;
                 Bracket::exact(shared.solve_and_learn(&b, settings)?)
             }
+            _ if tight => Bracket::tightened(m.lo, m.hi),
             _ => Bracket::between(m.lo, m.hi),
         };
         out.push(bracket);
@@ -233,6 +240,22 @@ fn first_pass(
 fn reduced_of(shared: &PoseShared, g: &DMatrix<f64>, k: usize) -> Option<DVector<f64>> {
     let rhs = shared.right_hand_sides(&g.columns(k, 1).into_owned());
     shared.reduced(&rhs.column(0).into_owned())
+}
+
+/// Robot k's t* bracket at a pose one step narrower: the dense solver's when `b` is the
+/// cheap one, else the solver's value (see [`solve_at`]).
+fn refine_at(
+    shared: &PoseShared,
+    g: &DMatrix<f64>,
+    k: usize,
+    b: Bracket,
+    settings: &PoseSettings,
+) -> Result<Bracket> {
+    if b.tight {
+        return Ok(Bracket::exact(solve_at(shared, g, k, settings)?));
+    }
+    let m = shared.tightened_of(reduced_of(shared, g, k).as_ref());
+    Ok(Bracket::tightened(m.lo.max(b.lo), m.hi.min(b.hi)))
 }
 
 /// Robot k's t* at a pose, solved (NaN when the solve failed or the closures cannot
@@ -275,28 +298,28 @@ fn worst_of(
         };
         if !top.done && top.lo != top.hi {
             let p = i;
-            let t = solve_at(shared[p].as_ref().expect("reachable"), g, k, settings)?;
+            let t = refine_at(shared[p].as_ref().expect("reachable"), g, k, top, settings)?;
             solved.push((p, t));
             if let Some(e) = at.iter_mut().find(|(q, _)| *q == p) {
-                e.1 = Bracket::exact(t);
+                e.1 = t;
             }
             continue;
         }
         let best = top.lo;
-        let open: Vec<usize> = at
+        let open: Vec<(usize, Bracket)> = at
             .iter()
             .filter(|(_, b)| !b.done && b.lo != b.hi && b.hi > best * (1.0 + ASSEMBLY_TOLERANCE))
-            .map(|(p, _)| *p)
+            .copied()
             .collect();
         if open.is_empty() {
             let unknown = at.iter().any(|(_, b)| b.value().is_nan() && b.done);
             return Ok((if unknown { f64::NAN } else { best }, solved));
         }
-        for p in open {
-            let t = solve_at(shared[p].as_ref().expect("reachable"), g, k, settings)?;
+        for (p, b) in open {
+            let t = refine_at(shared[p].as_ref().expect("reachable"), g, k, b, settings)?;
             solved.push((p, t));
             if let Some(e) = at.iter_mut().find(|(q, _)| *q == p) {
-                e.1 = Bracket::exact(t);
+                e.1 = t;
             }
         }
     }
@@ -315,11 +338,11 @@ impl PoseWork<'_> {
     fn finish(&self, mut margin: Vec<Bracket>, solves: usize, sizes: Sizes) -> Result<PoseDraws> {
         let mut margin_solves = solves;
         let mut err = None;
-        let mut eval_margin = |k: usize| {
-            margin_solves += 1;
-            solve_at(self.shared, self.g, k, self.settings).unwrap_or_else(|e| {
+        let mut eval_margin = |k: usize, b: Bracket| {
+            margin_solves += usize::from(b.tight);
+            refine_at(self.shared, self.g, k, b, self.settings).unwrap_or_else(|e| {
                 err.get_or_insert(e);
-                f64::NAN
+                Bracket::exact(f64::NAN)
             })
         };
         let margin_quantiles = quantiles(&mut margin, &mut eval_margin);
@@ -334,19 +357,25 @@ impl PoseWork<'_> {
             .map(|(k, a)| match (a, &self.shared.energy) {
                 (Some(true), _) => Bracket::exact(0.0),
                 (Some(false), Some(e)) => {
-                    let (lo, hi) = e.bounds(&rhs.column(k).into_owned());
+                    let (lo, hi) = e.bounds(&rhs.column(k).into_owned(), CHEAP_STEPS);
                     Bracket::between(lo, hi)
                 }
                 _ => Bracket::between(0.0, f64::INFINITY),
             })
             .collect();
         let mut energy_solves = 0;
-        let mut eval_energy = |k: usize| {
-            energy_solves += 1;
-            self.energy_of(k).unwrap_or_else(|e| {
-                err.get_or_insert(e);
-                f64::NAN
-            })
+        let mut eval_energy = |k: usize, b: Bracket| match (&self.shared.energy, b.tight) {
+            (Some(e), false) => {
+                let (lo, hi) = e.bounds(&rhs.column(k).into_owned(), FW_STEPS);
+                Bracket::tightened(lo.max(b.lo), hi.min(b.hi))
+            }
+            _ => {
+                energy_solves += 1;
+                Bracket::exact(self.energy_of(k).unwrap_or_else(|e| {
+                    err.get_or_insert(e);
+                    f64::NAN
+                }))
+            }
         };
         let energy_quantiles = quantiles(&mut energy, &mut eval_energy);
         if let Some(e) = err {
@@ -409,7 +438,10 @@ fn assembles(b: Bracket) -> Option<bool> {
 /// The quantiles at [`LEVELS`] of bracketed values, each with its order-statistic
 /// interval, evaluating what they need. The interval's ends take the unknown values at
 /// their extremes (see `stats::quantile`).
-pub fn quantiles(items: &mut [Bracket], eval: &mut dyn FnMut(usize) -> f64) -> Vec<Quantile> {
+pub fn quantiles(
+    items: &mut [Bracket],
+    eval: &mut dyn FnMut(usize, Bracket) -> Bracket,
+) -> Vec<Quantile> {
     let n = items.len();
     if n == 0 {
         return Vec::new();

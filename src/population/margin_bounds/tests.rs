@@ -113,7 +113,7 @@ fn tightened_brackets_hold_the_solver(path: &str, samples: usize) {
         }
         // The cheap bounds (with the dense solver's coarse tightening) hold t* and are
         // as tight as promised.
-        let (lo, hi) = mb.bounds(&b);
+        let (lo, hi) = mb.tightened(&b);
         assert!(
             lo <= t + acc && t <= hi + acc,
             "{path} #{i}: {t} not in [{lo}, {hi}]"
