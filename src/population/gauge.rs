@@ -20,7 +20,7 @@ use super::margin_bounds::MarginBounds;
 use crate::kin::numeric_zero::ROUNDING;
 
 /// Newton steps one bracket may take before it gives up (the caller then solves).
-const MAX_STEPS: usize = 60;
+pub const MAX_STEPS: usize = 60;
 
 /// A certified bracket of t*, and the dual direction that gave its lower end.
 #[derive(Debug, Clone)]
