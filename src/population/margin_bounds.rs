@@ -40,15 +40,21 @@ pub struct MarginBounds {
     /// k × r: Qᵀ.
     qt: DMatrix<f64>,
     /// k × n_u.
-    m: DMatrix<f64>,
+    pub(super) m: DMatrix<f64>,
     /// k × k: (MMᵀ)⁺.
-    mmt_pinv: DMatrix<f64>,
+    pub(super) mmt_pinv: DMatrix<f64>,
     /// Per clearance bound: its first entry in u and its width (1 or 2).
-    groups: Vec<(usize, usize)>,
+    pub(super) groups: Vec<(usize, usize)>,
     /// Per problem column: its entry in u (clearance columns) with β, or None (passive).
     column_u: Vec<Option<(usize, f64)>>,
     refs: Vec<Reference>,
 }
+
+/// Relative width to which [`MarginBounds::bounds`] tightens a bracket with the dense
+/// solver (`population::gauge`): narrow enough that an order statistic's candidates are a
+/// handful of robots among a thousand (t* spreads over tens of percent at a pose), wide
+/// enough to take a few Newton steps.
+pub const COARSE: f64 = 1e-4;
 
 /// Most references a pose keeps (the first solved robots): enough to follow the main
 /// directions of the population's right-hand sides, few enough to stay cheap per draw.
@@ -91,7 +97,7 @@ impl MarginBounds {
     }
 
     /// Σ_B ‖v_B‖ and max_B ‖v_B‖ over the clearance groups of u-space vector `v`.
-    fn norms(&self, v: &DVector<f64>) -> (f64, f64) {
+    pub(super) fn norms(&self, v: &DVector<f64>) -> (f64, f64) {
         let (mut sum, mut max) = (0.0f64, 0.0f64);
         for &(i, w) in &self.groups {
             let e = v.rows(i, w).norm();
@@ -101,15 +107,44 @@ impl MarginBounds {
         (sum, max)
     }
 
-    /// [lower, upper] bounds on t* for the reduced right-hand side `b` (r). The upper
-    /// bound is +∞ when no primal point was found (the clearances may not reach b).
+    /// c = Qᵀb (k) of the reduced right-hand side `b` (r): what t* is the gauge of.
+    pub fn c_of(&self, b: &DVector<f64>) -> DVector<f64> {
+        &self.qt * b
+    }
+
+    /// [lower, upper] bounds on t* for the reduced right-hand side `b` (r), from the
+    /// minimum-norm pair and the references. The upper bound is +∞ when no primal point
+    /// was found (the clearances may not reach b).
     pub fn bounds(&self, b: &DVector<f64>) -> (f64, f64) {
+        let (lo, hi, _) = self.cheap(b);
+        (lo, hi)
+    }
+
+    /// The bounds of [`MarginBounds::bounds`] tightened by the dense solver
+    /// (`population::gauge`) to relative width [`COARSE`] (its tightest bracket where it
+    /// falls short).
+    pub fn tightened(&self, b: &DVector<f64>) -> (f64, f64) {
+        let (mut lo, mut hi, start) = self.cheap(b);
+        if hi - lo > COARSE * hi && lo > 0.0 {
+            let c = &self.qt * b;
+            let mut best = None;
+            let t = self.tighten(&c, start.as_ref(), COARSE, &mut best);
+            if let Some(t) = t.or(best) {
+                lo = lo.max(t.lo);
+                hi = hi.min(t.hi);
+            }
+        }
+        (lo, hi.max(lo))
+    }
+
+    /// The cheap bounds and the dual that gave the lower one (the dense solver's start).
+    fn cheap(&self, b: &DVector<f64>) -> (f64, f64, Option<DVector<f64>>) {
         let c = &self.qt * b;
         let scale = c.norm();
         if scale == 0.0 {
             // Only the passives are needed (or nothing): t* = 0 (the solver's answer
             // to rounding) is decided by a solve.
-            return (0.0, f64::INFINITY);
+            return (0.0, f64::INFINITY, None);
         }
         let lambda = &self.mmt_pinv * &c;
         let u = self.m.transpose() * &lambda;
@@ -119,9 +154,16 @@ impl MarginBounds {
         } else {
             0.0
         };
+        // The reference whose dual bounds c best starts the dense solver.
+        let mut start = None;
         for r in &self.refs {
-            lo = lo.max(r.dual.dot(&c));
+            let l = r.dual.dot(&c);
+            if l > lo {
+                lo = l;
+                start = Some(&r.dual);
+            }
         }
+        let start = start.cloned().unwrap_or(lambda);
         // M u = c to rounding makes u a primal point; else its upper bound is unknown.
         let reached = (&self.m * &u - &c).norm() <= ROUNDING * scale * (c.len() as f64);
         let mut hi = if reached {
@@ -135,7 +177,7 @@ impl MarginBounds {
                 hi = hi.min(self.norms(&(&u + &r.d * alpha)).1);
             }
         }
-        (lo.max(0.0), hi)
+        (lo.max(0.0), hi.max(lo.max(0.0)), Some(start))
     }
 
     /// Keep a solved robot: its reduced right-hand side `b`, the equality rows' duals
