@@ -23,6 +23,8 @@
 //! leaves are removed when the next run writes that design.
 
 pub mod design;
+pub mod draws;
+pub mod draws_merge;
 pub mod files;
 pub mod geometry;
 pub mod input;

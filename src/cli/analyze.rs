@@ -26,6 +26,8 @@ pub struct Args {
     /// With `mode: draws`: the first N robots are also analysed in full (error bounds,
     /// stress).
     pub error_draws: Option<usize>,
+    /// With `mode: draws`: `K/N`, one shard of the robots.
+    pub shard: Option<String>,
 }
 
 /// The library's name for the `--sources` choice.
@@ -67,6 +69,13 @@ pub fn run(args: Args) -> Outcome {
     let (stem, out) = super::output_folder(&args.sidecar, args.out.as_deref());
     if draws {
         return super::population::run(&robot, &args, &out);
+    }
+    if let Some(shard) = &args.shard {
+        anyhow::bail!(
+            "{}: --shard {shard} splits the robots of a population (geometric_errors mode \
+             `draws`, or --draws N); to split designs, use `paratol batch --shard K/N`",
+            args.sidecar.display()
+        );
     }
     if let Some(at) = &args.at {
         return run_at(&robot, &args, at, &out);

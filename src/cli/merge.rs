@@ -6,6 +6,12 @@ use std::path::{Path, PathBuf};
 use super::Outcome;
 
 pub fn run(shards: &[PathBuf], out: &Path, quiet: bool) -> Outcome {
+    if shards
+        .first()
+        .is_some_and(|d| paratol::batch::draws_merge::is_draws_shard(d))
+    {
+        return super::draws_shard::merge(shards, out, quiet);
+    }
     // A merge links files and takes seconds: SIGINT / SIGTERM wait for its end (every
     // design folder and batch file then complete), and the binary exits 130 / 143.
     let hold = super::interrupt::guarded(|| Ok(()), |_| Vec::new())?;

@@ -12,6 +12,7 @@ pub mod analyze;
 pub mod batch;
 pub mod check;
 pub mod coords;
+pub mod draws_shard;
 pub mod export;
 pub mod graph;
 pub mod init;
@@ -165,6 +166,10 @@ pub enum Command {
         /// certified error bounds and the link stress (default 0: assembly and energy only).
         #[arg(long, value_name = "N")]
         error_draws: Option<usize>,
+        /// With `--draws` (mode draws): only the robots i (0-based) with i mod N = K − 1,
+        /// into a shard folder; join the N folders with `paratol merge`.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
     },
     /// The tolerance study: the largest uniform scale of the geometric errors at which
     /// the robot assembles everywhere, and the clearance scale that meets an accuracy
@@ -219,7 +224,8 @@ pub enum Command {
         #[command(flatten)]
         population: PopulationArgs,
     },
-    /// Join the folders of `batch --shard K/N` runs into one batch.csv / batch.json.
+    /// Join the folders of `batch --shard K/N` runs into one batch.csv / batch.json, or
+    /// those of `analyze --draws N --shard K/N` into the population's files.
     Merge {
         #[arg(required = true)]
         shards: Vec<PathBuf>,
@@ -278,6 +284,7 @@ pub fn run(cli: Cli) -> Outcome {
             quiet,
             population,
             error_draws,
+            shard,
         } => analyze::run(analyze::Args {
             sidecar,
             robot,
@@ -289,6 +296,7 @@ pub fn run(cli: Cli) -> Outcome {
             quiet,
             population: population.overrides(),
             error_draws,
+            shard,
         }),
         Command::Study {
             sidecar,

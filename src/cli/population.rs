@@ -10,7 +10,7 @@ use paratol::kin::assemble_grid;
 use paratol::population::curve::yield_curve;
 use paratol::population::run::{population, Sizes};
 use paratol::problem::SourceSet;
-use paratol::report::population::{write_population, PopulationSummary};
+use paratol::report::population::{write_population, PopulationSummary, Written};
 use paratol::report::population_plots::{write_curve, write_maps};
 use paratol::report::study_files::{met, write_tables};
 
@@ -52,10 +52,13 @@ fn check_request(robot: &Robot, args: &Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The draws-mode `analyze`.
+/// The draws-mode `analyze` (one shard of it with `--shard K/N`).
 pub fn run(robot: &Robot, args: &Args, out: &Path) -> Outcome {
     check_request(robot, args)?;
     let sizes = sizes(robot, args.error_draws)?;
+    if let Some(shard) = &args.shard {
+        return super::draws_shard::run(robot, args, sizes, shard, out);
+    }
     let model = &robot.model;
     let output = super::output::begin(out)?;
     let threads = super::worker_threads(args.threads);
@@ -65,22 +68,14 @@ pub fn run(robot: &Robot, args: &Args, out: &Path) -> Outcome {
     let settings = PoseSettings::new(SourceSet::All);
     let result = population(robot, &assemblies, sizes, &settings, &pool, &|| {})?;
     let clearances = if args.sources == Sources::Both {
-        let settings = PoseSettings::new(SourceSet::Clearances);
-        Some(sweep_assembled(
-            robot,
-            &assemblies,
-            &settings,
-            threads,
-            &|| {},
-        )?)
+        Some(clearance_study(robot, &assemblies, threads)?)
     } else {
         None
     };
     output.start_writing();
     let root = output.root().to_path_buf();
-    let written = write_population(model, &result, &root)
-        .map_err(|e| super::output::shown(&output, e.into()))?;
-    let mut files = written.files.clone();
+    let (written, mut files) = write_set(model, &result, &root, args.plots)
+        .map_err(|e| super::output::shown(&output, e))?;
     let mut ok = written.met;
     if let Some(c) = &clearances {
         let dir = root.join("clearances");
@@ -88,21 +83,7 @@ pub fn run(robot: &Robot, args: &Args, out: &Path) -> Outcome {
             .map_err(|e| super::output::shown(&output, e.into()))?;
         ok &= met(&s);
     }
-    if args.plots {
-        let stats = paratol::population::summary::pose_stats(&result);
-        files.extend(
-            write_maps(model, &stats, &root)
-                .map_err(|e| super::output::shown(&output, e.into()))?,
-        );
-        if result.homogeneous {
-            let curve = yield_curve(&result.worst, &[]);
-            files.extend(
-                write_curve(&curve, &root.join("yield_curve"))
-                    .map_err(|e| super::output::shown(&output, e.into()))?,
-            );
-        }
-    }
-    let files: Vec<_> = files.iter().map(|p| output.final_path(p)).collect();
+    files = files.iter().map(|p| output.final_path(p)).collect();
     super::output::commit(output, out)?;
     if !args.quiet {
         print_summary(&written.summary, out);
@@ -112,6 +93,43 @@ pub fn run(robot: &Robot, args: &Args, out: &Path) -> Outcome {
     }
     super::output::committed(out)?;
     Ok(ok)
+}
+
+/// The clearance-only study over the grid (it does not depend on the draw).
+pub fn clearance_study(
+    robot: &Robot,
+    assemblies: &[Option<paratol::kin::Assembly>],
+    threads: usize,
+) -> anyhow::Result<paratol::sweep::SweepResult> {
+    let settings = PoseSettings::new(SourceSet::Clearances);
+    Ok(sweep_assembled(
+        robot,
+        assemblies,
+        &settings,
+        threads,
+        &|| {},
+    )?)
+}
+
+/// The population's files in `root`: population.csv, summary.json, yield_curve.csv and,
+/// with `plots`, the maps and the curve; what was written.
+pub fn write_set(
+    model: &paratol::model::Model,
+    result: &paratol::population::run::PopulationResult,
+    root: &Path,
+    plots: bool,
+) -> anyhow::Result<(Written, Vec<std::path::PathBuf>)> {
+    let written = write_population(model, result, root)?;
+    let mut files = written.files.clone();
+    if plots {
+        let stats = paratol::population::summary::pose_stats(result);
+        files.extend(write_maps(model, &stats, root)?);
+        if result.homogeneous {
+            let curve = yield_curve(&result.worst, &[]);
+            files.extend(write_curve(&curve, &root.join("yield_curve"))?);
+        }
+    }
+    Ok((written, files))
 }
 
 fn fraction(f: &Option<paratol::report::population::FractionJson>) -> String {
@@ -127,7 +145,7 @@ fn fraction(f: &Option<paratol::report::population::FractionJson>) -> String {
     })
 }
 
-fn print_summary(s: &PopulationSummary, dir: &Path) {
+pub fn print_summary(s: &PopulationSummary, dir: &Path) {
     out!(
         "population of {} robots (seed {}, {} drawn components; {} analysed in full): \
          {} reachable poses; yield (assemble everywhere) {}; {} margin and {} energy solves in {:.2} s → {}",

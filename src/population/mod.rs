@@ -9,6 +9,7 @@
 pub mod curve;
 pub mod draw;
 pub mod energy_bounds;
+pub mod exact;
 pub mod margin_bounds;
 pub mod pose;
 pub mod refine;

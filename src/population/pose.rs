@@ -76,10 +76,16 @@ impl PoseShared {
 
     /// Closure right-hand sides −(G g + mismatch) of the robots `g` (columns), m_c × n.
     pub fn right_hand_sides(&self, g: &DMatrix<f64>) -> DMatrix<f64> {
-        let mut rhs = &self.lin.closure_geometric_matrix * g;
-        for mut col in rhs.column_iter_mut() {
+        // Column by column: robot k's right-hand side is then the same bits whichever
+        // robots it is computed with (the population's, or a shard's: docs/population.md,
+        // "Shards"), so every pass and every shard solves the same problem for it.
+        let gm = &self.lin.closure_geometric_matrix;
+        let mut rhs = DMatrix::zeros(gm.nrows(), g.ncols());
+        for (k, gk) in g.column_iter().enumerate() {
+            let mut col = gm * gk;
             col += &self.lin.closure_mismatch;
             col.neg_mut();
+            rhs.set_column(k, &col);
         }
         rhs
     }

@@ -33,6 +33,9 @@ impl Bracket {
         if lo == hi {
             return Bracket::exact(lo);
         }
+        // Bounds that meet can cross by rounding (lo a few ulps above hi): the interval
+        // between them still holds the value, and stays a candidate for evaluation.
+        let (lo, hi) = if lo > hi { (hi, lo) } else { (lo, hi) };
         Bracket {
             lo,
             hi,
@@ -113,6 +116,17 @@ mod tests {
         // Exact values everywhere need no evaluation.
         let mut exact: Vec<Bracket> = truth.iter().map(|&v| Bracket::exact(v)).collect();
         assert_eq!(order_statistic(&mut exact, 1, &mut |_| panic!()), 0.0);
+    }
+
+    #[test]
+    fn bounds_crossed_by_rounding_are_still_evaluated() {
+        let truth = [1.0, 2.0 + 1e-15, 3.0];
+        let mut items = vec![
+            Bracket::exact(1.0),
+            Bracket::between(2.0 + 2e-15, 2.0),
+            Bracket::exact(3.0),
+        ];
+        assert_eq!(order_statistic(&mut items, 2, &mut |k| truth[k]), truth[1]);
     }
 
     #[test]

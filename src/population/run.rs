@@ -399,7 +399,7 @@ impl PoseWork<'_> {
 }
 
 /// Whether a robot of t* bracket `b` assembles (None: unknown).
-fn assembles(b: Bracket) -> Option<bool> {
+pub fn assembles(b: Bracket) -> Option<bool> {
     if b.lo == b.hi {
         return (!b.lo.is_nan()).then_some(b.lo <= 1.0 + ASSEMBLY_TOLERANCE);
     }

@@ -98,6 +98,7 @@ fn classify(name: &str) -> Entry {
         "yield_curve.csv",
         "yield_curve.svg",
         "yield_curve.png",
+        crate::batch::draws::SHARD_FILE,
     ];
     let picture = [
         "_fig5.svg",
