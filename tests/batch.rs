@@ -344,7 +344,11 @@ fn progress_lines_on_a_non_terminal_stderr_unless_quiet() {
             .output()
             .unwrap();
         // The five-bar misses the 100 um requirement (exit 1): the lines are what counts.
-        assert!(matches!(o.status.code(), Some(0 | 1)), "{}", text(&o.stderr));
+        assert!(
+            matches!(o.status.code(), Some(0 | 1)),
+            "{}",
+            text(&o.stderr)
+        );
         text(&o.stderr)
     };
     let lines = batch(&[]);

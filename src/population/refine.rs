@@ -37,6 +37,9 @@ impl Bracket {
         if lo == hi {
             return Bracket::exact(lo);
         }
+        // Bounds that meet can cross by rounding (lo a few ulps above hi): the interval
+        // between them still holds the value, and stays a candidate for evaluation.
+        let (lo, hi) = if lo > hi { (hi, lo) } else { (lo, hi) };
         Bracket {
             lo,
             hi,
@@ -147,6 +150,20 @@ mod tests {
         assert!(
             tightened <= 13 && solved <= 3,
             "{tightened} tightened, {solved} solved"
+        );
+    }
+
+    #[test]
+    fn bounds_crossed_by_rounding_are_still_evaluated() {
+        let truth = [1.0, 2.0 + 1e-15, 3.0];
+        let mut items = vec![
+            Bracket::exact(1.0),
+            Bracket::between(2.0 + 2e-15, 2.0),
+            Bracket::exact(3.0),
+        ];
+        assert_eq!(
+            order_statistic(&mut items, 2, &mut |k, _| Bracket::exact(truth[k])),
+            truth[1]
         );
     }
 
