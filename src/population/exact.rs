@@ -14,7 +14,7 @@ use rayon::prelude::*;
 use super::pose::PoseShared;
 use super::refine::Bracket;
 use super::robots::Robots;
-use super::run::{assembles, quantiles, Full, PopulationResult, PoseDraws, Sizes};
+use super::run::{assembles, quantiles, structural, Full, PopulationResult, PoseDraws, Sizes};
 use crate::analysis::parts::{self, PoseSettings};
 use crate::analysis::Robot;
 use crate::kin::{forward_kinematics, Assembly, Data, Grid};
@@ -94,15 +94,14 @@ fn slice_at(
         let column = nalgebra::DMatrix::from_column_slice(g.len(), 1, g.as_slice());
         let rhs = shared.right_hand_sides(&column);
         let b = shared.reduced(&rhs.column(0).into_owned());
-        // As the unsharded run's first pass: bounds that meet are the value (t* = ∞ when
-        // the closures cannot hold, 0 for a zero right-hand side), else the solver's.
-        let m = shared.bounds_of(b.as_ref());
-        let t = match b {
-            Some(b) if m.lo != m.hi => {
+        // As the unsharded run: t* = ∞ when the closures cannot hold, 0 for a zero
+        // right-hand side, else the solver's.
+        let t = match structural(b) {
+            Ok(t) => t,
+            Err(b) => {
                 at.margin_solves += 1;
                 shared.solve(&b, settings)?.0.value
             }
-            _ => m.lo,
         };
         at.margin.push(t);
         let lin_k = shared.lin.with_geometric(g);

@@ -33,10 +33,11 @@ impl Bracket {
         }
     }
 
+    /// Bounds on a value that is not yet evaluated. Bounds that meet stay a bracket: the
+    /// value a population reports is the solver's (or a structural ∞ or 0, which are
+    /// [`Bracket::exact`]), never a bound that happens to meet the other, so a run and
+    /// its merged shards report the same bits (docs/population.md, "Shards").
     pub fn between(lo: f64, hi: f64) -> Bracket {
-        if lo == hi {
-            return Bracket::exact(lo);
-        }
         // Bounds that meet can cross by rounding (lo a few ulps above hi): the interval
         // between them still holds the value, and stays a candidate for evaluation.
         let (lo, hi) = if lo > hi { (hi, lo) } else { (lo, hi) };
@@ -87,15 +88,15 @@ pub fn order_statistic(
     loop {
         let a = rth(items.iter().map(|b| b.lo), rank);
         let b = rth(items.iter().map(|b| b.hi), rank);
-        if a == b {
-            return a;
-        }
         let candidates: Vec<usize> = (0..items.len())
             .filter(|&k| {
                 let it = &items[k];
                 !it.done && it.lo <= b && it.hi >= a
             })
             .collect();
+        if a == b && candidates.is_empty() {
+            return a;
+        }
         if candidates.is_empty() {
             return f64::NAN;
         }

@@ -217,23 +217,40 @@ fn first_pass(
     let mut solves = 0;
     for k in 0..g.ncols() {
         let b = shared.reduced(&rhs.column(k).into_owned());
-        let mut m = shared.bounds_of(b.as_ref());
+        let b = match structural(b) {
+            Ok(t) => {
+                out.push(Bracket::exact(t));
+                continue;
+            }
+            Err(b) => b,
+        };
+        let mut m = shared.bounds_of(Some(&b));
         let mut tight = false;
-        if k >= WARM_UP && m.lo != m.hi && decided(m.lo, m.hi).is_none() {
-            m = shared.tightened_of(b.as_ref());
+        if k >= WARM_UP && decided(m.lo, m.hi).is_none() {
+            m = shared.tightened_of(Some(&b));
             tight = true;
         }
-        let bracket = match b {
-            Some(b) if m.lo != m.hi && (k < WARM_UP || decided(m.lo, m.hi).is_none()) => {
-                solves += 1;
-                Bracket::exact(shared.solve_and_learn(&b, settings)?)
-            }
-            _ if tight => Bracket::tightened(m.lo, m.hi),
-            _ => Bracket::between(m.lo, m.hi),
+        let bracket = if k < WARM_UP || decided(m.lo, m.hi).is_none() {
+            solves += 1;
+            Bracket::exact(shared.solve_and_learn(&b, settings)?)
+        } else if tight {
+            Bracket::tightened(m.lo, m.hi)
+        } else {
+            Bracket::between(m.lo, m.hi)
         };
         out.push(bracket);
     }
     Ok((shared, out, solves))
+}
+
+/// t* where it needs no solve: ∞ when the closures cannot hold (`b` None), 0 for a zero
+/// right-hand side; else the reduced right-hand side back (a solve decides t*).
+pub fn structural(b: Option<DVector<f64>>) -> std::result::Result<f64, DVector<f64>> {
+    match b {
+        None => Ok(f64::INFINITY),
+        Some(b) if b.iter().all(|&v| v == 0.0) => Ok(0.0),
+        Some(b) => Err(b),
+    }
 }
 
 /// The reduced right-hand side of robot k at a pose (None: the closures cannot hold).
@@ -296,7 +313,7 @@ fn worst_of(
         else {
             return Ok((f64::NAN, solved));
         };
-        if !top.done && top.lo != top.hi {
+        if !top.done {
             let p = i;
             let t = refine_at(shared[p].as_ref().expect("reachable"), g, k, top, settings)?;
             solved.push((p, t));
@@ -308,7 +325,7 @@ fn worst_of(
         let best = top.lo;
         let open: Vec<(usize, Bracket)> = at
             .iter()
-            .filter(|(_, b)| !b.done && b.lo != b.hi && b.hi > best * (1.0 + ASSEMBLY_TOLERANCE))
+            .filter(|(_, b)| !b.done && b.hi > best * (1.0 + ASSEMBLY_TOLERANCE))
             .copied()
             .collect();
         if open.is_empty() {
