@@ -49,7 +49,7 @@ pub struct Done {
 
 /// The analysis settings of every design and source set of a batch (one place, so what
 /// the designs share — the solver cache — is given to all alike).
-fn settings(cx: &Context<'_>, set: SourceSet) -> PoseSettings {
+pub fn settings(cx: &Context<'_>, set: SourceSet) -> PoseSettings {
     PoseSettings {
         cache: Some(cx.solved.clone()),
         ..PoseSettings::new(set)
@@ -59,8 +59,9 @@ fn settings(cx: &Context<'_>, set: SourceSet) -> PoseSettings {
 /// The robot and studies of one design, or the message of its input error.
 type Analysed = std::result::Result<(Robot, Vec<(SourceSet, SweepResult)>), String>;
 
-/// The studies of one design, or the message of its input error.
-fn analyse(cx: &Context<'_>, input: &DesignInput) -> Analysed {
+/// The design's model, or the message of its input error (it did not load, or it has
+/// no platform frame to report).
+fn checked(input: &DesignInput) -> std::result::Result<&crate::model::Model, String> {
     let model = input.model().as_ref().map_err(|e| e.to_string())?;
     if model.platform.is_none() {
         return Err(format!(
@@ -68,6 +69,12 @@ fn analyse(cx: &Context<'_>, input: &DesignInput) -> Analysed {
             model.sources.sidecar.display()
         ));
     }
+    Ok(model)
+}
+
+/// The studies of one design, or the message of its input error.
+fn analyse(cx: &Context<'_>, input: &DesignInput) -> Analysed {
+    let model = checked(input)?;
     let grid = Grid::new(model).map_err(|e| e.to_string())?;
     let assemblies = cx.cache.assemblies(model, &grid);
     let robot = Robot::new(model.clone());
@@ -116,6 +123,11 @@ pub fn run_design(cx: &Context<'_>, input: &DesignInput, hash: &str) -> Result<D
     let clock = Instant::now();
     // Begun first: a folder that cannot be written fails before the computation.
     let set = Staged::begin(cx.out, &input.name, cx.shown.join(&input.name))?;
+    if let Ok(model) = input.model() {
+        if model.population.mode == crate::model::GeomMode::Draws {
+            return run_population(cx, set, input, hash, clock);
+        }
+    }
     let studies = analyse(cx, input);
     if (cx.stop)() {
         // Dropped unwritten: the temporary folder goes, the design's folder stays as it was.
@@ -135,6 +147,38 @@ pub fn run_design(cx: &Context<'_>, input: &DesignInput, hash: &str) -> Result<D
         computed: true,
     };
     Ok(Done { row, timing, notes })
+}
+
+/// [`run_design`] for a population design ([`super::population_run`]): no
+/// contributors (they are figures of one robot).
+fn run_population(
+    cx: &Context<'_>,
+    set: Staged,
+    input: &DesignInput,
+    hash: &str,
+    clock: Instant,
+) -> Result<Done> {
+    let computed = checked(input).and_then(|m| super::population_run::compute(cx, m));
+    if (cx.stop)() {
+        return Err(crate::Error::Usage(super::run::STOPPED.into()));
+    }
+    let (row, socps) = match &computed {
+        Err(message) => (error_row(input, message.clone(), hash), 0),
+        Ok(done) => super::population_run::write(cx, &set, input, done, hash)?,
+    };
+    write_design_files(set.root(), &row).map_err(|e| set.explain(e))?;
+    set.commit()?;
+    let timing = Timing {
+        design: input.name.clone(),
+        elapsed_s: clock.elapsed().as_secs_f64(),
+        socps,
+        computed: true,
+    };
+    Ok(Done {
+        row,
+        timing,
+        notes: Vec::new(),
+    })
 }
 
 /// The tables, pictures and contributors of a design's studies into the set being

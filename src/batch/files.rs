@@ -79,13 +79,14 @@ pub fn contributor_text(t: &Option<TopContributor>) -> String {
     })
 }
 
-/// `name@sources` of each requirement not met, `;`-separated.
+/// `name@sources` of each requirement not met, `;`-separated (`name@q99@sources` for a
+/// population's quantile limit).
 fn failed(row: &DesignRow) -> String {
     let names: Vec<String> = row
         .requirements
         .iter()
         .filter(|r| !r.met)
-        .map(|r| format!("{}@{}", r.name, r.sources))
+        .map(super::ranked::verdict_name)
         .collect();
     names.join(";")
 }
@@ -120,7 +121,11 @@ fn csv_error(e: impl std::fmt::Display) -> Error {
     Error::Usage(format!("cannot format batch.csv: {e}"))
 }
 
-/// The columns batch.csv adds after [`COLUMNS`] when some design ran the worst case over
+/// The column after [`COLUMNS`]: how the design's geometric errors were taken, `single`
+/// (one seeded draw: every figure is one robot's), `worst` or `draws`.
+pub const MODE_COLUMN: &str = "geometric_errors";
+
+/// The columns batch.csv adds after [`MODE_COLUMN`] when some design ran the worst case over
 /// the geometric-error box.
 pub const WORST_COLUMNS: [&str; 3] = [
     "worst_assembly_margin_ub",
@@ -143,15 +148,24 @@ fn worst_cells(r: &DesignRow) -> [String; 3] {
 pub fn batch_csv(report: &BatchReport) -> Result<String> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let worst = report.rows.iter().any(|r| r.worst_case.is_some());
+    let population = report.rows.iter().any(|r| r.population.is_some());
     let mut head: Vec<&str> = COLUMNS.to_vec();
+    head.push(MODE_COLUMN);
     if worst {
         head.extend(WORST_COLUMNS);
+    }
+    if population {
+        head.extend(super::population::COLUMNS);
     }
     w.write_record(head).map_err(csv_error)?;
     for r in &report.rows {
         let mut cells = csv_row(r);
+        cells.push(r.geometric_errors.map_or("", |m| m.name()).to_string());
         if worst {
             cells.extend(worst_cells(r));
+        }
+        if population {
+            cells.extend(super::population::cells(r.population.as_ref()));
         }
         w.write_record(cells).map_err(csv_error)?;
     }

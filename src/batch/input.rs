@@ -50,18 +50,12 @@ pub struct Request {
 
 impl Request {
     /// The model with the command line's population choices, or the usage error of a
-    /// combination that does not make sense (mode `worst` with clearances only, …).
+    /// combination that does not make sense (mode `worst` or `draws` with clearances
+    /// only, `draws` without a number of robots, …), naming the design's file.
     fn apply(&self, mut m: Model) -> std::result::Result<Model, Error> {
         m.apply_population(&self.population);
         crate::analysis::worst::check_request(&m, &self.sets)?;
-        if m.population.mode == crate::model::GeomMode::Draws {
-            return Err(Error::Usage(format!(
-                "{}: `batch` does not run populations of robots (`geometric_errors: {{mode: \
-                 draws}}`); run `paratol analyze --draws N` on the design, or use mode \
-                 `single` or `worst` in a batch",
-                m.sources.sidecar.display()
-            )));
-        }
+        super::population_run::check_request(&m, &self.sets)?;
         Ok(m)
     }
 }

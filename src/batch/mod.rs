@@ -30,6 +30,8 @@ pub mod geometry;
 pub mod input;
 pub mod merge;
 pub mod number;
+pub mod population;
+pub mod population_run;
 pub mod ranked;
 pub mod record;
 pub mod row;

@@ -20,7 +20,34 @@ pub struct Ranked {
     pub max_orientation_error_ub_rad: Option<f64>,
     pub assemble_fraction: Option<f64>,
     pub certified_fraction: Option<f64>,
+    /// Which robots the figures are of ([`robots`]).
+    pub robots: String,
     pub message: String,
+}
+
+/// Which robots a row's figures are of, for people: `single draw`, the worst case's
+/// t*_max UB, or a population's yield with its 95 % interval.
+pub fn robots(row: &DesignRow) -> String {
+    use crate::model::GeomMode;
+    let pct = |v: f64| format!("{:.1}", 100.0 * v);
+    match (row.geometric_errors, &row.worst_case, &row.population) {
+        (Some(GeomMode::Draws), _, Some(p)) => match &p.yield_ {
+            Some(y) => format!(
+                "{} robots: yield {}% [{}, {}]",
+                p.draws,
+                pct(y.value),
+                pct(y.lo),
+                pct(y.hi)
+            ),
+            None => format!("{} robots: no yield", p.draws),
+        },
+        (Some(GeomMode::Worst), Some(w), _) => match w.worst_assembly_margin_ub {
+            Some(ub) => format!("every robot: t*max ≤ {}", num(ub)),
+            None => "every robot: t*max unknown".into(),
+        },
+        (Some(GeomMode::Single), _, _) => "single draw".into(),
+        _ => "-".into(),
+    }
 }
 
 /// How far a requirement's value is inside its limit, relative: (limit − value) / limit
@@ -31,7 +58,10 @@ pub fn relative_margin(row: &DesignRow, r: &RequirementVerdict) -> f64 {
     let Some(v) = r.value else {
         return f64::NEG_INFINITY;
     };
-    if r.name == "assemble" {
+    if r.name == "yield" {
+        // A lower limit on the lower end of an interval: above it is inside.
+        v - r.limit
+    } else if r.name == "assemble" {
         match row.max_assembly_margin {
             Some(t) if r.limit >= 1.0 && r.sources == "all" => 1.0 - t,
             _ => v - r.limit,
@@ -42,6 +72,14 @@ pub fn relative_margin(row: &DesignRow, r: &RequirementVerdict) -> f64 {
         0.0
     } else {
         f64::NEG_INFINITY
+    }
+}
+
+/// `name@sources`, or `name@q99@sources` for a population's limit on a quantile.
+pub fn verdict_name(r: &RequirementVerdict) -> String {
+    match r.quantile {
+        Some(q) => format!("{}@q{}@{}", r.name, (100.0 * q).round(), r.sources),
+        None => format!("{}@{}", r.name, r.sources),
     }
 }
 
@@ -93,12 +131,13 @@ pub fn ranked(report: &BatchReport) -> Vec<Ranked> {
                 .requirements
                 .iter()
                 .filter(|v| !v.met)
-                .map(|v| format!("{}@{}", v.name, v.sources))
+                .map(verdict_name)
                 .collect(),
             max_position_error_ub_m: r.max_position_error_ub_m,
             max_orientation_error_ub_rad: r.max_orientation_error_ub_rad,
             assemble_fraction: r.assemble_fraction,
             certified_fraction: r.certified_fraction,
+            robots: robots(r),
             message: r.message.clone(),
         })
         .collect()
@@ -122,8 +161,8 @@ pub fn render(report: &BatchReport, lines: usize) -> String {
         .unwrap_or(6)
         .max(6);
     let mut out = format!(
-        "{:>4}  {:<width$}  {:<19}  {:>8}  {:>10}  {:>11}  {:>8}  failing / message\n",
-        "rank", "design", "status", "margin%", "pos_ub_um", "orient_urad", "assem%"
+        "{:>4}  {:<width$}  {:<19}  {:>8}  {:>10}  {:>11}  {:>8}  {:<32}  failing / message\n",
+        "rank", "design", "status", "margin%", "pos_ub_um", "orient_urad", "assem%", "robots"
     );
     for r in rows.iter().take(lines) {
         let note = if r.status == DesignStatus::InputError {
@@ -136,7 +175,7 @@ pub fn render(report: &BatchReport, lines: usize) -> String {
                 .join(" ")
         };
         out.push_str(&format!(
-            "{:>4}  {:<width$}  {:<19}  {:>8}  {:>10}  {:>11}  {:>8}  {note}\n",
+            "{:>4}  {:<width$}  {:<19}  {:>8}  {:>10}  {:>11}  {:>8}  {:<32}  {note}\n",
             r.rank,
             r.design,
             r.status.name(),
@@ -144,6 +183,7 @@ pub fn render(report: &BatchReport, lines: usize) -> String {
             fixed(r.max_position_error_ub_m, 1e6, 3),
             fixed(r.max_orientation_error_ub_rad, 1e6, 2),
             fixed(r.assemble_fraction, 100.0, 1),
+            r.robots,
         ));
     }
     if rows.len() > lines {
@@ -196,6 +236,7 @@ mod tests {
                 } else {
                     v <= limit
                 },
+                quantile: None,
             })
             .collect();
         r

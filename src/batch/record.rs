@@ -61,6 +61,10 @@ pub struct RequirementVerdict {
     #[serde(with = "super::number::option")]
     pub value: Option<f64>,
     pub met: bool,
+    /// The quantile of the robots a population's limit applies to (`{limit, quantile}`,
+    /// docs/population.md); absent for a limit every robot must meet.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub quantile: Option<f64>,
 }
 
 /// One tolerance group's share of a worst-case figure (see `contributors.csv`).
@@ -112,6 +116,13 @@ pub struct DesignRow {
     /// The worst case over the geometric-error box (mode `worst`; absent otherwise).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub worst_case: Option<BatchWorst>,
+    /// How the geometric errors were taken: one seeded draw (`single`), the worst case
+    /// over the box (`worst`) or a population (`draws`); absent on input error.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub geometric_errors: Option<crate::model::GeomMode>,
+    /// The population's figures (mode `draws`; absent otherwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub population: Option<super::population::BatchPopulation>,
     /// Hash of everything the design's results depend on (URDF bytes, the merged
     /// tolerance values, the batch options, the tool's version): `--resume` skips a
     /// design whose folder holds a complete set with the same hash.

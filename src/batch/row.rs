@@ -90,6 +90,7 @@ pub fn design_row(input: &DesignInput, studies: &[Study<'_>], input_hash: &str) 
             limit: r.limit,
             value: r.value,
             met: r.met,
+            quantile: None,
         }));
     }
     let met = requirements.iter().all(|r| r.met);
@@ -117,8 +118,20 @@ pub fn design_row(input: &DesignInput, studies: &[Study<'_>], input_hash: &str) 
         worst_position_at,
         top_contributor: None,
         requirements,
+        geometric_errors: Some(mode(input, worst_case.is_some())),
         worst_case,
+        population: None,
         input_hash: input_hash.to_string(),
+    }
+}
+
+/// The design's mode of geometric errors: the model's (`worst` with or without a pose
+/// carrying its worst case).
+fn mode(input: &DesignInput, worst: bool) -> crate::model::GeomMode {
+    match input.model() {
+        Ok(m) => m.population.mode,
+        Err(_) if worst => crate::model::GeomMode::Worst,
+        Err(_) => crate::model::GeomMode::Single,
     }
 }
 
@@ -144,6 +157,8 @@ pub fn error_row(input: &DesignInput, message: String, input_hash: &str) -> Desi
         top_contributor: None,
         requirements: Vec::new(),
         worst_case: None,
+        geometric_errors: None,
+        population: None,
         input_hash: input_hash.to_string(),
     }
 }

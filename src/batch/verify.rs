@@ -7,7 +7,8 @@
 //!   files, each with that digest, all regular files (no link, FIFO or device);
 //! - `row.json` must parse and agree with `input_hash` and with the folder's tables: the
 //!   status, requirement verdicts, maxima and fractions of each `summary.json`, and as
-//!   many `results.csv` rows as the summary has poses.
+//!   many `results.csv` rows as the summary has poses; for a population design, the
+//!   population figures and verdicts of its summary.json and population.csv.
 //!
 //! A failure is a [`Mismatch`] naming the file; `--resume` recomputes the design, `merge`
 //! refuses the shard.
@@ -18,6 +19,8 @@ use std::path::Path;
 use super::files::{DIGESTS_FILE, HASH_FILE, ROW_FILE};
 use super::record::{DesignRow, DesignStatus};
 use crate::model::digest::sha256_hex;
+use crate::model::GeomMode;
+use crate::problem::SourceSet;
 use crate::report::atomic::fs::{self, read_result, Kind};
 use crate::report::study_files::Studies;
 
@@ -96,6 +99,7 @@ fn parsed(rel: &str) -> bool {
         || rel == HASH_FILE
         || rel.ends_with("summary.json")
         || rel.ends_with("results.csv")
+        || rel == "population.csv"
 }
 
 /// The digest list of `dir` and the bytes of its [`parsed`] files.
@@ -224,14 +228,22 @@ fn summary_of(
     Ok(s)
 }
 
-/// The row's figures and verdicts are those of the folder's summaries and tables.
+/// The row's figures and verdicts are those of the folder's summaries and tables (for a
+/// population design, its summary.json and population.csv: [`super::population`]).
 fn check_tables(files: &Files, row: &DesignRow, studies: Studies) -> Result<(), Mismatch> {
+    let draws = row.geometric_errors == Some(GeomMode::Draws);
     let (mut certified, mut reachable, mut all_certified) = (0u64, 0u64, true);
     let (mut energy, mut orient, mut pos) = (None, None, None);
     let mut assemble: Option<f64> = None;
     let mut verdicts = BTreeMap::new();
     for set in studies.sets() {
+        if draws && set == SourceSet::All {
+            continue;
+        }
         let s = summary_of(files, studies, set)?;
+        if set == SourceSet::All {
+            check_worst(&s, row)?;
+        }
         let count = |k: &str| s.get(k).and_then(serde_json::Value::as_u64).unwrap_or(0);
         let (r, c) = (count("reachable"), count("certified"));
         reachable += r;
@@ -253,12 +265,28 @@ fn check_tables(files: &Files, row: &DesignRow, studies: Studies) -> Result<(), 
                 .and_then(|n| n.as_str())
                 .unwrap_or("")
                 .to_string();
+            // An undecided verdict (bounds on both sides of its limit) is not certified.
+            all_certified &= r.get("undecided").and_then(|u| u.as_bool()) != Some(true);
             let v = (
                 number(r, "limit"),
                 number(r, "value"),
                 r.get("met").and_then(|m| m.as_bool()),
+                number(r, "quantile"),
             );
             verdicts.insert((set.name().to_string(), name), v);
+        }
+    }
+    if draws {
+        let (p, errors) = population_part(files, row)?;
+        certified += (errors.analysed - errors.not_certified) as u64;
+        reachable += errors.analysed as u64;
+        all_certified &= errors.not_certified == 0;
+        if let Some(a) = p.figures.assemble_fraction {
+            assemble = Some(assemble.map_or(a, |b| b.min(a)));
+        }
+        for r in p.requirements {
+            let v = (Some(r.limit), r.value, Some(r.met), r.quantile);
+            verdicts.insert((r.sources, r.name), v);
         }
     }
     let theirs: BTreeMap<_, _> = row
@@ -267,17 +295,17 @@ fn check_tables(files: &Files, row: &DesignRow, studies: Studies) -> Result<(), 
         .map(|r| {
             (
                 (r.sources.clone(), r.name.clone()),
-                (Some(r.limit), r.value, Some(r.met)),
+                (Some(r.limit), r.value, Some(r.met), r.quantile),
             )
         })
         .collect();
     let agree = theirs.len() == verdicts.len()
-        && theirs.iter().all(|(k, (l, v, m))| {
-            verdicts
-                .get(k)
-                .is_some_and(|(l2, v2, m2)| same(*l, *l2) && same(*v, *v2) && m == m2)
+        && theirs.iter().all(|(k, (l, v, m, q))| {
+            verdicts.get(k).is_some_and(|(l2, v2, m2, q2)| {
+                same(*l, *l2) && same(*v, *v2) && m == m2 && same(*q, *q2)
+            })
         });
-    let met = verdicts.values().all(|(_, _, m)| *m == Some(true));
+    let met = verdicts.values().all(|(_, _, m, _)| *m == Some(true));
     let status = DesignStatus::of_run(all_certified, met);
     let fraction = (reachable > 0).then(|| certified as f64 / reachable as f64);
     let figures = same(row.max_energy_j, energy)
@@ -293,4 +321,62 @@ fn check_tables(files: &Files, row: &DesignRow, studies: Studies) -> Result<(), 
         ));
     }
     Ok(())
+}
+
+/// A population design's summary.json and population.csv, read and checked against the
+/// row's population figures.
+fn population_part(
+    files: &Files,
+    row: &DesignRow,
+) -> Result<
+    (
+        super::population::PopulationFigures,
+        super::population::ErrorCounts,
+    ),
+    Mismatch,
+> {
+    let (sum_rel, csv_rel) = ("summary.json", "population.csv");
+    let s: serde_json::Value = serde_json::from_slice(files.get(sum_rel)?)
+        .map_err(|e| bad(sum_rel, format!("not a summary: {e}")))?;
+    let p = super::population::figures_of(&s).map_err(|why| bad(sum_rel, why))?;
+    let errors =
+        super::population::error_counts(files.get(csv_rel)?).map_err(|why| bad(csv_rel, why))?;
+    if errors.rows != p.poses {
+        let why = format!("{} rows, but {sum_rel} has {} poses", errors.rows, p.poses);
+        return Err(bad(csv_rel, why));
+    }
+    if row.population.as_ref() != Some(&p.figures) {
+        return Err(bad(
+            ROW_FILE,
+            "its population figures differ from the design's summary.json",
+        ));
+    }
+    Ok((p, errors))
+}
+
+/// The row's mode and worst case agree with the summary of the `all` study: a worst
+/// case there exactly for a `worst` row, with the row's maxima.
+fn check_worst(s: &serde_json::Value, row: &DesignRow) -> Result<(), Mismatch> {
+    let w = s.get("worst_case").filter(|w| !w.is_null());
+    let ok = match (row.geometric_errors, w, &row.worst_case) {
+        (Some(GeomMode::Single), None, None) => true,
+        (Some(GeomMode::Worst), None, None) => true,
+        (Some(GeomMode::Worst), Some(w), Some(r)) => {
+            same(r.worst_assembly_margin_ub, number(w, "max_assembly_margin_ub"))
+                && same(
+                    r.worst_orientation_error_ub_rad,
+                    number(w, "max_orientation_error_ub_rad"),
+                )
+                && same(r.worst_position_error_ub_m, number(w, "max_position_error_ub_m"))
+        }
+        _ => false,
+    };
+    if ok {
+        Ok(())
+    } else {
+        Err(bad(
+            ROW_FILE,
+            "its geometric-error mode or worst case differs from the design's summary.json",
+        ))
+    }
 }

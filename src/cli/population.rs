@@ -7,11 +7,9 @@ use std::path::Path;
 
 use paratol::analysis::{sweep_assembled, PoseSettings, Robot};
 use paratol::kin::assemble_grid;
-use paratol::population::curve::yield_curve;
 use paratol::population::run::{population, Sizes};
 use paratol::problem::SourceSet;
-use paratol::report::population::{write_population, PopulationSummary, Written};
-use paratol::report::population_plots::{write_curve, write_maps};
+use paratol::report::population::{PopulationSummary, Written};
 use paratol::report::study_files::{met, write_tables};
 
 use super::analyze::Args;
@@ -111,25 +109,16 @@ pub fn clearance_study(
     )?)
 }
 
-/// The population's files in `root`: population.csv, summary.json, yield_curve.csv and,
-/// with `plots`, the maps and the curve; what was written.
+/// The population's files in `root` ([`paratol::report::population::write_set`], timed).
 pub fn write_set(
     model: &paratol::model::Model,
     result: &paratol::population::run::PopulationResult,
     root: &Path,
     plots: bool,
 ) -> anyhow::Result<(Written, Vec<std::path::PathBuf>)> {
-    let written = write_population(model, result, root)?;
-    let mut files = written.files.clone();
-    if plots {
-        let stats = paratol::population::summary::pose_stats(result);
-        files.extend(write_maps(model, &stats, root)?);
-        if result.homogeneous {
-            let curve = yield_curve(&result.worst, &[]);
-            files.extend(write_curve(&curve, &root.join("yield_curve"))?);
-        }
-    }
-    Ok((written, files))
+    Ok(paratol::report::population::write_set(
+        model, result, root, plots, true,
+    )?)
 }
 
 fn fraction(f: &Option<paratol::report::population::FractionJson>) -> String {
@@ -157,7 +146,7 @@ pub fn print_summary(s: &PopulationSummary, dir: &Path) {
         fraction(&s.yield_),
         s.margin_solves,
         s.energy_solves,
-        s.elapsed_s,
+        s.elapsed_s.unwrap_or_default(),
         dir.display()
     );
     for q in &s.worst_t_star {

@@ -228,7 +228,10 @@ pub struct PopulationSummary {
     pub scale_for_99_percent_yield: Option<f64>,
     pub margin_solves: usize,
     pub energy_solves: usize,
-    pub elapsed_s: f64,
+    /// Wall time of the run; absent in a batch's design folder, whose bytes do not
+    /// depend on the run (its time is in the batch's timings.csv).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub elapsed_s: Option<f64>,
     pub requirements: Vec<RequirementJson>,
 }
 
@@ -269,7 +272,7 @@ pub fn summary(
         },
         margin_solves: result.poses.iter().flatten().map(|p| p.margin_solves).sum(),
         energy_solves: result.poses.iter().flatten().map(|p| p.energy_solves).sum(),
-        elapsed_s: result.elapsed_s,
+        elapsed_s: Some(result.elapsed_s),
         requirements: grid
             .requirements
             .iter()
@@ -297,11 +300,24 @@ pub struct Written {
 /// Write population.csv, summary.json and (when the curve holds) yield_curve.csv into
 /// `dir`, each atomically.
 pub fn write_population(model: &Model, result: &PopulationResult, dir: &Path) -> Result<Written> {
+    write_population_timed(model, result, dir, true)
+}
+
+/// [`write_population`], with the wall time in summary.json only when `timed`.
+pub fn write_population_timed(
+    model: &Model,
+    result: &PopulationResult,
+    dir: &Path,
+    timed: bool,
+) -> Result<Written> {
     let stats = pose_stats(result);
     let grid = grid_stats(result, &model.requirements);
     let mut files = vec![dir.join("population.csv"), dir.join("summary.json")];
     write_atomic(&files[0], population_csv(result, &stats)?.as_bytes())?;
-    let summary = summary(result, &grid, &stats);
+    let mut summary = summary(result, &grid, &stats);
+    if !timed {
+        summary.elapsed_s = None;
+    }
     write_atomic(&files[1], &pretty(&summary)?)?;
     if result.homogeneous {
         let curve = yield_curve(&result.worst, &[]);
@@ -316,4 +332,39 @@ pub fn write_population(model: &Model, result: &PopulationResult, dir: &Path) ->
         files,
         met,
     })
+}
+
+/// The population's files in `root`: population.csv, summary.json, yield_curve.csv and,
+/// with `plots`, the maps and the curve (`panels/`, `yield_curve.svg`, `.png`); what was
+/// written. `analyze --draws` and a population design of `batch` write the same set (the
+/// batch untimed).
+pub fn write_set(
+    model: &Model,
+    result: &PopulationResult,
+    root: &Path,
+    plots: bool,
+    timed: bool,
+) -> Result<(Written, Vec<PathBuf>)> {
+    let written = write_population_timed(model, result, root, timed)?;
+    #[allow(unused_mut)]
+    let mut files = written.files.clone();
+    #[cfg(feature = "plots")]
+    if plots {
+        let stats = pose_stats(result);
+        files.extend(super::population_plots::write_maps(model, &stats, root)?);
+        if result.homogeneous {
+            let curve = yield_curve(&result.worst, &[]);
+            files.extend(super::population_plots::write_curve(
+                &curve,
+                &root.join("yield_curve"),
+            )?);
+        }
+    }
+    #[cfg(not(feature = "plots"))]
+    if plots {
+        return Err(crate::Error::Usage(
+            "pictures asked for, but paratol was built without its `plots` feature".into(),
+        ));
+    }
+    Ok((written, files))
 }

@@ -63,7 +63,7 @@ fn ranking(out: &mut String, report: &BatchReport, order: &[Place]) {
          <th>design</th><th>status</th><th>requirements</th><th>margin</th><th>assembles</th>\
          <th>max t*</th><th>max E* [J]</th><th>max orientation UB [µrad]</th>\
          <th>max position UB [µm]</th><th>certified</th><th>top contributor</th>\
-         </tr></thead>\n<tbody>\n",
+         <th>robots</th></tr></thead>\n<tbody>\n",
     );
     for (place, p) in order.iter().enumerate() {
         let (k, r) = (p.row, &report.rows[p.row]);
@@ -91,6 +91,7 @@ fn ranking(out: &mut String, report: &BatchReport, order: &[Place]) {
         cell(out, "num", &sig(r.max_position_error_ub_m.map(|v| v * 1e6)));
         cell(out, "num", &percent(r.certified_fraction));
         cell(out, "", &super::contributor_text(r));
+        cell(out, "", &crate::batch::ranked::robots(r));
         out.push_str("</tr>\n");
     }
     out.push_str("</tbody>\n</table>\n");
@@ -111,7 +112,7 @@ fn verdict_list(out: &mut String, r: &DesignRow) {
             out,
             "{}{open}{mark} {} ({}): {}</span>",
             if i > 0 { "<br>" } else { "" },
-            esc(&v.name),
+            esc(&super::text::requirement_name(v)),
             esc(&v.sources),
             esc(&verdict_line(v))
         );
@@ -152,6 +153,7 @@ fn design(out: &mut String, r: &DesignRow, k: usize, place: usize, files: &Desig
     let embed = place < EMBEDDED_DESIGNS;
     requirements(out, r);
     figures(out, r);
+    robots(out, r);
     contributors(out, r, files, embed);
     maps(out, files, embed);
     out.push_str("</section>\n");
@@ -173,7 +175,7 @@ fn requirements(out: &mut String, r: &DesignRow) {
             ("fail", "✗ not met")
         };
         out.push_str(if v.met { "<tr>" } else { "<tr class=\"fail\">" });
-        cell(out, "", &v.name);
+        cell(out, "", &super::text::requirement_name(v));
         cell(out, "", &v.sources);
         cell(
             out,
@@ -206,6 +208,25 @@ fn figures(out: &mut String, r: &DesignRow) {
         cell(out, "", name);
         cell(out, "num", &value);
         cell(out, "", &pose(at));
+        out.push_str("</tr>\n");
+    }
+    out.push_str("</tbody>\n</table>\n");
+}
+
+/// Which robots the figures are of: a single draw, the worst case, a population.
+fn robots(out: &mut String, r: &DesignRow) {
+    let rows = super::population::robot_rows(r);
+    if rows.is_empty() {
+        return;
+    }
+    out.push_str(
+        "<h3>Robots</h3>\n<table>\n<thead><tr><th>figure</th><th>value</th></tr></thead>\n\
+         <tbody>\n",
+    );
+    for (name, value) in rows {
+        out.push_str("<tr>");
+        cell(out, "", &name);
+        cell(out, "", &value);
         out.push_str("</tr>\n");
     }
     out.push_str("</tbody>\n</table>\n");

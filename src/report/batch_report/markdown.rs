@@ -43,7 +43,7 @@ fn verdicts(r: &DesignRow) -> String {
     let each = r.requirements.iter().map(|v| {
         let text = format!(
             "{} ({}): {}",
-            md(&v.name),
+            md(&super::text::requirement_name(v)),
             md(&v.sources),
             md(&verdict_line(v))
         );
@@ -60,14 +60,15 @@ fn ranking(out: &mut String, report: &BatchReport, order: &[Place]) {
     out.push_str(
         "## Designs, best first\n\n\
          | # | design | status | requirements | margin | assembles | max t* | max E* [J] | \
-         max orientation UB [µrad] | max position UB [µm] | certified | top contributor |\n\
-         |---:|---|---|---|---:|---:|---:|---:|---:|---:|---:|---|\n",
+         max orientation UB [µrad] | max position UB [µm] | certified | top contributor | \
+         robots |\n\
+         |---:|---|---|---|---:|---:|---:|---:|---:|---:|---:|---|---|\n",
     );
     for (place, p) in order.iter().enumerate() {
         let r = &report.rows[p.row];
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             place + 1,
             md(&r.design),
             status(r),
@@ -79,7 +80,8 @@ fn ranking(out: &mut String, report: &BatchReport, order: &[Place]) {
             sig(r.max_orientation_error_ub_rad.map(|v| v * 1e6)),
             sig(r.max_position_error_ub_m.map(|v| v * 1e6)),
             percent(r.certified_fraction),
-            md(&super::contributor_text(r))
+            md(&super::contributor_text(r)),
+            md(&crate::batch::ranked::robots(r))
         );
     }
     out.push('\n');
@@ -119,7 +121,7 @@ fn design(out: &mut String, r: &DesignRow, place: usize, files: &DesignFiles) {
             let _ = writeln!(
                 out,
                 "| {} | {} | {} | {} | {} | {} |",
-                md(&v.name),
+                md(&super::text::requirement_name(v)),
                 md(&v.sources),
                 super::text::requirement_value(&v.name, v.value),
                 super::text::requirement_relation(&v.name),
@@ -133,6 +135,14 @@ fn design(out: &mut String, r: &DesignRow, place: usize, files: &DesignFiles) {
         out.push_str("| figure | maximum | at |\n|---|---:|---|\n");
         for (name, value, at) in shown_rows(r) {
             let _ = writeln!(out, "| {name} | {value} | {} |", md(&pose(at)));
+        }
+        out.push('\n');
+    }
+    let robots = super::population::robot_rows(r);
+    if !robots.is_empty() {
+        out.push_str("| robots | |\n|---|---|\n");
+        for (name, value) in robots {
+            let _ = writeln!(out, "| {} | {} |", md(&name), md(&value));
         }
         out.push('\n');
     }

@@ -14,6 +14,7 @@ mod contrib;
 mod files;
 mod html;
 mod markdown;
+mod population;
 mod rank;
 #[cfg(test)]
 mod tests;

@@ -18,6 +18,7 @@ fn verdict(name: &str, limit: f64, value: Option<f64>) -> RequirementVerdict {
         limit,
         value,
         met,
+        quantile: None,
     }
 }
 
@@ -50,6 +51,8 @@ fn row(design: &str, status: DesignStatus, position_um: Option<f64>) -> DesignRo
         }),
         requirements: vec![verdict("max_position_error", 200e-6, position)],
         worst_case: None,
+        geometric_errors: Some(crate::model::GeomMode::Single),
+        population: None,
         input_hash: "0123".into(),
     }
 }

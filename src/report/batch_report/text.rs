@@ -50,6 +50,7 @@ struct Kind {
 fn kind(name: &str) -> Option<Kind> {
     let (at_least, factor, unit) = match name {
         "assemble" => (true, 100.0, "%"),
+        "yield" => (true, 100.0, "%"),
         "max_position_error" => (false, 1e6, "µm"),
         "max_orientation_error" => (false, 1e6, "µrad"),
         "max_energy" => (false, 1.0, "J"),
@@ -77,6 +78,15 @@ pub fn requirement_relation(name: &str) -> &'static str {
         Some(k) if k.at_least => "≥",
         Some(_) => "≤",
         None => "vs",
+    }
+}
+
+/// A requirement's name, with the share of the robots a population's limit applies
+/// to (`max_position_error, 99 % of the robots`).
+pub fn requirement_name(r: &RequirementVerdict) -> String {
+    match r.quantile {
+        Some(q) => format!("{}, {} of the robots", r.name, percent(Some(q))),
+        None => r.name.clone(),
     }
 }
 
