@@ -376,21 +376,6 @@ pub fn load(
     Ok(paratol::model::load(sidecar, robot)?)
 }
 
-/// Stops with a clear error where a population mode is asked for but the command does
-/// not handle it yet (one place per command, replaced as each mode lands).
-pub fn single_draw_only(model: &paratol::model::Model, command: &str) -> anyhow::Result<()> {
-    use paratol::model::GeomMode;
-    if model.population.mode != GeomMode::Single {
-        anyhow::bail!(
-            "{}: `geometric_errors: {{mode: {}}}` is not supported by `paratol {command}` yet; \
-             use mode `single` (one seeded robot)",
-            model.sources.sidecar.display(),
-            model.population.mode.name()
-        );
-    }
-    Ok(())
-}
-
 /// The model of a command that reports the platform's error: `load` plus the check that
 /// the tolerance file names a platform.
 pub fn load_with_platform(

@@ -9,7 +9,10 @@ use anyhow::{bail, Context};
 use paratol::kin::grid::column_names;
 use paratol::model::units::{parse_si, Kind};
 use paratol::report::write_atomic;
-use paratol::sweep::study::{study, StudyResult, Worst};
+use paratol::model::GeomMode;
+use paratol::population::study::Population;
+use paratol::sweep::study::{study_with, Basis, Geometric, SingleDraw, StudyResult, Worst};
+use paratol::sweep::study_modes::WorstCase;
 
 use super::Outcome;
 
@@ -25,7 +28,6 @@ pub struct Args {
 pub fn run(args: Args) -> Outcome {
     let mut model = super::load_with_platform(&args.sidecar, args.robot.as_deref())?;
     model.apply_population(&args.population);
-    super::single_draw_only(&model, "study")?;
     let target = match &args.accuracy {
         Some(text) => {
             parse_si(text, Kind::Length).map_err(|e| anyhow::anyhow!("--accuracy `{text}`: {e}"))?
@@ -45,7 +47,12 @@ pub fn run(args: Args) -> Outcome {
     // Locked before the study, so a folder that cannot be written fails at once.
     let lock = super::output::lock(&out)?;
     let threads = super::worker_threads(args.threads);
-    let r = study(&model, target, threads)?;
+    let geometric: Box<dyn Geometric> = match model.population.mode {
+        GeomMode::Single => Box::new(SingleDraw),
+        GeomMode::Worst => Box::new(WorstCase),
+        GeomMode::Draws => Box::new(Population::of(&model)),
+    };
+    let r = study_with(&model, target, threads, geometric.as_ref())?;
     let names = column_names(&model);
     print(&r, &names, &stem);
     let path = out.join("study.json");
@@ -84,28 +91,7 @@ fn print(r: &StudyResult, names: &[String], stem: &str) {
         r.reachable,
         r.elapsed_s
     );
-    out!(
-        "geometric errors: max assembly margin t* = {:.4} at {}",
-        r.max_margin.value,
-        place(&r.max_margin, names)
-    );
-    if r.geometric_scale.is_infinite() {
-        out!("  no geometric error reaches the loops: the robot assembles at any scale of them");
-    } else if r.geometric_scale == 0.0 {
-        out!(
-            "  no clearance scale closes the loops: any geometric error prevents a rigid assembly"
-        );
-    } else {
-        out!(
-            "  largest uniform scale of the geometric errors that assembles everywhere: {:.5}",
-            r.geometric_scale
-        );
-        out!(
-            "  check: with the geometric errors × {:.5}, max t* = {:.7}",
-            r.geometric_scale,
-            r.max_margin_at_scale
-        );
-    }
+    geometric(r, names);
     out!(
         "clearances alone: max position error ≤ {:.2} µm at {}; max orientation error ≤ {:.4} mrad",
         r.max_position_error.value * 1e6,
@@ -128,19 +114,107 @@ fn print(r: &StudyResult, names: &[String], stem: &str) {
     // geometric errors need × geometric_scale·k to assemble (the combined run's scale).
     out!(
         "both requirements: clearances × {:.5} and geometric errors × {:.5} (t* grows as 1/{:.5} \
-         when the clearances shrink; 1 % inside that limit): max t* = {:.7}, {} of {} poses assemble",
+         when the clearances shrink; 1 % inside that limit): max t*{} = {:.7}, {} of {} {} assemble",
         r.clearance_scale,
         r.combined_geometric_scale,
         r.clearance_scale,
+        match r.geometric_errors {
+            Basis::SingleDraw => "",
+            Basis::WorstCase => "_max UB",
+            Basis::Population => " of the target's robot",
+        },
         r.combined_max_margin,
         r.combined_assembled,
-        r.reachable
+        r.combined_of,
+        match r.geometric_errors {
+            Basis::SingleDraw => "poses",
+            Basis::WorstCase => "poses (every robot)",
+            Basis::Population => "robots (everywhere)",
+        }
     );
     out!(
-        "  all sources: max position error ≤ {:.3} µm, orientation ≤ {:.4} mrad ({} of {} poses certified)",
+        "  all sources, the seeded draw: max position error ≤ {:.3} µm, orientation ≤ {:.4} mrad ({} of {} poses certified)",
         r.combined_max_position_error * 1e6,
         r.combined_max_orientation_error * 1e3,
         r.combined_certified,
         r.reachable
     );
+}
+
+/// The geometric half of the study, naming which robots it is about.
+fn geometric(r: &StudyResult, names: &[String]) {
+    let f = &r.margin_figure;
+    match r.geometric_errors {
+        Basis::SingleDraw => out!(
+            "geometric errors (a single draw: one robot): max assembly margin t* = {:.4} at {}",
+            r.max_margin.value,
+            place(&r.max_margin, names)
+        ),
+        Basis::WorstCase => out!(
+            "geometric errors (the worst case over the geometric-error box, every robot):              max t*_max in [{:.4}, {:.4}] at {}{}",
+            f.lb.unwrap_or(f64::NAN),
+            r.max_margin.value,
+            place(&r.max_margin, names),
+            if f.certified { "" } else { " (NOT CERTIFIED at some pose: the bracket stands, its gap is wider)" }
+        ),
+        Basis::Population => {
+            let y = f.yield_.as_ref();
+            out!(
+                "geometric errors (a population of {} drawn robots): yield at scale 1 {}; the                  robot at the {:.1} % rank needs max t* = {:.4}",
+                f.of,
+                y.map_or("none".into(), |y| format!(
+                    "{:.1} % (95 % interval {:.1} % to {:.1} %)",
+                    100.0 * y.value,
+                    100.0 * y.lo,
+                    100.0 * y.hi
+                )),
+                100.0 * r.margin_figure.target.unwrap_or(f64::NAN),
+                r.max_margin.value
+            );
+        }
+    }
+    let what = match r.geometric_errors {
+        Basis::SingleDraw => "that assembles everywhere".to_string(),
+        Basis::WorstCase => "at which every robot of the box assembles everywhere (proven)".into(),
+        Basis::Population => format!(
+            "at which {:.1} % of the drawn robots assemble everywhere (a statistic)",
+            100.0 * r.margin_figure.target.unwrap_or(f64::NAN)
+        ),
+    };
+    if r.geometric_scale.is_infinite() {
+        out!("  no geometric error reaches the loops: the robot assembles at any scale of them");
+    } else if r.geometric_scale == 0.0 {
+        out!(
+            "  no clearance scale closes the loops: any geometric error prevents a rigid assembly"
+        );
+    } else {
+        out!(
+            "  largest uniform scale of the geometric errors {what}: {:.5}",
+            r.geometric_scale
+        );
+        if let Some(lb) = f.lb.filter(|l| *l > 0.0) {
+            out!(
+                "  above {:.5} some robot of the box provably does not assemble (1 / max LB)",
+                1.0 / lb
+            );
+        }
+        let g = &r.margin_figure_at_scale;
+        match (r.geometric_errors, &g.yield_) {
+            (Basis::Population, Some(y)) => out!(
+                "  check: with the geometric errors × {:.5}, {} of {} robots assemble                  everywhere ({:.1} %, 95 % interval {:.1} % to {:.1} %)",
+                r.geometric_scale,
+                y.count,
+                y.n,
+                100.0 * y.value,
+                100.0 * y.lo,
+                100.0 * y.hi
+            ),
+            _ => out!(
+                "  check: with the geometric errors × {:.5}, max t*{} = {:.7}",
+                r.geometric_scale,
+                if r.geometric_errors == Basis::WorstCase { "_max UB" } else { "" },
+                r.max_margin_at_scale
+            ),
+        }
+    }
 }

@@ -17,5 +17,6 @@ pub mod refine;
 pub mod robots;
 pub mod run;
 pub mod stats;
+pub mod study;
 pub mod summary;
 pub mod verdicts;

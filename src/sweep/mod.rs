@@ -7,6 +7,7 @@ pub mod at;
 pub mod run;
 pub mod status;
 pub mod study;
+pub mod study_modes;
 pub mod wrench;
 
 pub use crate::analysis::parts as pose;

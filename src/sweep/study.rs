@@ -42,17 +42,107 @@ pub struct Worst {
     pub at: Vec<f64>,
 }
 
+/// Which robots the geometric half of a study is about: the tolerance file's
+/// `geometric_errors:` mode ([`crate::sweep::study_modes`] computes the other two).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Basis {
+    /// One robot: the seeded draw of the bounds, or the file's `value:` errors.
+    SingleDraw,
+    /// Every robot of the geometric-error box: t*_max with certified bounds.
+    WorstCase,
+    /// The drawn robots of a population: a statistic with its interval.
+    Population,
+}
+
+/// The geometric figure the study inverts, from one run over the grid: for a single
+/// draw max t*; for the worst case max UB of t*_max (its LB beside it); for a population
+/// the worst t* of the robot at the yield target's rank, so that 1 / value is the
+/// largest scale at which that share of the drawn robots assembles everywhere.
+#[derive(Debug, Clone, Serialize)]
+pub struct MarginFigure {
+    pub value: f64,
+    /// Worst case: max LB of t*_max (1 / it: the scale above which some robot of the box
+    /// provably does not assemble).
+    pub lb: Option<f64>,
+    /// Where (grid coordinates, SI); empty for a population or no reachable pose.
+    pub at: Vec<f64>,
+    /// Poses that assemble (single draw, every robot of the box), or robots that assemble
+    /// everywhere (population), out of `of`.
+    pub assembled: usize,
+    pub of: usize,
+    /// Every bound behind `value` proven (always for a single draw's t*).
+    pub certified: bool,
+    /// Population: the fraction of the robots assembling everywhere, with its 95 %
+    /// interval.
+    #[serde(rename = "yield")]
+    pub yield_: Option<crate::sweep::study_modes::YieldJson>,
+    /// Population: the share of the robots the figure is for (the `yield:` target).
+    pub target: Option<f64>,
+}
+
+/// How the study computes its geometric figure at a scale of the model's tolerances.
+pub trait Geometric: Sync {
+    fn basis(&self) -> Basis;
+    fn figure(
+        &self,
+        model: &Model,
+        assemblies: &[Option<Assembly>],
+        threads: usize,
+    ) -> Result<MarginFigure>;
+}
+
+/// The single draw's figure: t* at every pose.
+pub struct SingleDraw;
+
+impl Geometric for SingleDraw {
+    fn basis(&self) -> Basis {
+        Basis::SingleDraw
+    }
+    fn figure(
+        &self,
+        model: &Model,
+        assemblies: &[Option<Assembly>],
+        threads: usize,
+    ) -> Result<MarginFigure> {
+        let t = margins(model, assemblies, threads)?;
+        let w = worst(t.iter().filter_map(|(c, v)| Some((c.as_slice(), (*v)?))));
+        let reachable: Vec<f64> = t.iter().filter_map(|(_, v)| *v).collect();
+        let assembled = reachable
+            .iter()
+            .filter(|t| **t <= 1.0 + crate::analysis::ASSEMBLY_TOLERANCE)
+            .count();
+        Ok(MarginFigure {
+            value: w.value,
+            lb: None,
+            at: w.at,
+            assembled,
+            of: reachable.len(),
+            certified: true,
+            yield_: None,
+            target: None,
+        })
+    }
+}
+
 /// What the study found; lengths in m, angles in rad.
 #[derive(Debug, Clone, Serialize)]
 pub struct StudyResult {
-    /// max t* with the tolerance file's geometric errors.
+    /// Which robots the geometric figures are of (the file's `geometric_errors:` mode).
+    pub geometric_errors: Basis,
+    /// The geometric figure with the tolerance file's geometric errors ([`MarginFigure`]:
+    /// max t* of a single draw, max t*_max UB over the box, or a population's).
     pub max_margin: Worst,
+    /// The whole figure (bracket, counts, yield).
+    pub margin_figure: MarginFigure,
     /// 1 / max t*: the largest uniform scale of the geometric errors at which every
     /// reachable pose assembles with rigid links (∞ when there are none, 0 when no
     /// clearance scale can close the loops).
     pub geometric_scale: f64,
-    /// max t* re-computed with the geometric errors × `geometric_scale` (≤ 1).
+    /// The figure re-computed with the geometric errors × `geometric_scale` (≤ 1).
     pub max_margin_at_scale: f64,
+    /// The whole figure at that scale (for a population: the yield there).
+    pub margin_figure_at_scale: MarginFigure,
     /// The accuracy target on the position error.
     pub target_position_error_m: f64,
     /// Clearances only, the tolerance file's clearances: max certified UBs.
@@ -75,7 +165,10 @@ pub struct StudyResult {
     /// poses assemble,
     /// max certified UBs, and how many poses certified of how many reachable.
     pub combined_max_margin: f64,
+    /// Poses (robots, for a population) that assemble in the combined run, out of
+    /// `combined_of`.
     pub combined_assembled: usize,
+    pub combined_of: usize,
     pub combined_max_position_error: f64,
     pub combined_max_orientation_error: f64,
     pub combined_certified: usize,
@@ -157,14 +250,30 @@ fn max_lb(result: &SweepResult) -> f64 {
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
-/// Runs the study (see the module doc) for an accuracy target on the position error.
+/// Runs the study (see the module doc) for an accuracy target on the position error,
+/// on the single draw.
 pub fn study(model: &Model, target: f64, threads: usize) -> Result<StudyResult> {
+    study_with(model, target, threads, &SingleDraw)
+}
+
+/// [`study`] with the geometric figure of `geometric` (a single draw, the worst case over
+/// the box, a population: each is homogeneous of degree 1 in the geometric errors and −1
+/// in the clearances, so the same scales follow).
+pub fn study_with(
+    model: &Model,
+    target: f64,
+    threads: usize,
+    geometric: &dyn Geometric,
+) -> Result<StudyResult> {
     let clock = std::time::Instant::now();
     let quiet = &|| {};
     // The nominal assemblies depend on the geometry only: one for every run below.
     let asm = assemble_grid(model, &Grid::new(model)?);
-    let t = margins(model, &asm, threads)?;
-    let max_margin = worst(t.iter().filter_map(|(c, v)| Some((c.as_slice(), (*v)?))));
+    let first = geometric.figure(model, &asm, threads)?;
+    let max_margin = Worst {
+        value: first.value,
+        at: first.at.clone(),
+    };
     let geometric_scale = if max_margin.value > 0.0 {
         1.0 / max_margin.value
     } else {
@@ -175,13 +284,8 @@ pub fn study(model: &Model, target: f64, threads: usize) -> Result<StudyResult> 
     } else {
         1.0
     };
-    let at_scale = margins(&model.with_tolerance_scales(s_g, 1.0), &asm, threads)?;
-    let max_margin_at_scale = worst(
-        at_scale
-            .iter()
-            .filter_map(|(c, v)| Some((c.as_slice(), (*v)?))),
-    )
-    .value;
+    let at_scale = geometric.figure(&model.with_tolerance_scales(s_g, 1.0), &asm, threads)?;
+    let max_margin_at_scale = at_scale.value;
 
     let clearances = PoseSettings::new(SourceSet::Clearances);
     let base = sweep_assembled(model, &asm, &clearances, threads, quiet)?;
@@ -202,19 +306,15 @@ pub fn study(model: &Model, target: f64, threads: usize) -> Result<StudyResult> 
     // × s·k to assemble; the run stays just inside that limit (see the module doc).
     let combined_geometric_scale = INSIDE_LIMIT * s_g * k;
     let both = model.with_tolerance_scales(combined_geometric_scale, k);
-    let both_margins = margins(&both, &asm, threads)?;
-    let combined_assembled = both_margins
-        .iter()
-        .filter(|(_, t)| t.is_some_and(|t| t <= 1.0 + crate::analysis::ASSEMBLY_TOLERANCE))
-        .count();
-    let combined_max_margin = worst(
-        both_margins
-            .iter()
-            .filter_map(|(c, v)| Some((c.as_slice(), (*v)?))),
-    )
-    .value;
+    let both_figure = geometric.figure(&both, &asm, threads)?;
+    let combined_assembled = both_figure.assembled;
+    let combined_max_margin = both_figure.value;
     let all = PoseSettings::new(SourceSet::All);
-    let combined = sweep_assembled(&both, &asm, &all, threads, quiet)?;
+    // The error check is the seeded draw's whatever the mode: the worst-case errors over
+    // the box cost a branch and bound per pose, and a population's are per robot.
+    let mut one = both.clone();
+    one.population.mode = crate::model::GeomMode::Single;
+    let combined = sweep_assembled(&one, &asm, &all, threads, quiet)?;
     let reachable = combined
         .records
         .iter()
@@ -227,9 +327,12 @@ pub fn study(model: &Model, target: f64, threads: usize) -> Result<StudyResult> 
         .filter(|a| a.status().is_certified())
         .count();
     Ok(StudyResult {
+        geometric_errors: geometric.basis(),
         max_margin,
+        margin_figure: first,
         geometric_scale,
         max_margin_at_scale,
+        margin_figure_at_scale: at_scale,
         target_position_error_m: target,
         clearance_scale,
         max_position_error_at_scale: max_ub(&scaled, true).value,
@@ -240,6 +343,7 @@ pub fn study(model: &Model, target: f64, threads: usize) -> Result<StudyResult> 
         combined_geometric_scale,
         combined_max_margin,
         combined_assembled,
+        combined_of: both_figure.of,
         combined_max_position_error: max_ub(&combined, true).value,
         combined_max_orientation_error: max_ub(&combined, false).value,
         combined_certified,
