@@ -26,6 +26,17 @@ fn write_base(dir: &Path) {
     std::fs::write(dir.join("base.yaml"), text).unwrap();
 }
 
+/// The base design with twice the pins' translational play: every robot of 16 drawn
+/// assembles (each robot's t* about 0.7), so the yield's Wilson interval is [0.81, 1].
+fn write_roomy_base(dir: &Path) {
+    let play = "clearance: {radial_translation: 40 um, axial_translation: 40 um}";
+    let text = format!(
+        "extends: {}\njoints:\n  pass1:\n    {play}\n  pass2:\n    {play}\n{BASE}",
+        five_bar().display()
+    );
+    std::fs::write(dir.join("base.yaml"), text).unwrap();
+}
+
 const HEAD: &str = "design,geometric_errors/mode,geometric_errors/draws,geometric_errors/error_draws,\
                     requirements/yield,requirements/assemble\n";
 
@@ -265,9 +276,9 @@ fn computed(dir: &Path) -> HashMap<String, bool> {
 fn resume_recomputes_an_edited_population_row_and_the_yield_verdict_flips_at_the_wilson_end() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
-    write_base(dir);
+    write_roomy_base(dir);
     let table = |rows: &str| std::fs::write(dir.join("doe.csv"), format!("{HEAD}{rows}")).unwrap();
-    table("pop,draws,16,0,50 %,\none,single,,,,\n");
+    table("pop,draws,16,16,50 %,\none,single,,,,\n");
     let args = ["batch", "base.yaml", "--variants", "doe.csv", "--out", "b", "--quiet"];
     ok(&run(dir, &args));
     let first = std::fs::read(dir.join("b/batch.json")).unwrap();
@@ -275,14 +286,19 @@ fn resume_recomputes_an_edited_population_row_and_the_yield_verdict_flips_at_the
     let lo = summary["yield"]["lo"].as_f64().unwrap();
     assert!(lo > 0.05 && lo < 1.0, "a Wilson lower end inside (0, 1): {lo}");
 
+    // Untouched, the population design verifies and is kept.
+    let mut resume = args.to_vec();
+    resume.push("--resume");
+    ok(&run(dir, &resume));
+    assert_eq!(computed(&dir.join("b"))["pop"], false, "a verified folder is kept");
+    assert_eq!(std::fs::read(dir.join("b/batch.json")).unwrap(), first);
+
     // A population figure edited, the digests made to match: recomputed on resume.
     let path = dir.join("b/pop/row.json");
     let mut r = json(&path);
     r["population"]["yield"]["lo"] = Value::from(0.999);
     std::fs::write(&path, serde_json::to_string_pretty(&r).unwrap()).unwrap();
     rewrite_digests(&dir.join("b/pop"));
-    let mut resume = args.to_vec();
-    resume.push("--resume");
     ok(&run(dir, &resume));
     let c = computed(&dir.join("b"));
     assert_eq!(c["pop"], true, "the edited design is computed again");
@@ -304,7 +320,7 @@ fn resume_recomputes_an_edited_population_row_and_the_yield_verdict_flips_at_the
     let below = format!("{} %", 100.0 * (lo - 1e-3));
     let above = format!("{} %", 100.0 * (lo + 1e-3));
     table(&format!(
-        "below,draws,16,0,{below},\nabove,draws,16,0,{above},\n"
+        "below,draws,16,16,{below},\nabove,draws,16,16,{above},\n"
     ));
     let out = run(dir, &["batch", "base.yaml", "--variants", "doe.csv", "--out", "y", "--quiet"]);
     let said = ok(&out);
