@@ -37,7 +37,8 @@ fn write_roomy_base(dir: &Path) {
     std::fs::write(dir.join("base.yaml"), text).unwrap();
 }
 
-const HEAD: &str = "design,geometric_errors/mode,geometric_errors/draws,geometric_errors/error_draws,\
+const HEAD: &str =
+    "design,geometric_errors/mode,geometric_errors/draws,geometric_errors/error_draws,\
                     requirements/yield,requirements/assemble\n";
 
 fn json(p: &Path) -> Value {
@@ -97,7 +98,15 @@ fn rows_of_every_mode_are_their_analyze_summaries_and_shards_merge_to_the_whole(
     .unwrap();
     let whole = run(
         dir,
-        &["batch", "base.yaml", "--variants", "doe.csv", "--out", "whole", "--quiet"],
+        &[
+            "batch",
+            "base.yaml",
+            "--variants",
+            "doe.csv",
+            "--out",
+            "whole",
+            "--quiet",
+        ],
     );
     let said = ok(&whole);
     let batch = json(&dir.join("whole/batch.json"));
@@ -117,7 +126,13 @@ fn rows_of_every_mode_are_their_analyze_summaries_and_shards_merge_to_the_whole(
         .unwrap();
         let out = run(
             dir,
-            &["analyze", &format!("{name}.yaml"), "--out", &format!("alone_{name}"), "--quiet"],
+            &[
+                "analyze",
+                &format!("{name}.yaml"),
+                "--out",
+                &format!("alone_{name}"),
+                "--quiet",
+            ],
         );
         ok(&out);
     }
@@ -205,7 +220,10 @@ fn rows_of_every_mode_are_their_analyze_summaries_and_shards_merge_to_the_whole(
     let alone = json(&dir.join("alone_one/summary.json"));
     assert_eq!(one["geometric_errors"], "single");
     assert_eq!(alone["geometric_errors"], "single_draw");
-    assert_eq!(one["max_position_error_ub_m"], alone["max_position_error_ub_m"]);
+    assert_eq!(
+        one["max_position_error_ub_m"],
+        alone["max_position_error_ub_m"]
+    );
     assert_eq!(one["max_assembly_margin"].is_number(), true);
     assert!(one.get("population").is_none());
     assert_eq!(csv["one"]["geometric_errors"], "single");
@@ -217,7 +235,10 @@ fn rows_of_every_mode_are_their_analyze_summaries_and_shards_merge_to_the_whole(
     assert!(html.contains("every robot: t*max"), "report.html");
     assert!(html.contains("single draw"), "report.html");
     let md = std::fs::read_to_string(dir.join("whole/report.md")).unwrap();
-    assert!(md.contains("yield (robots assembling everywhere)"), "report.md");
+    assert!(
+        md.contains("yield (robots assembling everywhere)"),
+        "report.md"
+    );
 
     // Three shards merged: the same batch, byte for byte.
     let mut shards = Vec::new();
@@ -226,8 +247,15 @@ fn rows_of_every_mode_are_their_analyze_summaries_and_shards_merge_to_the_whole(
         let out = run(
             dir,
             &[
-                "batch", "base.yaml", "--variants", "doe.csv", "--shard", &format!("{k}/3"),
-                "--out", &name, "--quiet",
+                "batch",
+                "base.yaml",
+                "--variants",
+                "doe.csv",
+                "--shard",
+                &format!("{k}/3"),
+                "--out",
+                &name,
+                "--quiet",
             ],
         );
         ok(&out);
@@ -279,18 +307,33 @@ fn resume_recomputes_an_edited_population_row_and_the_yield_verdict_flips_at_the
     write_roomy_base(dir);
     let table = |rows: &str| std::fs::write(dir.join("doe.csv"), format!("{HEAD}{rows}")).unwrap();
     table("pop,draws,16,16,50 %,\none,single,,,,\n");
-    let args = ["batch", "base.yaml", "--variants", "doe.csv", "--out", "b", "--quiet"];
+    let args = [
+        "batch",
+        "base.yaml",
+        "--variants",
+        "doe.csv",
+        "--out",
+        "b",
+        "--quiet",
+    ];
     ok(&run(dir, &args));
     let first = std::fs::read(dir.join("b/batch.json")).unwrap();
     let summary = json(&dir.join("b/pop/summary.json"));
     let lo = summary["yield"]["lo"].as_f64().unwrap();
-    assert!(lo > 0.05 && lo < 1.0, "a Wilson lower end inside (0, 1): {lo}");
+    assert!(
+        lo > 0.05 && lo < 1.0,
+        "a Wilson lower end inside (0, 1): {lo}"
+    );
 
     // Untouched, the population design verifies and is kept.
     let mut resume = args.to_vec();
     resume.push("--resume");
     ok(&run(dir, &resume));
-    assert_eq!(computed(&dir.join("b"))["pop"], false, "a verified folder is kept");
+    assert_eq!(
+        computed(&dir.join("b"))["pop"],
+        false,
+        "a verified folder is kept"
+    );
     assert_eq!(std::fs::read(dir.join("b/batch.json")).unwrap(), first);
 
     // A population figure edited, the digests made to match: recomputed on resume.
@@ -322,7 +365,18 @@ fn resume_recomputes_an_edited_population_row_and_the_yield_verdict_flips_at_the
     table(&format!(
         "below,draws,16,16,{below},\nabove,draws,16,16,{above},\n"
     ));
-    let out = run(dir, &["batch", "base.yaml", "--variants", "doe.csv", "--out", "y", "--quiet"]);
+    let out = run(
+        dir,
+        &[
+            "batch",
+            "base.yaml",
+            "--variants",
+            "doe.csv",
+            "--out",
+            "y",
+            "--quiet",
+        ],
+    );
     let said = ok(&out);
     let batch = json(&dir.join("y/batch.json"));
     let verdict = |d: &str| {
@@ -348,8 +402,15 @@ fn resume_recomputes_an_edited_population_row_and_the_yield_verdict_flips_at_the
     let out = run(
         dir,
         &[
-            "batch", "base.yaml", "--variants", "doe.csv", "--out", "c", "--sources",
-            "clearances", "--quiet",
+            "batch",
+            "base.yaml",
+            "--variants",
+            "doe.csv",
+            "--out",
+            "c",
+            "--sources",
+            "clearances",
+            "--quiet",
         ],
     );
     let said = ok(&out);

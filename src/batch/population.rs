@@ -122,10 +122,7 @@ pub fn figures_of(s: &Value) -> Result<PopulationFigures, String> {
         return Err("not the summary of a population (`geometric_errors` is not `draws`)".into());
     }
     let figures = BatchPopulation {
-        seed: s
-            .get("seed")
-            .and_then(Value::as_u64)
-            .ok_or("no `seed`")?,
+        seed: s.get("seed").and_then(Value::as_u64).ok_or("no `seed`")?,
         draws: count(s, "draws")?,
         error_draws: count(s, "error_draws")?,
         yield_: fraction(s.get("yield").unwrap_or(&Value::Null))?,

@@ -86,7 +86,10 @@ pub fn compute(cx: &Context<'_>, model: &Model) -> std::result::Result<Computed,
             assemblies: &assemblies,
         };
         let s = settings(cx, SourceSet::Clearances);
-        Some(sweep_in(cx.pool, &prepared, &s, cx.tick, cx.stop).map_err(|e| format!("{file}: {e}"))?)
+        Some(
+            sweep_in(cx.pool, &prepared, &s, cx.tick, cx.stop)
+                .map_err(|e| format!("{file}: {e}"))?,
+        )
     } else {
         None
     };

@@ -362,12 +362,16 @@ fn check_worst(s: &serde_json::Value, row: &DesignRow) -> Result<(), Mismatch> {
         (Some(GeomMode::Single), None, None) => true,
         (Some(GeomMode::Worst), None, None) => true,
         (Some(GeomMode::Worst), Some(w), Some(r)) => {
-            same(r.worst_assembly_margin_ub, number(w, "max_assembly_margin_ub"))
-                && same(
-                    r.worst_orientation_error_ub_rad,
-                    number(w, "max_orientation_error_ub_rad"),
-                )
-                && same(r.worst_position_error_ub_m, number(w, "max_position_error_ub_m"))
+            same(
+                r.worst_assembly_margin_ub,
+                number(w, "max_assembly_margin_ub"),
+            ) && same(
+                r.worst_orientation_error_ub_rad,
+                number(w, "max_orientation_error_ub_rad"),
+            ) && same(
+                r.worst_position_error_ub_m,
+                number(w, "max_position_error_ub_m"),
+            )
         }
         _ => false,
     };

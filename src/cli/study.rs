@@ -8,9 +8,9 @@ use anyhow::{bail, Context};
 
 use paratol::kin::grid::column_names;
 use paratol::model::units::{parse_si, Kind};
-use paratol::report::write_atomic;
 use paratol::model::GeomMode;
 use paratol::population::study::Population;
+use paratol::report::write_atomic;
 use paratol::sweep::study::{study_with, Basis, Geometric, SingleDraw, StudyResult, Worst};
 use paratol::sweep::study_modes::WorstCase;
 
@@ -151,16 +151,22 @@ fn geometric(r: &StudyResult, names: &[String]) {
             place(&r.max_margin, names)
         ),
         Basis::WorstCase => out!(
-            "geometric errors (the worst case over the geometric-error box, every robot):              max t*_max in [{:.4}, {:.4}] at {}{}",
+            "geometric errors (the worst case over the geometric-error box, every robot): \
+             max t*_max in [{:.4}, {:.4}] at {}{}",
             f.lb.unwrap_or(f64::NAN),
             r.max_margin.value,
             place(&r.max_margin, names),
-            if f.certified { "" } else { " (NOT CERTIFIED at some pose: the bracket stands, its gap is wider)" }
+            if f.certified {
+                ""
+            } else {
+                " (NOT CERTIFIED at some pose: the bracket stands, its gap is wider)"
+            }
         ),
         Basis::Population => {
             let y = f.yield_.as_ref();
             out!(
-                "geometric errors (a population of {} drawn robots): yield at scale 1 {}; the                  robot at the {:.1} % rank needs max t* = {:.4}",
+                "geometric errors (a population of {} drawn robots): yield at scale 1 {}; the \
+             robot at the {:.1} % rank needs max t* = {:.4}",
                 f.of,
                 y.map_or("none".into(), |y| format!(
                     "{:.1} % (95 % interval {:.1} % to {:.1} %)",
@@ -201,7 +207,8 @@ fn geometric(r: &StudyResult, names: &[String]) {
         let g = &r.margin_figure_at_scale;
         match (r.geometric_errors, &g.yield_) {
             (Basis::Population, Some(y)) => out!(
-                "  check: with the geometric errors × {:.5}, {} of {} robots assemble                  everywhere ({:.1} %, 95 % interval {:.1} % to {:.1} %)",
+                "  check: with the geometric errors × {:.5}, {} of {} robots assemble \
+             everywhere ({:.1} %, 95 % interval {:.1} % to {:.1} %)",
                 r.geometric_scale,
                 y.count,
                 y.n,
@@ -212,7 +219,11 @@ fn geometric(r: &StudyResult, names: &[String]) {
             _ => out!(
                 "  check: with the geometric errors × {:.5}, max t*{} = {:.7}",
                 r.geometric_scale,
-                if r.geometric_errors == Basis::WorstCase { "_max UB" } else { "" },
+                if r.geometric_errors == Basis::WorstCase {
+                    "_max UB"
+                } else {
+                    ""
+                },
                 r.max_margin_at_scale
             ),
         }

@@ -31,7 +31,11 @@ impl Population {
 
 /// The worst t* over the grid of each drawn robot (NaN: unknown), or why the study has
 /// no yield curve to read.
-fn robot_margins(model: &Model, assemblies: &[Option<Assembly>], threads: usize) -> Result<Vec<f64>> {
+fn robot_margins(
+    model: &Model,
+    assemblies: &[Option<Assembly>],
+    threads: usize,
+) -> Result<Vec<f64>> {
     let file = model.sources.sidecar.display();
     let draws = model.population.draws.ok_or_else(|| {
         crate::Error::Usage(format!(
