@@ -224,7 +224,7 @@ fn rows_of_every_mode_are_their_analyze_summaries_and_shards_merge_to_the_whole(
         one["max_position_error_ub_m"],
         alone["max_position_error_ub_m"]
     );
-    assert_eq!(one["max_assembly_margin"].is_number(), true);
+    assert!(one["max_assembly_margin"].is_number());
     assert!(one.get("population").is_none());
     assert_eq!(csv["one"]["geometric_errors"], "single");
     assert_eq!(csv["one"]["yield"], "");
@@ -344,8 +344,8 @@ fn resume_recomputes_an_edited_population_row_and_the_yield_verdict_flips_at_the
     rewrite_digests(&dir.join("b/pop"));
     ok(&run(dir, &resume));
     let c = computed(&dir.join("b"));
-    assert_eq!(c["pop"], true, "the edited design is computed again");
-    assert_eq!(c["one"], false, "the untouched design is kept");
+    assert!(c["pop"], "the edited design is computed again");
+    assert!(!c["one"], "the untouched design is kept");
     assert_eq!(std::fs::read(dir.join("b/batch.json")).unwrap(), first);
 
     // A verdict edited likewise is caught too.
@@ -356,7 +356,7 @@ fn resume_recomputes_an_edited_population_row_and_the_yield_verdict_flips_at_the
     std::fs::write(&path, serde_json::to_string_pretty(&r).unwrap()).unwrap();
     rewrite_digests(&dir.join("b/pop"));
     ok(&run(dir, &resume));
-    assert_eq!(computed(&dir.join("b"))["pop"], true);
+    assert!(computed(&dir.join("b"))["pop"]);
     assert_eq!(std::fs::read(dir.join("b/batch.json")).unwrap(), first);
 
     // The yield limit just below and just above the lower end of the interval.

@@ -20,10 +20,24 @@ const PANELS: [&str; 6] = [
     "position_clearances",
 ];
 
+/// The pictures of the worst case over the box and of a population (`--plots`), shown
+/// after the maps, relative to the design's folder.
+const ROBOT_PICTURES: [&str; 7] = [
+    "panels/worst_assembly_margin",
+    "panels/worst_orientation",
+    "panels/worst_position",
+    "panels/population_assemble_fraction",
+    "panels/population_t_star_q99",
+    "panels/population_position_q99",
+    "yield_curve",
+];
+
 /// The tables of a design folder the reports link to, when present.
-const TABLES: [&str; 5] = [
+const TABLES: [&str; 7] = [
     "results.csv",
     "summary.json",
+    "population.csv",
+    "yield_curve.csv",
     "clearances/results.csv",
     "clearances/summary.json",
     CONTRIBUTORS_CSV,
@@ -165,6 +179,11 @@ pub fn design_files(dir: &Path, design: &str) -> DesignFiles {
             .filter_map(|p| picture(dir, &files, &format!("{design}/panels/{p}")))
             .collect();
     }
+    maps.extend(
+        ROBOT_PICTURES
+            .iter()
+            .filter_map(|p| picture(dir, &files, &format!("{design}/{p}"))),
+    );
     let contributors = format!("{design}/{CONTRIBUTORS_CSV}");
     DesignFiles {
         folder: Some(design.to_string()),

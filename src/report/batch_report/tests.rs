@@ -250,11 +250,13 @@ fn markdown_has_every_design_ranked_and_escaped() {
     let (report, dir) = (batch(), folder());
     let text = markdown(&report, dir.path());
     let lines: Vec<&str> = text.lines().filter(|l| l.starts_with("| ")).collect();
-    // The ranking table's rows in rank order, each with 12 cells (no `|` of a name or a
+    // The ranking table's rows in rank order, each with 13 cells (no `|` of a name or a
     // message leaks into the table's structure).
     let cells = |l: &str| l.replace("\\|", "").matches('|').count() - 1;
-    let ranking: Vec<&&str> = lines.iter().filter(|l| cells(l) == 12).collect();
+    let ranking: Vec<&&str> = lines.iter().filter(|l| cells(l) == 13).collect();
     assert_eq!(ranking.len(), 6, "header and five designs");
+    // Every analysed row says which robots its figures are of (here one seeded draw).
+    assert!(ranking[1].contains("| single draw |"), "{}", ranking[1]);
     for (k, name) in ["a\\<b\\>\\&c", "tight", "over", "unproven", "broken"]
         .iter()
         .enumerate()
