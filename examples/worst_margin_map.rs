@@ -61,13 +61,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     let axes = &model.workspace.axes;
     if let [GridAxis::Platform(a, xs), GridAxis::Platform(b, ys)] = axes.as_slice() {
-        let unit = |angle: bool| if angle { 180.0 / std::f64::consts::PI } else { 1e3 };
+        let unit = |angle: bool| {
+            if angle {
+                180.0 / std::f64::consts::PI
+            } else {
+                1e3
+            }
+        };
         let label = |c: &paratol::model::PlatformCoord| {
-            format!(
-                "{} [{}]",
-                c.name(),
-                if c.is_angle() { "deg" } else { "mm" }
-            )
+            format!("{} [{}]", c.name(), if c.is_angle() { "deg" } else { "mm" })
         };
         let panel = Panel {
             title: "Worst-case assembly margin t*_max (UB)".into(),

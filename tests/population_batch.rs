@@ -329,9 +329,8 @@ fn resume_recomputes_an_edited_population_row_and_the_yield_verdict_flips_at_the
     let mut resume = args.to_vec();
     resume.push("--resume");
     ok(&run(dir, &resume));
-    assert_eq!(
-        computed(&dir.join("b"))["pop"],
-        false,
+    assert!(
+        !computed(&dir.join("b"))["pop"],
         "a verified folder is kept"
     );
     assert_eq!(std::fs::read(dir.join("b/batch.json")).unwrap(), first);
