@@ -3,10 +3,11 @@
 //! sweep, the SOCPs by kind, and the support SOCPs per certified bound (the figure the
 //! branch and bound's settings and starting directions drive).
 //!
-//! `cargo bench --bench study_timing` (threads: `PARATOL_BENCH_THREADS`, default 2). It
-//! times one run; for a comparison against another build, time the two binaries' whole
-//! `analyze` runs alternately (e.g. `/usr/bin/time -v`, median of five) and read the
-//! SOCP figures here.
+//! `cargo bench --bench study_timing` (threads: `PARATOL_BENCH_THREADS`, default 2;
+//! runs per configuration: `PARATOL_BENCH_REPEAT`, default 1). It times the support
+//! problems solved by Clarabel against the dedicated solver in one invocation; for a
+//! comparison against another build, time the two binaries' whole `analyze` runs
+//! alternately (e.g. `/usr/bin/time -v`, median of five) and read the SOCP figures here.
 
 use std::path::Path;
 use std::time::Instant;
@@ -37,10 +38,19 @@ fn main() {
             std::process::exit(2);
         }
     };
-    println!("IRSbot-2 study, {threads} threads");
+    // Each source set with the support problems solved by Clarabel, then by the
+    // dedicated solver (src/solve/dual.rs), alternately `PARATOL_BENCH_REPEAT` times
+    // (default 1): the ratio is taken within this one invocation.
+    let repeat: usize = std::env::var("PARATOL_BENCH_REPEAT")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(1)
+        .max(1);
+    println!("IRSbot-2 study, {threads} threads, median of {repeat}");
     println!(
-        "{:<11} {:>6} {:>7} {:>7} {:>7} {:>8} {:>8} {:>9} {:>10}",
+        "{:<11} {:<9} {:>6} {:>7} {:>7} {:>7} {:>8} {:>8} {:>9} {:>10} {:>9} {:>9}",
         "sources",
+        "support",
         "poses",
         "wall_s",
         "cpu_s",
@@ -48,37 +58,91 @@ fn main() {
         "support",
         "other",
         "certified",
-        "support/bd"
+        "support/bd",
+        "newton/bd",
+        "fallbacks"
     );
     for (name, sources) in [
         ("all", SourceSet::All),
         ("clearances", SourceSet::Clearances),
     ] {
-        let settings = PoseSettings::new(sources);
-        let cpu0 = cpu_seconds();
-        let clock = Instant::now();
-        let result = match sweep(&robot, &settings, threads, &|| {}) {
-            Ok(r) => r,
-            Err(e) => {
-                eprintln!("sweep failed: {e}");
-                std::process::exit(1);
+        let mut medians = Vec::new();
+        for dedicated in [false, true] {
+            let mut settings = PoseSettings::new(sources);
+            settings.solve.dedicated_support = dedicated;
+            let mut runs = Vec::new();
+            for _ in 0..repeat {
+                runs.push(run(&robot, &settings, threads));
             }
-        };
-        let wall = clock.elapsed().as_secs_f64();
-        let cpu = cpu_seconds().zip(cpu0).map_or(f64::NAN, |(b, a)| b - a);
-        let (mut support, mut other, mut certified, mut poses) = (0, 0, 0, 0);
-        for a in result.records.iter().filter_map(|r| r.analysis.as_ref()) {
-            poses += 1;
-            let bounds = a.orientation.socps + a.position.socps;
-            support += bounds;
-            other += a.socps - bounds;
-            certified += usize::from(a.orientation.status.is_certified())
-                + usize::from(a.position.status.is_certified());
+            runs.sort_by(|a, b| a.cpu.total_cmp(&b.cpu));
+            let r = &runs[runs.len() / 2];
+            let solver = if dedicated { "dedicated" } else { "clarabel" };
+            println!(
+                "{name:<11} {solver:<9} {:>6} {:>7.2} {:>7.2} {:>7} {:>8} {:>8} {:>9} {:>10.2} {:>9.1} {:>9}",
+                r.poses,
+                r.wall,
+                r.cpu,
+                r.support + r.other,
+                r.support,
+                r.other,
+                r.certified,
+                r.support as f64 / r.certified.max(1) as f64,
+                r.newton as f64 / r.certified.max(1) as f64,
+                r.fallbacks,
+            );
+            medians.push((r.wall, r.cpu));
         }
         println!(
-            "{name:<11} {poses:>6} {wall:>7.2} {cpu:>7.2} {:>7} {support:>8} {other:>8} {certified:>9} {:>10.2}",
-            support + other,
-            support as f64 / certified.max(1) as f64
+            "{name:<11} dedicated/clarabel: wall {:.3}, cpu {:.3}",
+            medians[1].0 / medians[0].0,
+            medians[1].1 / medians[0].1
         );
     }
+}
+
+/// The figures of one sweep.
+struct Run {
+    wall: f64,
+    cpu: f64,
+    poses: usize,
+    support: usize,
+    other: usize,
+    certified: usize,
+    newton: usize,
+    fallbacks: usize,
+}
+
+fn run(robot: &Robot, settings: &PoseSettings, threads: usize) -> Run {
+    let cpu0 = cpu_seconds();
+    let clock = Instant::now();
+    let result = match sweep(robot, settings, threads, &|| {}) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("sweep failed: {e}");
+            std::process::exit(1);
+        }
+    };
+    let wall = clock.elapsed().as_secs_f64();
+    let cpu = cpu_seconds().zip(cpu0).map_or(f64::NAN, |(b, a)| b - a);
+    let mut r = Run {
+        wall,
+        cpu,
+        poses: 0,
+        support: 0,
+        other: 0,
+        certified: 0,
+        newton: 0,
+        fallbacks: 0,
+    };
+    for a in result.records.iter().filter_map(|r| r.analysis.as_ref()) {
+        r.poses += 1;
+        let bounds = a.orientation.socps + a.position.socps;
+        r.support += bounds;
+        r.other += a.socps - bounds;
+        r.certified += usize::from(a.orientation.status.is_certified())
+            + usize::from(a.position.status.is_certified());
+        r.newton += a.orientation.newton_steps + a.position.newton_steps;
+        r.fallbacks += a.orientation.fallbacks + a.position.fallbacks;
+    }
+    r
 }

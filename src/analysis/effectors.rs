@@ -68,6 +68,8 @@ pub fn max_over(bounds: &[&ErrorBound]) -> ErrorBound {
         ub,
         status,
         socps: bounds.iter().map(|b| b.socps).sum(),
+        fallbacks: bounds.iter().map(|b| b.fallbacks).sum(),
+        newton_steps: bounds.iter().map(|b| b.newton_steps).sum(),
         worst: at.worst.clone(),
         names: at.names.clone(),
         vector: at.vector,

@@ -81,6 +81,9 @@ pub struct ErrorBound {
     pub ub: f64,
     pub status: BoundStatus,
     pub socps: usize,
+    /// Support evaluations the dedicated solver left to Clarabel, and its Newton steps.
+    pub fallbacks: usize,
+    pub newton_steps: usize,
     /// The worst-case configuration (SI) and its names: every variable of the pose,
     /// held elastic deformations included.
     pub worst: Vec<f64>,
@@ -156,6 +159,8 @@ pub(crate) fn bound_of(b: solve::NormBound, me: &problem::MaxErrorProblem) -> Er
         ub,
         status: b.status,
         socps: b.socps,
+        fallbacks: b.fallbacks,
+        newton_steps: b.newton_steps,
         worst: me.complete(&b.x_at_lb),
         names: me.all.names.clone(),
         vector: b.v_at_lb,
@@ -359,6 +364,8 @@ pub(crate) fn no_bound(status: BoundStatus, me: &problem::MaxErrorProblem) -> Er
         ub: f64::NAN,
         status,
         socps: 0,
+        fallbacks: 0,
+        newton_steps: 0,
         worst: Vec::new(),
         names: me.all.names.clone(),
         vector: [f64::NAN; 3],
@@ -708,6 +715,8 @@ pub(crate) fn certified_bound(
         )?;
         best.socps += retry.socps;
         best.cells += retry.cells;
+        best.fallbacks += retry.fallbacks;
+        best.newton_steps += retry.newton_steps;
         if !matches!(
             retry.status,
             BoundStatus::Certified | BoundStatus::NotConverged(_)

@@ -94,6 +94,8 @@ pub struct NormBound {
     pub cells: usize,
     /// Support evaluations the dedicated solver could not prove, solved by Clarabel.
     pub fallbacks: usize,
+    /// Newton steps of the dedicated solver (0 without it).
+    pub newton_steps: usize,
 }
 
 /// Relative constraint violation up to which a support SOCP's solution counts as a
@@ -148,6 +150,8 @@ struct Search {
     cells: usize,
     /// F = −F and g = 0: h(−u) = h(u), so a vertex whose antipode is bounded is free.
     symmetric: bool,
+    /// The gap UB − LB the search certifies.
+    gap: f64,
 }
 
 impl Search {
@@ -167,6 +171,14 @@ impl Search {
             )));
         }
         let u = self.mesh.dirs[i];
+        // A vertex whose h is proven below the incumbent plus half the gap never holds a
+        // cell open (every cell's bound tends to its vertices' as it shrinks), so its
+        // support needs no more accuracy than that proof. The incumbent counts the points
+        // not yet repaired at their own norm (the repair moves them by the solver's
+        // residual only); the half gap keeps the level below the repaired LB plus gap.
+        let incumbent = self.lb.max(self.pending_raw());
+        self.oracle
+            .set_level(incumbent.is_finite().then_some(incumbent + 0.5 * self.gap));
         let s = self
             .oracle
             .eval(u)
@@ -280,6 +292,14 @@ impl Search {
         self.pending
             .iter()
             .map(|p| p.0)
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    /// The largest norm ‖Gx + g‖ at the points not yet repaired (−∞ when none).
+    fn pending_raw(&self) -> f64 {
+        self.pending
+            .iter()
+            .map(|p| (p.2[0].powi(2) + p.2[1].powi(2) + p.2[2].powi(2)).sqrt())
             .fold(f64::NEG_INFINITY, f64::max)
     }
 
@@ -434,6 +454,7 @@ pub fn max_norm_seeded(
         v_at_lb: [f64::NAN; 3],
         cells: 0,
         symmetric,
+        gap,
     };
     if let Some(r) = search.repairer.as_mut() {
         // The points a solver's point may be shrunk toward (each checked on entry).
@@ -491,6 +512,7 @@ pub fn max_norm_seeded(
         socps: search.oracle.socps,
         cells: search.cells,
         fallbacks: search.oracle.fallbacks,
+        newton_steps: search.oracle.dual_steps(),
     })
 }
 

@@ -66,8 +66,10 @@ pub struct DualSolver {
     beta: DVector<f64>,
     row_norm: Vec<f64>,
     blocks: Vec<Block>,
-    /// The last solve's multipliers (scaled), the next solve's start.
-    last_y: Option<DVector<f64>>,
+    /// Recent solves, the warm starts of the next ones.
+    history: Vec<Solved>,
+    /// Where the next solve is kept once `history` is full.
+    next_slot: usize,
     /// Newton steps of every solve so far.
     pub steps: usize,
 }
@@ -75,11 +77,36 @@ pub struct DualSolver {
 /// Most Newton steps of one solve before it gives up (the caller falls back).
 const MAX_STEPS: usize = 120;
 
+/// The relative violation (of a unit ball, of a unit-norm equality row) up to which a
+/// snapped point's value estimates the support from below when the path stops: the
+/// stop only ends the path, the bound stays weak duality's.
+const FIT: f64 = 1e-9;
+
 /// A set the path point fills to within this fraction is taken as touched.
 const SNAP: f64 = 1e-3;
 
-/// How much further along the path a warm start joins it (a factor on τ).
+/// How far back along a neighbour's path a warm start joins it (a factor on the τ the
+/// neighbour stopped at): its multipliers are centred there for a nearby objective only.
 const WARM: f64 = 100.0;
+
+/// A remembered solve is a warm start when its objective is within this cosine.
+const NEIGHBOUR_COS: f64 = -1.0;
+
+/// Solves remembered for warm starts.
+const HISTORY: usize = 32;
+
+/// The fraction of its distance below the caller's level that a bound's remaining gap
+/// may be (see [`DualSolver::solve`]).
+const ROOM: f64 = 0.25;
+
+/// A finished solve: its normalised scaled objective ŵ (and ‖ŵ‖), the path's multipliers
+/// and the τ it stopped at.
+struct Solved {
+    wd: Vec<f64>,
+    norm: f64,
+    y: DVector<f64>,
+    tau: f64,
+}
 
 impl DualSolver {
     /// The solver for `p`'s feasible set, or None when it is not a product of simple sets.
@@ -147,7 +174,8 @@ impl DualSolver {
             beta,
             row_norm,
             blocks,
-            last_y: None,
+            history: Vec::new(),
+            next_slot: 0,
             steps: 0,
         })
     }
@@ -157,7 +185,18 @@ impl DualSolver {
     /// magnitude (Σ of its terms' sizes) where that is larger; None when the path stalls
     /// first (rounding at a target below what the data allow, an empty set) — the caller
     /// then falls back.
-    pub fn solve(&mut self, w: &[f64], tol: f64, rel: f64) -> Option<DualSupport> {
+    ///
+    /// `level` (SI, a value of wᵀx): the caller needs the full accuracy only where h
+    /// reaches it. A bound proven below it stops once the remaining gap is a fraction
+    /// [`ROOM`] of its distance to the level (the branch and bound's incumbent plus
+    /// gap: such a vertex never holds a cell open, however loose).
+    pub fn solve(
+        &mut self,
+        w: &[f64],
+        tol: f64,
+        rel: f64,
+        level: Option<f64>,
+    ) -> Option<DualSupport> {
         let n = self.scale.len();
         let m = self.beta.len();
         // p = d∘(ŵ − ...): the objective in the centred unit-ball variables, normalised.
@@ -172,8 +211,16 @@ impl DualSolver {
             return self.finish(w, &DVector::zeros(m), &vec![0.0; n], 0);
         }
         let wd: Vec<f64> = wd.iter().map(|v| v / omega).collect();
+        // The level in the scaled, centred objective (wᵀx = wᵀx_c + ω ŵᵀz).
+        let at_centre: f64 = (0..n)
+            .map(|j| w[j] * self.centre[j] * self.scale[j])
+            .sum();
+        let level = level
+            .map(|l| (l - at_centre) / omega)
+            .filter(|l| l.is_finite());
         let k = self.blocks.len().max(1) as f64;
-        let mut y = self.last_y.clone().unwrap_or_else(|| DVector::zeros(m));
+        let neighbour = self.nearest(&wd);
+        let mut y = neighbour.map_or_else(|| DVector::zeros(m), |i| self.history[i].y.clone());
         let mut p = vec![0.0; n];
         let mut z = vec![0.0; n];
         let magnitude = self.residual(&wd, &y, &mut p).max(1.0);
@@ -182,36 +229,93 @@ impl DualSolver {
         if target.is_nan() || target <= 0.0 {
             return None;
         }
-        // From the last solve's multipliers (a neighbouring direction) the path is
-        // joined further along: its start is already near this optimum.
-        let warm = if self.last_y.is_some() { WARM } else { 1.0 };
-        let mut tau = warm * k / magnitude;
+        // From a neighbouring direction's multipliers the path is joined further along:
+        // its start is already near this optimum.
+        let mut tau = match neighbour {
+            Some(i) => (self.history[i].tau / WARM).max(k / magnitude),
+            None => k / magnitude,
+        };
         let mut steps = 0;
-        loop {
+        let (best_y, path_tau) = loop {
             let before = steps;
-            let centred = self.centre_at(&wd, &mut y, tau, &mut p, &mut steps)?;
-            let gap = self.primal(&wd, &y, tau, &mut p, &mut z);
+            let (centred, tangent) = self.centre_at(&wd, &mut y, tau, &mut p, &mut steps)?;
+            let (phi, lower) = self.primal(&wd, &y, tau, &mut p, &mut z);
+            // The path's end, extrapolated: y(τ) ≈ y* + c/τ, so y* ≈ y + τ ẏ. Any
+            // multipliers bound h, so where that end is lower it is the bound taken.
+            let mut best = (phi, None);
+            if let Some(t) = &tangent {
+                let end = &y + t * tau;
+                let v = self.residual(&wd, &end, &mut p) + self.beta.dot(&end);
+                if v < phi {
+                    best = (v, Some(end));
+                }
+            }
+            let gap = best.0 - lower;
+            let room = level.map_or(0.0, |l| ROOM * (l - best.0));
             // Half the target: the primal point is on the equalities only to the Newton
             // residual, and the certificate adds its rounding margin.
-            if centred && gap <= 0.5 * target {
-                break;
+            if centred && (gap <= 0.5 * target || gap <= room) {
+                break (best.1.unwrap_or_else(|| y.clone()), tau);
             }
             if steps >= MAX_STEPS || tau > 1e20 {
                 return None;
             }
             // Longer steps along the path while centring stays cheap.
             let mu: f64 = if steps - before <= 2 { 30.0 } else { 8.0 };
-            tau *= mu.min((2.0 * gap / target).max(2.0));
-        }
+            let mu = mu.min((2.0 * gap / target).max(2.0));
+            // The predictor: the next centre is about y + τ ẏ (1 − 1/μ) (y ≈ y* + c/τ),
+            // taken where it lowers the next barrier function.
+            if let Some(t) = tangent {
+                let next = &y + t * (tau * (1.0 - 1.0 / mu));
+                if self.psi(&wd, &next, mu * tau, &mut p) < self.psi(&wd, &y, mu * tau, &mut p) {
+                    y = next;
+                }
+            }
+            tau *= mu;
+        };
         self.steps += steps;
-        self.last_y = Some(y.clone());
+        self.remember(&wd, &y, path_tau);
         let mut x: Vec<f64> = (0..n)
             .map(|j| (self.centre[j] + z[j]) * self.scale[j])
             .collect();
         // The equality step may push a set a few roundings out: back inside, so the
         // point is in every set and on the equalities to that rounding.
         self.product.pull_inside(&mut x);
-        self.finish(w, &y, &x, steps)
+        self.finish(w, &best_y, &x, steps)
+    }
+
+    /// The remembered solve whose (normalised, scaled) objective is nearest `wd`, if any
+    /// is within [`NEIGHBOUR_COS`] of it.
+    fn nearest(&self, wd: &[f64]) -> Option<usize> {
+        let norm = wd.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let mut best = None;
+        let mut best_cos = NEIGHBOUR_COS;
+        for (i, h) in self.history.iter().enumerate() {
+            let dot: f64 = h.wd.iter().zip(wd).map(|(a, b)| a * b).sum();
+            let cos = dot / (norm * h.norm);
+            if cos > best_cos {
+                best_cos = cos;
+                best = Some(i);
+            }
+        }
+        best
+    }
+
+    /// Keeps a finished solve for the warm starts of the next ones (the oldest goes
+    /// once [`HISTORY`] are kept).
+    fn remember(&mut self, wd: &[f64], y: &DVector<f64>, tau: f64) {
+        let entry = Solved {
+            wd: wd.to_vec(),
+            norm: wd.iter().map(|v| v * v).sum::<f64>().sqrt(),
+            y: y.clone(),
+            tau,
+        };
+        if self.history.len() < HISTORY {
+            self.history.push(entry);
+        } else {
+            self.history[self.next_slot] = entry;
+            self.next_slot = (self.next_slot + 1) % HISTORY;
+        }
     }
 
     /// p = d∘(ŵ − Btᵀ-part) per variable at y, and Σ‖p_block‖ (the norms' total).
@@ -223,8 +327,9 @@ impl DualSolver {
         self.blocks.iter().map(|b| block_norm(b, p)).sum()
     }
 
-    /// Damped Newton steps on ψ_τ from y until the Newton decrement is small; Some(false)
-    /// when the step cap is reached, None when the Hessian fails.
+    /// Damped Newton steps on ψ_τ from y until the Newton decrement is small, with the
+    /// path's tangent dy/dτ there; (false, None) when the step cap is reached, None when
+    /// the Hessian fails.
     fn centre_at(
         &self,
         wd: &[f64],
@@ -232,22 +337,26 @@ impl DualSolver {
         tau: f64,
         p: &mut [f64],
         steps: &mut usize,
-    ) -> Option<bool> {
+    ) -> Option<(bool, Option<DVector<f64>>)> {
         let m = y.len();
         let mut h = DMatrix::zeros(m, m);
         let mut g = DVector::zeros(m);
+        let mut gt = DVector::zeros(m);
         let mut gb = DVector::zeros(m);
         while *steps < MAX_STEPS {
             self.residual(wd, y, p);
             h.fill(0.0);
             g.copy_from(&self.beta);
             g *= tau;
+            // ∂∇ψ/∂τ at fixed y, for the tangent.
+            gt.copy_from(&self.beta);
             for block in &self.blocks {
                 let s = block_norm(block, p);
                 let ts = tau * s;
                 let q = (1.0 + ts * ts).sqrt();
                 let alpha = tau * tau / (1.0 + q);
                 let gamma = alpha * tau * tau / (q * (1.0 + q));
+                let dalpha = (2.0 * tau * (1.0 + q) - tau * ts * ts / q) / (1.0 + q).powi(2);
                 gb.fill(0.0);
                 for &j in &block.cols {
                     let row = self.bt.row(j);
@@ -262,6 +371,7 @@ impl DualSolver {
                 }
                 // ∇ψ = τβ − Σ Btᵀ α p; Hess = Σ Btᵀ (αI − γ ppᵀ) Bt.
                 g.axpy(-alpha, &gb, 1.0);
+                gt.axpy(-dalpha, &gb, 1.0);
                 h.ger(-gamma, &gb, &gb, 1.0);
             }
             let chol = h.clone().cholesky()?;
@@ -288,10 +398,11 @@ impl DualSolver {
             // Near the path (λ ≤ 0.1) the path's primal point is within a few per cent
             // of k/τ of the dual value: close enough to test the gap and move on.
             if lambda2 < 1e-2 {
-                return Some(true);
+                // H ẏ = −∂∇ψ/∂τ (at the last Hessian: the step was within the decrement).
+                return Some((true, Some(-chol.solve(&gt))));
             }
         }
-        Some(false)
+        Some((false, None))
     }
 
     /// ψ_τ(y) up to a constant: τβᵀy + Σ (qᵢ − log(1 + qᵢ)), qᵢ = √(1 + τ²‖pᵢ‖²)
@@ -307,9 +418,19 @@ impl DualSolver {
         v
     }
 
-    /// The path's primal point z at (y, τ) and the estimated gap φ̂(y) − ŵᵀz (scaled).
-    fn primal(&self, wd: &[f64], y: &DVector<f64>, tau: f64, p: &mut [f64], z: &mut [f64]) -> f64 {
-        let mut phi = self.residual(wd, y, p) + self.beta.dot(y);
+    /// The path's primal point z at (y, τ), the dual value φ̂(y) and an estimate of the
+    /// primal value below it (scaled): the larger of the path point's value moved onto
+    /// the equalities to first order and that of the snapped point where it is in every
+    /// set and on the equalities.
+    fn primal(
+        &self,
+        wd: &[f64],
+        y: &DVector<f64>,
+        tau: f64,
+        p: &mut [f64],
+        z: &mut [f64],
+    ) -> (f64, f64) {
+        let phi = self.residual(wd, y, p) + self.beta.dot(y);
         z.iter_mut().for_each(|v| *v = 0.0);
         for block in &self.blocks {
             let ts = tau * block_norm(block, p);
@@ -328,7 +449,7 @@ impl DualSolver {
                 r.axpy(-zj, &self.bt.row(j).transpose(), 1.0);
             }
         }
-        phi -= primal + y.dot(&r);
+        let mut lower = primal + y.dot(&r);
         // A set the path point nearly fills is where the maximiser touches it: the point
         // returned sits on its boundary, so the repair of the lower bound holds it there
         // and restores the equalities with the others (the path point itself sits about
@@ -345,11 +466,28 @@ impl DualSolver {
             }
         }
         self.onto_equalities(z, &snapped);
+        if self.fits(z) {
+            lower = lower.max(wd.iter().zip(z.iter()).map(|(a, b)| a * b).sum());
+        }
         // z is in unit-ball units; its SI value is rebuilt by the caller via `half`.
         for (j, v) in z.iter_mut().enumerate() {
             *v *= self.half[j];
         }
-        phi
+        (phi, lower)
+    }
+
+    /// Whether z (unit-ball units) is in every set and on the equalities, to [`FIT`].
+    fn fits(&self, z: &[f64]) -> bool {
+        if self.blocks.iter().any(|b| block_norm(b, z) > 1.0 + FIT) {
+            return false;
+        }
+        let mut r = self.beta.clone();
+        for (j, zj) in z.iter().enumerate() {
+            if *zj != 0.0 {
+                r.axpy(-zj, &self.bt.row(j).transpose(), 1.0);
+            }
+        }
+        r.amax() <= FIT * (1.0 + self.beta.amax())
     }
 
     /// Moves the variables not `snapped` (unit-ball units) by the least-norm step that

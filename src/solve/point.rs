@@ -65,6 +65,7 @@ pub fn at_single_point(problem: &NormProblem, x: Vec<f64>) -> NormBound {
             socps: 0,
             cells: 0,
             fallbacks: 0,
+            newton_steps: 0,
         }
     } else {
         NormBound {
@@ -76,6 +77,7 @@ pub fn at_single_point(problem: &NormProblem, x: Vec<f64>) -> NormBound {
             socps: 0,
             cells: 0,
             fallbacks: 0,
+            newton_steps: 0,
         }
     }
 }

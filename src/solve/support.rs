@@ -91,6 +91,8 @@ pub struct SupportOracle {
     target: f64,
     /// Evaluations the dedicated solver could not prove to its target, solved by Clarabel.
     pub fallbacks: usize,
+    /// The value of h above which the caller needs the full target ([`Self::set_level`]).
+    level: Option<f64>,
 }
 
 impl SupportOracle {
@@ -136,6 +138,7 @@ impl SupportOracle {
             last_dual: false,
             target: 0.0,
             fallbacks: 0,
+            level: None,
         })
     }
 
@@ -161,6 +164,14 @@ impl SupportOracle {
         }
     }
 
+    /// The value of h (SI) below which an evaluation of the dedicated solver needs only a
+    /// bound proven below it with room, not the full target (the branch and bound's
+    /// incumbent plus gap: a vertex below it never holds a cell open); None: the full
+    /// target everywhere.
+    pub fn set_level(&mut self, level: Option<f64>) {
+        self.level = level;
+    }
+
     /// Newton steps of the dedicated solver so far (0 without one).
     pub fn dual_steps(&self) -> usize {
         self.dual.as_ref().map_or(0, |d| d.steps)
@@ -179,7 +190,8 @@ impl SupportOracle {
         let w: Vec<f64> = (0..self.q.len())
             .map(|j| u[0] * self.g[0][j] + u[1] * self.g[1][j] + u[2] * self.g[2][j])
             .collect();
-        let Some(s) = d.solve(&w, self.target, DUAL_FLOOR) else {
+        let level = self.level.map(|l| l - dot(&u, &self.offset));
+        let Some(s) = d.solve(&w, self.target, DUAL_FLOOR, level) else {
             self.fallbacks += 1;
             return None;
         };
