@@ -417,8 +417,10 @@ pub fn max_norm_seeded(
         return Ok(super::point::at_single_point(problem, x));
     }
     let mut oracle = SupportOracle::new(problem, settings)?;
-    if settings.dedicated_support {
+    if settings.dedicated_support && known.is_none() {
         // A vertex's h enters every cell bound around it: an error well inside the gap.
+        // A set seeded by a known point is the energy state's, whose loaded contacts only
+        // touch their cones: no interior point, no barrier path, Clarabel's.
         oracle.set_target(gap / 64.0);
     }
     if symmetric && problem.norm_offset.iter().any(|&g| g != 0.0) {

@@ -90,7 +90,7 @@ const SNAP: f64 = 1e-3;
 const WARM: f64 = 100.0;
 
 /// A remembered solve is a warm start when its objective is within this cosine.
-const NEIGHBOUR_COS: f64 = -1.0;
+const NEIGHBOUR_COS: f64 = 0.8;
 
 /// Solves remembered for warm starts.
 const HISTORY: usize = 32;

@@ -83,6 +83,8 @@ pub struct SupportOracle {
     dual: Option<DualSolver>,
     /// [`Self::without_dual`]: never build it.
     dual_off: bool,
+    /// Whether the dedicated solver has proven any evaluation on this set.
+    dual_proved: bool,
     /// The dual solver's last primal point, and whether the last evaluation was its.
     dual_x: Vec<f64>,
     last_dual: bool,
@@ -134,6 +136,7 @@ impl SupportOracle {
             refined: false,
             dual: None,
             dual_off: false,
+            dual_proved: false,
             dual_x: Vec::new(),
             last_dual: false,
             target: 0.0,
@@ -193,8 +196,16 @@ impl SupportOracle {
         let level = self.level.map(|l| l - dot(&u, &self.offset));
         let Some(s) = d.solve(&w, self.target, DUAL_FLOOR, level) else {
             self.fallbacks += 1;
+            if !self.dual_proved {
+                // A first evaluation that fails is the set's, not the direction's (a set
+                // with no interior point leaves the barrier path no centre): Clarabel
+                // for the rest, rather than the step cap at every direction.
+                self.dual = None;
+                self.dual_off = true;
+            }
             return None;
         };
+        self.dual_proved = true;
         let ug = dot(&u, &self.offset);
         let ub = ug + s.ub + 4.0 * f64::EPSILON * (ug.abs() + s.ub.abs());
         let v = [0, 1, 2].map(|i| dot(&self.g[i], &s.x) + self.offset[i]);
