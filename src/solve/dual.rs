@@ -20,8 +20,16 @@
 //! solves. Along the path τ → ∞ the minimiser of ψ_τ carries a primal point strictly
 //! inside every simple set and on the equalities up to the Newton residual, whose value
 //! is within about k/τ of φ (k simple sets). The path is followed until that primal–dual
-//! gap is below the target the branch and bound asks for; the caller repairs the primal
-//! point onto the equalities for its lower bound ([`repair`](mod@super::repair)).
+//! gap is below the target the branch and bound asks for, or, where the caller gives a
+//! level its bound must be proven below, until the remaining gap is small against the
+//! distance to that level; the caller repairs the primal point onto the equalities for
+//! its lower bound ([`repair`](mod@super::repair)).
+//!
+//! Fewer Newton steps: a solve starts from the multipliers of the nearest objective
+//! solved before on the same set, joined [`WARM`] back along that neighbour's path. At
+//! each centre the path's tangent ẏ (one more solve with the Newton step's factor) gives
+//! the predictor of the next centre and the extrapolated end y + τẏ (the path is
+//! y* + c/τ to first order), whose dual value is often already within the target.
 //! Variables are scaled by the problem's typical magnitudes and each simple set is
 //! written as a unit ball, so the data are O(1) whatever the robot's size.
 

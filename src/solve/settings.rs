@@ -51,9 +51,10 @@ pub struct SolveSettings {
     /// closure wrenches).
     pub refinement: bool,
     /// Branch and bound: solve the support problems with the dedicated dual solver
-    /// (src/solve/dual.rs) where the set is a product of simple sets, Clarabel only as
-    /// its counted fallback. Off by default: on the IRSbot-2 study it is not yet faster
-    /// than Clarabel (about 30 Newton steps per support value).
+    /// (src/solve/dual.rs) where the set is a product of simple sets with an interior
+    /// point, Clarabel only as its counted fallback. On by default: on the IRSbot-2
+    /// clearance-only study it takes 0.70× the CPU of Clarabel's support solves (about
+    /// 13 Newton steps per support value, benches/study_timing.rs).
     pub dedicated_support: bool,
 }
 
@@ -72,7 +73,7 @@ impl Default for SolveSettings {
             max_step_fraction: 0.99,
             support_tol: 1e-10,
             refinement: true,
-            dedicated_support: false,
+            dedicated_support: true,
         }
     }
 }
