@@ -220,9 +220,7 @@ impl DualSolver {
         }
         let wd: Vec<f64> = wd.iter().map(|v| v / omega).collect();
         // The level in the scaled, centred objective (wᵀx = wᵀx_c + ω ŵᵀz).
-        let at_centre: f64 = (0..n)
-            .map(|j| w[j] * self.centre[j] * self.scale[j])
-            .sum();
+        let at_centre: f64 = (0..n).map(|j| w[j] * self.centre[j] * self.scale[j]).sum();
         let level = level
             .map(|l| (l - at_centre) / omega)
             .filter(|l| l.is_finite());

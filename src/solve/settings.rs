@@ -52,9 +52,11 @@ pub struct SolveSettings {
     pub refinement: bool,
     /// Branch and bound: solve the support problems with the dedicated dual solver
     /// (src/solve/dual.rs) where the set is a product of simple sets with an interior
-    /// point, Clarabel only as its counted fallback. On by default: on the IRSbot-2
-    /// clearance-only study it takes 0.70× the CPU of Clarabel's support solves (about
-    /// 13 Newton steps per support value, benches/study_timing.rs).
+    /// point, Clarabel only as its counted fallback. On by default: the IRSbot-2
+    /// clearance-only sweep takes 0.70–0.79× the CPU it takes with Clarabel's support
+    /// solves (about 13 Newton steps per support value, benches/study_timing.rs), every
+    /// bound within its gap of Clarabel's; the bounds seeded by the energy state (every
+    /// all-sources bound there) stay Clarabel's.
     pub dedicated_support: bool,
 }
 
