@@ -83,6 +83,8 @@ pub struct SupportOracle {
     dual: Option<DualSolver>,
     /// [`Self::without_dual`]: never build it.
     dual_off: bool,
+    /// Whether the dedicated solver has proven any evaluation on this set.
+    dual_proved: bool,
     /// The dual solver's last primal point, and whether the last evaluation was its.
     dual_x: Vec<f64>,
     last_dual: bool,
@@ -91,6 +93,8 @@ pub struct SupportOracle {
     target: f64,
     /// Evaluations the dedicated solver could not prove to its target, solved by Clarabel.
     pub fallbacks: usize,
+    /// The value of h above which the caller needs the full target ([`Self::set_level`]).
+    level: Option<f64>,
 }
 
 impl SupportOracle {
@@ -132,10 +136,12 @@ impl SupportOracle {
             refined: false,
             dual: None,
             dual_off: false,
+            dual_proved: false,
             dual_x: Vec::new(),
             last_dual: false,
             target: 0.0,
             fallbacks: 0,
+            level: None,
         })
     }
 
@@ -161,6 +167,14 @@ impl SupportOracle {
         }
     }
 
+    /// The value of h (SI) below which an evaluation of the dedicated solver needs only a
+    /// bound proven below it with room, not the full target (the branch and bound's
+    /// incumbent plus gap: a vertex below it never holds a cell open); None: the full
+    /// target everywhere.
+    pub fn set_level(&mut self, level: Option<f64>) {
+        self.level = level;
+    }
+
     /// Newton steps of the dedicated solver so far (0 without one).
     pub fn dual_steps(&self) -> usize {
         self.dual.as_ref().map_or(0, |d| d.steps)
@@ -179,10 +193,19 @@ impl SupportOracle {
         let w: Vec<f64> = (0..self.q.len())
             .map(|j| u[0] * self.g[0][j] + u[1] * self.g[1][j] + u[2] * self.g[2][j])
             .collect();
-        let Some(s) = d.solve(&w, self.target, DUAL_FLOOR) else {
+        let level = self.level.map(|l| l - dot(&u, &self.offset));
+        let Some(s) = d.solve(&w, self.target, DUAL_FLOOR, level) else {
             self.fallbacks += 1;
+            if !self.dual_proved {
+                // A first evaluation that fails is the set's, not the direction's (a set
+                // with no interior point leaves the barrier path no centre): Clarabel
+                // for the rest, rather than the step cap at every direction.
+                self.dual = None;
+                self.dual_off = true;
+            }
             return None;
         };
+        self.dual_proved = true;
         let ug = dot(&u, &self.offset);
         let ub = ug + s.ub + 4.0 * f64::EPSILON * (ug.abs() + s.ub.abs());
         let v = [0, 1, 2].map(|i| dot(&self.g[i], &s.x) + self.offset[i]);
