@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use paratol::model::{load, Model};
 use paratol::problem::SourceSet;
-use paratol::solve::BoundStatus;
+use paratol::solve::{BoundStatus, NotCertifiedReason};
 use paratol::sweep::{sweep, PoseSettings, PoseStatus, SweepResult};
 
 fn fixture(name: &str) -> PathBuf {
@@ -296,7 +296,12 @@ fn an_unsolved_energy_state_is_never_held() {
     );
     for b in [&a.orientation, &a.position] {
         assert!(
-            matches!(&b.status, BoundStatus::NotConverged(why) if why.contains("energy")),
+            matches!(
+                &b.status,
+                BoundStatus::NotConverged(NotCertifiedReason::NoEnergyState {
+                    solver: Some(paratol::solve::Status::MaxIterations)
+                })
+            ),
             "{}",
             b.status
         );

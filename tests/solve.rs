@@ -3,7 +3,9 @@
 //! outcomes, JSON round trips and malformed input.
 
 use paratol::problem::{Cone, ConicProblem, Csc, NormProblem};
-use paratol::solve::{max_norm, solve, support, BoundStatus, NormBound, SolveSettings, Status};
+use paratol::solve::{
+    max_norm, solve, support, BoundStatus, NormBound, NotCertifiedReason, SolveSettings, Status,
+};
 
 /// Rows of `A x + s = b, s ∈ K` built one constraint at a time.
 struct Rows {
@@ -510,9 +512,14 @@ fn socp_cap_stops_with_valid_bounds() {
         ..settings()
     };
     let b = max_norm(&np, 1e-15, true, &s).unwrap();
+    assert_eq!(
+        b.status,
+        BoundStatus::NotConverged(NotCertifiedReason::SocpCap { cap: 40 })
+    );
+    // The message names the setting that would help.
     assert!(
-        matches!(b.status, BoundStatus::NotConverged(_)),
-        "{:?}",
+        b.status.to_string().contains("orientation_gap"),
+        "{}",
         b.status
     );
     assert!(b.socps <= 40);

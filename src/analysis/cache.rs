@@ -127,8 +127,8 @@ impl Footprint for Margin {
 impl Footprint for NormBound {
     fn footprint(&self) -> usize {
         vec_bytes(&self.x_at_lb)
-            + match &self.status {
-                crate::solve::BoundStatus::NotConverged(why) => why.len(),
+            + match self.status.reason() {
+                Some(crate::solve::NotCertifiedReason::SolverError(message)) => message.len(),
                 _ => 0,
             }
     }

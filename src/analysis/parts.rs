@@ -16,7 +16,7 @@ use crate::linear::{linear_model, Layout, LinearModel, SourceKind};
 use crate::model::Model;
 use crate::problem::{self, ErrorPart, SourceSet};
 use crate::solve::cache::Cache;
-use crate::solve::{self, max_norm_seeded, BoundStatus, SolveSettings, Status};
+use crate::solve::{self, max_norm_seeded, BoundStatus, NotCertifiedReason, SolveSettings, Status};
 use crate::sweep::status::{EnergyStatus, MarginStatus, PoseStatus};
 use crate::sweep::wrench::{beam_stress, closure_wrenches, paper_wrench, platform_wrench};
 use crate::Result;
@@ -346,9 +346,12 @@ fn without_state(assembles: bool, sources: SourceSet, state: &ElasticState) -> O
     Some(match state.status {
         EnergyStatus::ClosuresUnreachable => BoundStatus::Infeasible,
         EnergyStatus::Solver(s) if s.is_primal_infeasible() => BoundStatus::Infeasible,
-        s => BoundStatus::NotConverged(format!(
-            "the energy solve ended {s}: no elastic state to hold"
-        )),
+        EnergyStatus::Solver(s) => {
+            BoundStatus::NotConverged(NotCertifiedReason::NoEnergyState { solver: Some(s) })
+        }
+        EnergyStatus::AssemblesRigidly => {
+            BoundStatus::NotConverged(NotCertifiedReason::NoEnergyState { solver: None })
+        }
     })
 }
 

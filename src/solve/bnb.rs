@@ -34,6 +34,7 @@
 
 use super::repair::Repairer;
 use super::sphere::{cell_bound, Mesh};
+pub use super::status::{BoundStatus, NotCertifiedReason};
 use super::{SolveSettings, SupportOracle};
 use crate::error::{Error, Result};
 use crate::problem::{ConicProblem, NormProblem};
@@ -41,40 +42,6 @@ use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 use serde::Serialize;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
-
-/// How a [`max_norm`] call ended.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum BoundStatus {
-    /// LB ≤ V* ≤ UB with UB − LB ≤ gap.
-    Certified,
-    /// The support function is unbounded along some direction (the pose is singular for
-    /// the passive joints): UB = +∞.
-    Singular,
-    /// The feasible set is empty: LB = UB = −∞.
-    Infeasible,
-    /// Stopped early (SOCP cap, a failed SOCP, a cell too small to split); LB and UB
-    /// are still valid bounds.
-    NotConverged(String),
-}
-
-impl BoundStatus {
-    pub fn is_certified(&self) -> bool {
-        *self == BoundStatus::Certified
-    }
-}
-
-/// The text of results.csv: `certified`, `singular`, `infeasible`, `not_converged: why`.
-impl std::fmt::Display for BoundStatus {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            BoundStatus::Certified => f.write_str("certified"),
-            BoundStatus::Singular => f.write_str("singular"),
-            BoundStatus::Infeasible => f.write_str("infeasible"),
-            BoundStatus::NotConverged(why) => write!(f, "not_converged: {why}"),
-        }
-    }
-}
 
 /// Certified bounds on max ‖G x + g‖ over the feasible set.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -127,7 +94,7 @@ impl Ord for Cell {
 enum Stop {
     Singular,
     Infeasible,
-    NotConverged(String),
+    NotConverged(NotCertifiedReason),
 }
 
 /// The search state: mesh, support bounds per vertex, incumbent.
@@ -161,16 +128,15 @@ impl Search {
             return Ok(h);
         }
         if self.oracle.socps >= self.max_socps {
-            return Err(Stop::NotConverged(format!(
-                "reached the cap of {} support SOCPs",
-                self.max_socps
-            )));
+            return Err(Stop::NotConverged(NotCertifiedReason::SocpCap {
+                cap: self.max_socps,
+            }));
         }
         let u = self.mesh.dirs[i];
         let s = self
             .oracle
             .eval(u)
-            .map_err(|e| Stop::NotConverged(e.to_string()))?;
+            .map_err(|e| Stop::NotConverged(NotCertifiedReason::SolverError(e.to_string())))?;
         if s.status.is_primal_infeasible() {
             // A status is not a proof: on badly scaled data Clarabel ends
             // `PrimalInfeasible` on sets that hold the origin. Only a dual that passes the
@@ -180,24 +146,22 @@ impl Search {
             if proven && self.lb == f64::NEG_INFINITY {
                 return Err(Stop::Infeasible);
             }
-            return Err(Stop::NotConverged(format!(
-                "the support SOCP along {u:?} ended {} {}",
-                s.status,
-                if self.lb > f64::NEG_INFINITY {
-                    "although a feasible point is known"
-                } else {
-                    "without a certificate of emptiness"
-                }
-            )));
+            return Err(Stop::NotConverged(
+                NotCertifiedReason::SocpInfeasibleUnproven {
+                    direction: u,
+                    status: s.status,
+                    feasible_known: self.lb > f64::NEG_INFINITY,
+                },
+            ));
         }
         if s.status.is_dual_infeasible() {
             return Err(Stop::Singular);
         }
         if !s.ub.is_finite() {
-            return Err(Stop::NotConverged(format!(
-                "the support SOCP along {u:?} gave no bound ({})",
-                s.status
-            )));
+            return Err(Stop::NotConverged(NotCertifiedReason::SocpNoBound {
+                direction: u,
+                status: s.status,
+            }));
         }
         let raw = (s.v[0].powi(2) + s.v[1].powi(2) + s.v[2].powi(2)).sqrt();
         let mut norm = raw;
@@ -471,11 +435,8 @@ pub fn max_norm_seeded(
             search.lb.max(ub_dropped).max(ub_live),
         ),
         Err(Stop::Singular) => (BoundStatus::Singular, search.lb, f64::INFINITY),
-        Err(Stop::Infeasible) => (
-            BoundStatus::Infeasible,
-            f64::NEG_INFINITY,
-            f64::NEG_INFINITY,
-        ),
+        // No value: see the convention of `status`.
+        Err(Stop::Infeasible) => (BoundStatus::Infeasible, f64::NAN, f64::NAN),
         Err(Stop::NotConverged(why)) => (
             BoundStatus::NotConverged(why),
             search.lb,
@@ -520,12 +481,14 @@ fn run(
             return Ok(());
         }
         let Some(cell) = heap.pop() else { break };
-        if s.mesh.angular_radius(cell.tri) < 1e-9 {
-            let why = format!(
-                "a cell of angular radius < 1e-9 rad still bounds {:e} against {:e}: \
-                 the SOCP accuracy limits the bound",
-                cell.bound, s.lb
-            );
+        let radius = s.mesh.angular_radius(cell.tri);
+        if radius < 1e-9 {
+            let why = NotCertifiedReason::AccuracyLimit {
+                radius,
+                cell_bound: cell.bound,
+                lb: s.lb,
+                gap,
+            };
             heap.push(cell);
             return Err(Stop::NotConverged(why));
         }

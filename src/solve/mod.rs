@@ -39,11 +39,13 @@ pub mod scaling;
 pub mod seed;
 pub mod settings;
 pub mod sphere;
+pub mod status;
 pub mod support;
 
-pub use bnb::{max_norm, max_norm_from, max_norm_seeded, BoundStatus, NormBound};
+pub use bnb::{max_norm, max_norm_from, max_norm_seeded, NormBound};
 pub use clarabel_backend::{solve, Session};
 pub use settings::SolveSettings;
+pub use status::{BoundStatus, NotCertifiedReason};
 pub use support::{support, Support, SupportOracle};
 
 use serde::Serialize;

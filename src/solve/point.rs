@@ -69,8 +69,8 @@ pub fn at_single_point(problem: &NormProblem, x: Vec<f64>) -> NormBound {
     } else {
         NormBound {
             status: BoundStatus::Infeasible,
-            lb: f64::NEG_INFINITY,
-            ub: f64::NEG_INFINITY,
+            lb: f64::NAN,
+            ub: f64::NAN,
             x_at_lb: Vec::new(),
             v_at_lb: [f64::NAN; 3],
             socps: 0,
