@@ -260,6 +260,37 @@ impl Search {
         }
     }
 
+    /// At a cell the accuracy limit stops ([`polish`](mod@super::polish)): the support
+    /// points of its vertices solved again and moved into the set by every route; true
+    /// when LB rose.
+    fn polish(&mut self, tri: [usize; 3]) -> std::result::Result<bool, Stop> {
+        self.settle();
+        let Some(r) = self.repairer.clone() else {
+            return Ok(false);
+        };
+        let before = self.lb;
+        for i in tri {
+            if self.oracle.socps >= self.max_socps {
+                break;
+            }
+            let s = self
+                .oracle
+                .eval(self.mesh.dirs[i])
+                .map_err(|e| Stop::NotConverged(NotCertifiedReason::SolverError(e.to_string())))?;
+            if !s.status.is_solved() {
+                continue;
+            }
+            if let Some(p) = super::polish::best_repair(&r, self.oracle.last_x()) {
+                if p.value > self.lb {
+                    self.lb = p.value;
+                    self.v_at_lb = p.v;
+                    self.x_at_lb = p.x;
+                }
+            }
+        }
+        Ok(self.lb > before)
+    }
+
     fn bound(&mut self, tri: [usize; 3]) -> std::result::Result<f64, Stop> {
         let h = [
             self.vertex(tri[0])?,
@@ -482,6 +513,11 @@ fn run(
         }
         let Some(cell) = heap.pop() else { break };
         let radius = s.mesh.angular_radius(cell.tri);
+        if radius < 1e-9 && s.polish(cell.tri)? {
+            // A better point was found: the loop decides again with the raised LB.
+            heap.push(cell);
+            continue;
+        }
         if radius < 1e-9 {
             let why = NotCertifiedReason::AccuracyLimit {
                 radius,

@@ -33,6 +33,7 @@ pub mod clarabel_backend;
 pub mod dual;
 pub mod energy_state;
 pub mod point;
+pub mod polish;
 pub mod product;
 pub mod repair;
 pub mod scaling;

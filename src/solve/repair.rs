@@ -109,6 +109,24 @@ impl Repairer {
         if let Some(r) = self.repair_active(x) {
             return Some(r);
         }
+        // A projection that fails gives up on the point (as it always has: the figures
+        // of every robot that certifies stay the same).
+        self.shrunk(x)?.or_else(|| self.repair_held(x))
+    }
+
+    /// The best, for each reference point c, of c + λ(y − c) with y the projection of
+    /// `x` onto the equalities and λ ≤ 1 the largest that keeps every simple set; None
+    /// when no reference gives a point.
+    pub fn repair_shrunk(&self, x: &[f64]) -> Option<Repaired> {
+        if x.len() != self.scale.len() || x.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        self.shrunk(x).flatten()
+    }
+
+    /// [`Self::repair_shrunk`]; the outer None when the projection onto the equalities
+    /// fails.
+    fn shrunk(&self, x: &[f64]) -> Option<Option<Repaired>> {
         let mut best: Option<Repaired> = None;
         let all = vec![false; self.product.sets.len()];
         let mut y = x.to_vec();
@@ -138,7 +156,7 @@ impl Repairer {
                 }
             }
         }
-        best.or_else(|| self.repair_held(x))
+        Some(best)
     }
 
     /// `x` moved into the set with its proven value (see the module doc): the sets it
