@@ -104,6 +104,8 @@ struct Search {
     feasible: ConicProblem,
     /// Moves the lower bound's points into a product-of-simple-sets feasible set.
     repairer: Option<Repairer>,
+    /// The last resort at the accuracy limit ([`polish`](mod@super::polish)).
+    polisher: super::polish::Polisher,
     /// Solver points above LB not yet repaired: (‖Gx + g‖, x, Gx + g).
     pending: Vec<(f64, Vec<f64>, [f64; 3])>,
     mesh: Mesh,
@@ -263,7 +265,7 @@ impl Search {
     /// At a cell the accuracy limit stops ([`polish`](mod@super::polish)): the support
     /// points of its vertices solved again and moved into the set by every route; true
     /// when LB rose.
-    fn polish(&mut self, tri: [usize; 3]) -> std::result::Result<bool, Stop> {
+    fn polish(&mut self, tri: [usize; 3], gap: f64) -> std::result::Result<bool, Stop> {
         self.settle();
         let Some(r) = self.repairer.clone() else {
             return Ok(false);
@@ -277,14 +279,18 @@ impl Search {
                 .oracle
                 .eval(self.mesh.dirs[i])
                 .map_err(|e| Stop::NotConverged(NotCertifiedReason::SolverError(e.to_string())))?;
-            if !s.status.is_solved() {
-                continue;
+            let mut points = Vec::with_capacity(2);
+            if s.status.is_solved() {
+                points.push(self.oracle.last_x().to_vec());
             }
-            if let Some(p) = super::polish::best_repair(&r, self.oracle.last_x()) {
-                if p.value > self.lb {
-                    self.lb = p.value;
-                    self.v_at_lb = p.v;
-                    self.x_at_lb = p.x;
+            points.extend(self.polisher.dual_point(self.mesh.dirs[i], gap / 64.0));
+            for x in points {
+                if let Some(p) = super::polish::best_repair(&r, &x) {
+                    if p.value > self.lb {
+                        self.lb = p.value;
+                        self.v_at_lb = p.v;
+                        self.x_at_lb = p.x;
+                    }
                 }
             }
         }
@@ -420,6 +426,7 @@ pub fn max_norm_seeded(
         oracle,
         feasible: problem.feasible.clone(),
         repairer: Repairer::new(problem),
+        polisher: super::polish::Polisher::new(problem),
         pending: Vec::new(),
         h: vec![None; mesh.dirs.len()],
         mesh,
@@ -513,7 +520,7 @@ fn run(
         }
         let Some(cell) = heap.pop() else { break };
         let radius = s.mesh.angular_radius(cell.tri);
-        if radius < 1e-9 && s.polish(cell.tri)? {
+        if radius < 1e-9 && s.polish(cell.tri, gap)? {
             // A better point was found: the loop decides again with the raised LB.
             heap.push(cell);
             continue;

@@ -167,8 +167,36 @@ impl Repairer {
         if x.len() != n || x.iter().any(|v| !v.is_finite()) {
             return None;
         }
-        let mut y = x.to_vec();
-        let mut held = vec![false; self.product.sets.len()];
+        self.held_from(x.to_vec(), vec![false; self.product.sets.len()])
+    }
+
+    /// For each reference point c: `x` with the sets c touches (within 1e-6 of their
+    /// size of their boundary) set to c's values and held there, then as
+    /// [`Self::repair_held`]. On a thin set the loaded contacts' slice of the set is
+    /// their tangency point, the same for every feasible point, which a known feasible
+    /// point holds exactly and a solver's point only to its tolerance. The best value.
+    pub fn repair_anchored(&self, x: &[f64]) -> Option<Repaired> {
+        let n = self.scale.len();
+        if x.len() != n || x.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        self.references
+            .iter()
+            .filter_map(|c| {
+                let held = self.product.near_boundary(c, NEAR);
+                let mut y = x.to_vec();
+                for (j, yj) in y.iter_mut().enumerate() {
+                    if held[self.product.set_of[j]] {
+                        *yj = c[j];
+                    }
+                }
+                self.held_from(y, held)
+            })
+            .max_by(|a, b| a.value.total_cmp(&b.value))
+    }
+
+    /// The loop of [`Self::repair_held`] from `y` with the sets `held` already held.
+    fn held_from(&self, mut y: Vec<f64>, mut held: Vec<bool>) -> Option<Repaired> {
         for _ in 0..ROUNDS {
             for (h, moved) in held.iter_mut().zip(self.product.pull_inside(&mut y)) {
                 *h |= moved;

@@ -80,7 +80,8 @@ pub enum NotCertifiedReason {
     /// The cell to split next is below the angular size at which a support value's
     /// accuracy can still separate its vertices, and its bound stays above LB + gap.
     AccuracyLimit {
-        /// The cell's angular radius, rad.
+        /// The cell's angular radius, rad (0 below 1.5e-8 rad, where its cosine rounds
+        /// to 1).
         radius: f64,
         /// The cell's upper bound, in the problem's unit (rad or m).
         cell_bound: f64,
@@ -128,13 +129,17 @@ impl std::fmt::Display for NotCertifiedReason {
                 cell_bound,
                 lb,
                 gap,
-            } => write!(
+            } => {
+                write!(
                 f,
-                "a cell of angular radius {radius:.1e} rad still bounds {cell_bound:e} against \
-                 {lb:e}: the SOCP accuracy limits the bound to a gap of {:.1e} (asked {gap:.1e}); \
-                 widen {GAPS} to at least that",
+                "a cell of angular radius {} rad still bounds {cell_bound:e} against {lb:e}: the \
+                 SOCP accuracy limits the bound to a gap of {:.1e} (asked {gap:.1e}); widen \
+                 {GAPS} to at least that",
+                // Below 1.5e-8 rad the cosine of the radius rounds to 1 (radius 0).
+                if *radius > 0.0 { format!("{radius:.1e}") } else { "< 1.5e-8".into() },
                 cell_bound - lb
-            ),
+            )
+            }
             NoEnergyState { solver: Some(s) } => write!(
                 f,
                 "the energy solve ended {s}: no elastic state to hold; the bound needs one \
