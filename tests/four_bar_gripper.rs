@@ -4,6 +4,14 @@
 //! per inner knuckle. Every pose of its 3 × 3 grid lies outside the assembly zone: the
 //! bounds hold the minimum-energy state, whose loaded clearances lie on their boundaries
 //! (a thin set, docs/tolerance-file.md `branch_and_bound`).
+//!
+//! There the upper bounds agree across poses and retries while the lower bound falls
+//! short: the solver's points of such a set are hard to move into it at their value.
+//! At the cells the accuracy limit stops, `solve::polish` tries every repair and keeps
+//! the best proven value, which certifies the orientation bound at 8 of the 9 poses (3
+//! before). The position bound is still short at 6 poses: what this test holds is that
+//! every interval is a valid one (LB ≤ UB, both finite) and that a bound left
+//! uncertified says why, with the setting to change.
 
 use std::path::Path;
 use std::time::Instant;
