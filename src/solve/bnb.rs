@@ -34,6 +34,7 @@
 
 use super::repair::Repairer;
 use super::sphere::{cell_bound, Mesh};
+pub use super::status::{BoundStatus, NotCertifiedReason};
 use super::{SolveSettings, SupportOracle};
 use crate::error::{Error, Result};
 use crate::problem::{ConicProblem, NormProblem};
@@ -41,40 +42,6 @@ use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 use serde::Serialize;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
-
-/// How a [`max_norm`] call ended.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum BoundStatus {
-    /// LB ≤ V* ≤ UB with UB − LB ≤ gap.
-    Certified,
-    /// The support function is unbounded along some direction (the pose is singular for
-    /// the passive joints): UB = +∞.
-    Singular,
-    /// The feasible set is empty: LB = UB = −∞.
-    Infeasible,
-    /// Stopped early (SOCP cap, a failed SOCP, a cell too small to split); LB and UB
-    /// are still valid bounds.
-    NotConverged(String),
-}
-
-impl BoundStatus {
-    pub fn is_certified(&self) -> bool {
-        *self == BoundStatus::Certified
-    }
-}
-
-/// The text of results.csv: `certified`, `singular`, `infeasible`, `not_converged: why`.
-impl std::fmt::Display for BoundStatus {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            BoundStatus::Certified => f.write_str("certified"),
-            BoundStatus::Singular => f.write_str("singular"),
-            BoundStatus::Infeasible => f.write_str("infeasible"),
-            BoundStatus::NotConverged(why) => write!(f, "not_converged: {why}"),
-        }
-    }
-}
 
 /// Certified bounds on max ‖G x + g‖ over the feasible set.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -129,7 +96,7 @@ impl Ord for Cell {
 enum Stop {
     Singular,
     Infeasible,
-    NotConverged(String),
+    NotConverged(NotCertifiedReason),
 }
 
 /// The search state: mesh, support bounds per vertex, incumbent.
@@ -139,6 +106,8 @@ struct Search {
     feasible: ConicProblem,
     /// Moves the lower bound's points into a product-of-simple-sets feasible set.
     repairer: Option<Repairer>,
+    /// The last resort at the accuracy limit ([`polish`](mod@super::polish)).
+    polisher: super::polish::Polisher,
     /// Solver points above LB not yet repaired: (‖Gx + g‖, x, Gx + g).
     pending: Vec<(f64, Vec<f64>, [f64; 3])>,
     mesh: Mesh,
@@ -165,10 +134,9 @@ impl Search {
             return Ok(h);
         }
         if self.oracle.socps >= self.max_socps {
-            return Err(Stop::NotConverged(format!(
-                "reached the cap of {} support SOCPs",
-                self.max_socps
-            )));
+            return Err(Stop::NotConverged(NotCertifiedReason::SocpCap {
+                cap: self.max_socps,
+            }));
         }
         let u = self.mesh.dirs[i];
         // A vertex whose h is proven below the incumbent plus half the gap never holds a
@@ -182,7 +150,7 @@ impl Search {
         let s = self
             .oracle
             .eval(u)
-            .map_err(|e| Stop::NotConverged(e.to_string()))?;
+            .map_err(|e| Stop::NotConverged(NotCertifiedReason::SolverError(e.to_string())))?;
         if s.status.is_primal_infeasible() {
             // A status is not a proof: on badly scaled data Clarabel ends
             // `PrimalInfeasible` on sets that hold the origin. Only a dual that passes the
@@ -192,24 +160,22 @@ impl Search {
             if proven && self.lb == f64::NEG_INFINITY {
                 return Err(Stop::Infeasible);
             }
-            return Err(Stop::NotConverged(format!(
-                "the support SOCP along {u:?} ended {} {}",
-                s.status,
-                if self.lb > f64::NEG_INFINITY {
-                    "although a feasible point is known"
-                } else {
-                    "without a certificate of emptiness"
-                }
-            )));
+            return Err(Stop::NotConverged(
+                NotCertifiedReason::SocpInfeasibleUnproven {
+                    direction: u,
+                    status: s.status,
+                    feasible_known: self.lb > f64::NEG_INFINITY,
+                },
+            ));
         }
         if s.status.is_dual_infeasible() {
             return Err(Stop::Singular);
         }
         if !s.ub.is_finite() {
-            return Err(Stop::NotConverged(format!(
-                "the support SOCP along {u:?} gave no bound ({})",
-                s.status
-            )));
+            return Err(Stop::NotConverged(NotCertifiedReason::SocpNoBound {
+                direction: u,
+                status: s.status,
+            }));
         }
         let raw = (s.v[0].powi(2) + s.v[1].powi(2) + s.v[2].powi(2)).sqrt();
         let mut norm = raw;
@@ -314,6 +280,41 @@ impl Search {
             }
             self.accept(&x, v, norm);
         }
+    }
+
+    /// At a cell the accuracy limit stops ([`polish`](mod@super::polish)): the support
+    /// points of its vertices solved again and moved into the set by every route; true
+    /// when LB rose.
+    fn polish(&mut self, tri: [usize; 3], gap: f64) -> std::result::Result<bool, Stop> {
+        self.settle();
+        let Some(r) = self.repairer.clone() else {
+            return Ok(false);
+        };
+        let before = self.lb;
+        for i in tri {
+            if self.oracle.socps >= self.max_socps {
+                break;
+            }
+            let s = self
+                .oracle
+                .eval(self.mesh.dirs[i])
+                .map_err(|e| Stop::NotConverged(NotCertifiedReason::SolverError(e.to_string())))?;
+            let mut points = Vec::with_capacity(2);
+            if s.status.is_solved() {
+                points.push(self.oracle.last_x().to_vec());
+            }
+            points.extend(self.polisher.dual_point(self.mesh.dirs[i], gap / 64.0));
+            for x in points {
+                if let Some(p) = super::polish::best_repair(&r, &x) {
+                    if p.value > self.lb {
+                        self.lb = p.value;
+                        self.v_at_lb = p.v;
+                        self.x_at_lb = p.x;
+                    }
+                }
+            }
+        }
+        Ok(self.lb > before)
     }
 
     fn bound(&mut self, tri: [usize; 3]) -> std::result::Result<f64, Stop> {
@@ -447,6 +448,7 @@ pub fn max_norm_seeded(
         oracle,
         feasible: problem.feasible.clone(),
         repairer: Repairer::new(problem),
+        polisher: super::polish::Polisher::new(problem),
         pending: Vec::new(),
         h: vec![None; mesh.dirs.len()],
         mesh,
@@ -494,11 +496,8 @@ pub fn max_norm_seeded(
             search.lb.max(ub_dropped).max(ub_live),
         ),
         Err(Stop::Singular) => (BoundStatus::Singular, search.lb, f64::INFINITY),
-        Err(Stop::Infeasible) => (
-            BoundStatus::Infeasible,
-            f64::NEG_INFINITY,
-            f64::NEG_INFINITY,
-        ),
+        // No value: see the convention of `status`.
+        Err(Stop::Infeasible) => (BoundStatus::Infeasible, f64::NAN, f64::NAN),
         Err(Stop::NotConverged(why)) => (
             BoundStatus::NotConverged(why),
             search.lb,
@@ -544,12 +543,19 @@ fn run(
             return Ok(());
         }
         let Some(cell) = heap.pop() else { break };
-        if s.mesh.angular_radius(cell.tri) < 1e-9 {
-            let why = format!(
-                "a cell of angular radius < 1e-9 rad still bounds {:e} against {:e}: \
-                 the SOCP accuracy limits the bound",
-                cell.bound, s.lb
-            );
+        let radius = s.mesh.angular_radius(cell.tri);
+        if radius < 1e-9 && s.polish(cell.tri, gap)? {
+            // A better point was found: the loop decides again with the raised LB.
+            heap.push(cell);
+            continue;
+        }
+        if radius < 1e-9 {
+            let why = NotCertifiedReason::AccuracyLimit {
+                radius,
+                cell_bound: cell.bound,
+                lb: s.lb,
+                gap,
+            };
             heap.push(cell);
             return Err(Stop::NotConverged(why));
         }

@@ -109,6 +109,24 @@ impl Repairer {
         if let Some(r) = self.repair_active(x) {
             return Some(r);
         }
+        // A projection that fails gives up on the point (as it always has: the figures
+        // of every robot that certifies stay the same).
+        self.shrunk(x)?.or_else(|| self.repair_held(x))
+    }
+
+    /// The best, for each reference point c, of c + λ(y − c) with y the projection of
+    /// `x` onto the equalities and λ ≤ 1 the largest that keeps every simple set; None
+    /// when no reference gives a point.
+    pub fn repair_shrunk(&self, x: &[f64]) -> Option<Repaired> {
+        if x.len() != self.scale.len() || x.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        self.shrunk(x).flatten()
+    }
+
+    /// [`Self::repair_shrunk`]; the outer None when the projection onto the equalities
+    /// fails.
+    fn shrunk(&self, x: &[f64]) -> Option<Option<Repaired>> {
         let mut best: Option<Repaired> = None;
         let all = vec![false; self.product.sets.len()];
         let mut y = x.to_vec();
@@ -138,7 +156,7 @@ impl Repairer {
                 }
             }
         }
-        best.or_else(|| self.repair_held(x))
+        Some(best)
     }
 
     /// `x` moved into the set with its proven value (see the module doc): the sets it
@@ -149,8 +167,36 @@ impl Repairer {
         if x.len() != n || x.iter().any(|v| !v.is_finite()) {
             return None;
         }
-        let mut y = x.to_vec();
-        let mut held = vec![false; self.product.sets.len()];
+        self.held_from(x.to_vec(), vec![false; self.product.sets.len()])
+    }
+
+    /// For each reference point c: `x` with the sets c touches (within 1e-6 of their
+    /// size of their boundary) set to c's values and held there, then as
+    /// [`Self::repair_held`]. On a thin set the loaded contacts' slice of the set is
+    /// their tangency point, the same for every feasible point, which a known feasible
+    /// point holds exactly and a solver's point only to its tolerance. The best value.
+    pub fn repair_anchored(&self, x: &[f64]) -> Option<Repaired> {
+        let n = self.scale.len();
+        if x.len() != n || x.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        self.references
+            .iter()
+            .filter_map(|c| {
+                let held = self.product.near_boundary(c, NEAR);
+                let mut y = x.to_vec();
+                for (j, yj) in y.iter_mut().enumerate() {
+                    if held[self.product.set_of[j]] {
+                        *yj = c[j];
+                    }
+                }
+                self.held_from(y, held)
+            })
+            .max_by(|a, b| a.value.total_cmp(&b.value))
+    }
+
+    /// The loop of [`Self::repair_held`] from `y` with the sets `held` already held.
+    fn held_from(&self, mut y: Vec<f64>, mut held: Vec<bool>) -> Option<Repaired> {
         for _ in 0..ROUNDS {
             for (h, moved) in held.iter_mut().zip(self.product.pull_inside(&mut y)) {
                 *h |= moved;
