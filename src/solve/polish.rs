@@ -55,7 +55,7 @@ impl Polisher {
             .map(|j| u[0] * self.rows[0][j] + u[1] * self.rows[1][j] + u[2] * self.rows[2][j])
             .collect();
         // The floor of the support oracle's use of it: a few hundred roundings.
-        dual.solve(&w, tol, 1e-13).map(|s| s.x)
+        dual.solve(&w, tol, 1e-13, None).map(|s| s.x)
     }
 }
 
