@@ -10,7 +10,7 @@ use super::shard::Shard;
 use crate::model::digest::sha256_hex;
 
 use crate::error::{Error, Result};
-use crate::model::design::DesignSpec;
+use crate::model::design::{DesignSpec, SharedInputs};
 use crate::model::Model;
 
 /// One design of a batch.
@@ -122,12 +122,13 @@ pub fn design_inputs_in(
 ) -> Result<Vec<DesignInput>> {
     let specs = crate::model::design::design_specs(files, variants)?;
     let mut bases: HashMap<PathBuf, String> = HashMap::new();
+    let mut shared = SharedInputs::default();
     let inputs: Vec<DesignInput> = specs
         .into_iter()
         .enumerate()
-        .map(|(i, spec)| {
+        .map(|(i, mut spec)| {
             if spec.variant_row.is_none() {
-                let mut d = from_spec(spec);
+                let mut d = from_spec_in(spec, &mut shared);
                 d.identity = sha256_hex(&d.input);
                 return d;
             }
@@ -139,7 +140,8 @@ pub fn design_inputs_in(
             id.extend(spec.override_text());
             let identity = sha256_hex(&id);
             if shard.holds(i) {
-                let mut d = from_spec(spec);
+                spec.share_base(&mut shared);
+                let mut d = from_spec_in(spec, &mut shared);
                 d.identity = identity;
                 return d;
             }
@@ -170,7 +172,12 @@ fn base_hash(file: &Path) -> String {
 /// One design spec, loaded on first use; its input the spec's canonical input text (the
 /// file's raw bytes when that cannot be built: the design is then an input error anyway).
 pub fn from_spec(spec: DesignSpec) -> DesignInput {
-    let input = spec.input_text().unwrap_or_else(|_| {
+    from_spec_in(spec, &mut SharedInputs::default())
+}
+
+/// [`from_spec`], the files it reads shared with the other designs of the run.
+fn from_spec_in(spec: DesignSpec, shared: &mut SharedInputs) -> DesignInput {
+    let input = spec.input_text_in(shared).unwrap_or_else(|_| {
         crate::model::text_input::read_bytes(&spec.file, crate::model::text_input::Input::Sidecar)
             .unwrap_or_default()
     });

@@ -19,6 +19,7 @@
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use super::extends::{self, Doc};
 use super::merged::{self, CellRef};
@@ -39,6 +40,44 @@ pub struct DesignSpec {
     /// For a variant row: its line in the table (1-based; the header is line 1).
     pub variant_row: Option<usize>,
     variant: Option<Variant>,
+    /// The base file's `extends` chain, merged, when read once for every row of a table
+    /// ([`SharedInputs`]); None: read by this design itself.
+    base: Option<Arc<Doc>>,
+}
+
+/// The files the designs of a batch are read from, each read once in a run: a variant
+/// table's base file with its `extends` chain (merged once, each row's overrides then
+/// applied to a copy) and the URDFs. So every design of the run sees the same bytes of a
+/// file, and a table of 10 000 rows over one base parses that base once, not per row. A
+/// file that cannot be read is not kept: each design then reads it itself and reports
+/// its own error, as it would alone.
+#[derive(Debug, Default)]
+pub struct SharedInputs {
+    chains: HashMap<PathBuf, Option<Arc<Doc>>>,
+    urdfs: HashMap<PathBuf, Arc<[u8]>>,
+}
+
+impl SharedInputs {
+    /// The merged chain of the base file `file`, read on first use.
+    fn chain(&mut self, file: &Path) -> Option<Arc<Doc>> {
+        self.chains
+            .entry(file.to_path_buf())
+            .or_insert_with(|| {
+                let text = read_text(file, Input::Sidecar).ok()?;
+                extends::read_chain(file, text).ok().map(Arc::new)
+            })
+            .clone()
+    }
+
+    /// The bytes of the URDF `path`, read on first use.
+    fn urdf(&mut self, path: &Path) -> Result<Arc<[u8]>> {
+        if let Some(bytes) = self.urdfs.get(path) {
+            return Ok(bytes.clone());
+        }
+        let bytes: Arc<[u8]> = super::text_input::read_bytes(path, Input::Urdf)?.into();
+        self.urdfs.insert(path.to_path_buf(), bytes.clone());
+        Ok(bytes)
+    }
 }
 
 /// What a variant row adds to its base file.
@@ -86,6 +125,7 @@ pub fn design_specs(files: &[PathBuf], variants: Option<&Path>) -> Result<Vec<De
             file: file.clone(),
             variant_row: None,
             variant: None,
+            base: None,
         });
     }
     if let Some(path) = variants {
@@ -160,6 +200,7 @@ fn rows(
                 cells,
                 problem,
             }),
+            base: None,
         });
     }
     Ok(())
@@ -205,6 +246,7 @@ impl DesignSpec {
             file,
             variant_row: None,
             variant: None,
+            base: None,
         }
     }
 
@@ -242,13 +284,28 @@ impl DesignSpec {
     /// the split between files do not count, any value does), and the row's
     /// override cells. Paths are not part of it: a design moved keeps its hash.
     pub fn input_text(&self) -> Result<Vec<u8>> {
+        self.input_text_in(&mut SharedInputs::default())
+    }
+
+    /// A variant row's base chain taken from `shared` (read there once for every row of
+    /// the table), for [`Self::input_text_in`] and [`Self::load`]; a design file, or a
+    /// row whose base cannot be read, keeps reading its own.
+    pub fn share_base(&mut self, shared: &mut SharedInputs) {
+        let usable = self.variant.as_ref().is_some_and(|v| v.problem.is_none());
+        if usable {
+            self.base = shared.chain(&self.file);
+        }
+    }
+
+    /// [`Self::input_text`], the URDF's bytes read once per run in `shared`.
+    pub fn input_text_in(&self, shared: &mut SharedInputs) -> Result<Vec<u8>> {
         let (doc, cells) = self.document()?;
         let urdf_path = merged::urdf_of(&doc, &cells)?;
-        let urdf = super::text_input::read_bytes(&urdf_path, Input::Urdf)?;
+        let urdf = shared.urdf(&urdf_path)?;
         let tolerances = yaml_emit::canonical(&doc.root);
         let mut out = b"paratol design inputs v1\n".to_vec();
         out.extend(format!("urdf {}\n", urdf.len()).as_bytes());
-        out.extend(&urdf);
+        out.extend_from_slice(&urdf);
         out.extend(format!("\ntolerances {}\n", tolerances.len()).as_bytes());
         out.extend(tolerances.as_bytes());
         let overrides = self.variant.as_ref().map_or(&[][..], |v| &v.cells[..]);
@@ -275,17 +332,10 @@ impl DesignSpec {
         if let Some(p) = self.variant.as_ref().and_then(|v| v.problem.as_ref()) {
             return Err(self.row_error(p.clone()));
         }
-        let text = match read_text(&self.file, Input::Sidecar) {
-            Ok(t) => t,
-            Err(Error::Io { source, .. }) if self.variant.is_some() => {
-                return Err(self.row_error(format!(
-                    "cannot read the base file `{}`: {source}",
-                    self.file.display()
-                )))
-            }
-            Err(e) => return Err(e),
+        let mut doc = match &self.base {
+            Some(base) => Doc::clone(base),
+            None => self.own_chain()?,
         };
-        let mut doc = extends::read_chain(&self.file, text)?;
         let Some(v) = &self.variant else {
             return Ok((doc, Vec::new()));
         };
@@ -305,6 +355,21 @@ impl DesignSpec {
             refs.push(cell);
         }
         Ok((doc, refs))
+    }
+
+    /// The design's file (a row's base) and its `extends` chain, read and merged.
+    fn own_chain(&self) -> Result<Doc> {
+        let text = match read_text(&self.file, Input::Sidecar) {
+            Ok(t) => t,
+            Err(Error::Io { source, .. }) if self.variant.is_some() => {
+                return Err(self.row_error(format!(
+                    "cannot read the base file `{}`: {source}",
+                    self.file.display()
+                )))
+            }
+            Err(e) => return Err(e),
+        };
+        extends::read_chain(&self.file, text)
     }
 
     fn row_error(&self, message: String) -> Error {

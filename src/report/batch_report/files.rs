@@ -34,7 +34,8 @@ const TABLES: [&str; 5] = [
 pub struct Picture {
     pub rel: String,
     pub mime: &'static str,
-    /// The file's bytes, or why they could not be read.
+    /// The file's bytes (empty where the picture is linked, not embedded: the file is
+    /// then opened, not read), or why it could not be opened or read.
     pub bytes: Result<Vec<u8>, String>,
 }
 
@@ -94,15 +95,23 @@ fn listing(dir: &Path, design: &str) -> HashSet<String> {
     found
 }
 
-/// `stem.svg` when present (vector: sharp on screen and paper), else `stem.png`.
-fn picture(dir: &Path, files: &HashSet<String>, rel_stem: &str) -> Option<Picture> {
+/// `stem.svg` when present (vector: sharp on screen and paper), else `stem.png`; its
+/// bytes read when `embed`.
+fn picture(dir: &Path, files: &HashSet<String>, rel_stem: &str, embed: bool) -> Option<Picture> {
     [("svg", "image/svg+xml"), ("png", "image/png")]
         .into_iter()
         .find_map(|(ext, mime)| {
             let rel = format!("{rel_stem}.{ext}");
+            if !files.contains(&rel) {
+                return None;
+            }
             let path = dir.join(&rel);
-            files.contains(&rel).then(|| Picture {
-                bytes: std::fs::read(&path).map_err(|e| e.to_string()),
+            let bytes = match embed {
+                true => std::fs::read(&path),
+                false => std::fs::File::open(&path).map(|_| Vec::new()),
+            };
+            Some(Picture {
+                bytes: bytes.map_err(|e| e.to_string()),
                 rel,
                 mime,
             })
@@ -143,8 +152,8 @@ fn figures(files: &HashSet<String>, name: &str) -> Vec<String> {
     stems
 }
 
-/// Read what `dir/<design>/` holds for the report.
-pub fn design_files(dir: &Path, design: &str) -> DesignFiles {
+/// Read what `dir/<design>/` holds for the report (the pictures' bytes when `embed`).
+pub fn design_files(dir: &Path, design: &str, embed: bool) -> DesignFiles {
     let Some(path) = folder(dir, design) else {
         return DesignFiles {
             folder: None,
@@ -157,18 +166,23 @@ pub fn design_files(dir: &Path, design: &str) -> DesignFiles {
     let files = listing(dir, design);
     let mut maps: Vec<Picture> = figures(&files, design)
         .iter()
-        .filter_map(|stem| picture(dir, &files, stem))
+        .filter_map(|stem| picture(dir, &files, stem, embed))
         .collect();
     if maps.is_empty() {
         maps = PANELS
             .iter()
-            .filter_map(|p| picture(dir, &files, &format!("{design}/panels/{p}")))
+            .filter_map(|p| picture(dir, &files, &format!("{design}/panels/{p}"), embed))
             .collect();
     }
     let contributors = format!("{design}/{CONTRIBUTORS_CSV}");
     DesignFiles {
         folder: Some(design.to_string()),
-        chart: picture(dir, &files, &format!("{design}/{CONTRIBUTORS_CHART}")),
+        chart: picture(
+            dir,
+            &files,
+            &format!("{design}/{CONTRIBUTORS_CHART}"),
+            embed,
+        ),
         contributors: table(&path.join(CONTRIBUTORS_CSV), files.contains(&contributors)),
         maps,
         tables: TABLES

@@ -27,6 +27,18 @@ thead{display:table-header-group}}";
 /// The page for `report`, reading the pictures and tables under `dir`.
 pub fn html(report: &BatchReport, dir: &Path) -> String {
     let order = ranked(report);
+    let mut out = head(report, &order);
+    for (place, p) in order.iter().enumerate() {
+        let k = p.row;
+        let files = design_files(dir, &report.rows[k].design, place < EMBEDDED_DESIGNS);
+        design(&mut out, &report.rows[k], k, place, &files);
+    }
+    tail(&mut out);
+    out
+}
+
+/// The page up to the designs' sections: title, counts and the ranked table.
+pub(super) fn head(report: &BatchReport, order: &[Place]) -> String {
     let mut out = String::new();
     let title = format!("paratol batch: {} designs", report.designs);
     let _ = write!(
@@ -38,14 +50,13 @@ pub fn html(report: &BatchReport, dir: &Path) -> String {
         esc(&title)
     );
     let _ = writeln!(out, "<p>{}</p>", esc(&super::counts_line(report)));
-    ranking(&mut out, report, &order);
-    for (place, p) in order.iter().enumerate() {
-        let k = p.row;
-        let files = design_files(dir, &report.rows[k].design);
-        design(&mut out, &report.rows[k], k, place, &files);
-    }
-    out.push_str("</body>\n</html>\n");
+    ranking(&mut out, report, order);
     out
+}
+
+/// The end of the page, after the designs' sections.
+pub(super) fn tail(out: &mut String) {
+    out.push_str("</body>\n</html>\n");
 }
 
 fn cell(out: &mut String, class: &str, text: &str) {
@@ -119,7 +130,7 @@ fn verdict_list(out: &mut String, r: &DesignRow) {
 }
 
 /// One design's section: verdicts, figures, contributors, maps.
-fn design(out: &mut String, r: &DesignRow, k: usize, place: usize, files: &DesignFiles) {
+pub(super) fn design(out: &mut String, r: &DesignRow, k: usize, place: usize, files: &DesignFiles) {
     let _ = write!(
         out,
         "<section class=\"design\" id=\"{}\">\n<h2>{}. {} — <span class=\"status {}\">{}</span>\

@@ -13,17 +13,23 @@ use crate::batch::{BatchReport, DesignRow, DesignStatus};
 /// The Markdown report of `report`, reading the tables under `dir`.
 pub fn markdown(report: &BatchReport, dir: &Path) -> String {
     let order = ranked(report);
+    let mut out = head(report, &order);
+    for (place, p) in order.iter().enumerate() {
+        let k = p.row;
+        let files = design_files(dir, &report.rows[k].design, false);
+        design(&mut out, &report.rows[k], place, &files);
+    }
+    out
+}
+
+/// The report up to the designs' sections: title, counts and the ranked table.
+pub(super) fn head(report: &BatchReport, order: &[Place]) -> String {
     let mut out = format!(
         "# paratol batch: {} designs\n\n{}\n\n",
         report.designs,
         md(&super::counts_line(report))
     );
-    ranking(&mut out, report, &order);
-    for (place, p) in order.iter().enumerate() {
-        let k = p.row;
-        let files = design_files(dir, &report.rows[k].design);
-        design(&mut out, &report.rows[k], place, &files);
-    }
+    ranking(&mut out, report, order);
     out
 }
 
@@ -85,7 +91,7 @@ fn ranking(out: &mut String, report: &BatchReport, order: &[Place]) {
     out.push('\n');
 }
 
-fn design(out: &mut String, r: &DesignRow, place: usize, files: &DesignFiles) {
+pub(super) fn design(out: &mut String, r: &DesignRow, place: usize, files: &DesignFiles) {
     let _ = writeln!(
         out,
         "## {}. {} — {}\n\nfile {}{}\n",

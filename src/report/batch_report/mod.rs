@@ -38,8 +38,21 @@ pub const EMBEDDED_DESIGNS: usize = 25;
 /// paths.
 pub fn write(report: &BatchReport, dir: &Path) -> crate::Result<[PathBuf; 2]> {
     let paths = [dir.join("report.html"), dir.join("report.md")];
-    super::write_atomic(&paths[0], html(report, dir).as_bytes())?;
-    super::write_atomic(&paths[1], markdown(report, dir).as_bytes())?;
+    let order = ranked(report);
+    // Both reports built in one pass over the designs: each folder listed and its
+    // contributors table read once, a picture's bytes only where report.html embeds it
+    // (the EMBEDDED_DESIGNS best-ranked), and nothing of a design kept past its sections.
+    let mut page = html::head(report, &order);
+    let mut text = markdown::head(report, &order);
+    for (place, p) in order.iter().enumerate() {
+        let (k, row) = (p.row, &report.rows[p.row]);
+        let files = files::design_files(dir, &row.design, place < EMBEDDED_DESIGNS);
+        html::design(&mut page, row, k, place, &files);
+        markdown::design(&mut text, row, place, &files);
+    }
+    html::tail(&mut page);
+    super::write_atomic(&paths[0], page.as_bytes())?;
+    super::write_atomic(&paths[1], text.as_bytes())?;
     Ok(paths)
 }
 

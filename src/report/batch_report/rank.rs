@@ -1,6 +1,8 @@
 //! The order designs are shown in: the batch's own ranking ([`crate::batch::ranked`]),
 //! so the report and the summary printed at the end of a run agree line for line.
 
+use std::collections::HashMap;
+
 use crate::batch::ranked::ranked as batch_ranking;
 use crate::batch::BatchReport;
 
@@ -18,9 +20,14 @@ pub struct Place {
 pub fn ranked(report: &BatchReport) -> Vec<Place> {
     let mut taken = vec![false; report.rows.len()];
     let mut places = Vec::with_capacity(report.rows.len());
+    // The rows of each name, in batch order, last first (taken by `pop`): a lookup per
+    // ranked design, not a scan of the rows, so 10 000 designs rank in linear time.
+    let mut rows_of: HashMap<&str, Vec<usize>> = HashMap::with_capacity(report.rows.len());
+    for (k, r) in report.rows.iter().enumerate().rev() {
+        rows_of.entry(r.design.as_str()).or_default().push(k);
+    }
     for r in batch_ranking(report) {
-        let found =
-            (0..report.rows.len()).find(|&k| !taken[k] && report.rows[k].design == r.design);
+        let found = rows_of.get_mut(r.design.as_str()).and_then(Vec::pop);
         if let Some(k) = found {
             taken[k] = true;
             places.push(Place {

@@ -294,11 +294,11 @@ fn a_design_name_never_reads_outside_the_folder() {
     let inside = dir.path().join("tight");
     std::fs::write(dir.path().join("contributors.csv"), "group\nleak\n").unwrap();
     for name in ["..", ".", "../over", "/tmp", "panels/..", ""] {
-        let files = files::design_files(&inside, name);
+        let files = files::design_files(&inside, name, true);
         assert!(files.folder.is_none(), "{name}");
         assert!(matches!(files.contributors, files::Table::Absent), "{name}");
     }
-    assert!(files::design_files(&inside, "panels").folder.is_some());
+    assert!(files::design_files(&inside, "panels", true).folder.is_some());
 }
 
 /// Every element the page opens is closed in order (void elements aside): a truncated
