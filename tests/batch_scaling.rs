@@ -32,7 +32,11 @@ fn table(dir: &Path, n: usize) -> std::path::PathBuf {
 /// wrote a row per design.
 fn batch(table: &Path, out: &Path, n: usize, resume: bool) -> Duration {
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_paratol"));
-    cmd.arg("batch").arg("--variants").arg(table).arg("--out").arg(out);
+    cmd.arg("batch")
+        .arg("--variants")
+        .arg(table)
+        .arg("--out")
+        .arg(out);
     cmd.args(["--quiet", "--threads", "2"]);
     if resume {
         cmd.arg("--resume");
@@ -41,13 +45,22 @@ fn batch(table: &Path, out: &Path, n: usize, resume: bool) -> Duration {
     let o = cmd.output().unwrap();
     let took = t.elapsed();
     // Every row is an input error: exit 2, with batch.csv written.
-    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let rows = std::fs::read_to_string(out.join("batch.csv")).unwrap();
     assert_eq!(rows.lines().count(), n + 1);
     assert_eq!(rows.matches(",input_error,").count(), n);
     if resume {
         let timings = std::fs::read_to_string(out.join("timings.csv")).unwrap();
-        assert_eq!(timings.matches(",false\n").count(), n, "every design resumed");
+        assert_eq!(
+            timings.matches(",false\n").count(),
+            n,
+            "every design resumed"
+        );
     }
     took
 }
@@ -73,7 +86,10 @@ fn four_times_the_designs_cost_at_most_five_times_as_long() {
     let ratio = |a: Duration, b: Duration| b.as_secs_f64() / a.as_secs_f64();
     let (fresh, resumed) = (ratio(small.0, large.0), ratio(small.1, large.1));
     println!("4 000 / 1 000: fresh {fresh:.2}, resumed {resumed:.2}");
-    assert!(fresh <= 5.0, "fresh runs: 4 000 designs took {fresh:.2} times as long");
+    assert!(
+        fresh <= 5.0,
+        "fresh runs: 4 000 designs took {fresh:.2} times as long"
+    );
     assert!(
         resumed <= 5.0,
         "resumed runs: 4 000 designs took {resumed:.2} times as long"

@@ -396,7 +396,7 @@ impl OutputSet {
     /// left is removed by the next run's recovery).
     fn replace(&mut self, exchange: Exchange) -> Result<()> {
         if exchange(&self.tmp, &self.target).is_ok() {
-            let _ = std::fs::remove_dir_all(&self.tmp);
+            remove_set(&self.tmp);
             return Ok(());
         }
         let old = sibling(&self.target, "old");
@@ -405,9 +405,35 @@ impl OutputSet {
             let _ = std::fs::rename(&old, &self.target);
             return Err(write_error(&self.shown, e));
         }
-        let _ = std::fs::remove_dir_all(&old);
+        remove_set(&old);
         Ok(())
     }
+}
+
+/// Remove a replaced set, best effort: its entries on a few threads, then the folder.
+/// Unlinking the files of a resumed batch's 10 000 design folders is most of its commit,
+/// and the folders are independent, so the wall time divides by the threads.
+fn remove_set(dir: &Path) {
+    let Ok(list) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let entries: Vec<std::fs::DirEntry> = list.flatten().collect();
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(4));
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    std::thread::scope(|scope| {
+        for _ in 0..threads.min(entries.len()) {
+            scope.spawn(|| loop {
+                let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(e) = entries.get(k) else { break };
+                // `file_type` is the entry's own (never followed): a link is unlinked.
+                let _ = match e.file_type().map(|t| t.is_dir()) {
+                    Ok(true) => std::fs::remove_dir_all(e.path()),
+                    _ => std::fs::remove_file(e.path()),
+                };
+            });
+        }
+    });
+    let _ = std::fs::remove_dir_all(dir);
 }
 
 impl Drop for OutputSet {

@@ -298,7 +298,9 @@ fn a_design_name_never_reads_outside_the_folder() {
         assert!(files.folder.is_none(), "{name}");
         assert!(matches!(files.contributors, files::Table::Absent), "{name}");
     }
-    assert!(files::design_files(&inside, "panels", true).folder.is_some());
+    assert!(files::design_files(&inside, "panels", true)
+        .folder
+        .is_some());
 }
 
 /// Every element the page opens is closed in order (void elements aside): a truncated
