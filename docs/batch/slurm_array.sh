@@ -19,9 +19,9 @@
 #
 # Memory (measured with benches/disk_scale.sh, docs/batch.md "Large tables"): the whole
 # table's listing (160 MB for 100 000 rows), the shard's rows and reports (about 17 kB a
-# design) and the designs in flight (a few MB each): 1G holds a shard of up to 40 000
-# up to 40 000 designs of a 100 000-row table. Raise it for larger shards, or for robots whose grids
-# are large (each design in flight holds its grid's results).
+# design) and the designs in flight (a few MB each); by these figures 1G holds a shard
+# of up to 40 000 designs of a 100 000-row table. Raise it for larger shards, or for
+# robots whose grids are large (each design in flight holds its grid's results).
 #SBATCH --job-name=paratol-batch
 #SBATCH --array=1-8
 #SBATCH --cpus-per-task=2
