@@ -823,3 +823,48 @@ fn generated_files_read_the_same_through_extends() {
     assert!(loaded > 40 && rejected > 100, "{loaded} {rejected}");
     assert_eq!(same_column, rejected);
 }
+
+/// A table's base chain is read once for all its rows (`SharedInputs`): each row's input
+/// text and model are those it gets reading the files itself, rows do not leak their
+/// overrides into each other, and a base that cannot be read is each row's own error.
+#[test]
+fn rows_sharing_one_read_of_their_base_are_the_rows_read_alone() {
+    use paratol::model::design::SharedInputs;
+    let dir = tempfile::tempdir().unwrap();
+    let five_bar = Path::new(env!("CARGO_MANIFEST_DIR")).join("tolerances/five_bar.yaml");
+    let base = dir.path().join("tight.yaml");
+    let text = format!(
+        "extends: {}\nworkspace: {{prescribe: {{x: 0 mm, y: 400 mm}}}}\n",
+        five_bar.display()
+    );
+    std::fs::write(&base, text).unwrap();
+    let table = dir.path().join("rows.csv");
+    let header = "design,base,joints/pass1/clearance/radial_translation\n";
+    let rows = "a,tight.yaml,5 um\nb,tight.yaml,\nc,tight.yaml,9 um\nd,missing.yaml,9 um\n";
+    std::fs::write(&table, format!("{header}{rows}")).unwrap();
+    let alone = design_specs(&[], Some(&table)).unwrap();
+    let mut shared_specs = alone.clone();
+    let mut shared = SharedInputs::default();
+    for spec in &mut shared_specs {
+        spec.share_base(&mut shared);
+    }
+    let radial = |m: &Model| axi(&m.clearance[joints_named(m, |n| n == "pass1")[0]])[2];
+    for (own, with) in alone.iter().zip(&shared_specs).take(3) {
+        assert_eq!(
+            own.input_text().unwrap(),
+            with.input_text_in(&mut shared).unwrap()
+        );
+        let (m1, m2) = (own.load().unwrap(), with.load().unwrap());
+        assert_eq!(radial(&m1), radial(&m2), "{}", own.name);
+    }
+    // Row b keeps the base's 20 um: rows a and c, read before it, changed only copies.
+    let b = shared_specs[1].load().unwrap();
+    close(&[radial(&b)], &[20e-6]);
+    close(&[radial(&shared_specs[2].load().unwrap())], &[9e-6]);
+    let (e1, e2) = (
+        alone[3].load().unwrap_err(),
+        shared_specs[3].load().unwrap_err(),
+    );
+    assert_eq!(e1.to_string(), e2.to_string());
+    assert!(e2.to_string().contains("missing.yaml"), "{e2}");
+}
