@@ -9,6 +9,7 @@ pub mod kin;
 pub mod linear;
 pub mod model;
 pub mod population;
+pub mod pose;
 pub mod problem;
 pub mod report;
 pub mod solve;

@@ -121,7 +121,7 @@ impl Robot {
         .map_err(|e| to_py(py, e))?;
         py.allow_threads(|| {
             let pose = self.core.pose_at(&prescribed);
-            let result = paratol::sweep::at::pose_result(
+            let result = paratol::analysis::pose_result(
                 &self.core,
                 &pose,
                 &coords,

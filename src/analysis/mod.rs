@@ -27,10 +27,8 @@
 //! # Ok::<(), paratol::Error>(())
 //! ```
 
-pub mod cache;
-pub mod effectors;
-pub mod parts;
-pub mod worst;
+// The analyses on the model's parts sit below the sweep; this facade sits above it.
+pub use crate::pose::{cache, effectors, parts, worst};
 
 use std::path::Path;
 
@@ -194,4 +192,33 @@ pub fn sweep_assembled(
         threads,
         progress,
     )
+}
+
+/// The analysis of one assembled (or not) `pose` at grid coordinates `coords` as a
+/// one-record sweep result: what `analyze --at` reports and writes (no analysis when
+/// the assembly did not converge: the row is `unreachable`).
+pub fn pose_result(
+    robot: &Robot,
+    pose: &Pose,
+    coords: &[f64],
+    settings: &PoseSettings,
+) -> Result<SweepResult> {
+    let clock = std::time::Instant::now();
+    let analysis = if pose.assembly.converged {
+        Some(analyse_pose(robot, pose, settings)?)
+    } else {
+        None
+    };
+    let record = crate::sweep::PoseRecord {
+        coords: coords.to_vec(),
+        reachable: pose.assembly.converged,
+        assembly: Some(pose.assembly.clone()),
+        analysis,
+    };
+    Ok(SweepResult {
+        columns: crate::kin::grid::column_names(&robot.model),
+        socps: record.analysis.as_ref().map_or(0, |a| a.socps),
+        records: vec![record],
+        elapsed_s: clock.elapsed().as_secs_f64(),
+    })
 }

@@ -285,7 +285,7 @@ fn run_at(robot: &Robot, args: &Args, at: &str, out: &Path) -> Outcome {
     let mut ok = true;
     for set in source_sets(args.sources) {
         let settings = PoseSettings::new(set);
-        let result = paratol::sweep::at::pose_result(robot, &pose, &coords, &settings)?;
+        let result = paratol::analysis::pose_result(robot, &pose, &coords, &settings)?;
         super::report::print_pose(model, &result.records[0], set, at);
         // Exit 1 when the pose is not certified, with or without --out.
         if let Some(output) = &output {

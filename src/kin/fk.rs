@@ -52,19 +52,8 @@ impl Perturbation {
     }
 }
 
-/// The motion of joint `j` at value `q`, in its own frame.
-pub fn joint_motion(kind: JointKind, axis: &Vector3<f64>, q: f64) -> Isometry3<f64> {
-    match kind {
-        JointKind::Revolute | JointKind::Continuous => Isometry3::from_parts(
-            Translation3::identity(),
-            UnitQuaternion::from_scaled_axis(axis * q),
-        ),
-        JointKind::Prismatic => {
-            Isometry3::from_parts(Translation3::from(axis * q), UnitQuaternion::identity())
-        }
-        JointKind::Fixed => Isometry3::identity(),
-    }
-}
+// The joint motion is the model's (the loader's nominal placements use it too).
+pub use crate::model::placements::joint_motion;
 
 /// Nominal forward kinematics: fills `data` for configuration `q` (length `n_q`).
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &DVector<f64>) {

@@ -4,8 +4,8 @@
 
 use nalgebra::{DMatrix, DVector, Vector3};
 
+use super::sources::{Source, SourceKind};
 use super::{screw, Data};
-use crate::linear::{Source, SourceKind};
 use crate::model::{ClosureKind, Frame, Model};
 
 /// 6 × n_q twist Jacobian of a frame on `link`: column i is the twist of joint

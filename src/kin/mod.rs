@@ -11,6 +11,7 @@ pub mod mobility;
 pub mod numeric_zero;
 pub mod poses;
 pub mod screw;
+pub mod sources;
 pub mod start;
 
 pub use assemble::{assemble, Assembly, AssemblyOptions, Prescribed};

@@ -28,8 +28,8 @@
 
 use nalgebra::{DMatrix, DVector, Vector3};
 
+use super::sources::{Source, SourceKind};
 use super::{forward_kinematics, Data};
-use crate::linear::{Layout, SourceKind};
 use crate::model::{JointKind, Model};
 
 /// Relative rounding level of a weighted closure matrix or of one projection of it:
@@ -39,45 +39,8 @@ pub const ROUNDING: f64 = 1024.0 * f64::EPSILON;
 /// Singular values in (zero, GAP · zero] are near the line: counted as signal, and reported.
 pub const GAP: f64 = 10.0;
 
-/// The characteristic length L (m) of a robot: the diameter of the origins of its joint
-/// frames, link frames, closure frames and platform at the initial configuration
-/// (`workspace.initial`, other joints at 0). It is what a designer calls the size of the
-/// robot, it needs no assembly, and it does not depend on where the base frame is. 1 m
-/// when every frame sits at one point (no length to compare with).
-pub fn characteristic_length(model: &Model) -> f64 {
-    let mut q = DVector::zeros(model.tree.n_q);
-    for &(j, v) in &model.workspace.initial {
-        if let Some(i) = model.tree.joints[j].q_index {
-            q[i] = v;
-        }
-    }
-    let mut data = Data::new(model);
-    forward_kinematics(model, &mut data, &q);
-    let mut points: Vec<Vector3<f64>> = data
-        .t_0_pre
-        .iter()
-        .chain(&data.t_0_link)
-        .map(|t| t.translation.vector)
-        .collect();
-    for c in &model.closures {
-        points.push(data.frame(&c.a).translation.vector);
-        points.push(data.frame(&c.b).translation.vector);
-    }
-    if let Some(p) = &model.platform {
-        points.push(data.frame(p).translation.vector);
-    }
-    let mut d = 0.0f64;
-    for (i, a) in points.iter().enumerate() {
-        for b in &points[i + 1..] {
-            d = d.max((a - b).norm());
-        }
-    }
-    if d.is_finite() && d > 0.0 {
-        d
-    } else {
-        1.0
-    }
-}
+// L is computed where the model is loaded (the loader needs it); its home is the model.
+pub use crate::model::placements::characteristic_length;
 
 /// The zero line of one model: its characteristic length and relative uncertainty.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -138,11 +101,12 @@ impl Zero {
             .collect()
     }
 
-    /// Column weights over the linear model's variables (layout order): components 0..3 of
-    /// a 6-wide source are rotations, 3..6 translations; a passive motion as its joint.
-    pub fn layout_columns(&self, model: &Model, layout: &Layout) -> Vec<f64> {
-        let mut w = Vec::with_capacity(layout.n);
-        for s in &layout.vars {
+    /// Column weights over the linear model's variables, the variable sources `vars` in
+    /// layout order (`Layout::vars`): components 0..3 of a 6-wide source are rotations,
+    /// 3..6 translations; a passive motion as its joint.
+    pub fn layout_columns(&self, model: &Model, vars: &[Source]) -> Vec<f64> {
+        let mut w = Vec::with_capacity(vars.iter().map(Source::width).sum());
+        for s in vars {
             if s.width() == 1 {
                 let prismatic = s.kind == SourceKind::Passive
                     && model.tree.joints[s.at].kind == JointKind::Prismatic;

@@ -3,11 +3,11 @@
 //! errors as constant terms.
 
 pub mod fd;
-pub mod sources;
 
 use nalgebra::{DMatrix, DVector, Vector3, Vector6};
 
-pub use sources::{sources, Source, SourceKind};
+// The error sources sit with the kinematics, whose Jacobians are built from their twists.
+pub use crate::kin::sources::{self, sources, Source, SourceKind};
 
 use crate::kin::Data;
 use crate::model::{ClosureKind, Model};

@@ -282,7 +282,7 @@ pub(super) fn resolve(
         length: 1.0,
         closure_tolerance: super::ClosureTolerance::default_for(1.0),
     };
-    model.length = crate::kin::numeric_zero::characteristic_length(&model);
+    model.length = super::placements::characteristic_length(&model);
     let couplings = super::couplings::closures(&at(text, path, &model.tree), &model)?;
     model.closures.extend(couplings);
     let play = motor_play_warnings(&model);

@@ -76,7 +76,7 @@ pub(super) fn workspace(
     } else {
         "prescribe"
     };
-    crate::kin::grid::pose_count(&axes)
+    super::grid_size::pose_count(&axes)
         .map_err(|e| cx.err(&["workspace", block], format!("workspace.{block}: {e}")))?;
     let mut initial = Vec::new();
     for (name, q) in &spec.initial.0 {

@@ -1,7 +1,7 @@
 //! The robot as the analyses see it: the URDF tree plus everything the
 //! tolerance file says about it, resolved to indices and SI values.
 //! Built once by [`load`](fn@load) and never changed; configuration-dependent
-//! quantities live in [`crate::kin::Data`].
+//! quantities live in `kin::Data`.
 
 pub mod beam;
 pub mod couplings;
@@ -11,6 +11,7 @@ mod duplicate_closure;
 pub mod ext_joints;
 mod extends;
 pub mod gazebo;
+pub mod grid_size;
 pub mod groups;
 pub mod load;
 mod load_closures;
@@ -22,6 +23,7 @@ mod load_patterns;
 mod load_platforms;
 mod load_workspace;
 mod merged;
+pub mod placements;
 pub mod population;
 pub mod rng;
 mod scale;

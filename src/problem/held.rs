@@ -18,6 +18,6 @@ pub struct Held {
     pub x: Vec<f64>,
     /// A proven bound, in J, on ½(δe* − δe_exact)ᵀK(δe* − δe_exact): the energy distance
     /// of the held state from the exact minimiser (K the stiffnesses; ∞ when no bound
-    /// could be proven). See [`crate::solve::energy_state`].
+    /// could be proven). See `solve::energy_state`.
     pub state_error: f64,
 }

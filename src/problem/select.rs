@@ -213,7 +213,7 @@ impl Weights {
     /// The weights of the closure rows of `model` over the selected columns.
     pub fn closure(model: &Model, layout: &Layout, cols: &Columns) -> Weights {
         let zero = Zero::of(model);
-        let all = zero.layout_columns(model, layout);
+        let all = zero.layout_columns(model, &layout.vars);
         Weights {
             rows: zero.closure_rows(model),
             cols: cols.layout_col.iter().map(|&c| all[c]).collect(),

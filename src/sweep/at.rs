@@ -2,7 +2,6 @@
 //! `analyze --at` takes it), and its analysis as a one-row sweep result (the row
 //! results.csv would hold for that pose).
 
-use crate::analysis::{analyse_pose, Pose, PoseSettings, Robot};
 use crate::error::{Error, Result};
 use crate::kin::Prescribed;
 use crate::model::units::{parse_si, Kind};
@@ -115,33 +114,4 @@ fn check_value(model: &Model, k: usize, key: &str, v: f64) -> Result<()> {
 
 fn usage(message: String) -> Error {
     Error::Usage(message)
-}
-
-/// The analysis of one assembled (or not) `pose` at grid coordinates `coords` as a
-/// one-record sweep result: what `analyze --at` reports and writes (no analysis when
-/// the assembly did not converge: the row is `unreachable`).
-pub fn pose_result(
-    robot: &Robot,
-    pose: &Pose,
-    coords: &[f64],
-    settings: &PoseSettings,
-) -> Result<SweepResult> {
-    let clock = std::time::Instant::now();
-    let analysis = if pose.assembly.converged {
-        Some(analyse_pose(robot, pose, settings)?)
-    } else {
-        None
-    };
-    let record = PoseRecord {
-        coords: coords.to_vec(),
-        reachable: pose.assembly.converged,
-        assembly: Some(pose.assembly.clone()),
-        analysis,
-    };
-    Ok(SweepResult {
-        columns: crate::kin::grid::column_names(&robot.model),
-        socps: record.analysis.as_ref().map_or(0, |a| a.socps),
-        records: vec![record],
-        elapsed_s: clock.elapsed().as_secs_f64(),
-    })
 }

@@ -1,20 +1,19 @@
 //! The workspace sweep: the analyses at every assembled pose of the grid, spread over
 //! threads, and the tolerance-scale study. The analyses themselves are in
-//! [`crate::analysis`], the nominal assembly in [`crate::kin`]; their old paths here are
-//! re-exported.
+//! [`crate::pose`] (and `paratol::analysis` on a `Robot`), the nominal assembly in
+//! [`crate::kin`]; their old paths here are re-exported.
 
 pub mod at;
 pub mod run;
-pub mod status;
 pub mod study;
-pub mod wrench;
 
-pub use crate::analysis::parts as pose;
-pub use crate::analysis::parts::{
+pub use crate::pose::parts as pose;
+pub use crate::pose::parts::{
     analyse_pose, assembly_margin, elastic_state, ElasticState, ErrorBound, Margin, PoseAnalysis,
     PoseSettings, Timings,
 };
 pub use crate::kin::grid;
+pub use crate::pose::{status, wrench};
 pub use crate::kin::grid::{Grid, GridPose};
 pub use crate::kin::poses::{assemble_at, assemble_grid, assemble_initial, initial_q};
 pub use run::{

@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use crate::analysis::parts::{analyse_pose, PoseAnalysis, PoseSettings};
+use crate::pose::parts::{analyse_pose, PoseAnalysis, PoseSettings};
 use crate::graph::Graph;
 use crate::kin::{assemble_grid, forward_kinematics, Assembly, Data, Grid};
 use crate::linear::Layout;
@@ -69,7 +69,7 @@ pub fn sweep_assembled(
 }
 
 /// [`sweep_assembled`] with the graph and layout already derived from `model`
-/// ([`crate::analysis::Robot`] keeps them).
+/// (an `analysis::Robot` keeps them).
 pub fn sweep_with(
     model: &Model,
     graph: &Graph,

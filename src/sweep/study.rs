@@ -205,7 +205,7 @@ pub fn study(model: &Model, target: f64, threads: usize) -> Result<StudyResult> 
     let both_margins = margins(&both, &asm, threads)?;
     let combined_assembled = both_margins
         .iter()
-        .filter(|(_, t)| t.is_some_and(|t| t <= 1.0 + crate::analysis::ASSEMBLY_TOLERANCE))
+        .filter(|(_, t)| t.is_some_and(|t| t <= 1.0 + crate::pose::parts::ASSEMBLY_TOLERANCE))
         .count();
     let combined_max_margin = worst(
         both_margins

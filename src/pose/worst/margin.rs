@@ -66,7 +66,7 @@ pub enum EveryRobot {
 
 impl EveryRobot {
     pub fn of(lb: f64, ub: f64) -> EveryRobot {
-        let one = 1.0 + crate::analysis::ASSEMBLY_TOLERANCE;
+        let one = 1.0 + crate::pose::parts::ASSEMBLY_TOLERANCE;
         if ub <= one {
             EveryRobot::Yes
         } else if lb > one {

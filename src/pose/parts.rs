@@ -1,7 +1,7 @@
 //! The three analyses at one assembled pose, on the model's parts (model, layout, the
 //! pose's linear model): assembly margin, minimum assembly energy with the closure
-//! wrenches and link stress, certified maximum pose error. [`crate::analysis`] gives
-//! the same on a [`crate::analysis::Robot`].
+//! wrenches and link stress, certified maximum pose error. `paratol::analysis` gives
+//! the same on a `Robot`.
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -17,8 +17,8 @@ use crate::model::Model;
 use crate::problem::{self, ErrorPart, SourceSet};
 use crate::solve::cache::Cache;
 use crate::solve::{self, max_norm_seeded, BoundStatus, SolveSettings, Status};
-use crate::sweep::status::{EnergyStatus, MarginStatus, PoseStatus};
-use crate::sweep::wrench::{beam_stress, closure_wrenches, paper_wrench, platform_wrench};
+use super::status::{EnergyStatus, MarginStatus, PoseStatus};
+use super::wrench::{beam_stress, closure_wrenches, paper_wrench, platform_wrench};
 use crate::Result;
 
 /// What the pose analysis needs besides the model.
@@ -179,7 +179,7 @@ pub fn analyse_pose(
 }
 
 /// [`analyse_pose`] with the pose's linear model `lin` already built (a
-/// [`crate::analysis::Pose`] keeps it); `timings.model` is left at zero.
+/// an `analysis::Pose` keeps it); `timings.model` is left at zero.
 pub fn analyse_linear(
     model: &Model,
     graph: &Graph,

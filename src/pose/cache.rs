@@ -1,5 +1,5 @@
 //! What the designs of a batch share, computed once: the analyses' solver results memoised
-//! in a [`Cache`] passed through [`PoseSettings::cache`](super::PoseSettings::cache).
+//! in a [`Cache`] passed through [`PoseSettings::cache`](super::parts::PoseSettings::cache).
 //!
 //! Each key covers every input its computation reads (see [`crate::solve::cache`]):
 //!

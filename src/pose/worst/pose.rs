@@ -6,8 +6,8 @@ use std::time::Instant;
 use nalgebra::DVector;
 
 use super::margin::{worst_margin, WorstMargin};
-use crate::analysis::effectors::max_over;
-use crate::analysis::parts::{bound_of, certified_bound, no_bound, ErrorBound, PoseSettings};
+use crate::pose::effectors::max_over;
+use crate::pose::parts::{bound_of, certified_bound, no_bound, ErrorBound, PoseSettings};
 use crate::linear::{Layout, LinearModel};
 use crate::model::Model;
 use crate::problem::max_error::max_errors_box;
@@ -49,7 +49,7 @@ pub fn analyse_worst(
     // Each end effector's worst case, and their maximum (docs/tolerance-file.md,
     // "Several end effectors").
     let (mut per_o, mut per_p) = (Vec::new(), Vec::new());
-    for lk in crate::analysis::effectors::effector_models(lin) {
+    for lk in crate::pose::effectors::effector_models(lin) {
         let [me_o, me_p] = max_errors_box(model, layout, &lk, &gbox, parts);
         per_o.push(worst_error(
             model, layout, &me_o, parts[0], &gbox, settings,
