@@ -5,6 +5,7 @@ pub mod batch;
 pub mod contributors;
 pub mod error;
 pub mod graph;
+pub mod init;
 pub mod kin;
 pub mod linear;
 pub mod model;

@@ -361,7 +361,7 @@ fn five_bar_sweep_writes_the_table_and_the_chart() {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("contributors_five_bar");
     std::fs::create_dir_all(&dir).expect("folder");
     paratol::contributors::write_csv(&dir.join("contributors.csv"), &sets).expect("csv");
-    paratol::report::contributors_chart::write_chart(&dir.join("contributors"), &sets)
+    paratol::contributors::chart::write_chart(&dir.join("contributors"), &sets)
         .expect("chart");
     let csv = std::fs::read_to_string(dir.join("contributors.csv")).expect("csv");
     let mut lines = csv.lines();

@@ -220,15 +220,15 @@ fn five_bar(rpy2: &str, names: [&str; 2]) -> String {
     )
 }
 
-fn proposal(urdf: &str) -> paratol::report::init::Proposal {
+fn proposal(urdf: &str) -> paratol::init::Proposal {
     let tree = paratol::model::Tree::from_urdf_str(urdf, Path::new("fb.urdf")).expect("parses");
-    paratol::report::init::propose(tree, urdf)
+    paratol::init::propose(tree, urdf)
 }
 
 #[test]
 fn coincident_leaves_and_closing_names_are_paired_with_the_right_kind() {
     use paratol::model::ClosureKind;
-    use paratol::report::init::Detection;
+    use paratol::init::Detection;
     // Leaves at one point, orientations 0.5 rad apart: a point closure, the
     // five-bar's 4 joints − 2 planar equations = 2 dof, both motors at the base.
     let p = proposal(&five_bar("0 0 0.5", ["tip1", "tip2"]));

@@ -6,7 +6,7 @@
 
 use std::path::{Path, PathBuf};
 
-use paratol::report::init::yaml::{axis_counts, MAX_POSES};
+use paratol::init::yaml::{axis_counts, MAX_POSES};
 
 mod common;
 use common::{run, text};

@@ -106,7 +106,7 @@ fn contributors(
     crate::contributors::write_csv(&root.join("contributors.csv"), &sets)?;
     // Without the `plots` feature the report shows the table alone.
     #[cfg(feature = "plots")]
-    crate::report::contributors_chart::write_chart(&root.join("contributors"), &sets)?;
+    crate::contributors::chart::write_chart(&root.join("contributors"), &sets)?;
     Ok(sets)
 }
 
@@ -168,7 +168,7 @@ fn write_studies(
         }
     }
     let top = match contributors(cx, robot, done, root) {
-        Ok(sets) => crate::contributors::top_contributor(&sets, &model.requirements),
+        Ok(sets) => super::top_contributor::top_contributor(&sets, &model.requirements),
         Err(e) => {
             notes.push(format!("{}: contributors: {}", input.name, set.explain(e)));
             None

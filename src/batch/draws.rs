@@ -22,8 +22,8 @@ use crate::population::run::{Full, Sizes};
 use crate::report::study_files::Studies;
 use crate::sweep::PoseStatus;
 
-/// The shard's own file in its folder.
-pub const SHARD_FILE: &str = "draws_shard.json";
+// The name is the output layer's, which must know it to replace an output folder whole.
+pub use crate::report::file_names::SHARD_FILE;
 /// What [`DrawsShard::format`] says.
 pub const FORMAT: &str = "paratol draws shard v1";
 

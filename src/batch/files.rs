@@ -35,22 +35,8 @@ pub const COLUMNS: [&str; 19] = [
     "input_hash",
 ];
 
-/// The files a design folder of a batch holds besides the study's tables.
-pub const ROW_FILE: &str = "row.json";
-pub const HASH_FILE: &str = "input_hash";
-/// The SHA-256 of every other file of the folder (see [`super::verify`]).
-pub const DIGESTS_FILE: &str = "files.sha256";
-/// Every file a design folder of a batch holds besides what `analyze` writes (so the
-/// folder can be replaced as paratol's own): the row, the input hash, the digests, the
-/// contributors.
-pub const DESIGN_FILES: [&str; 6] = [
-    ROW_FILE,
-    HASH_FILE,
-    DIGESTS_FILE,
-    "contributors.csv",
-    "contributors.svg",
-    "contributors.png",
-];
+// The names are the output layer's, which must know them to replace a design folder whole.
+pub use crate::report::file_names::{DESIGN_FILES, DIGESTS_FILE, HASH_FILE, ROW_FILE};
 
 fn opt(v: Option<f64>) -> String {
     v.map_or(String::new(), num)
@@ -165,7 +151,7 @@ pub fn write_report(dir: &Path, report: &BatchReport) -> Result<()> {
     crate::report::write_atomic(&dir.join("batch.json"), &pretty(report)?)?;
     // The reports for people (report.html, report.md) read the design folders, so they
     // are written last, by the batch and by a merge alike.
-    crate::report::batch_report::write(report, dir).map(|_| ())
+    super::report::write(report, dir).map(|_| ())
 }
 
 /// Largest batch.json `merge` reads (a 100 000-design batch is a few hundred MB).

@@ -32,10 +32,12 @@ pub mod merge;
 pub mod number;
 pub mod ranked;
 pub mod record;
+pub mod report;
 pub mod row;
 pub mod run;
 pub mod shard;
 pub mod sweep;
+pub mod top_contributor;
 pub mod verify;
 
 pub use input::{apply_request, design_inputs, design_inputs_in, DesignInput};

@@ -7,7 +7,7 @@ use std::path::{Component, Path, PathBuf};
 use anyhow::{bail, Context};
 
 use paratol::model::Tree;
-use paratol::report::init::{propose_closing, yaml};
+use paratol::init::{propose_closing, yaml};
 
 use super::Outcome;
 

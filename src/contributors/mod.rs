@@ -55,6 +55,8 @@
 //! against central differences of full certified re-runs with the group scaled by 1 ± 1 %.
 
 pub mod at_pose;
+#[cfg(feature = "plots")]
+pub mod chart;
 mod differences;
 pub mod table;
 mod types;
@@ -66,7 +68,7 @@ use crate::kin::{forward_kinematics, Data};
 use crate::sweep::SweepResult;
 use crate::Result;
 
-pub use table::{csv_text, read_csv, rows, top_contributor, write_csv, ContributorRow, CSV_HEADER};
+pub use table::{csv_text, read_csv, rows, write_csv, ContributorRow, CSV_HEADER};
 pub use types::{
     Contribution, Contributions, Figure, FigureOutcome, FigureSensitivity, GroupContribution,
 };

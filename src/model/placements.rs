@@ -1,8 +1,8 @@
 //! The nominal placements of a model's frames at one configuration, and the robot's
-//! characteristic length L that every zero rule scales by (docs/design.md, "Numerical
-//! zero"). They live with the model because the loader needs L (for the default closure
-//! tolerance and the play warnings) before any kinematics exists; `kin::fk` is the same
-//! loop with error screws injected, and uses [`joint_motion`] from here.
+//! characteristic length L that every zero rule scales by (`kin::numeric_zero`). They
+//! live with the model because the loader needs L (for the default closure tolerance and
+//! the play warnings) before any kinematics exists; `kin::fk` is the same loop with
+//! error screws injected, and uses [`joint_motion`] from here.
 
 use nalgebra::{DVector, Isometry3, Translation3, UnitQuaternion, Vector3};
 

@@ -98,7 +98,7 @@ fn classify(name: &str) -> Entry {
         "yield_curve.csv",
         "yield_curve.svg",
         "yield_curve.png",
-        crate::batch::draws::SHARD_FILE,
+        crate::report::file_names::SHARD_FILE,
     ];
     let picture = [
         "_fig5.svg",
@@ -110,7 +110,7 @@ fn classify(name: &str) -> Entry {
     .any(|end| name.ends_with(end));
     let stray = name.starts_with('.') && name.contains(".tmp");
     // A design folder of `paratol batch` also holds its row, hash and digests.
-    let batch = crate::batch::files::DESIGN_FILES.contains(&name);
+    let batch = crate::report::file_names::DESIGN_FILES.contains(&name);
     if ours.contains(&name) || picture || stray || batch {
         Entry::Replaced
     } else if name == "study.json" {
@@ -125,7 +125,7 @@ fn classify(name: &str) -> Entry {
 fn classify_batch(name: &str, path: &Path, kind: Kind) -> Entry {
     let stray = name.starts_with('.') && name.contains(".tmp");
     let design =
-        kind == Kind::Dir && fs::kind(&path.join(crate::batch::files::ROW_FILE)) == Kind::File;
+        kind == Kind::Dir && fs::kind(&path.join(crate::report::file_names::ROW_FILE)) == Kind::File;
     if BATCH_FILES.contains(&name) || stray || design {
         Entry::Replaced
     } else {

@@ -1,14 +1,11 @@
 //! Outputs: CSV rows, JSON summaries, pictures (the pictures with the `plots` feature).
 pub mod atomic;
-pub mod batch_report;
 pub mod check;
 pub mod check_assembly;
-#[cfg(feature = "plots")]
-pub mod contributors_chart;
 pub mod csv_cell;
 pub mod error_report;
+pub mod file_names;
 pub mod frames;
-pub mod init;
 #[cfg(feature = "plots")]
 pub mod plot;
 pub mod population;

@@ -38,8 +38,8 @@ pub const EMBEDDED_DESIGNS: usize = 25;
 /// paths.
 pub fn write(report: &BatchReport, dir: &Path) -> crate::Result<[PathBuf; 2]> {
     let paths = [dir.join("report.html"), dir.join("report.md")];
-    super::write_atomic(&paths[0], html(report, dir).as_bytes())?;
-    super::write_atomic(&paths[1], markdown(report, dir).as_bytes())?;
+    crate::report::write_atomic(&paths[0], html(report, dir).as_bytes())?;
+    crate::report::write_atomic(&paths[1], markdown(report, dir).as_bytes())?;
     Ok(paths)
 }
 
