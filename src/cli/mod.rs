@@ -66,7 +66,7 @@ pub struct PopulationArgs {
     #[arg(long = "geometric-errors", value_enum, value_name = "MODE")]
     pub geometric_errors: Option<GeomModeArg>,
     /// Analyse N robots drawn from the bounds (implies `--geometric-errors draws`).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=paratol::model::sidecar_values::MAX_COUNT as u64))]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=paratol::model::sidecar::values::MAX_COUNT as u64))]
     pub draws: Option<u64>,
     /// Override the file's `geometric_errors: {seed}` (the single draw's and the population's).
     #[arg(long, value_name = "N")]

@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use crate::kin::Data;
-use crate::model::urdf_xml::UrdfConstraint;
+use crate::model::urdf::xml::UrdfConstraint;
 use crate::model::{ClosureKind, Tree};
 
 /// Why a pair of frames was proposed as a closure.

@@ -24,8 +24,8 @@ use super::extends::{self, Doc};
 use super::merged::{self, CellRef};
 use super::text_input::{read_text, Input};
 use super::variants::{read_table, Table};
-use super::yaml_tree::{self, Origin};
-use super::{var_path, yaml_emit, Model};
+use super::yaml::tree::{self, Origin};
+use super::{var_path, Model};
 use crate::error::{quoted, Error, Location, Result};
 
 /// One design: a name (its folder in a batch), the tolerance file it is
@@ -216,8 +216,8 @@ impl DesignSpec {
             out.extend(
                 format!(
                     "{} = {}\n",
-                    yaml_emit::quote(header),
-                    yaml_emit::quote(text)
+                    crate::model::yaml::emit::quote(header),
+                    crate::model::yaml::emit::quote(text)
                 )
                 .as_bytes(),
             );
@@ -245,7 +245,7 @@ impl DesignSpec {
         let (doc, cells) = self.document()?;
         let urdf_path = merged::urdf_of(&doc, &cells)?;
         let urdf = super::text_input::read_bytes(&urdf_path, Input::Urdf)?;
-        let tolerances = yaml_emit::canonical(&doc.root);
+        let tolerances = crate::model::yaml::emit::canonical(&doc.root);
         let mut out = b"paratol design inputs v1\n".to_vec();
         out.extend(format!("urdf {}\n", urdf.len()).as_bytes());
         out.extend(&urdf);
@@ -256,8 +256,8 @@ impl DesignSpec {
         for (header, text, _) in overrides {
             let line = format!(
                 "{} = {}\n",
-                yaml_emit::quote(header),
-                yaml_emit::quote(text)
+                crate::model::yaml::emit::quote(header),
+                crate::model::yaml::emit::quote(text)
             );
             out.extend(line.as_bytes());
         }
@@ -299,7 +299,7 @@ impl DesignSpec {
             };
             let origin = Origin::Cell(refs.len());
             let path = var_path::parse(header).map_err(|m| cell.error(m))?;
-            let value = yaml_tree::parse(text, origin)
+            let value = crate::model::yaml::tree::parse(text, origin)
                 .map_err(|e| cell.error(format!("{} is not a value: {e}", quoted(text))))?;
             var_path::apply(&mut doc.root, &path, &value, origin).map_err(|m| cell.error(m))?;
             refs.push(cell);

@@ -376,7 +376,7 @@ fn order(tree: &Tree, names: Vec<String>, mut joints: Vec<Joint>) -> Tree {
         links[j.parent].child_joints.push(index);
     }
     Tree {
-        names: super::tree_names::TreeNames::new(&links, &joints),
+        names: super::tree::names::TreeNames::new(&links, &joints),
         name: tree.name.clone(),
         links,
         n_q: q_joint.len(),

@@ -9,9 +9,9 @@
 use nalgebra::Isometry3;
 
 use super::load::Ctx;
-use super::load_match::glob_match;
+use super::load::keys::glob_match;
 use super::sidecar::{ClosureSpec, ClosureType, OffsetSpec};
-use super::urdf_extra::GazeboJoint;
+use super::urdf::extra::GazeboJoint;
 use super::{ClosureKind, Tree};
 use crate::error::Result;
 
@@ -62,7 +62,7 @@ pub fn closure_of(tree: &Tree, g: &GazeboJoint) -> std::result::Result<GazeboClo
     if child == parent {
         return Err(format!("{at}: parent and child are the same link"));
     }
-    let offset_a = super::urdf_extra::placement(g.xyz, g.rpy);
+    let offset_a = super::urdf::extra::placement(g.xyz, g.rpy);
     let offset_b = zero_placement(tree, parent).inverse() * zero_placement(tree, child) * offset_a;
     Ok(GazeboClosure {
         child,

@@ -1,9 +1,9 @@
 //! Loading a merged document (an `extends` chain, variant overrides) with the
 //! loader every file goes through. The merged tree is written out as one YAML
-//! text with a table of positions (`yaml_emit`); the loader parses and checks
+//! text with a table of positions (`yaml::emit`); the loader parses and checks
 //! that text as it would a file, and each located error is traced back: the
 //! position gives the node, the node the file it was written in (then its
-//! exact position there, `yaml_seek`) or the variant-table cell that set it.
+//! exact position there, `yaml::seek`) or the variant-table cell that set it.
 //! Messages are the loader's own, so a value is judged the same wherever it is
 //! written.
 
@@ -11,9 +11,9 @@ use std::path::{Path, PathBuf};
 
 use super::extends::Doc;
 use super::load;
-use super::yaml_emit::{emit, Emitted, Role};
-use super::yaml_seek::position;
-use super::yaml_tree::{Origin, Seg};
+use super::yaml::emit::{emit, Emitted, Role};
+use super::yaml::seek::position;
+use super::yaml::tree::{Origin, Seg};
 use super::{Model, Tree};
 use crate::error::{Error, Location, Result};
 
@@ -85,7 +85,7 @@ fn robot_path(
 pub fn urdf_of(doc: &Doc, cells: &[CellRef]) -> Result<PathBuf> {
     let emitted = emit(&doc.root);
     let key = match doc.root.get("robot").map(|n| &n.value) {
-        Some(super::yaml_tree::Value::Scalar(super::yaml_tree::Scalar::Str(s))) => Some(s.as_str()),
+        Some(super::yaml::tree::Value::Scalar(super::yaml::tree::Scalar::Str(s))) => Some(s.as_str()),
         _ => None,
     };
     let back = Trace {

@@ -7,10 +7,12 @@ use std::path::Path;
 
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
-use super::tree_names::TreeNames;
-use super::urdf_checks as checks;
-use super::urdf_lines::{at, UrdfLines};
-use super::urdf_parse_errors::parse_error_line;
+mod names;
+
+use super::urdf::checks;
+use names::TreeNames;
+use super::urdf::lines::{at, UrdfLines};
+use super::urdf::parse_errors::parse_error_line;
 use crate::error::{suggestion, Error, Result};
 
 /// What a joint lets move.
@@ -82,9 +84,9 @@ pub struct Tree {
     /// Joint index of each variable in q.
     pub q_joint: Vec<usize>,
     /// `<mimic>` couplings of the URDF (reported, not modelled).
-    pub mimics: Vec<super::urdf_xml::Mimic>,
+    pub mimics: Vec<super::urdf::xml::Mimic>,
     /// SDF `<joint>` elements of the URDF's `<gazebo>` blocks (loop joints of simulation).
-    pub gazebo_joints: Vec<super::urdf_extra::GazeboJoint>,
+    pub gazebo_joints: Vec<super::urdf::extra::GazeboJoint>,
     /// Link and joint indices by name, for lookups in O(1).
     pub(crate) names: TreeNames,
 }
@@ -114,7 +116,7 @@ impl Tree {
             // urdf-rs parses a re-serialised copy: its positions are not the file's, so the
             // line comes from a scan of the text itself.
             let e = e.to_string();
-            fail(match super::urdf_xml::first_error(text) {
+            fail(match super::urdf::xml::first_error(text) {
                 Some((line, what)) => format!("line {line}: not a readable URDF: {what}"),
                 None => format!("{}not a readable URDF: {e}", at(parse_error_line(text, &e))),
             })
@@ -218,7 +220,7 @@ fn build(robot: urdf_rs::Robot, text: &str) -> std::result::Result<Tree, String>
         checks::name_length("joint", &j.name, lines.joint(&j.name, 0))?;
         let at = at(lines.joint(&j.name, 0));
         if seen_joint.insert(j.name.as_str(), ()).is_some() {
-            let at = super::urdf_lines::at(lines.joint(&j.name, 1));
+            let at = super::urdf::lines::at(lines.joint(&j.name, 1));
             return Err(format!("{at}joint name `{}` is used twice", j.name));
         }
         for (role, name) in [("parent", &j.parent.link), ("child", &j.child.link)] {
@@ -365,7 +367,7 @@ fn build(robot: urdf_rs::Robot, text: &str) -> std::result::Result<Tree, String>
         .iter()
         .filter_map(|j| {
             let m = j.mimic.as_ref()?;
-            Some(super::urdf_xml::Mimic {
+            Some(super::urdf::xml::Mimic {
                 joint: j.name.clone(),
                 leader: m.joint.clone(),
                 multiplier: m.multiplier.unwrap_or(1.0),
@@ -377,7 +379,7 @@ fn build(robot: urdf_rs::Robot, text: &str) -> std::result::Result<Tree, String>
         names: TreeNames::new(&links, &joints),
         name: robot.name,
         mimics,
-        gazebo_joints: super::urdf_extra::gazebo_joints(text),
+        gazebo_joints: super::urdf::extra::gazebo_joints(text),
         links,
         n_q: q_joint.len(),
         q_joint,

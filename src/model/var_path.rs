@@ -15,8 +15,8 @@
 //!
 //! The cell's value replaces the whole value at the path (a list, a map, a scalar).
 
-use super::load_match::glob_match;
-use super::yaml_tree::{Node, Origin, Scalar, Value};
+use super::load::keys::glob_match;
+use super::yaml::tree::{Node, Origin, Scalar, Value};
 use crate::error::quoted;
 
 /// One segment: its text (escapes removed) and whether it is a glob.
@@ -212,8 +212,8 @@ fn unreachable_scalar<T>() -> Result<T, String> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::yaml_emit::canonical;
-    use super::super::yaml_tree::parse as yaml;
+    use super::super::yaml::emit::canonical;
+    use super::super::yaml::tree::parse as yaml;
     use super::*;
 
     fn set(doc: &str, path: &str, value: &str) -> Result<String, String> {

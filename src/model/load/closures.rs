@@ -2,9 +2,9 @@
 
 use nalgebra::{Isometry3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
 
-use super::load::Ctx;
-use super::sidecar::{ClosureSpec, ClosureType, OffsetSpec, SidecarFile};
-use super::{align_z, Closure, ClosureKind, Frame, Tree};
+use crate::model::load::Ctx;
+use crate::model::sidecar::{ClosureSpec, ClosureType, OffsetSpec, SidecarFile};
+use crate::model::{align_z, Closure, ClosureKind, Frame, Tree};
 use crate::error::{suggestion, Result};
 
 /// Resolve a frame name: a link (its frame), or a joint (its child link's
@@ -132,7 +132,7 @@ pub(super) fn add_cuts(cx: &Ctx, file: &SidecarFile) -> Result<Option<Tree>> {
         let made = closure_entry(&here, c)?;
         let name = format!("{}{CUT}", made.name);
         let origin = made.a.offset * cut_turn(&made);
-        let next = super::ext_joints::add_cut(current, &name, made.a.link, origin)
+        let next = crate::model::ext_joints::add_cut(current, &name, made.a.link, origin)
             .map_err(|m| cx.err(&["closures", &c.a, "clearance"], m))?;
         tree = Some(next);
     }
@@ -173,7 +173,7 @@ pub(super) fn closures(cx: &Ctx, file: &SidecarFile) -> Result<Vec<Closure>> {
     let mut names = std::collections::HashSet::new();
     for (i, c) in out.iter().enumerate() {
         if !names.insert(c.name.as_str()) {
-            return Err(super::duplicate_closure::error(cx, file, i, &c.name));
+            return Err(crate::model::duplicate_closure::error(cx, file, i, &c.name));
         }
     }
     Ok(out)

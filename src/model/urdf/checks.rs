@@ -2,7 +2,7 @@
 //! element at fault: element counts, name lengths, position limits, the root
 //! and the cycles of the joint graph.
 
-use super::urdf_lines::{at, UrdfLines};
+use crate::model::urdf::lines::{at, UrdfLines};
 
 /// Longest link or joint name (bytes): names are identifiers, a longer one is a
 /// generated mistake, and every message quoting it would be as long.

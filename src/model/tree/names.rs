@@ -4,9 +4,9 @@
 
 use std::collections::HashMap;
 
-use super::tree::{Joint, Link};
+use crate::model::tree::{Joint, Link};
 
-/// Name → index maps of a [`super::Tree`], built once with it.
+/// Name → index maps of a [`crate::model::Tree`], built once with it.
 #[derive(Debug, Clone, Default)]
 pub struct TreeNames {
     links: HashMap<String, usize>,

@@ -6,11 +6,11 @@
 //! Why: a clearance of 1.7e308 m or an initial joint value of 1e200 does not
 //! fail, it makes the mobility SVD or the branch and bound run for ever.
 
-use super::load::Ctx;
-use super::sidecar::{ClearanceSpec, GeomErrorSpec, GridSpec, SidecarFile};
-use super::units::{Kind, Quantity};
-use super::urdf_checks::MAX_NAME_LEN;
-use super::{Beam, Model, Tree};
+use crate::model::load::Ctx;
+use crate::model::sidecar::{ClearanceSpec, GeomErrorSpec, GridSpec, SidecarFile};
+use crate::model::units::{Kind, Quantity};
+use crate::model::urdf::checks::MAX_NAME_LEN;
+use crate::model::{Beam, Model, Tree};
 use crate::error::{quoted, Result};
 
 /// How many robot extents a length may span: a prescribed coordinate, a clearance
@@ -27,7 +27,7 @@ pub fn extent(tree: &Tree) -> f64 {
         .iter()
         .map(|j| {
             let stroke = match (j.kind, j.limits) {
-                (super::JointKind::Prismatic, Some((lo, hi))) => lo.abs().max(hi.abs()),
+                (crate::model::JointKind::Prismatic, Some((lo, hi))) => lo.abs().max(hi.abs()),
                 _ => 0.0,
             };
             j.origin.translation.vector.norm() + stroke
@@ -178,9 +178,9 @@ fn workspace(
     let is_slide = |name: &str| {
         cx.tree
             .joint_index(name)
-            .is_some_and(|j| cx.tree.joints[j].kind == super::JointKind::Prismatic)
+            .is_some_and(|j| cx.tree.joints[j].kind == crate::model::JointKind::Prismatic)
     };
-    // A value of the wrong kind is reported where the kind is known (load_workspace).
+    // A value of the wrong kind is reported where the kind is known (`load::workspace`).
     let length = |q: &Quantity| q.si(Kind::Length).ok();
     for (key, g) in w.prescribe.iter().flat_map(|p| p.0.iter()) {
         let name = format!("{key:?}").to_lowercase();

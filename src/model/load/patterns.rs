@@ -6,9 +6,9 @@
 //! for the onshape-to-robot / placo convention: every `closing_<name>_1` frame
 //! closes on `closing_<name>_2`, as `{a: "closing_*_1", b: "closing_*_2", type: TYPE}`.
 
-use super::load::Ctx;
-use super::load_match::is_pattern;
-use super::sidecar::{ClosureSpec, SidecarFile};
+use crate::model::load::Ctx;
+use crate::model::load::keys::is_pattern;
+use crate::model::sidecar::{ClosureSpec, SidecarFile};
 use crate::error::Result;
 
 /// The file's closure entries with every pattern entry expanded, in file order
@@ -17,7 +17,7 @@ pub(super) fn expand(cx: &Ctx, file: &SidecarFile) -> Result<Vec<ClosureSpec>> {
     let mut out = Vec::new();
     for c in &file.closures {
         if c.gazebo.is_some() {
-            out.extend(super::gazebo::expand(cx, c)?);
+            out.extend(crate::model::gazebo::expand(cx, c)?);
         } else if c.a.is_empty() || c.b.is_empty() {
             return Err(cx.err(
                 &["closures"],

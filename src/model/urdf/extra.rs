@@ -3,7 +3,7 @@
 //! block, the usual ROS way to close a loop in simulation (docs/tolerance-file.md,
 //! "Gazebo loop joints"). A scan of the raw text, comments blanked first.
 
-use super::urdf_xml::{attribute, line_at, triple};
+use crate::model::urdf::xml::{attribute, line_at, triple};
 
 /// An SDF joint inside `<gazebo>`: `parent` and `child` links, the joint frame `pose`
 /// (x y z roll pitch yaw) in the child link's frame, `axis` in the joint frame.

@@ -9,10 +9,10 @@ use serde::de::value::MapAccessDeserializer;
 use serde::de::{self, DeserializeSeed, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde::Deserialize;
 
-use super::sidecar_values::{
+use crate::model::sidecar::values::{
     self as v, read_list, stiffness_row, KindSeed, SCREW, STIFFNESS_DIAGONAL,
 };
-use super::units::{Kind, Quantity, Sign};
+use crate::model::units::{Kind, Quantity, Sign};
 
 /// `clearance:` in the aligned joint frame (SI, all ≥ 0).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -76,7 +76,7 @@ pub enum GeomErrorSpec {
     Bounds {
         min: [f64; 6],
         max: [f64; 6],
-        distribution: Option<super::Distribution>,
+        distribution: Option<crate::model::Distribution>,
     },
 }
 
@@ -240,7 +240,7 @@ struct GeomMap {
     #[serde(default, deserialize_with = "opt_screw")]
     max: Option<[f64; 6]>,
     #[serde(default)]
-    distribution: Option<super::Distribution>,
+    distribution: Option<crate::model::Distribution>,
 }
 
 /// A screw, or `null` for none: a file that `extends:` one with bounds fixes the error

@@ -5,10 +5,19 @@
 
 use std::path::{Path, PathBuf};
 
-use super::load_joints::JointData;
+// Each part resolves one block of the tolerance file against the tree.
+pub(super) mod closures;
+pub(super) mod joints;
+pub(super) mod keys;
+pub(super) mod limits;
+pub(super) mod links;
+pub(super) mod patterns;
+pub(super) mod platforms;
+pub(super) mod workspace;
+
+use joints::JointData;
 use super::sidecar::SidecarFile;
 use super::text_input::{check_size, read_text, Input};
-use super::{load_closures, load_joints, load_links, load_workspace};
 use super::{Model, Sources, Tree};
 use crate::error::{suggestion, Error, Location, Result};
 
@@ -75,7 +84,7 @@ pub(super) fn yaml_error(text: &str, path: &Path, e: &serde_yaml::Error) -> Erro
         line: l.line(),
         column: l.column(),
     });
-    let at = super::yaml_errors::refine(text, at, &e.to_string());
+    let at = super::yaml::errors::refine(text, at, &e.to_string());
     let mut message = e.to_string();
     if let Some(cut) = message.rfind(" at line ").filter(|_| at.is_some()) {
         if message[cut..].split_whitespace().count() == 5 {
@@ -208,23 +217,23 @@ pub(super) fn resolve(
     }
     let expanded = super::ext_joints::expand(&at(text, path, &tree), &file, &mut warnings)?;
     let tree = expanded.unwrap_or(tree);
-    file.closures = super::load_patterns::expand(&at(text, path, &tree), &file)?;
-    let cut = load_closures::add_cuts(&at(text, path, &tree), &file)?;
+    file.closures = patterns::expand(&at(text, path, &tree), &file)?;
+    let cut = closures::add_cuts(&at(text, path, &tree), &file)?;
     let tree = cut.unwrap_or(tree);
     let cx = Ctx {
         text,
         path,
         tree: &tree,
     };
-    super::load_limits::lengths(&cx, &file)?;
-    let base = load_closures::base(&cx, file.base.as_deref())?;
+    limits::lengths(&cx, &file)?;
+    let base = closures::base(&cx, file.base.as_deref())?;
     let mut platforms = match &file.platform {
-        Some(list) => super::load_platforms::platforms(&cx, &list.0)?,
+        Some(list) => platforms::platforms(&cx, &list.0)?,
         None => Vec::new(),
     };
     let extra_platforms = platforms.split_off(platforms.len().min(1));
     let platform = platforms.pop();
-    let closures = load_closures::closures(&cx, &file)?;
+    let closures = closures::closures(&cx, &file)?;
     let JointData {
         roles,
         clearance,
@@ -233,15 +242,15 @@ pub(super) fn resolve(
         geometric_bounds,
         seed,
         groups: joint_groups,
-    } = load_joints::joints(&cx, &file, &mut warnings)?;
-    let (beams, link_groups) = load_links::beams(&cx, &file.links)?;
+    } = joints::joints(&cx, &file, &mut warnings)?;
+    let (beams, link_groups) = links::beams(&cx, &file.links)?;
     // Joint entries, then link entries, then closure clearances (file order in each).
     let (closure_groups, joint_groups): (Vec<_>, Vec<_>) = joint_groups
         .into_iter()
         .partition(|g| g.kind == super::groups::GroupKind::Closure);
     let groups = [joint_groups, link_groups, closure_groups].concat();
-    super::load_limits::beams(&cx, &beams)?;
-    let workspace = load_workspace::workspace(&cx, file.workspace.as_ref(), &roles, &mut warnings)?;
+    limits::beams(&cx, &beams)?;
+    let workspace = workspace::workspace(&cx, file.workspace.as_ref(), &roles, &mut warnings)?;
     if platform.is_none()
         && workspace
             .axes
@@ -254,8 +263,8 @@ pub(super) fn resolve(
              add the frame whose coordinates are prescribed",
         ));
     }
-    let gaps = load_workspace::gaps(file.branch_and_bound.as_ref());
-    let requirements = load_workspace::requirements(file.requirements.as_ref());
+    let gaps = workspace::gaps(file.branch_and_bound.as_ref());
+    let requirements = workspace::requirements(file.requirements.as_ref());
     let mut model = Model {
         base,
         platform,

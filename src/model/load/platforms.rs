@@ -2,10 +2,10 @@
 //! (`*`, `?`, as in `joints:`), each pattern standing for every link whose name matches,
 //! in URDF order (docs/tolerance-file.md, "Several end effectors").
 
-use super::load::Ctx;
-use super::load_closures::frame;
-use super::load_match::{glob_match, is_pattern};
-use super::Frame;
+use crate::model::load::Ctx;
+use crate::model::load::closures::frame;
+use crate::model::load::keys::{glob_match, is_pattern};
+use crate::model::Frame;
 use crate::error::Result;
 
 /// The end effectors `names` select, in file order (a pattern's matches in URDF order).

@@ -8,11 +8,15 @@
 
 use serde::Deserialize;
 
-use super::sidecar_limits::LimitSpec;
-use super::sidecar_values::{self as v, Ordered};
+pub mod limits;
+pub(super) mod specs;
+pub mod values;
+
+use limits::LimitSpec;
+use values::{self as v, Ordered};
 use super::units::Quantity;
 
-pub use super::sidecar_specs::{
+pub use specs::{
     check_spd, AxiClearance, AxiStiffness, ClearanceSpec, GeomErrorSpec, GridSpec, StiffnessSpec,
 };
 
@@ -80,7 +84,7 @@ pub enum ClosureType {
     Prismatic,
 }
 
-/// One entry of `closures`; `a` may be a pattern (see `load_patterns`).
+/// One entry of `closures`; `a` may be a pattern (see `load::patterns`).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ClosureSpec {
@@ -205,20 +209,20 @@ pub struct GapsSpec {
 #[serde(deny_unknown_fields)]
 pub struct RequirementsSpec {
     /// `everywhere` (= 1), `every_robot` or a fraction in (0, 1].
-    #[serde(default, deserialize_with = "super::sidecar_specs::assemble")]
-    pub assemble: Option<super::sidecar_specs::AssembleSpec>,
+    #[serde(default, deserialize_with = "super::sidecar::specs::assemble")]
+    pub assemble: Option<super::sidecar::specs::AssembleSpec>,
     /// A limit, or `{limit, quantile}` for a population (docs/population.md).
-    #[serde(default, deserialize_with = "super::sidecar_limits::length_limit")]
+    #[serde(default, deserialize_with = "super::sidecar::limits::length_limit")]
     pub max_position_error: Option<LimitSpec>,
-    #[serde(default, deserialize_with = "super::sidecar_limits::angle_limit")]
+    #[serde(default, deserialize_with = "super::sidecar::limits::angle_limit")]
     pub max_orientation_error: Option<LimitSpec>,
-    #[serde(default, deserialize_with = "super::sidecar_limits::energy_limit")]
+    #[serde(default, deserialize_with = "super::sidecar::limits::energy_limit")]
     pub max_energy: Option<LimitSpec>,
     /// The fraction of a population's robots that must meet the other requirements.
     #[serde(
         default,
         rename = "yield",
-        deserialize_with = "super::sidecar_limits::yield_fraction"
+        deserialize_with = "super::sidecar::limits::yield_fraction"
     )]
     pub yield_fraction: Option<f64>,
 }

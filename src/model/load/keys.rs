@@ -5,8 +5,8 @@
 
 use std::collections::HashMap;
 
-use super::load::Ctx;
-use super::urdf_checks::MAX_NAME_LEN;
+use crate::model::load::Ctx;
+use crate::model::urdf::checks::MAX_NAME_LEN;
 use crate::error::{quoted, suggestion, Result};
 
 /// Most glob patterns one section may hold: each is matched against every name,
@@ -131,7 +131,7 @@ impl<'k> Keys<'k> {
 /// they match, in tree order: (joint name, the entry as written). A pattern that matches
 /// no moving joint is an error at its entry.
 pub(super) fn expand_joint_patterns(
-    cx: &super::load::Ctx,
+    cx: &crate::model::load::Ctx,
     key: &str,
     names: &[String],
 ) -> crate::error::Result<Vec<(String, String)>> {
@@ -161,7 +161,7 @@ pub(super) fn expand_joint_patterns(
 
 #[cfg(test)]
 mod tests {
-    use super::glob_match;
+    use crate::model::glob_match;
 
     #[test]
     fn globs_match_like_a_shell() {

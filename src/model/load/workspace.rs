@@ -1,10 +1,10 @@
 //! `workspace:`, `branch_and_bound:` and `requirements:`. Grid axes keep the
 //! file order: the first key is the outermost axis.
 
-use super::load::Ctx;
-use super::sidecar::{CoordKey, GapsSpec, GridSpec, RequirementsSpec, WorkspaceSpec};
-use super::units::{Kind, Quantity};
-use super::{Gaps, GridAxis, JointRole, PlatformCoord, Requirements, Workspace};
+use crate::model::load::Ctx;
+use crate::model::sidecar::{CoordKey, GapsSpec, GridSpec, RequirementsSpec, WorkspaceSpec};
+use crate::model::units::{Kind, Quantity};
+use crate::model::{Gaps, GridAxis, JointRole, PlatformCoord, Requirements, Workspace};
 use crate::error::Result;
 
 /// More grid values than this on one axis is a mistake (a step in the wrong unit).
@@ -76,7 +76,7 @@ pub(super) fn workspace(
     } else {
         "prescribe"
     };
-    super::grid_size::pose_count(&axes)
+    crate::model::grid_size::pose_count(&axes)
         .map_err(|e| cx.err(&["workspace", block], format!("workspace.{block}: {e}")))?;
     let mut initial = Vec::new();
     for (name, q) in &spec.initial.0 {
@@ -217,12 +217,12 @@ pub(super) fn gaps(spec: Option<&GapsSpec>) -> Gaps {
     }
 }
 
-use super::sidecar_specs::AssembleSpec;
+use crate::model::sidecar::specs::AssembleSpec;
 
 pub(super) fn requirements(spec: Option<&RequirementsSpec>) -> Requirements {
     let s = spec.cloned().unwrap_or_default();
-    let limit = |l: Option<super::sidecar_limits::LimitSpec>| l.map(|l| l.limit);
-    let level = |l: Option<super::sidecar_limits::LimitSpec>| l.and_then(|l| l.quantile);
+    let limit = |l: Option<crate::model::sidecar::limits::LimitSpec>| l.map(|l| l.limit);
+    let level = |l: Option<crate::model::sidecar::limits::LimitSpec>| l.and_then(|l| l.quantile);
     Requirements {
         assemble_fraction: match s.assemble {
             Some(AssembleSpec::Fraction(f)) => Some(f),
@@ -232,7 +232,7 @@ pub(super) fn requirements(spec: Option<&RequirementsSpec>) -> Requirements {
         max_position_error: limit(s.max_position_error),
         max_orientation_error: limit(s.max_orientation_error),
         max_energy: limit(s.max_energy),
-        quantiles: super::LimitQuantiles {
+        quantiles: crate::model::LimitQuantiles {
             position: level(s.max_position_error),
             orientation: level(s.max_orientation_error),
             energy: level(s.max_energy),

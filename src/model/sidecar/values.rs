@@ -11,7 +11,7 @@ use std::marker::PhantomData;
 use serde::de::{self, DeserializeSeed, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde::Deserialize;
 
-use super::units::{Kind, Quantity, Sign};
+use crate::model::units::{Kind, Quantity, Sign};
 
 /// Deserialises one value of a given kind and sign to SI.
 #[derive(Debug, Clone, Copy)]

@@ -7,8 +7,8 @@ use std::fmt;
 
 use serde::de::{self, DeserializeSeed, Deserializer, IgnoredAny, MapAccess, SeqAccess, Visitor};
 
-use super::yaml_emit::Role;
-use super::yaml_tree::Seg;
+use crate::model::yaml::emit::Role;
+use crate::model::yaml::tree::Seg;
 use crate::error::Location;
 
 const MARK: &str = "\u{0}paratol-seek-mark\u{0}";

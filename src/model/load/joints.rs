@@ -3,12 +3,12 @@
 
 use nalgebra::{Matrix3, Matrix6, Vector6};
 
-use super::groups::{EntryPicks, GroupKind, ToleranceGroup};
-use super::load::Ctx;
-use super::load_match::Keys;
-use super::rng::SplitMix64;
-use super::sidecar::{ClearanceSpec, GeomErrorSpec, JointSpec, SidecarFile, StiffnessSpec};
-use super::{align_z, Clearance, GeomBounds, JointRole};
+use crate::model::groups::{EntryPicks, GroupKind, ToleranceGroup};
+use crate::model::load::Ctx;
+use crate::model::load::keys::Keys;
+use crate::model::rng::SplitMix64;
+use crate::model::sidecar::{ClearanceSpec, GeomErrorSpec, JointSpec, SidecarFile, StiffnessSpec};
+use crate::model::{align_z, Clearance, GeomBounds, JointRole};
 use crate::error::Result;
 
 /// Per-joint results, indexed like `tree.joints`.
@@ -137,7 +137,7 @@ pub(super) fn joints(
             ));
         }
     }
-    super::ext_joints::spread(
+    crate::model::ext_joints::spread(
         cx,
         &mut roles,
         &data.clearance,
@@ -150,8 +150,8 @@ pub(super) fn joints(
     }
     for c in &file.closures {
         if let Some(spec) = c.clearance {
-            let name = super::load_closures::closure_name(c);
-            let j = tree.joint_index(&format!("{name}{}", super::load_closures::CUT));
+            let name = crate::model::load::closures::closure_name(c);
+            let j = tree.joint_index(&format!("{name}{}", crate::model::load::closures::CUT));
             let j = j.expect("the loader made the cut joint");
             data.clearance[j] = Some(clearance(spec));
             data.groups.push(ToleranceGroup {
@@ -171,8 +171,8 @@ pub(super) fn joints(
 }
 
 /// The first axis of the multi-axis chain that joint `j` ends (`j` itself otherwise):
-/// where [`super::ext_joints::spread`] moves the geometric error the file gives `j`.
-fn first_axis(tree: &super::Tree, j: usize) -> usize {
+/// where [`crate::model::ext_joints::spread`] moves the geometric error the file gives `j`.
+fn first_axis(tree: &crate::model::Tree, j: usize) -> usize {
     let Some(g) = tree.joints[j].group.as_ref().filter(|g| g.is_last()) else {
         return j;
     };
@@ -198,7 +198,7 @@ fn actuated(cx: &Ctx, names: &[String]) -> Result<Vec<JointRole>> {
         })
         .collect();
     let key = cx.key_used(&["actuated", "name_mot"]);
-    for (name, written) in super::load_match::expand_joint_patterns(cx, key, names)? {
+    for (name, written) in crate::model::load::keys::expand_joint_patterns(cx, key, names)? {
         let name = &name;
         let keys = [key, written.as_str()];
         let Some(j) = tree.joint_index(name) else {
@@ -235,7 +235,7 @@ fn actuated(cx: &Ctx, names: &[String]) -> Result<Vec<JointRole>> {
 
 fn clearance(c: ClearanceSpec) -> Clearance {
     match c {
-        ClearanceSpec::Axisymmetric(super::sidecar_specs::AxiClearance {
+        ClearanceSpec::Axisymmetric(crate::model::sidecar::specs::AxiClearance {
             radial_rotation,
             axial_rotation,
             ball: Some(radius),

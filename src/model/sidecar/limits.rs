@@ -8,8 +8,8 @@ use serde::de::{self, Deserializer, MapAccess, Visitor};
 #[cfg(test)]
 use serde::de::{DeserializeSeed, IntoDeserializer};
 
-use super::sidecar_values::KindSeed;
-use super::units::{Kind, Quantity, Sign};
+use crate::model::sidecar::values::KindSeed;
+use crate::model::units::{Kind, Quantity, Sign};
 
 /// A limit on a figure: `20 um`, or `{limit: 20 um, quantile: 99 %}` (then met when, with
 /// 95 % confidence, that fraction of the robots stays within the limit).

@@ -3,7 +3,7 @@
 //! not nest, a number that does not read, an unknown joint type, an element
 //! missing a required part). Runs only after a failed parse; linear.
 
-use super::urdf_lines::line_at;
+use crate::model::urdf::lines::line_at;
 
 /// The line of the construct a `urdf-rs` parse error names: a start/end tag that
 /// does not nest, a number attribute that does not read, an unknown joint type,

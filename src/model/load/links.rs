@@ -3,13 +3,13 @@
 
 use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
-use super::beam::cantilever_stiffness;
-use super::groups::{EntryPicks, GroupKind, ToleranceGroup};
-use super::load::Ctx;
-use super::load_match::Keys;
-use super::sidecar::{LinkSpec, StiffnessSpec};
-use super::sidecar_values::Ordered;
-use super::{Beam, Section};
+use crate::model::beam::cantilever_stiffness;
+use crate::model::groups::{EntryPicks, GroupKind, ToleranceGroup};
+use crate::model::load::Ctx;
+use crate::model::load::keys::Keys;
+use crate::model::sidecar::{LinkSpec, StiffnessSpec};
+use crate::model::sidecar::values::Ordered;
+use crate::model::{Beam, Section};
 use crate::error::Result;
 
 /// The beams, indexed like `tree.links`, and one (tolerance-free) group per entry.

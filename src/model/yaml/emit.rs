@@ -8,7 +8,7 @@
 //! keys of every map sorted, except where the order means something (the grid
 //! axes of `workspace.prescribe` and `workspace.actuators`), and no anchors.
 
-use super::yaml_tree::{Node, Scalar, Seg, Value};
+use crate::model::yaml::tree::{Node, Scalar, Seg, Value};
 
 /// Whether a position holds a map key or the value under it (a list's value
 /// position is its first `-`; a map's, the anchor after its key).
@@ -283,5 +283,4 @@ pub fn quote(s: &str) -> String {
 }
 
 #[cfg(test)]
-#[path = "yaml_emit_tests.rs"]
 mod tests;

@@ -1,7 +1,7 @@
-//! Tests of `yaml_emit`: the emitted text reads back to the same tree, and the
+//! Tests of `yaml::emit`: the emitted text reads back to the same tree, and the
 //! parser finds every node where the token table says it is.
 
-use super::super::yaml_tree::{parse, Origin};
+use crate::model::yaml::tree::{parse, Origin};
 use super::*;
 
 const DOC: &str =
@@ -72,7 +72,7 @@ proptest! {
             if later_dash {
                 continue;
             }
-            let at = super::super::yaml_seek::position(&e.text, &path, t.role);
+            let at = crate::model::yaml::seek::position(&e.text, &path, t.role);
             prop_assert_eq!(at.map(|l| (l.line, l.column)), Some((t.line, t.column)),
                 "{:?} in\n{}", t, e.text);
         }
