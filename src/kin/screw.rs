@@ -105,5 +105,4 @@ pub fn log(t: &Isometry3<f64>) -> Vector6<f64> {
 }
 
 #[cfg(test)]
-#[path = "screw_tests.rs"]
 mod tests;

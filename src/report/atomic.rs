@@ -3,13 +3,9 @@
 //! that replaces it in one step ([`OutputSet`]); one writer per folder ([`DirLock`]).
 //! No step follows a symbolic link ([`fs`]).
 
-#[path = "atomic_fs.rs"]
 pub mod fs;
-#[path = "atomic_lock.rs"]
 pub mod lock;
-#[path = "atomic_set.rs"]
 pub mod set;
-#[path = "atomic_stage.rs"]
 pub mod stage;
 
 use std::io::Write;

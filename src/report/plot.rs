@@ -8,15 +8,10 @@
 //! DejaVu Sans embedded in the library (see `fonts/LICENSE-DejaVu.txt`), so no
 //! system font is looked up; SVG text names the `sans-serif` family.
 
-#[path = "plot_colour.rs"]
 mod colour;
-#[path = "plot_contour.rs"]
 mod contour;
-#[path = "plot_draw.rs"]
 mod draw;
-#[path = "plot_legend.rs"]
 mod legend;
-#[path = "plot_text.rs"]
 pub(crate) mod text;
 
 use crate::error::{Error, Result};
