@@ -7,7 +7,8 @@
 use std::path::Path;
 
 use paratol::analysis::Robot;
-use paratol::contributors::{contributions, top_contributor, Contributions, Figure, FigureOutcome};
+use paratol::batch::top_contributor::top_contributor;
+use paratol::contributors::{contributions, Contributions, Figure, FigureOutcome};
 use paratol::kin::{forward_kinematics, Data};
 use paratol::linear::Layout;
 use paratol::model::{load, scaled, scaled_tolerances, Model};
@@ -361,8 +362,7 @@ fn five_bar_sweep_writes_the_table_and_the_chart() {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("contributors_five_bar");
     std::fs::create_dir_all(&dir).expect("folder");
     paratol::contributors::write_csv(&dir.join("contributors.csv"), &sets).expect("csv");
-    paratol::contributors::chart::write_chart(&dir.join("contributors"), &sets)
-        .expect("chart");
+    paratol::contributors::chart::write_chart(&dir.join("contributors"), &sets).expect("chart");
     let csv = std::fs::read_to_string(dir.join("contributors.csv")).expect("csv");
     let mut lines = csv.lines();
     assert_eq!(

@@ -227,8 +227,8 @@ fn proposal(urdf: &str) -> paratol::init::Proposal {
 
 #[test]
 fn coincident_leaves_and_closing_names_are_paired_with_the_right_kind() {
-    use paratol::model::ClosureKind;
     use paratol::init::Detection;
+    use paratol::model::ClosureKind;
     // Leaves at one point, orientations 0.5 rad apart: a point closure, the
     // five-bar's 4 joints − 2 planar equations = 2 dof, both motors at the base.
     let p = proposal(&five_bar("0 0 0.5", ["tip1", "tip2"]));

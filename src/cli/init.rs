@@ -6,8 +6,8 @@ use std::path::{Component, Path, PathBuf};
 
 use anyhow::{bail, Context};
 
-use paratol::model::Tree;
 use paratol::init::{propose_closing, yaml};
+use paratol::model::Tree;
 
 use super::Outcome;
 

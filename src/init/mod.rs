@@ -109,7 +109,8 @@ fn proposal(tree: Tree, text: &str, close: &[(String, String)]) -> Proposal {
     if let Err(e) = crate::model::couplings::of_tree(&model) {
         warnings.push(format!("{e}: the `<mimic>` couplings are left out"));
     }
-    let (mut cands, w) = detect::from_constraints(&model.tree, &crate::model::urdf::xml::constraints(text));
+    let (mut cands, w) =
+        detect::from_constraints(&model.tree, &crate::model::urdf::xml::constraints(text));
     warnings.extend(w);
     let (gazebo, w) = hints::from_gazebo(&model.tree);
     cands.extend(gazebo);
@@ -152,7 +153,11 @@ fn proposal(tree: Tree, text: &str, close: &[(String, String)]) -> Proposal {
     model.platform = platform.as_ref().map(|&(l, _)| model.link_frame(l));
     let (kinds, asm) = choose::kinds(&mut model, &mut data, &cands, length);
     let (actuated, mobility) = if asm.converged {
-        choose::actuated(&mut model, &data, &crate::model::urdf::extra::transmission_joints(text))
+        choose::actuated(
+            &mut model,
+            &data,
+            &crate::model::urdf::extra::transmission_joints(text),
+        )
     } else {
         (Vec::new(), crate::kin::mobility(&model, &data))
     };

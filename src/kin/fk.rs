@@ -2,10 +2,10 @@
 //! first-order error sources injected where the model puts them (for the
 //! finite-difference checks of the linear model and the nonlinear re-closure).
 
-use nalgebra::{DVector, Isometry3, Translation3, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{DVector, Isometry3, Translation3, UnitQuaternion, Vector6};
 
 use super::screw;
-use crate::model::{Frame, JointKind, Model};
+use crate::model::{Frame, Model};
 
 /// Configuration-dependent placements. Made by [`Data::new`]; one per worker.
 #[derive(Debug, Clone)]

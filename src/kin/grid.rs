@@ -9,6 +9,7 @@ use crate::kin::Prescribed;
 use crate::model::{GridAxis, Model};
 
 // The grid's size is checked by the loader, before any kinematics: its home is the model.
+use crate::model::grid_size::dims;
 pub use crate::model::grid_size::{pose_count, TooLarge, MAX_POSES};
 
 /// results.csv coordinate columns of a grid over the model's workspace axes, without

@@ -26,10 +26,9 @@
 //! default zero line (1e-6 … 8e-6) sits 40× below the smallest signal and 6× above the
 //! CAD offsets.
 
-use nalgebra::{DMatrix, DVector, Vector3};
+use nalgebra::DMatrix;
 
 use super::sources::{Source, SourceKind};
-use super::{forward_kinematics, Data};
 use crate::model::{JointKind, Model};
 
 /// Relative rounding level of a weighted closure matrix or of one projection of it:

@@ -24,7 +24,7 @@ use super::extends::{self, Doc};
 use super::merged::{self, CellRef};
 use super::text_input::{read_text, Input};
 use super::variants::{read_table, Table};
-use super::yaml::tree::{self, Origin};
+use super::yaml::tree::Origin;
 use super::{var_path, Model};
 use crate::error::{quoted, Error, Location, Result};
 

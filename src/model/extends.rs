@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use super::text_input::{read_text, Input};
 use super::yaml::emit::Role;
 use super::yaml::seek::position;
-use super::yaml::tree::{self, Node, Origin, Scalar, Seg, Value};
+use super::yaml::tree::{Node, Origin, Scalar, Seg, Value};
 use crate::error::{Error, Result};
 
 /// Longest chain of `extends` (files in it, the design file included). Real
@@ -37,7 +37,8 @@ pub struct Doc {
 /// says no: the plain loader then reports its error as it always has.
 pub fn has_extends(text: &str) -> bool {
     text.contains("extends")
-        && crate::model::yaml::tree::parse(text, Origin::File(0)).is_ok_and(|n| n.get("extends").is_some())
+        && crate::model::yaml::tree::parse(text, Origin::File(0))
+            .is_ok_and(|n| n.get("extends").is_some())
 }
 
 /// Read the design file `path` (already read as `text`) and its chain of bases, merged.
@@ -76,8 +77,8 @@ pub fn read_chain(path: &Path, text: String) -> Result<Doc> {
             })?,
         };
         let i = sources.len();
-        let mut root =
-            crate::model::yaml::tree::parse(&text, Origin::File(i)).map_err(|e| unreadable(&text, &file, &e))?;
+        let mut root = crate::model::yaml::tree::parse(&text, Origin::File(i))
+            .map_err(|e| unreadable(&text, &file, &e))?;
         let source = Source { path: file, text };
         let parent = take_extends(&mut root, &source)?;
         next = parent.map(|rel| {
@@ -210,9 +211,14 @@ mod tests {
 
     #[test]
     fn maps_merge_key_by_key_and_the_rest_is_replaced() {
-        let base =
-            crate::model::yaml::tree::parse("a: {x: 1, y: [1, 2], z: {p: 1}}\nb: 2\n", Origin::File(1)).unwrap();
-        let over = crate::model::yaml::tree::parse("a: {y: [3], z: {q: 2}, w: 4}\n", Origin::File(0)).unwrap();
+        let base = crate::model::yaml::tree::parse(
+            "a: {x: 1, y: [1, 2], z: {p: 1}}\nb: 2\n",
+            Origin::File(1),
+        )
+        .unwrap();
+        let over =
+            crate::model::yaml::tree::parse("a: {y: [3], z: {q: 2}, w: 4}\n", Origin::File(0))
+                .unwrap();
         let m = merge(base, over);
         let want = crate::model::yaml::tree::parse(
             "a: {x: 1, y: [3], z: {p: 1, q: 2}, w: 4}\nb: 2\n",

@@ -8,8 +8,8 @@
 
 use nalgebra::Isometry3;
 
-use super::load::Ctx;
 use super::load::keys::glob_match;
+use super::load::Ctx;
 use super::sidecar::{ClosureSpec, ClosureType, OffsetSpec};
 use super::urdf::extra::GazeboJoint;
 use super::{ClosureKind, Tree};

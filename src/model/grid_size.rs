@@ -48,7 +48,7 @@ impl std::fmt::Display for TooLarge {
 }
 
 /// Values along each axis.
-fn dims(axes: &[GridAxis]) -> Vec<usize> {
+pub(crate) fn dims(axes: &[GridAxis]) -> Vec<usize> {
     axes.iter().map(|a| a.values().len()).collect()
 }
 

@@ -85,7 +85,9 @@ fn robot_path(
 pub fn urdf_of(doc: &Doc, cells: &[CellRef]) -> Result<PathBuf> {
     let emitted = emit(&doc.root);
     let key = match doc.root.get("robot").map(|n| &n.value) {
-        Some(super::yaml::tree::Value::Scalar(super::yaml::tree::Scalar::Str(s))) => Some(s.as_str()),
+        Some(super::yaml::tree::Value::Scalar(super::yaml::tree::Scalar::Str(s))) => {
+            Some(s.as_str())
+        }
         _ => None,
     };
     let back = Trace {

@@ -33,8 +33,8 @@ use std::path::PathBuf;
 use nalgebra::{Isometry3, Matrix6, Rotation3, Vector6};
 
 pub use groups::{scaled, scaled_tolerances, GroupKind, ToleranceGroup};
-pub use load::{load, load_from_str};
 pub use load::limits::{extent, EXTENTS};
+pub use load::{load, load_from_str};
 pub use population::{Distribution, GeomBounds, GeomMode, PopulationOverride, PopulationSpec};
 pub use tree::{Joint, JointKind, Link, Tree};
 

@@ -7,13 +7,13 @@ use std::path::Path;
 
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
-mod names;
+pub(super) mod names;
 
 use super::urdf::checks;
-use names::TreeNames;
 use super::urdf::lines::{at, UrdfLines};
 use super::urdf::parse_errors::parse_error_line;
 use crate::error::{suggestion, Error, Result};
+use names::TreeNames;
 
 /// What a joint lets move.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -10,6 +10,8 @@ use nalgebra::{DVector, Vector6};
 
 use super::cache::{bound_key, energy_key, margin_key, memo, EnergySolution};
 use super::effectors::max_over;
+use super::status::{EnergyStatus, MarginStatus, PoseStatus};
+use super::wrench::{beam_stress, closure_wrenches, paper_wrench, platform_wrench};
 use crate::graph::Graph;
 use crate::kin::Data;
 use crate::linear::{linear_model, Layout, LinearModel, SourceKind};
@@ -17,8 +19,6 @@ use crate::model::Model;
 use crate::problem::{self, ErrorPart, SourceSet};
 use crate::solve::cache::Cache;
 use crate::solve::{self, max_norm_seeded, BoundStatus, SolveSettings, Status};
-use super::status::{EnergyStatus, MarginStatus, PoseStatus};
-use super::wrench::{beam_stress, closure_wrenches, paper_wrench, platform_wrench};
 use crate::Result;
 
 /// What the pose analysis needs besides the model.

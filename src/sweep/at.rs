@@ -7,8 +7,6 @@ use crate::kin::Prescribed;
 use crate::model::units::{parse_si, Kind};
 use crate::model::{GridAxis, Model};
 
-use super::{PoseRecord, SweepResult};
-
 /// The workspace axes' names, in grid order (platform coordinates or actuated joints).
 pub fn axis_names(model: &Model) -> Vec<String> {
     let name_of = |a: &GridAxis| match a {

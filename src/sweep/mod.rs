@@ -7,15 +7,15 @@ pub mod at;
 pub mod run;
 pub mod study;
 
+pub use crate::kin::grid;
+pub use crate::kin::grid::{Grid, GridPose};
+pub use crate::kin::poses::{assemble_at, assemble_grid, assemble_initial, initial_q};
 pub use crate::pose::parts as pose;
 pub use crate::pose::parts::{
     analyse_pose, assembly_margin, elastic_state, ElasticState, ErrorBound, Margin, PoseAnalysis,
     PoseSettings, Timings,
 };
-pub use crate::kin::grid;
 pub use crate::pose::{status, wrench};
-pub use crate::kin::grid::{Grid, GridPose};
-pub use crate::kin::poses::{assemble_at, assemble_grid, assemble_initial, initial_q};
 pub use run::{
     sweep, sweep_assembled, sweep_on, sweep_with, worker_pool, Parts, PoseRecord, SweepResult,
 };

@@ -6,11 +6,11 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use crate::pose::parts::{analyse_pose, PoseAnalysis, PoseSettings};
 use crate::graph::Graph;
 use crate::kin::{assemble_grid, forward_kinematics, Assembly, Data, Grid};
 use crate::linear::Layout;
 use crate::model::Model;
+use crate::pose::parts::{analyse_pose, PoseAnalysis, PoseSettings};
 use crate::Result;
 
 /// One row of the results.

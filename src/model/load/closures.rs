@@ -2,10 +2,10 @@
 
 use nalgebra::{Isometry3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
 
+use crate::error::{suggestion, Result};
 use crate::model::load::Ctx;
 use crate::model::sidecar::{ClosureSpec, ClosureType, OffsetSpec, SidecarFile};
 use crate::model::{align_z, Closure, ClosureKind, Frame, Tree};
-use crate::error::{suggestion, Result};
 
 /// Resolve a frame name: a link (its frame), or a joint (its child link's
 /// frame, i.e. at the joint origin). `keys` locate the name in the file.

@@ -3,13 +3,13 @@
 
 use nalgebra::{Matrix3, Matrix6, Vector6};
 
+use crate::error::Result;
 use crate::model::groups::{EntryPicks, GroupKind, ToleranceGroup};
-use crate::model::load::Ctx;
 use crate::model::load::keys::Keys;
+use crate::model::load::Ctx;
 use crate::model::rng::SplitMix64;
 use crate::model::sidecar::{ClearanceSpec, GeomErrorSpec, JointSpec, SidecarFile, StiffnessSpec};
 use crate::model::{align_z, Clearance, GeomBounds, JointRole};
-use crate::error::Result;
 
 /// Per-joint results, indexed like `tree.joints`.
 pub(super) struct JointData {

@@ -5,9 +5,9 @@
 
 use std::collections::HashMap;
 
+use crate::error::{quoted, suggestion, Result};
 use crate::model::load::Ctx;
 use crate::model::urdf::checks::MAX_NAME_LEN;
-use crate::error::{quoted, suggestion, Result};
 
 /// Most glob patterns one section may hold: each is matched against every name,
 /// so this bounds that work at (patterns × names); real files have a handful.
@@ -161,7 +161,7 @@ pub(super) fn expand_joint_patterns(
 
 #[cfg(test)]
 mod tests {
-    use crate::model::glob_match;
+    use super::glob_match;
 
     #[test]
     fn globs_match_like_a_shell() {

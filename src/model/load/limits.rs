@@ -6,12 +6,12 @@
 //! Why: a clearance of 1.7e308 m or an initial joint value of 1e200 does not
 //! fail, it makes the mobility SVD or the branch and bound run for ever.
 
+use crate::error::{quoted, Result};
 use crate::model::load::Ctx;
 use crate::model::sidecar::{ClearanceSpec, GeomErrorSpec, GridSpec, SidecarFile};
 use crate::model::units::{Kind, Quantity};
 use crate::model::urdf::checks::MAX_NAME_LEN;
 use crate::model::{Beam, Model, Tree};
-use crate::error::{quoted, Result};
 
 /// How many robot extents a length may span: a prescribed coordinate, a clearance
 /// or an offset a thousand times the robot's size is a unit mistake or garbage.

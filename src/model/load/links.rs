@@ -3,14 +3,14 @@
 
 use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
+use crate::error::Result;
 use crate::model::beam::cantilever_stiffness;
 use crate::model::groups::{EntryPicks, GroupKind, ToleranceGroup};
-use crate::model::load::Ctx;
 use crate::model::load::keys::Keys;
-use crate::model::sidecar::{LinkSpec, StiffnessSpec};
+use crate::model::load::Ctx;
 use crate::model::sidecar::values::Ordered;
+use crate::model::sidecar::{LinkSpec, StiffnessSpec};
 use crate::model::{Beam, Section};
-use crate::error::Result;
 
 /// The beams, indexed like `tree.links`, and one (tolerance-free) group per entry.
 pub(super) fn beams(

@@ -15,11 +15,11 @@ pub(super) mod patterns;
 pub(super) mod platforms;
 pub(super) mod workspace;
 
-use joints::JointData;
 use super::sidecar::SidecarFile;
 use super::text_input::{check_size, read_text, Input};
 use super::{Model, Sources, Tree};
 use crate::error::{suggestion, Error, Location, Result};
+use joints::JointData;
 
 /// Load a tolerance file and its robot. `robot` overrides the file's `robot:` key.
 ///

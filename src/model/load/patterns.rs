@@ -6,10 +6,10 @@
 //! for the onshape-to-robot / placo convention: every `closing_<name>_1` frame
 //! closes on `closing_<name>_2`, as `{a: "closing_*_1", b: "closing_*_2", type: TYPE}`.
 
-use crate::model::load::Ctx;
-use crate::model::load::keys::is_pattern;
-use crate::model::sidecar::{ClosureSpec, SidecarFile};
 use crate::error::Result;
+use crate::model::load::keys::is_pattern;
+use crate::model::load::Ctx;
+use crate::model::sidecar::{ClosureSpec, SidecarFile};
 
 /// The file's closure entries with every pattern entry expanded, in file order
 /// (each pattern's closures in tree order of frame `a`), then the `closing_frames` pairs.

@@ -2,11 +2,11 @@
 //! (`*`, `?`, as in `joints:`), each pattern standing for every link whose name matches,
 //! in URDF order (docs/tolerance-file.md, "Several end effectors").
 
-use crate::model::load::Ctx;
+use crate::error::Result;
 use crate::model::load::closures::frame;
 use crate::model::load::keys::{glob_match, is_pattern};
+use crate::model::load::Ctx;
 use crate::model::Frame;
-use crate::error::Result;
 
 /// The end effectors `names` select, in file order (a pattern's matches in URDF order).
 /// A pattern that matches no link, or a frame named twice, is an error at its line.

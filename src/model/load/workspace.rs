@@ -1,11 +1,11 @@
 //! `workspace:`, `branch_and_bound:` and `requirements:`. Grid axes keep the
 //! file order: the first key is the outermost axis.
 
+use crate::error::Result;
 use crate::model::load::Ctx;
 use crate::model::sidecar::{CoordKey, GapsSpec, GridSpec, RequirementsSpec, WorkspaceSpec};
 use crate::model::units::{Kind, Quantity};
 use crate::model::{Gaps, GridAxis, JointRole, PlatformCoord, Requirements, Workspace};
-use crate::error::Result;
 
 /// More grid values than this on one axis is a mistake (a step in the wrong unit).
 const MAX_AXIS_VALUES: f64 = 1e6;

@@ -12,9 +12,9 @@ pub mod limits;
 pub(super) mod specs;
 pub mod values;
 
+use super::units::Quantity;
 use limits::LimitSpec;
 use values::{self as v, Ordered};
-use super::units::Quantity;
 
 pub use specs::{
     check_spd, AxiClearance, AxiStiffness, ClearanceSpec, GeomErrorSpec, GridSpec, StiffnessSpec,

@@ -7,9 +7,9 @@ use std::fmt;
 
 use serde::de::{self, DeserializeSeed, Deserializer, IgnoredAny, MapAccess, SeqAccess, Visitor};
 
+use crate::error::Location;
 use crate::model::yaml::emit::Role;
 use crate::model::yaml::tree::Seg;
-use crate::error::Location;
 
 const MARK: &str = "\u{0}paratol-seek-mark\u{0}";
 

@@ -6,10 +6,10 @@ use std::time::Instant;
 use nalgebra::DVector;
 
 use super::margin::{worst_margin, WorstMargin};
-use crate::pose::effectors::max_over;
-use crate::pose::parts::{bound_of, certified_bound, no_bound, ErrorBound, PoseSettings};
 use crate::linear::{Layout, LinearModel};
 use crate::model::Model;
+use crate::pose::effectors::max_over;
+use crate::pose::parts::{bound_of, certified_bound, no_bound, ErrorBound, PoseSettings};
 use crate::problem::max_error::max_errors_box;
 use crate::problem::worst::{assembly_gauge, GeometricBox};
 use crate::problem::{ErrorPart, MaxErrorProblem};

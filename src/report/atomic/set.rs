@@ -124,8 +124,8 @@ fn classify(name: &str) -> Entry {
 /// folder holding a `row.json`).
 fn classify_batch(name: &str, path: &Path, kind: Kind) -> Entry {
     let stray = name.starts_with('.') && name.contains(".tmp");
-    let design =
-        kind == Kind::Dir && fs::kind(&path.join(crate::report::file_names::ROW_FILE)) == Kind::File;
+    let design = kind == Kind::Dir
+        && fs::kind(&path.join(crate::report::file_names::ROW_FILE)) == Kind::File;
     if BATCH_FILES.contains(&name) || stray || design {
         Entry::Replaced
     } else {

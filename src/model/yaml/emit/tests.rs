@@ -1,8 +1,8 @@
 //! Tests of `yaml::emit`: the emitted text reads back to the same tree, and the
 //! parser finds every node where the token table says it is.
 
-use crate::model::yaml::tree::{parse, Origin};
 use super::*;
+use crate::model::yaml::tree::{parse, Origin};
 
 const DOC: &str =
     "b: {y: [1, [2, 3]], x: []}\na: 'q\"\\\\ \u{2028}'\nc:\n  - {k: 1e-5}\n  - .inf\nd: {}\n";
