@@ -34,10 +34,12 @@ pub mod population;
 pub mod population_run;
 pub mod ranked;
 pub mod record;
+pub mod report;
 pub mod row;
 pub mod run;
 pub mod shard;
 pub mod sweep;
+pub mod top_contributor;
 pub mod verify;
 
 pub use input::{apply_request, design_inputs, design_inputs_in, DesignInput};

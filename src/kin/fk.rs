@@ -2,10 +2,10 @@
 //! first-order error sources injected where the model puts them (for the
 //! finite-difference checks of the linear model and the nonlinear re-closure).
 
-use nalgebra::{DVector, Isometry3, Translation3, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{DVector, Isometry3, Translation3, UnitQuaternion, Vector6};
 
 use super::screw;
-use crate::model::{Frame, JointKind, Model};
+use crate::model::{Frame, Model};
 
 /// Configuration-dependent placements. Made by [`Data::new`]; one per worker.
 #[derive(Debug, Clone)]
@@ -52,19 +52,8 @@ impl Perturbation {
     }
 }
 
-/// The motion of joint `j` at value `q`, in its own frame.
-pub fn joint_motion(kind: JointKind, axis: &Vector3<f64>, q: f64) -> Isometry3<f64> {
-    match kind {
-        JointKind::Revolute | JointKind::Continuous => Isometry3::from_parts(
-            Translation3::identity(),
-            UnitQuaternion::from_scaled_axis(axis * q),
-        ),
-        JointKind::Prismatic => {
-            Isometry3::from_parts(Translation3::from(axis * q), UnitQuaternion::identity())
-        }
-        JointKind::Fixed => Isometry3::identity(),
-    }
-}
+// The joint motion is the model's (the loader's nominal placements use it too).
+pub use crate::model::placements::joint_motion;
 
 /// Nominal forward kinematics: fills `data` for configuration `q` (length `n_q`).
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &DVector<f64>) {

@@ -25,8 +25,8 @@ use super::extends::{self, Doc};
 use super::merged::{self, CellRef};
 use super::text_input::{read_text, Input};
 use super::variants::{read_table, Table};
-use super::yaml_tree::{self, Origin};
-use super::{var_path, yaml_emit, Model};
+use super::yaml::tree::Origin;
+use super::{var_path, Model};
 use crate::error::{quoted, Error, Location, Result};
 
 /// One design: a name (its folder in a batch), the tolerance file it is
@@ -258,8 +258,8 @@ impl DesignSpec {
             out.extend(
                 format!(
                     "{} = {}\n",
-                    yaml_emit::quote(header),
-                    yaml_emit::quote(text)
+                    crate::model::yaml::emit::quote(header),
+                    crate::model::yaml::emit::quote(text)
                 )
                 .as_bytes(),
             );
@@ -302,7 +302,7 @@ impl DesignSpec {
         let (doc, cells) = self.document()?;
         let urdf_path = merged::urdf_of(&doc, &cells)?;
         let urdf = shared.urdf(&urdf_path)?;
-        let tolerances = yaml_emit::canonical(&doc.root);
+        let tolerances = crate::model::yaml::emit::canonical(&doc.root);
         let mut out = b"paratol design inputs v1\n".to_vec();
         out.extend(format!("urdf {}\n", urdf.len()).as_bytes());
         out.extend_from_slice(&urdf);
@@ -313,8 +313,8 @@ impl DesignSpec {
         for (header, text, _) in overrides {
             let line = format!(
                 "{} = {}\n",
-                yaml_emit::quote(header),
-                yaml_emit::quote(text)
+                crate::model::yaml::emit::quote(header),
+                crate::model::yaml::emit::quote(text)
             );
             out.extend(line.as_bytes());
         }
@@ -349,7 +349,7 @@ impl DesignSpec {
             };
             let origin = Origin::Cell(refs.len());
             let path = var_path::parse(header).map_err(|m| cell.error(m))?;
-            let value = yaml_tree::parse(text, origin)
+            let value = crate::model::yaml::tree::parse(text, origin)
                 .map_err(|e| cell.error(format!("{} is not a value: {e}", quoted(text))))?;
             var_path::apply(&mut doc.root, &path, &value, origin).map_err(|m| cell.error(m))?;
             refs.push(cell);

@@ -1,7 +1,7 @@
 //! The robot as the analyses see it: the URDF tree plus everything the
 //! tolerance file says about it, resolved to indices and SI values.
 //! Built once by [`load`](fn@load) and never changed; configuration-dependent
-//! quantities live in [`crate::kin::Data`].
+//! quantities live in `kin::Data`.
 
 pub mod beam;
 pub mod couplings;
@@ -11,47 +11,30 @@ mod duplicate_closure;
 pub mod ext_joints;
 mod extends;
 pub mod gazebo;
+pub mod grid_size;
 pub mod groups;
 pub mod load;
-mod load_closures;
-mod load_joints;
-mod load_limits;
-mod load_links;
-mod load_match;
-mod load_patterns;
-mod load_platforms;
-mod load_workspace;
 mod merged;
+pub mod placements;
 pub mod population;
 pub mod rng;
 mod scale;
 pub mod sidecar;
-pub mod sidecar_limits;
-mod sidecar_specs;
-pub mod sidecar_values;
 pub mod text_input;
 pub mod tree;
-mod tree_names;
 pub mod units;
-mod urdf_checks;
-pub mod urdf_extra;
-mod urdf_lines;
-mod urdf_parse_errors;
-pub mod urdf_xml;
+pub mod urdf;
 mod var_path;
 mod variants;
-mod yaml_emit;
-mod yaml_errors;
-mod yaml_seek;
-mod yaml_tree;
+mod yaml;
 
 use std::path::PathBuf;
 
 use nalgebra::{Isometry3, Matrix6, Rotation3, Vector6};
 
 pub use groups::{scaled, scaled_tolerances, GroupKind, ToleranceGroup};
+pub use load::limits::{extent, EXTENTS};
 pub use load::{load, load_from_str};
-pub use load_limits::{extent, EXTENTS};
 pub use population::{Distribution, GeomBounds, GeomMode, PopulationOverride, PopulationSpec};
 pub use tree::{Joint, JointKind, Link, Tree};
 
