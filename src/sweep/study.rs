@@ -110,7 +110,7 @@ impl Geometric for SingleDraw {
         let reachable: Vec<f64> = t.iter().filter_map(|(_, v)| *v).collect();
         let assembled = reachable
             .iter()
-            .filter(|t| **t <= 1.0 + crate::analysis::ASSEMBLY_TOLERANCE)
+            .filter(|t| **t <= 1.0 + crate::pose::parts::ASSEMBLY_TOLERANCE)
             .count();
         Ok(MarginFigure {
             value: w.value,

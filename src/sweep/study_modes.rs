@@ -1,5 +1,5 @@
 //! The geometric figure of the tolerance study over every robot of the geometric-error
-//! box (mode `worst`; the population's is [`crate::population::study`]).
+//! box (mode `worst`; the population's is `population::study`).
 //!
 //! t*_max, the largest t* over the box, is a gauge of the box's right-hand sides too, so
 //! t*_max(s) = s·t*_max(1) and t*_max(s, k) = (s/k)·t*_max(1, 1). With LB and UB its
@@ -12,7 +12,7 @@ use serde::Serialize;
 
 use super::study::{Basis, Geometric, MarginFigure};
 use super::{Grid, PoseSettings};
-use crate::analysis::worst::{worst_margin, EveryRobot, WorstMargin, WORST_MAX_FACES};
+use crate::pose::worst::{worst_margin, EveryRobot, WorstMargin, WORST_MAX_FACES};
 use crate::kin::{forward_kinematics, Assembly, Data};
 use crate::linear::{linear_model, Layout};
 use crate::model::Model;
