@@ -12,10 +12,10 @@ use serde::Serialize;
 
 use super::study::{Basis, Geometric, MarginFigure};
 use super::{Grid, PoseSettings};
-use crate::pose::worst::{worst_margin, EveryRobot, WorstMargin, WORST_MAX_FACES};
 use crate::kin::{forward_kinematics, Assembly, Data};
 use crate::linear::{linear_model, Layout};
 use crate::model::Model;
+use crate::pose::worst::{worst_margin, EveryRobot, WorstMargin, WORST_MAX_FACES};
 use crate::problem::worst::{assembly_gauge, GeometricBox};
 use crate::problem::SourceSet;
 use crate::Result;
