@@ -15,6 +15,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::margin_bounds::null_of_transpose;
+use super::refine::Goal;
 use crate::kin::numeric_zero::ROUNDING;
 use crate::linear::{Layout, LinearModel, SourceKind};
 use crate::model::Model;
@@ -107,7 +108,8 @@ impl EnergyBounds {
     /// gives (wᵀv − σ(w))₊² / (2 wᵀHw) below, σ(w) = Σ_B β_B ‖(Aᵀw)_B‖, and so does
     /// F(x) − (σ(w) − wᵀA x) (the Frank–Wolfe gap: F is convex). x starts at 0 and moves
     /// towards the ball vertex of −∇F with the exact line search of the quadratic.
-    pub fn bounds(&self, rhs: &DVector<f64>, steps: usize) -> (f64, f64) {
+    /// It also stops once `goal` decides the bracket (the caller needs no more of it).
+    pub fn bounds(&self, rhs: &DVector<f64>, steps: usize, goal: Goal) -> (f64, f64) {
         let v = &self.p * rhs;
         // H w = v to rounding: the elastic columns close rhs (else E_el is unbounded here
         // and F gives no upper bound). A remainder at the level the closures' consistency
@@ -141,7 +143,7 @@ impl EnergyBounds {
             if reached {
                 lo = lo.max(f - (sigma - s_dir.dot(&x)));
             }
-            if hi - lo <= COARSE * hi || !reached {
+            if hi - lo <= COARSE * hi || !reached || goal.decides(lo, hi) {
                 break;
             }
             let d = &s - &x;
@@ -166,8 +168,10 @@ pub const COARSE: f64 = 1e-4;
 
 /// Frank–Wolfe steps per bracket: its gap falls like 1/steps from a start within
 /// (1/t*)² of E* (the clearances are small against the right-hand side where robots must
-/// be forced), so a few dozen reach [`COARSE`] on the robots that matter.
-pub const FW_STEPS: usize = 40;
+/// be forced), so a few dozen reach [`COARSE`] on most robots that matter; the rest may
+/// take more, each step a few k-vector products, far cheaper than the energy solve the
+/// bracket saves.
+pub const FW_STEPS: usize = 400;
 
 /// Frank–Wolfe steps of every robot's first bracket: the first step alone brings it
 /// within about (1/t*)² of E*.
@@ -205,7 +209,7 @@ mod tests {
                 let e = elastic_state(model, layout, &lin, &settings)
                     .unwrap()
                     .energy;
-                let (lo, hi) = bounds.bounds(&(-&lin.closure_geometric), FW_STEPS);
+                let (lo, hi) = bounds.bounds(&(-&lin.closure_geometric), FW_STEPS, Goal::NONE);
                 assert!(
                     lo <= e * (1.0 + 1e-6),
                     "{path} #{k}: lower {lo} above E* {e}"

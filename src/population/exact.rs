@@ -184,7 +184,7 @@ fn worst_of(values: impl Iterator<Item = f64>) -> f64 {
 /// only where an order statistic needs it).
 fn pose_draws(p: Joined) -> PoseDraws {
     let mut margin: Vec<Bracket> = p.margin.iter().map(|&t| Bracket::exact(t)).collect();
-    let margin_quantiles = quantiles(&mut margin, &mut |k, _| Bracket::exact(p.margin[k]));
+    let margin_quantiles = quantiles(&mut margin, &mut |k, _, _| Bracket::exact(p.margin[k]));
     let assembles: Vec<Option<bool>> = margin.iter().map(|b| assembles(*b)).collect();
     let mut energy: Vec<Bracket> = assembles
         .iter()
@@ -195,7 +195,7 @@ fn pose_draws(p: Joined) -> PoseDraws {
             None => Bracket::between(0.0, f64::INFINITY),
         })
         .collect();
-    let energy_quantiles = quantiles(&mut energy, &mut |k, _| Bracket::exact(p.energy[k]));
+    let energy_quantiles = quantiles(&mut energy, &mut |k, _, _| Bracket::exact(p.energy[k]));
     PoseDraws {
         margin,
         assembles,

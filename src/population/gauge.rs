@@ -17,6 +17,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::margin_bounds::MarginBounds;
+use super::refine::Goal;
 use crate::kin::numeric_zero::ROUNDING;
 
 /// Newton steps one bracket may take before it gives up (the caller then solves).
@@ -110,15 +111,17 @@ impl MarginBounds {
         ((&self.m * &u - c).norm() <= tol).then_some(u)
     }
 
-    /// A certified bracket of t*(c) within relative gap `rel` (hi − lo ≤ rel·hi), from
-    /// the dual `start` (any λ with cᵀλ > 0; the minimum-norm one when None). None when
-    /// c = 0 or no bracket that tight was reached in [`MAX_STEPS`] Newton steps; `best`
-    /// then holds the tightest bracket found.
+    /// A certified bracket of t*(c) within relative gap `rel` (hi − lo ≤ rel·hi), or one
+    /// that `goal` decides (wholly outside the range the caller needs), from the dual
+    /// `start` (any λ with cᵀλ > 0; the minimum-norm one when None). None when c = 0 or
+    /// neither was reached in [`MAX_STEPS`] Newton steps; `best` then holds the tightest
+    /// bracket found.
     pub fn tighten(
         &self,
         c: &DVector<f64>,
         start: Option<&DVector<f64>>,
         rel: f64,
+        goal: Goal,
         best: &mut Option<Tightened>,
     ) -> Option<Tightened> {
         let k = c.len();
@@ -171,7 +174,7 @@ impl MarginBounds {
                     out.point = Some(u);
                 }
             }
-            if out.hi - out.lo <= rel * out.hi {
+            if out.hi - out.lo <= rel * out.hi || goal.decides(out.lo, out.hi) {
                 return Some(out);
             }
             let Some(delta) = newton_step(&hess, &grad, c) else {
@@ -211,7 +214,7 @@ impl MarginBounds {
                 mu *= 0.2;
             }
         }
-        let tight = out.hi - out.lo <= rel * out.hi;
+        let tight = out.hi - out.lo <= rel * out.hi || goal.decides(out.lo, out.hi);
         let better = best.as_ref().is_none_or(|b| out.hi - out.lo < b.hi - b.lo);
         if tight {
             return Some(out);

@@ -18,6 +18,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use super::refine::Goal;
 use crate::kin::numeric_zero::ROUNDING;
 use crate::problem::select::Bound;
 
@@ -121,14 +122,14 @@ impl MarginBounds {
     }
 
     /// The bounds of [`MarginBounds::bounds`] tightened by the dense solver
-    /// (`population::gauge`) to relative width [`COARSE`] (its tightest bracket where it
-    /// falls short).
-    pub fn tightened(&self, b: &DVector<f64>) -> (f64, f64) {
+    /// (`population::gauge`) to relative width [`COARSE`], or until `goal` decides them
+    /// (its tightest bracket where it falls short).
+    pub fn tightened(&self, b: &DVector<f64>, goal: Goal) -> (f64, f64) {
         let (mut lo, mut hi, start) = self.cheap(b);
-        if hi - lo > COARSE * hi && lo > 0.0 {
+        if hi - lo > COARSE * hi && lo > 0.0 && !goal.decides(lo, hi) {
             let c = &self.qt * b;
             let mut best = None;
-            let t = self.tighten(&c, start.as_ref(), COARSE, &mut best);
+            let t = self.tighten(&c, start.as_ref(), COARSE, goal, &mut best);
             if let Some(t) = t.or(best) {
                 lo = lo.max(t.lo);
                 hi = hi.min(t.hi);

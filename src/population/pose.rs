@@ -6,6 +6,7 @@ use nalgebra::{DMatrix, DVector};
 
 use super::energy_bounds::EnergyBounds;
 use super::margin_bounds::MarginBounds;
+use super::refine::Goal;
 use crate::analysis::parts::{self, PoseSettings};
 use crate::analysis::ASSEMBLY_TOLERANCE;
 use crate::linear::{Layout, LinearModel};
@@ -106,15 +107,16 @@ impl PoseShared {
 
     /// Bounds on t* of a robot, from its reduced right-hand side (None: t* = ∞).
     pub fn bounds_of(&self, b: Option<&DVector<f64>>) -> MarginOf {
-        self.bounds_with(b, false)
+        self.bounds_with(b, None)
     }
 
-    /// [`PoseShared::bounds_of`] tightened by the dense solver (`population::gauge`).
-    pub fn tightened_of(&self, b: Option<&DVector<f64>>) -> MarginOf {
-        self.bounds_with(b, true)
+    /// [`PoseShared::bounds_of`] tightened by the dense solver (`population::gauge`),
+    /// until `goal` decides it or to its relative width.
+    pub fn tightened_of(&self, b: Option<&DVector<f64>>, goal: Goal) -> MarginOf {
+        self.bounds_with(b, Some(goal))
     }
 
-    fn bounds_with(&self, b: Option<&DVector<f64>>, tight: bool) -> MarginOf {
+    fn bounds_with(&self, b: Option<&DVector<f64>>, tight: Option<Goal>) -> MarginOf {
         match b {
             None => MarginOf {
                 lo: f64::INFINITY,
@@ -127,8 +129,8 @@ impl PoseShared {
                 solved: false,
             },
             Some(b) => {
-                let (lo, hi) = if tight {
-                    self.bounds.tightened(b)
+                let (lo, hi) = if let Some(goal) = tight {
+                    self.bounds.tightened(b, goal)
                 } else {
                     self.bounds.bounds(b)
                 };
@@ -161,6 +163,17 @@ impl PoseShared {
             self.bounds.add_reference(b, &z, &margin.point);
         }
         Ok(margin.value)
+    }
+}
+
+/// The range a robot's t* bracket is tightened towards to decide its assembly: once
+/// wholly below or above it, [`decided`] decides.
+pub fn assembly_goal() -> Goal {
+    let threshold = 1.0 + ASSEMBLY_TOLERANCE;
+    Goal {
+        below: threshold / (1.0 + DECIDE_MARGIN),
+        above: threshold * (1.0 + DECIDE_MARGIN),
+        slack: 0.0,
     }
 }
 

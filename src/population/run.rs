@@ -16,9 +16,10 @@ use std::time::Instant;
 use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
 
-use super::energy_bounds::{CHEAP_STEPS, FW_STEPS};
-use super::pose::{decided, PoseShared};
-use super::refine::{order_statistic, Bracket};
+use super::energy_bounds::{CHEAP_STEPS, COARSE as ENERGY_COARSE, FW_STEPS};
+use super::margin_bounds::COARSE as MARGIN_COARSE;
+use super::pose::{assembly_goal, decided, PoseShared};
+use super::refine::{order_statistic, Bracket, Goal, SLACK};
 use super::robots::Robots;
 use super::stats::{order_interval, quantile_rank, Quantile, CONFIDENCE};
 use crate::analysis::parts::{self, PoseSettings};
@@ -227,14 +228,14 @@ fn first_pass(
         let mut m = shared.bounds_of(Some(&b));
         let mut tight = false;
         if k >= WARM_UP && decided(m.lo, m.hi).is_none() {
-            m = shared.tightened_of(Some(&b));
+            m = shared.tightened_of(Some(&b), assembly_goal());
             tight = true;
         }
         let bracket = if k < WARM_UP || decided(m.lo, m.hi).is_none() {
             solves += 1;
             Bracket::exact(shared.solve_and_learn(&b, settings)?)
         } else if tight {
-            Bracket::tightened(m.lo, m.hi)
+            Bracket::tightened_towards(m.lo, m.hi, assembly_goal(), MARGIN_COARSE)
         } else {
             Bracket::between(m.lo, m.hi)
         };
@@ -259,20 +260,22 @@ fn reduced_of(shared: &PoseShared, g: &DMatrix<f64>, k: usize) -> Option<DVector
     shared.reduced(&rhs.column(0).into_owned())
 }
 
-/// Robot k's t* bracket at a pose one step narrower: the dense solver's when `b` is the
-/// cheap one, else the solver's value (see [`solve_at`]).
+/// Robot k's t* bracket at a pose one step narrower: the dense solver's (towards `goal`)
+/// when `b` is the cheap one, else the solver's value (see [`solve_at`]).
 fn refine_at(
     shared: &PoseShared,
     g: &DMatrix<f64>,
     k: usize,
     b: Bracket,
+    goal: Goal,
     settings: &PoseSettings,
 ) -> Result<Bracket> {
     if b.tight {
         return Ok(Bracket::exact(solve_at(shared, g, k, settings)?));
     }
-    let m = shared.tightened_of(reduced_of(shared, g, k).as_ref());
-    Ok(Bracket::tightened(m.lo.max(b.lo), m.hi.min(b.hi)))
+    let m = shared.tightened_of(reduced_of(shared, g, k).as_ref(), goal);
+    let (lo, hi) = (m.lo.max(b.lo), m.hi.min(b.hi));
+    Ok(Bracket::tightened_towards(lo, hi, goal, MARGIN_COARSE))
 }
 
 /// Robot k's t* at a pose, solved (NaN when the solve failed or the closures cannot
@@ -289,9 +292,12 @@ fn solve_at(
     }
 }
 
-/// Pass 2 for robot k: its largest t* over the poses, and the (pose, t*) it solved.
-/// Exact to the solver's accuracy: every pose whose upper bound exceeds the largest
-/// solved value (by more than that accuracy) is solved.
+/// Pass 2 for robot k: its largest t* over the poses, and the (pose, t*) it narrowed.
+/// Exact to the solver's accuracy: every pose whose upper bound, widened by [`SLACK`],
+/// reaches the largest solved value is narrowed until it is left out or solved. The
+/// largest lower bound is solved first; the open poses are then tightened from the
+/// highest upper bound down, each only until it is left out or rises above the
+/// largest value known (it is then solved next, which may leave more out).
 fn worst_of(
     shared: &[Option<PoseShared>],
     margins: &[Option<Vec<Bracket>>],
@@ -305,38 +311,49 @@ fn worst_of(
         .filter_map(|(p, m)| m.as_ref().map(|m| (p, m[k])))
         .collect();
     let mut solved = Vec::new();
-    loop {
-        let Some(&(i, top)) = at
-            .iter()
-            .filter(|(_, b)| !b.lo.is_nan())
-            .max_by(|a, b| a.1.lo.total_cmp(&b.1.lo))
+    let mut refine = |at: &mut Vec<(usize, Bracket)>, i: usize, goal: Goal| -> Result<Bracket> {
+        let (p, b) = at[i];
+        let t = refine_at(
+            shared[p].as_ref().expect("reachable"),
+            g,
+            k,
+            b,
+            goal,
+            settings,
+        )?;
+        solved.push((p, t));
+        at[i].1 = t;
+        Ok(t)
+    };
+    'outer: loop {
+        let Some(i) = (0..at.len())
+            .filter(|&i| !at[i].1.lo.is_nan())
+            .max_by(|&x, &y| at[x].1.lo.total_cmp(&at[y].1.lo).then(y.cmp(&x)))
         else {
             return Ok((f64::NAN, solved));
         };
+        let top = at[i].1;
         if !top.done {
-            let p = i;
-            let t = refine_at(shared[p].as_ref().expect("reachable"), g, k, top, settings)?;
-            solved.push((p, t));
-            if let Some(e) = at.iter_mut().find(|(q, _)| *q == p) {
-                e.1 = t;
-            }
+            refine(&mut at, i, Goal::NONE)?;
             continue;
         }
         let best = top.lo;
-        let open: Vec<(usize, Bracket)> = at
-            .iter()
-            .filter(|(_, b)| !b.done && b.hi > best * (1.0 + ASSEMBLY_TOLERANCE))
-            .copied()
-            .collect();
+        let left_out = |b: &Bracket| b.done || b.hi + SLACK * b.hi.abs() < best;
+        let mut open: Vec<usize> = (0..at.len()).filter(|&i| !left_out(&at[i].1)).collect();
         if open.is_empty() {
             let unknown = at.iter().any(|(_, b)| b.value().is_nan() && b.done);
             return Ok((if unknown { f64::NAN } else { best }, solved));
         }
-        for (p, b) in open {
-            let t = refine_at(shared[p].as_ref().expect("reachable"), g, k, b, settings)?;
-            solved.push((p, t));
-            if let Some(e) = at.iter_mut().find(|(q, _)| *q == p) {
-                e.1 = t;
+        open.sort_by(|&x, &y| at[y].1.hi.total_cmp(&at[x].1.hi).then(x.cmp(&y)));
+        let goal = Goal {
+            below: best,
+            above: best,
+            slack: SLACK,
+        };
+        for i in open {
+            let t = refine(&mut at, i, goal)?;
+            if t.lo > best {
+                continue 'outer;
             }
         }
     }
@@ -355,9 +372,9 @@ impl PoseWork<'_> {
     fn finish(&self, mut margin: Vec<Bracket>, solves: usize, sizes: Sizes) -> Result<PoseDraws> {
         let mut margin_solves = solves;
         let mut err = None;
-        let mut eval_margin = |k: usize, b: Bracket| {
+        let mut eval_margin = |k: usize, b: Bracket, goal: Goal| {
             margin_solves += usize::from(b.tight);
-            refine_at(self.shared, self.g, k, b, self.settings).unwrap_or_else(|e| {
+            refine_at(self.shared, self.g, k, b, goal, self.settings).unwrap_or_else(|e| {
                 err.get_or_insert(e);
                 Bracket::exact(f64::NAN)
             })
@@ -374,26 +391,27 @@ impl PoseWork<'_> {
             .map(|(k, a)| match (a, &self.shared.energy) {
                 (Some(true), _) => Bracket::exact(0.0),
                 (Some(false), Some(e)) => {
-                    let (lo, hi) = e.bounds(&rhs.column(k).into_owned(), CHEAP_STEPS);
+                    let (lo, hi) = e.bounds(&rhs.column(k).into_owned(), CHEAP_STEPS, Goal::NONE);
                     Bracket::between(lo, hi)
                 }
                 _ => Bracket::between(0.0, f64::INFINITY),
             })
             .collect();
         let mut energy_solves = 0;
-        let mut eval_energy = |k: usize, b: Bracket| match (&self.shared.energy, b.tight) {
-            (Some(e), false) => {
-                let (lo, hi) = e.bounds(&rhs.column(k).into_owned(), FW_STEPS);
-                Bracket::tightened(lo.max(b.lo), hi.min(b.hi))
-            }
-            _ => {
-                energy_solves += 1;
-                Bracket::exact(self.energy_of(k).unwrap_or_else(|e| {
-                    err.get_or_insert(e);
-                    f64::NAN
-                }))
-            }
-        };
+        let mut eval_energy =
+            |k: usize, b: Bracket, goal: Goal| match (&self.shared.energy, b.tight) {
+                (Some(e), false) => {
+                    let (lo, hi) = e.bounds(&rhs.column(k).into_owned(), FW_STEPS, goal);
+                    Bracket::tightened_towards(lo.max(b.lo), hi.min(b.hi), goal, ENERGY_COARSE)
+                }
+                _ => {
+                    energy_solves += 1;
+                    Bracket::exact(self.energy_of(k).unwrap_or_else(|e| {
+                        err.get_or_insert(e);
+                        f64::NAN
+                    }))
+                }
+            };
         let energy_quantiles = quantiles(&mut energy, &mut eval_energy);
         if let Some(e) = err {
             return Err(e);
@@ -457,7 +475,7 @@ pub fn assembles(b: Bracket) -> Option<bool> {
 /// their extremes (see `stats::quantile`).
 pub fn quantiles(
     items: &mut [Bracket],
-    eval: &mut dyn FnMut(usize, Bracket) -> Bracket,
+    eval: &mut dyn FnMut(usize, Bracket, Goal) -> Bracket,
 ) -> Vec<Quantile> {
     let n = items.len();
     if n == 0 {

@@ -3,6 +3,7 @@ use nalgebra::DVector;
 use super::*;
 use crate::analysis::{parts, PoseSettings, Robot};
 use crate::model::rng::SplitMix64;
+use crate::population::refine::Goal;
 use crate::problem::{self, select, SourceSet};
 
 /// Random right-hand sides around the pose's own: each bound brackets the solver's t*,
@@ -94,7 +95,7 @@ fn tightened_brackets_hold_the_solver(path: &str, samples: usize) {
         let acc = 1e-7 * t;
         for rel in [1e-2, 1e-6] {
             let mut best = None;
-            let got = mb.tighten(&c, None, rel, &mut best);
+            let got = mb.tighten(&c, None, rel, Goal::NONE, &mut best);
             let ok = got.is_some();
             reached += usize::from(ok);
             let br = got.or(best).expect("a bracket");
@@ -113,7 +114,7 @@ fn tightened_brackets_hold_the_solver(path: &str, samples: usize) {
         }
         // The cheap bounds (with the dense solver's coarse tightening) hold t* and are
         // as tight as promised.
-        let (lo, hi) = mb.tightened(&b);
+        let (lo, hi) = mb.tightened(&b, Goal::NONE);
         assert!(
             lo <= t + acc && t <= hi + acc,
             "{path} #{i}: {t} not in [{lo}, {hi}]"
