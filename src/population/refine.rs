@@ -151,8 +151,7 @@ fn candidates(items: &[Bracket], (a, b): (f64, f64)) -> Vec<usize> {
 /// known to lie in (a [`Goal`]: the evaluation may stop once the bracket is outside it),
 /// `eval` returns a narrower one (tightened, or exact: NaN's bracket when it cannot).
 ///
-/// First every candidate not yet tightened is tightened, in index order, towards the
-/// range of that round; then the tightened candidates are solved one at a time, the one
+/// First every candidate not yet tightened is tightened in full, in index order; then the tightened candidates are solved one at a time, the one
 /// nearest the middle of the range first, the range recomputed after each solve — a
 /// solved value usually leaves the others out, so few solves beyond the r-th itself are
 /// needed. Each evaluation makes progress (a tightened bracket is then solved), so this
@@ -178,8 +177,11 @@ pub fn order_statistic(
         };
         let loose: Vec<usize> = open.iter().copied().filter(|&k| !items[k].tight).collect();
         if !loose.is_empty() {
+            // Tightened in full, not towards this range: a bracket stopped at the range's
+            // edge would be tightened again from its start for the next rank, which costs
+            // more than the solves it saves (measured on the IRSbot-2).
             for k in loose {
-                items[k] = eval(k, items[k], goal);
+                items[k] = eval(k, items[k], Goal::NONE);
             }
             continue;
         }
