@@ -1,19 +1,19 @@
 #![doc = include_str!("../README.md")]
 
-pub mod analysis;
+pub use paratol_core::analysis;
 pub mod batch;
 pub mod contributors;
-pub mod error;
-pub mod graph;
-pub mod init;
-pub mod kin;
-pub mod linear;
-pub mod model;
-pub mod population;
-pub mod pose;
-pub mod problem;
+pub use paratol_core::error;
+pub use paratol_core::graph;
+pub use paratol_core::init;
+pub use paratol_core::kin;
+pub use paratol_core::linear;
+pub use paratol_core::model;
+pub use paratol_core::population;
+pub use paratol_core::pose;
+pub use paratol_core::problem;
 pub mod report;
-pub mod solve;
-pub mod sweep;
+pub use paratol_core::solve;
+pub use paratol_core::sweep;
 
 pub use error::{Error, Result};

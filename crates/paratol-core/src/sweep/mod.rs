@@ -1,6 +1,6 @@
 //! The workspace sweep: the analyses at every assembled pose of the grid, spread over
 //! threads, and the tolerance-scale study. The analyses themselves are in
-//! [`crate::pose`] (and `paratol::analysis` on a `Robot`), the nominal assembly in
+//! [`crate::pose`] (and `paratol_core::analysis` on a `Robot`), the nominal assembly in
 //! [`crate::kin`]; their old paths here are re-exported.
 
 pub mod at;

@@ -13,10 +13,10 @@
 //! stopped short of its gap) are part of these calls.
 //!
 //! ```
-//! use paratol::analysis::{assembly_margin, max_error, min_energy, PoseSettings, Robot};
-//! use paratol::problem::{ErrorPart, SourceSet};
+//! use paratol_core::analysis::{assembly_margin, max_error, min_energy, PoseSettings, Robot};
+//! use paratol_core::problem::{ErrorPart, SourceSet};
 //!
-//! let robot = Robot::load("tolerances/five_bar.yaml".as_ref(), None)?;
+//! let robot = Robot::load("../../tolerances/five_bar.yaml".as_ref(), None)?;
 //! let pose = robot.initial_pose();
 //! assert!(pose.assembly.converged);
 //! let settings = PoseSettings::new(SourceSet::All);
@@ -24,7 +24,7 @@
 //! let state = min_energy(&robot, &pose, &margin, &settings)?;
 //! let position = max_error(&robot, &pose, ErrorPart::Position, &margin, &state, &settings)?;
 //! assert!(position.lb <= position.ub && position.ub - position.lb <= robot.model.gaps.position);
-//! # Ok::<(), paratol::Error>(())
+//! # Ok::<(), paratol_core::Error>(())
 //! ```
 
 // The analyses on the model's parts sit below the sweep; this facade sits above it.

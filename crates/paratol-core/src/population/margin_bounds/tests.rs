@@ -61,8 +61,8 @@ fn brackets_the_solver(path: &str, samples: usize) {
 
 #[test]
 fn margin_bounds_bracket_the_solver_on_the_five_bar_and_the_irsbot2() {
-    brackets_the_solver("tolerances/five_bar.yaml", 16);
-    brackets_the_solver("tolerances/irsbot2.yaml", 16);
+    brackets_the_solver("../../tolerances/five_bar.yaml", 16);
+    brackets_the_solver("../../tolerances/irsbot2.yaml", 16);
 }
 
 /// The dense solver's bracket on random right-hand sides of the five-bar and the
@@ -136,6 +136,6 @@ fn tightened_brackets_hold_the_solver(path: &str, samples: usize) {
 
 #[test]
 fn tightened_brackets_hold_the_solver_on_the_five_bar_and_the_irsbot2() {
-    tightened_brackets_hold_the_solver("tolerances/five_bar.yaml", 200);
-    tightened_brackets_hold_the_solver("tolerances/irsbot2.yaml", 200);
+    tightened_brackets_hold_the_solver("../../tolerances/five_bar.yaml", 200);
+    tightened_brackets_hold_the_solver("../../tolerances/irsbot2.yaml", 200);
 }

@@ -3,9 +3,9 @@
 //!
 //! ```no_run
 //! use std::path::{Path, PathBuf};
-//! # fn main() -> paratol::Result<()> {
-//! let files = [PathBuf::from("tolerances/irsbot2.yaml")];
-//! let specs = paratol::model::design::design_specs(&files, Some(Path::new("variants.csv")))?;
+//! # fn main() -> paratol_core::Result<()> {
+//! let files = [PathBuf::from("../../tolerances/irsbot2.yaml")];
+//! let specs = paratol_core::model::design::design_specs(&files, Some(Path::new("variants.csv")))?;
 //! for spec in &specs {
 //!     // A bad row is that design's error only: report it and go on.
 //!     match spec.load() {

@@ -1,6 +1,6 @@
 //! The three analyses at one assembled pose, on the model's parts (model, layout, the
 //! pose's linear model): assembly margin, minimum assembly energy with the closure
-//! wrenches and link stress, certified maximum pose error. `paratol::analysis` gives
+//! wrenches and link stress, certified maximum pose error. `paratol_core::analysis` gives
 //! the same on a `Robot`.
 
 use std::sync::Arc;
