@@ -190,7 +190,10 @@ mod tests {
     /// outside the clearances puts it outside), and the bounds are as tight as promised.
     #[test]
     fn energy_bounds_bracket_the_solver() {
-        for path in ["../../tolerances/irsbot2.yaml", "../../tolerances/five_bar.yaml"] {
+        for path in [
+            "../../tolerances/irsbot2.yaml",
+            "../../tolerances/five_bar.yaml",
+        ] {
             let robot = Robot::load(path.as_ref(), None).unwrap();
             let (model, layout) = (&robot.model, &robot.layout);
             let pose = robot.initial_pose();
