@@ -26,7 +26,7 @@
 //! its lower bound ([`repair`](mod@super::repair)).
 //!
 //! Fewer Newton steps: a solve starts from the multipliers of the nearest objective
-//! solved before on the same set, joined [`WARM`] back along that neighbour's path. At
+//! solved before on the same set, joined `WARM` back along that neighbour's path. At
 //! each centre the path's tangent ẏ (one more solve with the Newton step's factor) gives
 //! the predictor of the next centre and the extrapolated end y + τẏ (the path is
 //! y* + c/τ to first order), whose dual value is often already within the target.
@@ -196,7 +196,7 @@ impl DualSolver {
     ///
     /// `level` (SI, a value of wᵀx): the caller needs the full accuracy only where h
     /// reaches it. A bound proven below it stops once the remaining gap is a fraction
-    /// [`ROOM`] of its distance to the level (the branch and bound's incumbent plus
+    /// `ROOM` of its distance to the level (the branch and bound's incumbent plus
     /// gap: such a vertex never holds a cell open, however loose).
     pub fn solve(
         &mut self,
