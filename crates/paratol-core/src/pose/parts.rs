@@ -240,8 +240,14 @@ pub fn analyse_linear(
         )?);
         timings.position += clock.elapsed().as_secs_f64();
     }
-    let orientation = max_over(&per_o.iter().collect::<Vec<_>>());
-    let position = max_over(&per_p.iter().collect::<Vec<_>>());
+    let orientation = max_over(
+        &per_o.iter().collect::<Vec<_>>(),
+        part_gap(model, ErrorPart::Orientation),
+    );
+    let position = max_over(
+        &per_p.iter().collect::<Vec<_>>(),
+        part_gap(model, ErrorPart::Position),
+    );
     socps += orientation.socps + position.socps;
     let effectors = super::effectors::named(model, per_o, per_p);
     let held = state.held.clone();
@@ -304,7 +310,18 @@ pub fn max_error(
         let me = problem::max_error(model, layout, &lk, settings.sources, part, held);
         per.push(bound_over(model, &me, part, margin, state, settings)?);
     }
-    Ok(max_over(&per.iter().collect::<Vec<_>>()))
+    Ok(max_over(
+        &per.iter().collect::<Vec<_>>(),
+        part_gap(model, part),
+    ))
+}
+
+/// The absolute gap UB − LB ≤ gap the file asks of a bound on `part` (rad or m).
+pub(crate) fn part_gap(model: &Model, part: ErrorPart) -> f64 {
+    match part {
+        ErrorPart::Orientation => model.gaps.orientation,
+        ErrorPart::Position => model.gaps.position,
+    }
 }
 
 /// [`max_error`] over its problem `me`, built from the same pose, margin and state.
@@ -316,10 +333,7 @@ fn bound_over(
     state: &ElasticState,
     settings: &PoseSettings,
 ) -> Result<ErrorBound> {
-    let gap = match part {
-        ErrorPart::Orientation => model.gaps.orientation,
-        ErrorPart::Position => model.gaps.position,
-    };
+    let gap = part_gap(model, part);
     let assembles = margin.assembles();
     // A problem without variables (everything held, or fixed by the closures) is the
     // one-point case of `max_norm`.

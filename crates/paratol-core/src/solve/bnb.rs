@@ -33,7 +33,7 @@
 //! far (the cell stays open).
 
 use super::repair::Repairer;
-use super::sphere::{cell_bound, Mesh};
+use super::sphere::{cell_bound, Mesh, RADIUS_RESOLUTION};
 pub use super::status::{BoundStatus, NotCertifiedReason};
 use super::{SolveSettings, SupportOracle};
 use crate::error::{Error, Result};
@@ -543,13 +543,18 @@ fn run(
             return Ok(());
         }
         let Some(cell) = heap.pop() else { break };
+        // A cell whose radius reads as 0 is split no further: the excess of its bound
+        // over its vertices' support values, 1/cos r − 1 ≈ r²/2, already rounds away
+        // against 1, so its children bound no less; what is left is the support values'
+        // own accuracy.
         let radius = s.mesh.angular_radius(cell.tri);
-        if radius < 1e-9 && s.polish(cell.tri, gap)? {
+        let too_small = radius < RADIUS_RESOLUTION;
+        if too_small && s.polish(cell.tri, gap)? {
             // A better point was found: the loop decides again with the raised LB.
             heap.push(cell);
             continue;
         }
-        if radius < 1e-9 {
+        if too_small {
             let why = NotCertifiedReason::AccuracyLimit {
                 radius,
                 cell_bound: cell.bound,

@@ -9,6 +9,13 @@ use std::collections::HashMap;
 mod cell;
 pub use cell::cell_bound;
 
+/// The smallest non-zero angle [`Mesh::angular_radius`] returns, rad: the arccosine of
+/// the largest double below 1, acos(1 − ε/2) = √ε (ε = [`f64::EPSILON`], to the last bit;
+/// the next term, ε^1.5/24, is below half its ulp). A true radius below about √(ε/2) has a
+/// cosine that rounds to 1 and reads as 0, so a radius below this constant is one the
+/// computation cannot tell from 0.
+pub const RADIUS_RESOLUTION: f64 = 1.0 / (1u64 << 26) as f64;
+
 /// A unit direction in the output space of G.
 pub type Dir = [f64; 3];
 
@@ -151,7 +158,8 @@ impl Mesh {
             .collect()
     }
 
-    /// The triangle's largest angle between its centre direction and a vertex (rad).
+    /// The triangle's largest angle between its centre direction and a vertex (rad):
+    /// either 0 or at least [`RADIUS_RESOLUTION`].
     pub fn angular_radius(&self, t: [usize; 3]) -> f64 {
         let c = Unit::new_normalize(t.iter().map(|&i| vec3(&self.dirs[i])).sum::<Vector3<f64>>());
         t.iter()
@@ -163,6 +171,31 @@ impl Mesh {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_radius_resolution_is_the_smallest_nonzero_radius_the_computation_gives() {
+        assert_eq!(RADIUS_RESOLUTION, f64::EPSILON.sqrt());
+        let below_one = 1.0 - 0.5 * f64::EPSILON;
+        assert_eq!(below_one.acos(), RADIUS_RESOLUTION);
+        assert_eq!(1.0f64.acos(), 0.0);
+        // A triangle of true radius 5e-9 rad about the x axis reads 0; one of 3e-8 rad
+        // reads at least the resolution.
+        for (r, reads_zero) in [(5e-9, true), (3e-8, false)] {
+            let dirs = (0..3)
+                .map(|k| {
+                    let a = f64::from(k) * 2.0 * std::f64::consts::PI / 3.0;
+                    normalise(Vector3::new(1.0, r * a.cos(), r * a.sin()))
+                })
+                .collect();
+            let mesh = Mesh {
+                dirs,
+                midpoints: HashMap::new(),
+            };
+            let radius = mesh.angular_radius([0, 1, 2]);
+            assert_eq!(radius == 0.0, reads_zero, "{r}: {radius}");
+            assert!(radius == 0.0 || radius >= RADIUS_RESOLUTION, "{radius}");
+        }
+    }
 
     #[test]
     fn octahedron_has_8_octants_and_a_hemisphere_takes_4() {

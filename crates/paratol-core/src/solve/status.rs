@@ -10,6 +10,7 @@
 //! results.csv leaves both cells empty. An LB of −∞ is something else: a bound that
 //! stopped before any feasible point was known (status `NotConverged`), still valid.
 
+use super::sphere::RADIUS_RESOLUTION;
 use super::Status;
 use serde::{Serialize, Serializer};
 
@@ -80,8 +81,9 @@ pub enum NotCertifiedReason {
     /// The cell to split next is below the angular size at which a support value's
     /// accuracy can still separate its vertices, and its bound stays above LB + gap.
     AccuracyLimit {
-        /// The cell's angular radius, rad (0 below 1.5e-8 rad, where its cosine rounds
-        /// to 1).
+        /// The cell's angular radius as computed, rad: below
+        /// [`RADIUS_RESOLUTION`](super::sphere::RADIUS_RESOLUTION), so 0 (the cell's
+        /// size reads as 0).
         radius: f64,
         /// The cell's upper bound, in the problem's unit (rad or m).
         cell_bound: f64,
@@ -135,8 +137,11 @@ impl std::fmt::Display for NotCertifiedReason {
                 "a cell of angular radius {} rad still bounds {cell_bound:e} against {lb:e}: the \
                  SOCP accuracy limits the bound to a gap of {:.1e} (asked {gap:.1e}); widen \
                  {GAPS} to at least that",
-                // Below 1.5e-8 rad the cosine of the radius rounds to 1 (radius 0).
-                if *radius > 0.0 { format!("{radius:.1e}") } else { "< 1.5e-8".into() },
+                if *radius > 0.0 {
+                    format!("{radius:.1e}")
+                } else {
+                    format!("< {RADIUS_RESOLUTION:.1e}")
+                },
                 cell_bound - lb
             )
             }

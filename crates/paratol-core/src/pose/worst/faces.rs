@@ -52,8 +52,57 @@ impl Ord for Node {
 pub enum Search {
     /// UB − LB within the gap.
     Converged,
-    /// Stopped with the bounds reached (the reason).
-    Stopped(String),
+    /// Stopped with the bounds reached, for this reason.
+    Stopped(StopReason),
+}
+
+/// Why the search over faces stopped short of its gap. The bounds reached stay proven in
+/// every case; the variants differ in what would help. The figures are t* values
+/// (dimensionless clearance scales).
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum StopReason {
+    /// The face to split next has no finite bound: its conic solve failed.
+    FaceUnproven,
+    /// The face to split next is a single robot whose own t* is proven only to
+    /// [lb, ub], wider than the gap: the solver's accuracy, not the search, limits it.
+    SingleRobot { lb: f64, ub: f64, gap: f64 },
+    /// As many faces were bounded as one pose may.
+    FaceCap {
+        /// The cap: [`WORST_MAX_FACES`](super::WORST_MAX_FACES), or the sweep's cap of
+        /// solves when lower.
+        cap: usize,
+        lb: f64,
+        ub: f64,
+        gap: f64,
+    },
+}
+
+/// The message after `not_certified: ` in results.csv, with what to change.
+impl std::fmt::Display for StopReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        // What shrinks the search: the box's free components are its branching variables.
+        const FEWER: &str = "fewer bounded components (geometric_error entries with \
+                             min < max) or narrower ranges need fewer faces";
+        match self {
+            StopReason::FaceUnproven => f.write_str(
+                "a face's bound could not be proven (its solve failed); the bounds so far \
+                 are proven, the pose's closures are badly scaled for the solver",
+            ),
+            StopReason::SingleRobot { lb, ub, gap } => write!(
+                f,
+                "a single robot's t* is bounded only to [{lb:e}, {ub:e}] against a gap of \
+                 {gap:.1e}: the solver's accuracy limits the bound, and no setting of \
+                 the file narrows it (the gap of t*_max is fixed at {} of LB)",
+                super::MARGIN_GAP
+            ),
+            StopReason::FaceCap { cap, lb, ub, gap } => write!(
+                f,
+                "reached the cap of {cap} face bounds with t*_max in [{lb:e}, {ub:e}] \
+                 against a gap of {gap:.1e}; {FEWER}"
+            ),
+        }
+    }
 }
 
 /// The outcome: an upper bound and how the search ended (the lower bound and its robot
@@ -145,20 +194,25 @@ pub fn branch_and_bound(
             return Ok(finish(&heap, dropped, inc.lb, Search::Converged, nodes));
         }
         if !top.ub.is_finite() {
-            let why = "a face's bound could not be proven (its solve failed)".to_string();
+            let why = StopReason::FaceUnproven;
             return Ok(finish(&heap, dropped, inc.lb, Search::Stopped(why), nodes));
         }
         let Some(branch) = top.branch else {
             // A single robot whose proven t* interval is wider than the gap.
-            let why = format!(
-                "a single robot's t* is bounded only to [{:e}, {:e}]: the solver's accuracy \
-                 limits the bound",
-                inc.lb, top.ub
-            );
+            let why = StopReason::SingleRobot {
+                lb: inc.lb,
+                ub: top.ub,
+                gap: gap(inc.lb),
+            };
             return Ok(finish(&heap, dropped, inc.lb, Search::Stopped(why), nodes));
         };
         if nodes + 2 > max_nodes {
-            let why = format!("reached the cap of {max_nodes} face bounds");
+            let why = StopReason::FaceCap {
+                cap: max_nodes,
+                lb: inc.lb,
+                ub: top.ub.max(dropped),
+                gap: gap(inc.lb),
+            };
             return Ok(finish(&heap, dropped, inc.lb, Search::Stopped(why), nodes));
         }
         let Some(node) = heap.pop() else { break };

@@ -3,7 +3,7 @@
 
 use nalgebra::DVector;
 
-use super::faces::{branch_and_bound, Search};
+use super::faces::{branch_and_bound, Search, StopReason};
 use super::gauge::evaluate;
 use super::vertex::{phi, Incumbent};
 use crate::problem::worst::GaugeData;
@@ -31,7 +31,7 @@ pub enum WorstStatus {
     /// shown by the vertex written out, as the single-robot margin shows it).
     ClosuresUnreachable,
     /// Stopped before the gap (cap, failed solve); LB and UB are still proven.
-    NotCertified(String),
+    NotCertified(StopReason),
 }
 
 impl WorstStatus {

@@ -14,6 +14,7 @@ pub mod margin;
 pub mod pose;
 pub mod vertex;
 
+pub use faces::StopReason;
 pub use margin::{worst_margin, EveryRobot, WorstMargin, WorstStatus, MARGIN_GAP, WORST_MAX_FACES};
 pub use pose::{analyse_worst, WorstPose};
 

@@ -9,7 +9,7 @@ use super::margin::{worst_margin, WorstMargin};
 use crate::linear::{Layout, LinearModel};
 use crate::model::Model;
 use crate::pose::effectors::max_over;
-use crate::pose::parts::{bound_of, certified_bound, no_bound, ErrorBound, PoseSettings};
+use crate::pose::parts::{bound_of, certified_bound, no_bound, part_gap, ErrorBound, PoseSettings};
 use crate::problem::max_error::max_errors_box;
 use crate::problem::worst::{assembly_gauge, GeometricBox};
 use crate::problem::{ErrorPart, MaxErrorProblem};
@@ -58,8 +58,8 @@ pub fn analyse_worst(
             model, layout, &me_p, parts[1], &gbox, settings,
         )?);
     }
-    let orientation = max_over(&per_o.iter().collect::<Vec<_>>());
-    let position = max_over(&per_p.iter().collect::<Vec<_>>());
+    let orientation = max_over(&per_o.iter().collect::<Vec<_>>(), part_gap(model, parts[0]));
+    let position = max_over(&per_p.iter().collect::<Vec<_>>(), part_gap(model, parts[1]));
     Ok(WorstPose {
         socps: margin.socps + orientation.socps + position.socps,
         margin,
@@ -83,10 +83,7 @@ fn worst_error(
     if !me.consistent {
         return Ok(no_bound(BoundStatus::Infeasible, me));
     }
-    let gap = match part {
-        ErrorPart::Orientation => model.gaps.orientation,
-        ErrorPart::Position => model.gaps.position,
-    };
+    let gap = part_gap(model, part);
     let bound = certified_bound(me, gap, &settings.solve, &[])?;
     let mut out = bound_of(bound, me);
     if out.worst.len() == me.all.layout_col.len() {

@@ -2,8 +2,10 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use super::faces::{branch_and_bound, Search, StopReason};
 use super::margin::{worst_margin, WorstStatus};
 use super::vertex::rhs_at;
+use super::vertex::Incumbent;
 use crate::problem::select::Bound;
 use crate::problem::worst::GaugeData;
 use crate::solve::SolveSettings;
@@ -74,6 +76,50 @@ fn box_clearances_give_the_enumerated_maximum_of_a_max_norm() {
     check(&d, &|b| {
         (0..3).map(|i| b[i].abs() / beta[i]).fold(0.0, f64::max)
     });
+}
+
+#[test]
+fn a_capped_search_says_which_cap_with_proven_bounds_around_the_maximum() {
+    let beta = [1.0, 2.0, 0.5];
+    let bounds = (0..3)
+        .map(|i| Bound {
+            cols: vec![i],
+            bound: beta[i],
+        })
+        .collect();
+    let e = DMatrix::from_fn(3, 8, |i, j| {
+        0.1 * (((i * 8 + j) * 7 % 11) as f64 - 5.0) / 5.0
+    });
+    let d = data(bounds, 3, DVector::from_vec(vec![0.2, -0.4, 0.1]), e);
+    let t_star = |b: &DVector<f64>| (0..3).map(|i| b[i].abs() / beta[i]).fold(0.0, f64::max);
+    let exact = enumerate(&d, &t_star);
+    let settings = SolveSettings::default();
+    let mut inc = Incumbent::new();
+    inc.ascend(&d, vec![1.0; 8], &settings).unwrap();
+    // A zero gap no rounded bound meets: the search splits until its cap of one face.
+    let bound = branch_and_bound(&d, &mut inc, &|_| 0.0, 1, &settings).unwrap();
+    let Search::Stopped(why) = &bound.search else {
+        panic!("a zero gap is met: {bound:?}");
+    };
+    let StopReason::FaceCap { cap, lb, ub, gap } = why else {
+        panic!("{why}");
+    };
+    assert_eq!((*cap, *gap), (1, 0.0));
+    assert_eq!(
+        (*lb, *ub),
+        (inc.lb, bound.ub),
+        "the reason gives the bounds reached"
+    );
+    assert!(
+        *lb <= exact * (1.0 + 1e-7) && *ub >= exact * (1.0 - 1e-9),
+        "{why} {exact}"
+    );
+    let text = WorstStatus::NotCertified(why.clone()).to_string();
+    assert!(
+        text.starts_with("not_certified: reached the cap of 1 face bounds")
+            && text.contains("geometric_error"),
+        "{text}"
+    );
 }
 
 #[test]
