@@ -190,6 +190,44 @@ fn biped_feet_are_certified_per_frame_and_match_the_nonlinear_model() {
     }
 }
 
+/// The pose's status is that of the maximum's own interval, on a real pair of feet: a
+/// foot that stopped short of its gap no longer matters once its UB is below the other
+/// foot's LB, and decides the status when it is above LB + gap.
+#[test]
+fn an_unfinished_foot_below_the_other_leaves_the_maximum_certified() {
+    use paratol::analysis::effectors::max_over;
+    use paratol::solve::{BoundStatus, NotCertifiedReason};
+    let model = load(&fixture("digit_2legs_feet.yaml"), None).expect("loads");
+    let (robot, a, _) = analysed(model);
+    let gap = robot.model.gaps.position;
+    let bounds: Vec<_> = a.effectors.iter().map(|e| &e.position).collect();
+    let max = max_over(&bounds, gap);
+    assert_eq!(
+        (max.lb, max.ub, &max.status),
+        (a.position.lb, a.position.ub, &a.position.status)
+    );
+    let top = (0..bounds.len())
+        .max_by(|&i, &j| bounds[i].lb.total_cmp(&bounds[j].lb))
+        .expect("two feet");
+    let (high, other) = (bounds[top], bounds[1 - top]);
+    assert!(high.status.is_certified() && high.ub - high.lb <= gap);
+    let capped = BoundStatus::NotConverged(NotCertifiedReason::SocpCap { cap: 5 });
+    // The other foot as a run stopped at a cap would leave it: a valid but wide interval.
+    let mut stopped = other.clone();
+    stopped.status = capped.clone();
+    stopped.lb = 0.5 * other.lb;
+    stopped.ub = high.lb;
+    let m = max_over(&[high, &stopped], gap);
+    assert_eq!((m.lb, m.ub), (high.lb, high.ub));
+    assert_eq!(m.status, BoundStatus::Certified);
+    assert_eq!(m.worst, high.worst, "the worst case is the higher foot's");
+    // Above the higher foot's LB by more than the gap: undecided, with the stopped status.
+    stopped.ub = high.lb + 2.0 * gap;
+    let m = max_over(&[high, &stopped], gap);
+    assert_eq!((m.lb, m.ub), (high.lb, stopped.ub));
+    assert_eq!(m.status, capped);
+}
+
 #[test]
 fn biped_check_passes_with_both_feet_and_names_the_fix_with_one() {
     let dir = fixture("");
