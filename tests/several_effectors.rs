@@ -381,3 +381,186 @@ fn export_without_at_gives_the_initial_pose_problem_of_each_end_effector() {
         );
     }
 }
+
+/// A population cell or JSON number: None for an empty cell or null, ±∞ for an open end.
+fn cell(s: &str) -> Option<f64> {
+    (!s.is_empty()).then(|| s.parse().expect("a number"))
+}
+
+/// The q-quantile of `values` and its exact 95 % interval, from the sorted sample
+/// (docs/population.md: X₍⌈q·n⌉₎ and [X₍l₎, X₍u₎], an open end beyond the sample).
+fn order_statistics(values: &[f64], level: f64) -> [f64; 3] {
+    use paratol::population::stats::{order_interval, CONFIDENCE};
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    let rank = (level * n as f64 - 1e-9).ceil() as usize;
+    let (l, u) = order_interval(level, n, CONFIDENCE);
+    let lo = if l == 0 { f64::NEG_INFINITY } else { v[l - 1] };
+    let hi = if u > n { f64::INFINITY } else { v[u - 1] };
+    [v[rank - 1], lo, hi]
+}
+
+/// Two quantiles of samples whose entries differ by at most `gap` each (both certified to
+/// it) differ by at most `gap`; infinite ends must agree.
+fn assert_quantile(what: &str, got: [Option<f64>; 3], expected: [f64; 3], gap: f64) {
+    for (g, e) in got.iter().zip(expected) {
+        let g = g.unwrap_or_else(|| panic!("{what}: a quantile is missing"));
+        let same = if e.is_finite() {
+            (g - e).abs() <= gap + 1e-6 * e.abs()
+        } else {
+            g == e
+        };
+        assert!(same, "{what}: {got:?} against {expected:?}");
+    }
+}
+
+#[test]
+fn population_quantiles_per_foot_are_those_of_each_robot_analysed_alone() {
+    use paratol::analysis::sweep_assembled;
+    use paratol::kin::{assemble_grid, Grid};
+    use paratol::model::GeomMode;
+    use paratol::population::robots::Robots;
+
+    let model = load(&fixture("quadruped_linear_draws.yaml"), None).expect("loads");
+    let names: Vec<String> = model.platforms().iter().map(|p| p.name.clone()).collect();
+    let gaps = model.gaps.clone();
+    let robot = Robot::new(model);
+    let n = 6;
+    let tmp = tempfile::tempdir().expect("a temporary folder");
+    let out_dir = tmp.path().join("pop");
+    let out_arg = out_dir.to_str().expect("utf-8");
+    let analyze = run(
+        &fixture(""),
+        &["analyze", "quadruped_linear_draws.yaml", "--no-plots", "--out", out_arg],
+    );
+    assert!(
+        matches!(analyze.status.code(), Some(0 | 1)),
+        "{}",
+        text(&analyze.stderr)
+    );
+
+    // The oracle: robot k's draw as fixed `value:` errors, swept as a single robot.
+    let assemblies = assemble_grid(&robot.model, &Grid::new(&robot.model).expect("grid"));
+    let robots = Robots::of(&robot.model, &robot.layout, n);
+    let settings = PoseSettings::new(SourceSet::All);
+    // alone[k][p][frame] = (orientation UB, position UB); None where p is unreachable.
+    let mut alone: Vec<Vec<Option<Vec<[f64; 2]>>>> = Vec::new();
+    for k in 0..n {
+        let g = robots.draw(k);
+        let mut m = robot.model.clone();
+        for (i, s) in robot.layout.geometric.iter().enumerate() {
+            let v = nalgebra::Vector6::from_iterator(g.rows(6 * i, 6).iter().copied());
+            m.geometric_error[s.at] = Some(v);
+        }
+        m.population.mode = GeomMode::Single;
+        let sweep = sweep_assembled(&Robot::new(m), &assemblies, &settings, 2, &|| {})
+            .expect("the robot alone");
+        alone.push(
+            sweep
+                .records
+                .iter()
+                .map(|r| {
+                    let a = r.analysis.as_ref()?;
+                    assert!(a.status().is_certified(), "robot {k}: {}", a.status());
+                    Some(
+                        a.effectors
+                            .iter()
+                            .map(|e| [e.orientation.ub, e.position.ub])
+                            .collect(),
+                    )
+                })
+                .collect(),
+        );
+    }
+    let reachable: Vec<usize> = (0..assemblies.len())
+        .filter(|&p| alone[0][p].is_some())
+        .collect();
+    assert!(reachable.len() >= 2, "a grid of several poses");
+
+    // population.csv: per pose, each foot's quantiles over the robots analysed there.
+    let csv = std::fs::read_to_string(out_dir.join("population.csv")).expect("population.csv");
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), assemblies.len(), "one row per grid pose");
+    let at = |row: &[&str], name: &str| {
+        let i = header.iter().position(|h| *h == name);
+        cell(row[i.unwrap_or_else(|| panic!("no column {name}"))])
+    };
+    let parts = [
+        ("orientation_error_ub_rad", gaps.orientation),
+        ("position_error_ub_m", gaps.position),
+    ];
+    let levels = [(0.5, "q50"), (0.9, "q90"), (0.99, "q99")];
+    let mut spread = false;
+    for &p in &reachable {
+        let row = &rows[p];
+        for (i, frame) in names.iter().enumerate() {
+            for (j, (part, gap)) in parts.iter().enumerate() {
+                let values: Vec<f64> = (0..n)
+                    .map(|k| alone[k][p].as_ref().expect("reachable")[i][j])
+                    .collect();
+                spread |= values.iter().any(|&v| (v - values[0]).abs() > 10.0 * gap);
+                for (level, tag) in levels {
+                    let col = format!("ee_{frame}_{part}_{tag}");
+                    let got = [
+                        at(row, &col),
+                        at(row, &format!("{col}_lo")),
+                        at(row, &format!("{col}_hi")),
+                    ];
+                    let what = format!("pose {p} {col}");
+                    assert_quantile(&what, got, order_statistics(&values, level), *gap);
+                    // The maximum over the frames is at least each frame's, robot by robot,
+                    // so its order statistics are too.
+                    let all = at(row, &format!("{part}_{tag}")).expect("all frames");
+                    assert!(all >= got[0].expect("value"), "{what}: {all} below it");
+                }
+            }
+        }
+    }
+    assert!(spread, "the drawn robots differ beyond the gaps: the check can fail");
+
+    // summary.json: each foot's quantiles of every robot's worst bound over the grid.
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out_dir.join("summary.json")).expect("summary.json"),
+    )
+    .expect("JSON");
+    let frames = summary["end_effectors"].as_array().expect("end_effectors");
+    assert_eq!(frames.len(), names.len());
+    let json = |v: &serde_json::Value, open: f64| match v {
+        serde_json::Value::Null => Some(open),
+        v => v.as_f64(),
+    };
+    for (i, (frame, e)) in names.iter().zip(frames).enumerate() {
+        assert_eq!(e["name"], *frame);
+        for (j, (part, gap)) in parts.iter().enumerate() {
+            let worst: Vec<f64> = (0..n)
+                .map(|k| {
+                    reachable
+                        .iter()
+                        .map(|&p| alone[k][p].as_ref().expect("reachable")[i][j])
+                        .fold(f64::NEG_INFINITY, f64::max)
+                })
+                .collect();
+            let key = format!("worst_{part}");
+            let (per, all) = (
+                e[&key].as_array().expect("quantiles"),
+                summary[&key].as_array().expect("quantiles"),
+            );
+            for (l, (level, _)) in levels.iter().enumerate() {
+                let q = &per[l];
+                assert_eq!(q["level"].as_f64(), Some(*level));
+                let got = [
+                    json(&q["value"], f64::NAN),
+                    json(&q["lo"], f64::NEG_INFINITY),
+                    json(&q["hi"], f64::INFINITY),
+                ];
+                let what = format!("{frame} {key} q{level}");
+                assert_quantile(&what, got, order_statistics(&worst, *level), *gap);
+                let total = all[l]["value"].as_f64().expect("all frames");
+                assert!(total >= got[0].expect("value"), "{what}: {total} below it");
+            }
+        }
+    }
+}

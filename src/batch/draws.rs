@@ -18,7 +18,7 @@ use crate::error::{Error, Result};
 use crate::model::digest::hash_parts;
 use crate::model::text_input::{read_bytes, Input};
 use crate::population::exact::SliceAt;
-use crate::population::run::{Full, Sizes};
+use crate::population::run::{EffectorFull, Full, Sizes};
 use crate::report::study_files::Studies;
 use crate::sweep::PoseStatus;
 
@@ -100,6 +100,17 @@ pub struct FullRecord {
     pub stress: u64,
     /// results.csv's status text.
     pub status: String,
+    /// Each end effector's bounds when `platform:` names several (absent for one).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub effectors: Vec<EffectorRecord>,
+}
+
+/// One end effector's bounds of a robot analysed in full ([`EffectorFull`], as bits).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EffectorRecord {
+    pub orientation_ub: u64,
+    pub position_ub: u64,
+    pub certified: bool,
 }
 
 /// The shard's robots at one reachable pose ([`SliceAt`], numbers as bits).
@@ -148,6 +159,15 @@ impl FullRecord {
             position_ub: f.position_ub.to_bits(),
             stress: f.stress.to_bits(),
             status: f.status.as_str().to_string(),
+            effectors: f
+                .effectors
+                .iter()
+                .map(|e| EffectorRecord {
+                    orientation_ub: e.orientation_ub.to_bits(),
+                    position_ub: e.position_ub.to_bits(),
+                    certified: e.certified,
+                })
+                .collect(),
         }
     }
 
@@ -161,6 +181,15 @@ impl FullRecord {
             position_ub: f64::from_bits(self.position_ub),
             stress: f64::from_bits(self.stress),
             status,
+            effectors: self
+                .effectors
+                .iter()
+                .map(|e| EffectorFull {
+                    orientation_ub: f64::from_bits(e.orientation_ub),
+                    position_ub: f64::from_bits(e.position_ub),
+                    certified: e.certified,
+                })
+                .collect(),
         })
     }
 }

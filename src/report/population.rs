@@ -25,13 +25,30 @@ const FIGURES: [&str; 5] = [
     "max_von_mises_Pa",
 ];
 
+/// The per-end-effector figures of population.csv, each prefixed `ee_<frame>_` and with
+/// a quantile at every level (written only when `platform:` names several frames).
+const EFFECTOR_FIGURES: [&str; 2] = ["orientation_error_ub_rad", "position_error_ub_m"];
+
 /// `q50`, `q90`, `q99`.
 fn level_tag(level: f64) -> String {
     format!("q{}", (level * 100.0).round())
 }
 
-/// The header of population.csv.
-pub fn header(result: &PopulationResult) -> Vec<String> {
+/// `f_q50`, `f_q50_lo`, `f_q50_hi`, … for figure `f`.
+fn quantile_columns(h: &mut Vec<String>, f: &str) {
+    for l in LEVELS {
+        let t = level_tag(l);
+        h.extend([
+            format!("{f}_{t}"),
+            format!("{f}_{t}_lo"),
+            format!("{f}_{t}_hi"),
+        ]);
+    }
+}
+
+/// The header of population.csv; `frames` names the end effectors when there are several
+/// (empty for one).
+pub fn header(result: &PopulationResult, frames: &[String]) -> Vec<String> {
     let mut h = result.columns.clone();
     h.extend(
         [
@@ -45,13 +62,11 @@ pub fn header(result: &PopulationResult) -> Vec<String> {
         .map(String::from),
     );
     for f in FIGURES {
-        for l in LEVELS {
-            let t = level_tag(l);
-            h.extend([
-                format!("{f}_{t}"),
-                format!("{f}_{t}_lo"),
-                format!("{f}_{t}_hi"),
-            ]);
+        quantile_columns(&mut h, f);
+    }
+    for frame in frames {
+        for f in EFFECTOR_FIGURES {
+            quantile_columns(&mut h, &format!("ee_{}_{f}", super::results::safe(frame)));
         }
     }
     h.extend(
@@ -75,11 +90,15 @@ fn quantile_cells(out: &mut Vec<String>, q: &[Quantile]) {
     }
 }
 
-/// population.csv as text.
-pub fn population_csv(result: &PopulationResult, stats: &[Option<PoseStats>]) -> Result<String> {
+/// population.csv as text; `frames` as for [`header`].
+pub fn population_csv(
+    result: &PopulationResult,
+    stats: &[Option<PoseStats>],
+    frames: &[String],
+) -> Result<String> {
     let to_err = |e: csv::Error| crate::Error::Usage(format!("cannot format population.csv: {e}"));
     let mut w = csv::Writer::from_writer(Vec::new());
-    let header = header(result);
+    let header = header(result, frames);
     w.write_record(&header).map_err(to_err)?;
     for (p, coords) in result.coords.iter().enumerate() {
         let mut row: Vec<String> = coords.iter().map(|&v| num(v)).collect();
@@ -100,6 +119,12 @@ pub fn population_csv(result: &PopulationResult, stats: &[Option<PoseStats>]) ->
                     &s.stress,
                 ] {
                     quantile_cells(&mut row, q);
+                }
+                // Without robots analysed in full the frames have no quantiles.
+                for i in 0..frames.len() {
+                    let e = s.effectors.get(i);
+                    quantile_cells(&mut row, e.map_or(&[], |e| &e.orientation_ub));
+                    quantile_cells(&mut row, e.map_or(&[], |e| &e.position_ub));
                 }
                 row.push(d.full.len().to_string());
                 row.push(s.not_certified.to_string());
@@ -194,6 +219,15 @@ pub struct RequirementJson {
     pub met: bool,
 }
 
+/// One end effector's quantiles of each robot's worst error bounds over the grid.
+#[derive(Debug, Clone, Serialize)]
+pub struct EffectorJson {
+    /// The frame's name as the tolerance file wrote it.
+    pub name: String,
+    pub worst_orientation_error_ub_rad: Vec<QuantileJson>,
+    pub worst_position_error_ub_m: Vec<QuantileJson>,
+}
+
 /// summary.json of a population.
 #[derive(Debug, Clone, Serialize)]
 pub struct PopulationSummary {
@@ -221,6 +255,9 @@ pub struct PopulationSummary {
     pub worst_position_error_ub_m: Vec<QuantileJson>,
     #[serde(rename = "worst_max_von_mises_Pa")]
     pub worst_max_von_mises_pa: Vec<QuantileJson>,
+    /// Per end effector when `platform:` names several (absent for one).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub end_effectors: Vec<EffectorJson>,
     /// The yield curve holds (no closure mismatch enters the right-hand sides).
     pub yield_curve: bool,
     /// The largest geometric-tolerance scale at which 99 % of the drawn robots assemble
@@ -235,11 +272,12 @@ pub struct PopulationSummary {
     pub requirements: Vec<RequirementJson>,
 }
 
-/// The summary of `result` with its grid statistics.
+/// The summary of `result` with its grid statistics; `frames` as for [`header`].
 pub fn summary(
     result: &PopulationResult,
     grid: &GridStats,
     stats: &[Option<PoseStats>],
+    frames: &[String],
 ) -> PopulationSummary {
     let reachable = result.poses.iter().flatten().count();
     let min_fraction = stats
@@ -264,6 +302,20 @@ pub fn summary(
         worst_orientation_error_ub_rad: quantiles_json(&grid.worst_orientation_ub),
         worst_position_error_ub_m: quantiles_json(&grid.worst_position_ub),
         worst_max_von_mises_pa: quantiles_json(&grid.worst_stress),
+        end_effectors: frames
+            .iter()
+            .enumerate()
+            .map(|(i, name)| {
+                let e = grid.worst_effectors.get(i);
+                EffectorJson {
+                    name: name.clone(),
+                    worst_orientation_error_ub_rad: quantiles_json(
+                        e.map_or(&[], |e| &e.orientation_ub),
+                    ),
+                    worst_position_error_ub_m: quantiles_json(e.map_or(&[], |e| &e.position_ub)),
+                }
+            })
+            .collect(),
         yield_curve: result.homogeneous,
         scale_for_99_percent_yield: if result.homogeneous {
             grid.scale_for_99.filter(|s| s.is_finite())
@@ -312,9 +364,10 @@ pub fn write_population_timed(
 ) -> Result<Written> {
     let stats = pose_stats(result);
     let grid = grid_stats(result, &model.requirements);
+    let frames = super::results_effectors::frames(model);
     let mut files = vec![dir.join("population.csv"), dir.join("summary.json")];
-    write_atomic(&files[0], population_csv(result, &stats)?.as_bytes())?;
-    let mut summary = summary(result, &grid, &stats);
+    write_atomic(&files[0], population_csv(result, &stats, &frames)?.as_bytes())?;
+    let mut summary = summary(result, &grid, &stats, &frames);
     if !timed {
         summary.elapsed_s = None;
     }

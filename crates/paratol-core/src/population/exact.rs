@@ -114,14 +114,7 @@ fn slice_at(
         at.energy.push(energy);
         if k < sizes.error_draws.min(sizes.draws) {
             let a = parts::analyse_linear(model, &robot.graph, layout, &data, &lin_k, settings)?;
-            at.full.push(Full {
-                margin: a.assembly_margin,
-                energy: a.energy,
-                orientation_ub: a.orientation.ub,
-                position_ub: a.position.ub,
-                stress: a.beam_stress.iter().map(|s| s.1).fold(0.0, f64::max),
-                status: a.status(),
-            });
+            at.full.push(Full::of(&a));
         }
     }
     Ok(at)

@@ -46,15 +46,59 @@ pub struct Sizes {
 }
 
 /// One robot fully analysed at one pose.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Full {
     pub margin: f64,
     pub energy: f64,
+    /// The maxima over the end effectors (rad, m).
     pub orientation_ub: f64,
     pub position_ub: f64,
     /// Largest von Mises stress over the beams, Pa (0 without beams).
     pub stress: f64,
     pub status: PoseStatus,
+    /// Each end effector's bounds when `platform:` names several, in
+    /// `Model::platforms` order (empty for one: its figures are the ones above).
+    pub effectors: Vec<EffectorFull>,
+}
+
+/// One end effector's upper error bounds for a robot analysed in full at one pose.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EffectorFull {
+    /// rad.
+    pub orientation_ub: f64,
+    /// m.
+    pub position_ub: f64,
+    /// Both of this frame's bounds are proven (as [`PoseStatus::is_certified`]).
+    pub certified: bool,
+}
+
+impl Full {
+    /// The figures of a robot's analysis at one pose.
+    pub fn of(a: &parts::PoseAnalysis) -> Full {
+        let held = a.held.is_some();
+        Full {
+            margin: a.assembly_margin,
+            energy: a.energy,
+            orientation_ub: a.orientation.ub,
+            position_ub: a.position.ub,
+            stress: a.beam_stress.iter().map(|s| s.1).fold(0.0, f64::max),
+            status: a.status(),
+            effectors: a
+                .effectors
+                .iter()
+                .map(|e| EffectorFull {
+                    orientation_ub: e.orientation.ub,
+                    position_ub: e.position.ub,
+                    certified: PoseStatus::of_bounds(
+                        &e.orientation.status,
+                        &e.position.status,
+                        held,
+                    )
+                    .is_certified(),
+                })
+                .collect(),
+        }
+    }
 }
 
 /// The robots at one reachable pose.
@@ -451,14 +495,7 @@ impl PoseWork<'_> {
             .with_geometric(&self.g.column(k).into_owned());
         let a =
             parts::analyse_linear(model, &self.robot.graph, layout, &data, &lin, self.settings)?;
-        Ok(Full {
-            margin: a.assembly_margin,
-            energy: a.energy,
-            orientation_ub: a.orientation.ub,
-            position_ub: a.position.ub,
-            stress: a.beam_stress.iter().map(|s| s.1).fold(0.0, f64::max),
-            status: a.status(),
-        })
+        Ok(Full::of(&a))
     }
 }
 

@@ -3,7 +3,7 @@
 //! fraction meeting each requirement), with their 95 % intervals.
 
 use super::curve;
-use super::run::{Full, PopulationResult, LEVELS};
+use super::run::{EffectorFull, Full, PopulationResult, LEVELS};
 use super::stats::{quantile, Fraction, Quantile};
 use crate::model::Requirements;
 
@@ -22,6 +22,17 @@ pub struct PoseStats {
     pub stress: Vec<Quantile>,
     /// Robots analysed in full whose bounds are not certified here.
     pub not_certified: usize,
+    /// Per end effector when `platform:` names several (`Model::platforms` order; empty
+    /// for one frame or without error draws): the same quantiles of that frame's bounds.
+    pub effectors: Vec<EffectorStats>,
+}
+
+/// One end effector's error quantiles at [`LEVELS`]: at a pose over the robots analysed
+/// in full, or over the grid of each such robot's worst bound for that frame.
+#[derive(Debug, Clone)]
+pub struct EffectorStats {
+    pub orientation_ub: Vec<Quantile>,
+    pub position_ub: Vec<Quantile>,
 }
 
 /// One requirement over the robots: how many meet it, and the verdict.
@@ -54,6 +65,10 @@ pub struct GridStats {
     pub worst_orientation_ub: Vec<Quantile>,
     pub worst_position_ub: Vec<Quantile>,
     pub worst_stress: Vec<Quantile>,
+    /// Per end effector when `platform:` names several (empty for one): quantiles of
+    /// each robot's worst bound for that frame, as `worst_orientation_ub` and
+    /// `worst_position_ub` are for the maxima over the frames.
+    pub worst_effectors: Vec<EffectorStats>,
     /// (pose, robot) pairs that assemble, over those known: the grid's mean fraction.
     pub assemble_fraction: Option<f64>,
     /// The largest uniform scale of the geometric bounds at which 99 % of the drawn
@@ -86,6 +101,17 @@ pub fn pose_stats(result: &PopulationResult) -> Vec<Option<PoseStats>> {
                 position_ub: levels(&col(|f| f.position_ub)),
                 stress: levels(&col(|f| f.stress)),
                 not_certified: p.full.iter().filter(|f| !f.status.is_certified()).count(),
+                effectors: (0..frames(p.full.first()))
+                    .map(|i| {
+                        let col = |f: fn(&EffectorFull) -> f64| {
+                            p.full.iter().map(|r| of_frame(r, i, f)).collect::<Vec<f64>>()
+                        };
+                        EffectorStats {
+                            orientation_ub: levels(&col(|e| e.orientation_ub)),
+                            position_ub: levels(&col(|e| e.position_ub)),
+                        }
+                    })
+                    .collect(),
             })
         })
         .collect()
@@ -104,6 +130,56 @@ fn worst_full(result: &PopulationResult, k: usize, f: fn(&Full) -> f64, proof: b
         worst = worst.max(v);
     }
     worst
+}
+
+/// The end effectors a robot analysed in full reports separately (0 for one frame).
+fn frames(full: Option<&Full>) -> usize {
+    full.map_or(0, |f| f.effectors.len())
+}
+
+/// Frame `i`'s figure `f` of a robot analysed in full (NaN, unknown, when a merged
+/// record holds fewer frames).
+fn of_frame(full: &Full, i: usize, f: fn(&EffectorFull) -> f64) -> f64 {
+    full.effectors.get(i).map_or(f64::NAN, f)
+}
+
+/// Robot k's worst bound of frame `i` (`f` picks orientation or position) over the
+/// reachable poses; NaN when a bound is unknown or that frame is not certified at a pose.
+fn worst_effector(
+    result: &PopulationResult,
+    k: usize,
+    i: usize,
+    f: fn(&EffectorFull) -> f64,
+) -> f64 {
+    let mut worst = f64::NEG_INFINITY;
+    for p in result.poses.iter().flatten() {
+        let full = &p.full[k];
+        let v = of_frame(full, i, f);
+        if v.is_nan() || !full.effectors[i].certified {
+            return f64::NAN;
+        }
+        worst = worst.max(v);
+    }
+    worst
+}
+
+/// Per end effector, the quantiles of each analysed-in-full robot's worst bounds.
+fn worst_effectors(result: &PopulationResult) -> Vec<EffectorStats> {
+    let n = result.sizes.error_draws.min(result.sizes.draws);
+    let first = result.poses.iter().flatten().find_map(|p| p.full.first());
+    (0..frames(first))
+        .map(|i| {
+            let col = |f: fn(&EffectorFull) -> f64| {
+                (0..n)
+                    .map(|k| worst_effector(result, k, i, f))
+                    .collect::<Vec<f64>>()
+            };
+            EffectorStats {
+                orientation_ub: levels(&col(|e| e.orientation_ub)),
+                position_ub: levels(&col(|e| e.position_ub)),
+            }
+        })
+        .collect()
 }
 
 /// Each analysed-in-full robot's worst (energy, orientation UB, position UB, stress).
@@ -145,6 +221,7 @@ pub fn grid_stats(result: &PopulationResult, req: &Requirements) -> GridStats {
         worst_orientation_ub: levels(&column(1)),
         worst_position_ub: levels(&column(2)),
         worst_stress: levels(&column(3)),
+        worst_effectors: worst_effectors(result),
         assemble_fraction: (known > 0).then(|| pairs as f64 / known as f64),
         scale_for_99: curve::scale_for_yield(worst, 0.99),
         requirements: super::verdicts::verdicts(result, req, &figures),
