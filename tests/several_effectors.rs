@@ -424,7 +424,7 @@ fn population_quantiles_per_foot_are_those_of_each_robot_analysed_alone() {
 
     let model = load(&fixture("quadruped_linear_draws.yaml"), None).expect("loads");
     let names: Vec<String> = model.platforms().iter().map(|p| p.name.clone()).collect();
-    let gaps = model.gaps.clone();
+    let gaps = model.gaps;
     let robot = Robot::new(model);
     let n = 6;
     let tmp = tempfile::tempdir().expect("a temporary folder");
@@ -432,7 +432,13 @@ fn population_quantiles_per_foot_are_those_of_each_robot_analysed_alone() {
     let out_arg = out_dir.to_str().expect("utf-8");
     let analyze = run(
         &fixture(""),
-        &["analyze", "quadruped_linear_draws.yaml", "--no-plots", "--out", out_arg],
+        &[
+            "analyze",
+            "quadruped_linear_draws.yaml",
+            "--no-plots",
+            "--out",
+            out_arg,
+        ],
     );
     assert!(
         matches!(analyze.status.code(), Some(0 | 1)),
@@ -519,7 +525,10 @@ fn population_quantiles_per_foot_are_those_of_each_robot_analysed_alone() {
             }
         }
     }
-    assert!(spread, "the drawn robots differ beyond the gaps: the check can fail");
+    assert!(
+        spread,
+        "the drawn robots differ beyond the gaps: the check can fail"
+    );
 
     // summary.json: each foot's quantiles of every robot's worst bound over the grid.
     let summary: serde_json::Value = serde_json::from_str(

@@ -366,7 +366,10 @@ pub fn write_population_timed(
     let grid = grid_stats(result, &model.requirements);
     let frames = super::results_effectors::frames(model);
     let mut files = vec![dir.join("population.csv"), dir.join("summary.json")];
-    write_atomic(&files[0], population_csv(result, &stats, &frames)?.as_bytes())?;
+    write_atomic(
+        &files[0],
+        population_csv(result, &stats, &frames)?.as_bytes(),
+    )?;
     let mut summary = summary(result, &grid, &stats, &frames);
     if !timed {
         summary.elapsed_s = None;

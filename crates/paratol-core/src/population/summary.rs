@@ -104,7 +104,10 @@ pub fn pose_stats(result: &PopulationResult) -> Vec<Option<PoseStats>> {
                 effectors: (0..frames(p.full.first()))
                     .map(|i| {
                         let col = |f: fn(&EffectorFull) -> f64| {
-                            p.full.iter().map(|r| of_frame(r, i, f)).collect::<Vec<f64>>()
+                            p.full
+                                .iter()
+                                .map(|r| of_frame(r, i, f))
+                                .collect::<Vec<f64>>()
                         };
                         EffectorStats {
                             orientation_ub: levels(&col(|e| e.orientation_ub)),
