@@ -573,3 +573,75 @@ fn population_quantiles_per_foot_are_those_of_each_robot_analysed_alone() {
         }
     }
 }
+
+/// Three shards of the four-footed population merged give the unsharded per-foot columns
+/// and objects: each shard's records carry every frame's bounds.
+#[test]
+fn population_shards_merged_keep_the_per_foot_quantiles() {
+    let dir = fixture("");
+    let tmp = tempfile::tempdir().expect("a temporary folder");
+    let out = |name: &str| tmp.path().join(name).to_str().expect("utf-8").to_string();
+    let yaml = "quadruped_linear_draws.yaml";
+    let whole = run(
+        &dir,
+        &["analyze", yaml, "--no-plots", "--out", &out("whole")],
+    );
+    assert!(
+        matches!(whole.status.code(), Some(0 | 1)),
+        "{}",
+        text(&whole.stderr)
+    );
+    let mut shards = vec!["merge".to_string()];
+    for k in 1..=3 {
+        let name = format!("s{k}");
+        let shard = format!("{k}/3");
+        let args = [
+            "analyze",
+            yaml,
+            "--no-plots",
+            "--shard",
+            &shard,
+            "--out",
+            &out(&name),
+        ];
+        let r = run(&dir, &args);
+        assert!(
+            matches!(r.status.code(), Some(0 | 1)),
+            "{}",
+            text(&r.stderr)
+        );
+        shards.push(out(&name));
+    }
+    shards.extend(["--out".to_string(), out("merged")]);
+    let args: Vec<&str> = shards.iter().map(String::as_str).collect();
+    let merged = run(&dir, &args);
+    assert!(
+        matches!(merged.status.code(), Some(0 | 1)),
+        "{}",
+        text(&merged.stderr)
+    );
+    let read = |name: &str, file: &str| {
+        std::fs::read_to_string(tmp.path().join(name).join(file)).expect("written")
+    };
+    // Every column but the last two (the solve counts, which count the shards' work).
+    let cut = |csv: String| -> Vec<Vec<String>> {
+        csv.lines()
+            .map(|l| {
+                let cells: Vec<String> = l.split(',').map(String::from).collect();
+                cells[..cells.len() - 2].to_vec()
+            })
+            .collect()
+    };
+    let (a, b) = (
+        cut(read("whole", "population.csv")),
+        cut(read("merged", "population.csv")),
+    );
+    assert!(a[0].iter().any(|h| h.starts_with("ee_foot_hr_position")));
+    assert_eq!(a, b);
+    let json = |name: &str| -> serde_json::Value {
+        serde_json::from_str(&read(name, "summary.json")).expect("JSON")
+    };
+    let (a, b) = (json("whole"), json("merged"));
+    assert_eq!(a["end_effectors"].as_array().map(Vec::len), Some(4));
+    assert_eq!(a["end_effectors"], b["end_effectors"]);
+}
