@@ -5,10 +5,14 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::detect::{Candidate, KindHint};
-use crate::kin::jacobian::{closure_jacobian, frame_jacobian, platform_jacobian};
-use crate::kin::mobility::rank_and_null;
-use crate::kin::{assemble, mobility, Assembly, AssemblyOptions, Data, Mobility};
-use crate::model::{Closure, ClosureKind, Frame, JointRole, Model, PlatformCoord, Tree};
+use crate::kin::jacobian::{frame_jacobian, platform_jacobian};
+use crate::kin::mobility::{closure_motions, motion_rank};
+use crate::kin::numeric_zero::{weighted, Zero};
+use crate::kin::{assemble_initial, mobility, Assembly, Data, Mobility};
+use crate::model::placements::characteristic_length;
+use crate::model::{
+    Closure, ClosureKind, ClosureTolerance, Frame, JointRole, Model, PlatformCoord, Tree,
+};
 
 /// Why the platform link was chosen.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -127,39 +131,67 @@ pub fn set_closures(model: &mut Model, cands: &[Candidate], kinds: &[ClosureKind
         .collect();
 }
 
-/// Assemble from `q0` with no prescribed value.
-pub fn close(model: &Model, data: &mut Data, q0: &DVector<f64>) -> Assembly {
-    assemble(model, data, q0, &[], &AssemblyOptions::default())
+/// Assemble the initial pose as `check` does ([`assemble_initial`]: the direct solve, then
+/// the closure-frame continuation and the nudged starts), from `q` when given (every joint
+/// variable as the file's `workspace.initial`), else from the model's own initial values.
+/// The assembled configuration becomes `workspace.initial` and the characteristic length
+/// and closure tolerance are those of the model at it ([`measure`]): what `check` computes
+/// from the written file. `data` holds the pose on return.
+pub fn close(model: &mut Model, data: &mut Data, q: Option<&DVector<f64>>) -> Assembly {
+    if let Some(q) = q {
+        set_initial(model, q);
+    }
+    let asm = assemble_initial(model, data);
+    if asm.converged {
+        set_initial(model, &asm.q);
+        measure(model);
+    }
+    asm
+}
+
+/// `workspace.initial` from a full configuration `q` (length `n_q`).
+fn set_initial(model: &mut Model, q: &DVector<f64>) {
+    model.workspace.initial = model
+        .tree
+        .q_joint
+        .iter()
+        .enumerate()
+        .map(|(i, &j)| (j, q[i]))
+        .collect();
+}
+
+/// The characteristic length of the model as it stands (its closures, platform and
+/// `workspace.initial`) and the default closure tolerance for it: what the loader sets for
+/// a file that gives no `closure_tolerance` (`init` writes none).
+pub fn measure(model: &mut Model) {
+    model.length = characteristic_length(model);
+    model.closure_tolerance = ClosureTolerance::default_for(model.length);
 }
 
 /// Rank of the motions of every link that is not a closure frame (6 rows per link,
-/// rotations scaled by `length`), over the closure-keeping joint motions: the
+/// weighted by the zero rule of `model`), over the closure-keeping joint motions: the
 /// mechanism's mobility as its bodies see it, blind to the frames at the cuts.
-fn body_mobility(model: &Model, data: &Data, cands: &[Candidate], length: f64) -> usize {
-    let (_, null_c) = rank_and_null(&closure_jacobian(model, data));
+fn body_mobility(model: &Model, data: &Data, cands: &[Candidate]) -> usize {
+    let zero = Zero::of(model);
+    let cols = zero.joint_columns(model);
+    let rows6: Vec<f64> = (0..6).map(|k| zero.screw_row(k)).collect();
     let links: Vec<usize> = (1..model.tree.links.len())
         .filter(|&l| !cands.iter().any(|c| c.a_link == l || c.b_link == l))
         .collect();
-    let mut m = DMatrix::zeros(6 * links.len(), null_c.ncols());
+    let mut m = DMatrix::zeros(6 * links.len(), model.tree.n_q);
     for (k, &l) in links.iter().enumerate() {
         let o = data.t_0_link[l].translation.vector;
-        let mut jl = frame_jacobian(model, data, l, &o) * &null_c;
-        jl.rows_mut(0, 3).scale_mut(length);
+        let jl = weighted(&frame_jacobian(model, data, l, &o), &rows6, &cols);
         m.rows_mut(6 * k, 6).copy_from(&jl);
     }
-    rank_and_null(&m).0
+    motion_rank(&m, &closure_motions(model, data), &zero)
 }
 
 /// (platform mobility, body mobility) at the pose `data` holds.
-fn mobilities(
-    model: &Model,
-    data: &Data,
-    cands: &[Candidate],
-    length: f64,
-) -> (Option<usize>, usize) {
+fn mobilities(model: &Model, data: &Data, cands: &[Candidate]) -> (Option<usize>, usize) {
     (
         mobility(model, data).mobility,
-        body_mobility(model, data, cands, length),
+        body_mobility(model, data, cands),
     )
 }
 
@@ -173,7 +205,6 @@ pub fn kinds(
     model: &mut Model,
     data: &mut Data,
     cands: &[Candidate],
-    length: f64,
 ) -> (Vec<ClosureKind>, Assembly) {
     let mut kinds: Vec<ClosureKind> = cands
         .iter()
@@ -184,7 +215,7 @@ pub fn kinds(
         })
         .collect();
     set_closures(model, cands, &kinds);
-    let mut asm = close(model, data, &DVector::zeros(model.tree.n_q));
+    let mut asm = close(model, data, None);
     if !asm.converged {
         return (kinds, asm);
     }
@@ -192,19 +223,23 @@ pub fn kinds(
         if c.hint != KindHint::Either {
             continue;
         }
-        let before = mobilities(model, data, cands, length);
-        let mut trial = kinds.clone();
-        trial[i] = ClosureKind::Weld;
-        set_closures(model, cands, &trial);
-        let welded = close(model, data, &asm.q);
-        let after = mobilities(model, data, cands, length);
-        if welded.converged && (after.0 == before.0 || after.1 == before.1) {
-            kinds = trial;
-            asm = welded;
-        } else {
-            set_closures(model, cands, &kinds);
-            crate::kin::forward_kinematics(model, data, &asm.q);
+        let before = mobilities(model, data, cands);
+        let mut trial = model.clone();
+        let mut trial_kinds = kinds.clone();
+        trial_kinds[i] = ClosureKind::Weld;
+        set_closures(&mut trial, cands, &trial_kinds);
+        let welded = close(&mut trial, data, Some(&asm.q));
+        // A weld that does not assemble is not judged by the mobility of an open pose.
+        if welded.converged {
+            let after = mobilities(&trial, data, cands);
+            if after.0 == before.0 || after.1 == before.1 {
+                *model = trial;
+                kinds = trial_kinds;
+                asm = welded;
+                continue;
+            }
         }
+        crate::kin::forward_kinematics(model, data, &asm.q);
     }
     (kinds, asm)
 }
@@ -304,11 +339,18 @@ fn named_as_driven(name: &str) -> bool {
 
 /// Platform coordinates to prescribe: as many as the platform mobility, chosen
 /// in the order x y z roll pitch yaw when each adds a direction of the platform's
-/// twist space (rotations scaled by `length` so both kinds of row compare).
-pub fn prescribed(model: &Model, data: &Data, frame: &Frame, length: f64) -> Vec<PlatformCoord> {
-    let jc = closure_jacobian(model, data);
-    let (_, null_c) = rank_and_null(&jc);
-    let jp = platform_jacobian(model, data, frame) * null_c;
+/// twist space. Rows weighted and ranked by the zero rule of `model`, against the
+/// scale of the whole platform Jacobian: the rule of [`mobility`], so the count is its
+/// platform mobility.
+pub fn prescribed(model: &Model, data: &Data, frame: &Frame) -> Vec<PlatformCoord> {
+    let zero = Zero::of(model);
+    let rows6: Vec<f64> = (0..6).map(|k| zero.screw_row(k)).collect();
+    let jp = weighted(
+        &platform_jacobian(model, data, frame),
+        &rows6,
+        &zero.joint_columns(model),
+    );
+    let motions = closure_motions(model, data);
     let row = |c: PlatformCoord| -> usize {
         match c {
             PlatformCoord::Roll => 0,
@@ -319,6 +361,8 @@ pub fn prescribed(model: &Model, data: &Data, frame: &Frame, length: f64) -> Vec
             PlatformCoord::Z => 5,
         }
     };
+    // The line of the whole Jacobian: a subset of rows is judged on the same scale.
+    let line = zero.line(jp.singular_values().max(), 1.0);
     let mut chosen: Vec<PlatformCoord> = Vec::new();
     let mut rank = 0;
     for c in PlatformCoord::ALL {
@@ -326,10 +370,14 @@ pub fn prescribed(model: &Model, data: &Data, frame: &Frame, length: f64) -> Vec
         rows.push(c);
         let mut m = DMatrix::zeros(rows.len(), jp.ncols());
         for (k, &r) in rows.iter().enumerate() {
-            let scale = if r.is_angle() { length } else { 1.0 };
-            m.row_mut(k).copy_from(&(jp.row(row(r)) * scale));
+            m.row_mut(k).copy_from(&jp.row(row(r)));
         }
-        let (r, _) = rank_and_null(&m.transpose());
+        let projected = m * &motions;
+        let r = if projected.is_empty() {
+            0
+        } else {
+            projected.singular_values().iter().filter(|&&v| v > line).count()
+        };
         if r > rank {
             rank = r;
             chosen = rows;

@@ -52,7 +52,9 @@ pub struct Proposal {
     pub platform_pose: Option<Isometry3<f64>>,
     /// Coordinates proposed for `workspace.prescribe`.
     pub prescribe: Vec<PlatformCoord>,
-    /// Farthest link origin or closure point from the base at q = 0 (m), at least 1 mm.
+    /// The characteristic length L of the proposed model at the assembled initial pose
+    /// (m; `model::placements::characteristic_length`): the `model.length` that `check`
+    /// loads from the written file. Before the loops close, L at q = 0.
     pub length: f64,
     /// Remarks for the file's header (mimic joints, ignored constraints, …).
     pub warnings: Vec<String>,
@@ -63,14 +65,6 @@ pub struct Proposal {
 
 /// How many near misses `init` lists.
 pub const NEAR_MISSES: usize = 5;
-
-/// Farthest link origin from the base at the pose `data` holds (m), at least 1 mm.
-pub fn characteristic_length(data: &Data) -> f64 {
-    data.t_0_link
-        .iter()
-        .map(|t| t.translation.vector.norm())
-        .fold(1e-3, f64::max)
-}
 
 /// Propose a tolerance file for `tree`, whose URDF text is `text`.
 pub fn propose(tree: Tree, text: &str) -> Proposal {
@@ -93,7 +87,6 @@ fn proposal(tree: Tree, text: &str, close: &[(String, String)]) -> Proposal {
     let mut model = Model::from_tree(tree);
     let mut data = Data::new(&model);
     forward_kinematics(&model, &mut data, &DVector::zeros(model.tree.n_q));
-    let length = characteristic_length(&data);
     let mut warnings: Vec<String> = model
         .tree
         .mimics
@@ -118,17 +111,12 @@ fn proposal(tree: Tree, text: &str, close: &[(String, String)]) -> Proposal {
     cands.extend(detect::by_name(&model.tree));
     // Checked by `propose_closing`.
     cands.extend(hints::asked(&model.tree, &data, close).unwrap_or_default());
-    // Closure points off their links' origins (URDF+ offsets) belong to the robot's size.
-    let length = cands
-        .iter()
-        .flat_map(|c| {
-            [
-                data.t_0_link[c.a_link] * c.offset_a,
-                data.t_0_link[c.b_link] * c.offset_b,
-            ]
-        })
-        .map(|t| t.translation.vector.norm())
-        .fold(length, f64::max);
+    // The size that pairs frames: the model's L at q = 0 with the closures found so far
+    // (their points off the links' origins, URDF+ offsets, belong to the robot's size).
+    // Frames paired by coincidence sit at link origins, which L already spans.
+    choose::set_closures(&mut model, &cands, &vec![ClosureKind::Point; cands.len()]);
+    choose::measure(&mut model);
+    let length = model.length;
     let used: Vec<usize> = cands.iter().flat_map(|c| [c.a_link, c.b_link]).collect();
     cands.extend(detect::coincident(
         &model.tree,
@@ -151,7 +139,8 @@ fn proposal(tree: Tree, text: &str, close: &[(String, String)]) -> Proposal {
             .collect();
     let platform = choose::platform(&model.tree, &cands);
     model.platform = platform.as_ref().map(|&(l, _)| model.link_frame(l));
-    let (kinds, asm) = choose::kinds(&mut model, &mut data, &cands, length);
+    // From here on L and the zero rule are the model's at the assembled pose (`close`).
+    let (kinds, asm) = choose::kinds(&mut model, &mut data, &cands);
     let (actuated, mobility) = if asm.converged {
         choose::actuated(
             &mut model,
@@ -163,7 +152,7 @@ fn proposal(tree: Tree, text: &str, close: &[(String, String)]) -> Proposal {
     };
     let platform_pose = model.platform.as_ref().map(|p: &Frame| data.frame(p));
     let prescribe = match (&model.platform, asm.converged) {
-        (Some(p), true) => choose::prescribed(&model, &data, p, length),
+        (Some(p), true) => choose::prescribed(&model, &data, p),
         _ => Vec::new(),
     };
     Proposal {
@@ -184,7 +173,7 @@ fn proposal(tree: Tree, text: &str, close: &[(String, String)]) -> Proposal {
         mobility,
         platform_pose,
         prescribe,
-        length,
+        length: model.length,
         warnings,
         model,
     }

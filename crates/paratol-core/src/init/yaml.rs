@@ -123,7 +123,7 @@ fn header(out: &mut String, p: &Proposal, urdf_name: &str) {
     let _ = writeln!(out, "# with the actuators free, {} with the proposed actuators locked; {} idle motions, {} redundant closure rows.", opt(m.locked_mobility), opt(m.idle_dof), m.redundant_rows);
     let _ = writeln!(
         out,
-        "# Characteristic length {} mm (farthest link origin or closure point from the base at q = 0).",
+        "# Characteristic length {} mm (the span of the frames at the initial pose below, as `check` reports it).",
         num(p.length * 1e3, 3)
     );
     for w in &p.warnings {
@@ -332,7 +332,7 @@ fn workspace(out: &mut String, p: &Proposal) {
     // Values to the closure tolerance's resolution (the precision at which the loops are
     // closed; below it a value is the solve's noise), zeros left out: an initial value only
     // selects the assembly mode, the loops are closed again from it.
-    let tol = crate::model::ClosureTolerance::default_for(p.length);
+    let tol = p.model.closure_tolerance;
     let initial: Vec<String> = tree
         .q_joint
         .iter()

@@ -120,16 +120,43 @@ fn rank_at(a: &DMatrix<f64>, line: f64) -> usize {
     a.singular_values().iter().filter(|&&v| v > line).count()
 }
 
+/// The closure Jacobian at the pose `data` holds, weighted by the zero rule `zero`
+/// (rows × closure rows, n_q columns; translation rows / L, prismatic columns × L).
+fn weighted_closure(model: &Model, data: &Data, zero: &Zero) -> DMatrix<f64> {
+    weighted(
+        &closure_jacobian(model, data),
+        &zero.closure_rows(model),
+        &zero.joint_columns(model),
+    )
+}
+
+/// The joint motions that keep every closure at the pose `data` holds, decided by the zero
+/// rule of `model` ([`Zero::of`]): an orthonormal basis (n_q × dof, one motion a column) of
+/// the null space of the weighted closure Jacobian, in weighted joint coordinates (rad for
+/// a rotation, m / L for a slide), so that `weighted(J, rows, zero.joint_columns(model))`
+/// times it is the motion of whatever J describes. The `dof` of [`mobility`].
+pub fn closure_motions(model: &Model, data: &Data) -> DMatrix<f64> {
+    let n = model.tree.n_q;
+    let zero = Zero::of(model);
+    let (s, _, v) = svd_full(&weighted_closure(model, data, &zero));
+    let s_ref = s.first().copied().unwrap_or(0.0);
+    let rank = Spectrum::new(&s, zero.line(s_ref, 1.0)).rank;
+    v.columns(rank, n - rank).into_owned()
+}
+
+/// Rank of the motions that rows `rows` (weighted, over q) give over the closure-keeping
+/// motions `motions` (from [`closure_motions`]): the rows are judged against their own
+/// unprojected scale, as the platform rows of [`mobility`] are.
+pub fn motion_rank(rows: &DMatrix<f64>, motions: &DMatrix<f64>, zero: &Zero) -> usize {
+    rank_at(&(rows * motions), zero.line(largest_singular(rows), 1.0))
+}
+
 /// Analyse the pose whose forward kinematics `data` holds.
 pub fn mobility(model: &Model, data: &Data) -> Mobility {
     let n = model.tree.n_q;
     let zero = Zero::of(model);
     let cols = zero.joint_columns(model);
-    let jc = weighted(
-        &closure_jacobian(model, data),
-        &zero.closure_rows(model),
-        &cols,
-    );
+    let jc = weighted_closure(model, data, &zero);
     let (s, u, v) = svd_full(&jc);
     let s_ref = s.first().copied().unwrap_or(0.0);
     let spectrum = Spectrum::new(&s, zero.line(s_ref, 1.0));
@@ -176,7 +203,7 @@ pub fn mobility(model: &Model, data: &Data) -> Mobility {
     }
     // The platform rows are judged against their own unprojected scale.
     let p_line = zero.line(largest_singular(&jp), 1.0);
-    out.mobility = Some(rank_at(&(&jp * &null_c), p_line));
+    out.mobility = Some(motion_rank(&jp, &null_c, &zero));
     // Actuators locked: unit rows at the closure scale.
     let actuated: Vec<usize> = model
         .actuated()
