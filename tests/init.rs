@@ -269,7 +269,7 @@ fn coincident_leaves_and_closing_names_are_paired_with_the_right_kind() {
     assert_eq!(p.closures[0].candidate.detection, Detection::Closing);
     assert_eq!(p.closures[0].candidate.a, "closing_tip_1");
     assert_eq!(p.mobility.dof, 2);
-    // Leaves 1 mm apart on a 0.3 m robot are not "the same place" (10 µm × 0.3).
+    // Leaves 1 mm apart on a 0.32 m robot are not "the same place" (10 µm × 0.32).
     let apart = five_bar("0 0 0", ["tip1", "tip2"]).replace("-0.1 0.1 0\"", "-0.099 0.1 0\"");
     assert!(proposal(&apart).closures.is_empty());
 }

@@ -52,7 +52,12 @@ fn init_then_check(urdf: &Path) -> (String, Value) {
     let out = dir.path().join("r.yaml");
     let init = run(
         dir.path(),
-        &["init", urdf.to_str().unwrap(), "--out", out.to_str().unwrap()],
+        &[
+            "init",
+            urdf.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
     );
     assert_eq!(init.status.code(), Some(0), "init: {}", text(&init.stderr));
     let body = std::fs::read_to_string(&out).expect("written");
@@ -76,7 +81,11 @@ fn agrees(rel: &str) -> f64 {
         "{rel}: init writes L = {written} mm, check reports {checked} mm"
     );
     // The ranks, as init's header states them and as check counts them on the file.
-    assert_eq!(after(&body, "Mobility there: dof"), count(&pose["dof"]), "{rel}: {pose}");
+    assert_eq!(
+        after(&body, "Mobility there: dof"),
+        count(&pose["dof"]),
+        "{rel}: {pose}"
+    );
     assert_eq!(
         after(&body, "platform mobility"),
         count(&pose["mobility"]),
@@ -137,7 +146,10 @@ fn init_on_the_five_bar_writes_the_length_of_its_hand_written_file() {
     let out = run(&root(""), &["check", "tolerances/five_bar.yaml", "--json"]);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
     let v: Value = serde_json::from_slice(&out.stdout).expect("JSON");
-    let hand = v["initial_pose"]["characteristic_length_m"].as_f64().unwrap() * 1e3;
+    let hand = v["initial_pose"]["characteristic_length_m"]
+        .as_f64()
+        .unwrap()
+        * 1e3;
     assert!(
         (from_init - hand).abs() <= 1e-9 * hand,
         "{from_init} mm against {hand} mm"

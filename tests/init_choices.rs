@@ -88,7 +88,8 @@ fn frames_apart_at_zero_are_listed_and_closed_on_request() {
     );
     let v: serde_json::Value = serde_json::from_slice(&check.stdout).expect("JSON");
     assert_eq!(v["initial_pose"]["dof"], 7, "{}", v["initial_pose"]);
-    // initial: values to the closure tolerance (1 µm, 2.395 µrad here: 6 decimals in rad).
+    // initial: values to the closure tolerance (1 µm, 1.835 µrad on this 0.545 m head: 6
+    // decimals in rad).
     let initial = body
         .lines()
         .find(|l| l.trim_start().starts_with("initial:"))

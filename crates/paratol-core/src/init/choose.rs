@@ -376,7 +376,11 @@ pub fn prescribed(model: &Model, data: &Data, frame: &Frame) -> Vec<PlatformCoor
         let r = if projected.is_empty() {
             0
         } else {
-            projected.singular_values().iter().filter(|&&v| v > line).count()
+            projected
+                .singular_values()
+                .iter()
+                .filter(|&&v| v > line)
+                .count()
         };
         if r > rank {
             rank = r;
