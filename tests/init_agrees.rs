@@ -71,13 +71,13 @@ fn agrees(rel: &str) -> f64 {
     let (body, v) = init_then_check(&root(rel));
     let pose = &v["initial_pose"];
     assert!(v["error"].is_null(), "{rel}: {v}");
-    // The written length (mm, three decimals) is check's L to its printed precision: the
-    // `initial:` values are rounded to the closure tolerance (1e-6 L), which moves L by
-    // far less than that.
+    // The written length (mm, three decimals) is check's L to its printed precision: init
+    // measures the robot at the `initial:` values as written (rounded to the closure
+    // tolerance), which is where check measures it.
     let written: f64 = after(&body, "# Characteristic length").parse().unwrap();
     let checked = pose["characteristic_length_m"].as_f64().expect("L") * 1e3;
     assert!(
-        (written - checked).abs() <= 5e-4 + 1e-9 * checked,
+        (written - checked).abs() <= 5e-4 + 1e-12 * checked,
         "{rel}: init writes L = {written} mm, check reports {checked} mm"
     );
     // The ranks, as init's header states them and as check counts them on the file.
@@ -121,6 +121,28 @@ fn agrees(rel: &str) -> f64 {
     checked
 }
 
+/// The proposal's L against the L the loader computes from the rendered file: equal to
+/// rounding, not only to the three decimals the header prints.
+fn same_length_as_loaded(rel: &str) {
+    let urdf = root(rel);
+    let text = std::fs::read_to_string(&urdf).expect("the URDF");
+    let tree = paratol::model::Tree::from_urdf_str(&text, &urdf).expect("parses");
+    let p = paratol::init::propose(tree, &text);
+    assert!(p.converged, "{rel}");
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let file = dir.path().join("r.yaml");
+    let body = paratol::init::yaml::render(&p, urdf.to_str().unwrap(), "r.urdf");
+    std::fs::write(&file, &body).expect("write");
+    let model = paratol::model::load(&file, None).expect("the written file loads");
+    assert!(
+        (p.length - model.length).abs() <= 1e-12 * model.length,
+        "{rel}: proposal L = {} m, loaded L = {} m",
+        p.length,
+        model.length
+    );
+    assert_eq!(p.model.closure_tolerance, model.closure_tolerance, "{rel}");
+}
+
 #[test]
 fn init_writes_the_length_and_ranks_that_check_reports() {
     // The bundled robots, a Stewart head, a spherical 3-RRR and two third-party robots
@@ -135,6 +157,7 @@ fn init_writes_the_length_and_ranks_that_check_reports() {
         "tests/data/third_party/mit_urdfplus_four_bar.urdf",
     ] {
         agrees(rel);
+        same_length_as_loaded(rel);
     }
 }
 

@@ -143,7 +143,19 @@ pub fn close(model: &mut Model, data: &mut Data, q: Option<&DVector<f64>>) -> As
     }
     let asm = assemble_initial(model, data);
     if asm.converged {
+        // L at the values as the file writes them (rounded to the closure tolerance); the
+        // rounding's resolution is that of L at the assembled values, which moves it by
+        // about 1e-6 L: the same decimals unless L sits that close to a power of ten.
         set_initial(model, &asm.q);
+        measure(model);
+        let tol = model.closure_tolerance;
+        let written = DVector::from_fn(asm.q.len(), |i, _| {
+            let rotational = model.tree.joints[model.tree.q_joint[i]]
+                .kind
+                .is_rotational();
+            super::yaml::as_written(&tol, rotational, asm.q[i])
+        });
+        set_initial(model, &written);
         measure(model);
     }
     asm

@@ -340,12 +340,12 @@ fn workspace(out: &mut String, p: &Proposal) {
         .filter_map(|(i, &j)| {
             let v = p.q[i];
             let name = q(&tree.joints[j].name);
-            if tree.joints[j].kind.is_rotational() {
-                let digits = (-tol.angle.log10()).ceil().max(0.0) as usize;
+            let rotational = tree.joints[j].kind.is_rotational();
+            let digits = decimals(&tol, rotational);
+            if rotational {
                 let s = num(v, digits);
                 (s != "0").then(|| format!("{name}: {s} rad"))
             } else {
-                let digits = (-(tol.length * 1e3).log10()).ceil().max(0.0) as usize;
                 let s = num(v * 1e3, digits);
                 (s != "0").then(|| format!("{name}: {s} mm"))
             }
@@ -359,6 +359,31 @@ fn workspace(out: &mut String, p: &Proposal) {
     );
     let _ = writeln!(out, "  # at 0 omitted): selects the assembly mode");
     let _ = writeln!(out, "  initial: {{{}}}", initial.join(", "));
+}
+
+/// Decimals of an `initial:` value: the resolution of the closure tolerance `tol`, in rad
+/// for a rotation, in mm for a slide.
+fn decimals(tol: &crate::model::ClosureTolerance, rotational: bool) -> usize {
+    let step = if rotational {
+        tol.angle
+    } else {
+        tol.length * 1e3
+    };
+    (-step.log10()).ceil().max(0.0) as usize
+}
+
+/// The joint value `v` (rad, or m for a slide) as `check` loads it back from the written
+/// `initial:` (rounded to [`decimals`] in the file's unit): `init` measures the robot at
+/// these values, so its characteristic length is the one `check` computes.
+pub fn as_written(tol: &crate::model::ClosureTolerance, rotational: bool, v: f64) -> f64 {
+    let d = decimals(tol, rotational);
+    if rotational {
+        format!("{v:.d$}").parse().unwrap_or(v)
+    } else {
+        format!("{:.d$}", v * 1e3)
+            .parse::<f64>()
+            .map_or(v, |mm| mm * 1e-3)
+    }
 }
 
 /// The whole file. `robot` is the URDF path as the file should name it (relative
