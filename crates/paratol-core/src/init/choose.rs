@@ -134,9 +134,10 @@ pub fn set_closures(model: &mut Model, cands: &[Candidate], kinds: &[ClosureKind
 /// Assemble the initial pose as `check` does ([`assemble_initial`]: the direct solve, then
 /// the closure-frame continuation and the nudged starts), from `q` when given (every joint
 /// variable as the file's `workspace.initial`), else from the model's own initial values.
-/// The assembled configuration becomes `workspace.initial` and the characteristic length
-/// and closure tolerance are those of the model at it ([`measure`]): what `check` computes
-/// from the written file. `data` holds the pose on return.
+/// The assembled configuration, as the file writes it ([`super::yaml::as_written`]),
+/// becomes `workspace.initial`, and the characteristic length and closure tolerance are
+/// those of the model there ([`measure`]): what `check` computes from the written file.
+/// `data` holds the (unrounded) assembled pose on return.
 pub fn close(model: &mut Model, data: &mut Data, q: Option<&DVector<f64>>) -> Assembly {
     if let Some(q) = q {
         set_initial(model, q);
