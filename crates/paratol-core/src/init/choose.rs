@@ -353,7 +353,7 @@ fn named_as_driven(name: &str) -> bool {
 /// Platform coordinates to prescribe: as many as the platform mobility, chosen
 /// in the order x y z roll pitch yaw when each adds a direction of the platform's
 /// twist space. Rows weighted and ranked by the zero rule of `model`, against the
-/// scale of the whole platform Jacobian: the rule of [`mobility`], so the count is its
+/// scale of the whole platform Jacobian: the rule of [`mobility()`], so the count is its
 /// platform mobility.
 pub fn prescribed(model: &Model, data: &Data, frame: &Frame) -> Vec<PlatformCoord> {
     let zero = Zero::of(model);

@@ -373,8 +373,9 @@ fn decimals(tol: &crate::model::ClosureTolerance, rotational: bool) -> usize {
 }
 
 /// The joint value `v` (rad, or m for a slide) as `check` loads it back from the written
-/// `initial:` (rounded to [`decimals`] in the file's unit): `init` measures the robot at
-/// these values, so its characteristic length is the one `check` computes.
+/// `initial:` (rounded to the closure tolerance's decimals in the file's unit): `init`
+/// measures the robot at these values, so its characteristic length is the one `check`
+/// computes.
 pub fn as_written(tol: &crate::model::ClosureTolerance, rotational: bool, v: f64) -> f64 {
     let d = decimals(tol, rotational);
     if rotational {
