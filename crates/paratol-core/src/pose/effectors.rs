@@ -43,7 +43,7 @@ pub fn effector_names(model: &Model) -> Vec<String> {
 /// The maximum over frames of the frames' maximum errors, all bounds of one part
 /// (orientation, rad, or position, m) to the absolute `gap` each frame's bound used: LB
 /// and UB the largest of theirs (NaN when any is NaN), the status that of the pair (see
-/// [`max_status`]); the worst case is that of the frame with the largest LB.
+/// `max_status`); the worst case is that of the frame with the largest LB.
 pub fn max_over(bounds: &[&ErrorBound], gap: f64) -> ErrorBound {
     let first = bounds.first().expect("at least one end effector");
     let fold = |f: fn(&ErrorBound) -> f64| {

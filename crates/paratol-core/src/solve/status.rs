@@ -82,7 +82,7 @@ pub enum NotCertifiedReason {
     /// accuracy can still separate its vertices, and its bound stays above LB + gap.
     AccuracyLimit {
         /// The cell's angular radius as computed, rad: below
-        /// [`RADIUS_RESOLUTION`](super::sphere::RADIUS_RESOLUTION), so 0 (the cell's
+        /// [`RADIUS_RESOLUTION`], so 0 (the cell's
         /// size reads as 0).
         radius: f64,
         /// The cell's upper bound, in the problem's unit (rad or m).
