@@ -34,8 +34,9 @@ pub fn run(
     let result = population(robot, &assemblies, sizes, &settings, &pool, &|| {})?;
     let stats = pose_stats(&result);
     let grid = grid_stats(&result, &model.requirements);
-    let table = population_csv(&result, &stats)?;
-    let json = serde_json::to_string(&summary(&result, &grid, &stats))
+    let frames = paratol::report::results_effectors::frames(model);
+    let table = population_csv(&result, &stats, &frames)?;
+    let json = serde_json::to_string(&summary(&result, &grid, &stats, &frames))
         .map_err(|e| paratol::Error::Usage(format!("summary.json: {e}")))?;
     let curve = result
         .homogeneous

@@ -22,7 +22,7 @@ const COLUMNS: [&str; 6] = [
 ];
 
 /// The end effectors of a model with several (empty for one).
-pub(super) fn frames(model: &Model) -> Vec<String> {
+pub fn frames(model: &Model) -> Vec<String> {
     match model.extra_platforms.is_empty() {
         true => Vec::new(),
         false => effector_names(model),
