@@ -25,7 +25,7 @@ use serde::Serialize;
 use super::{assemble_grid, assembly_margin, sweep_assembled, Grid, PoseSettings, SweepResult};
 use crate::kin::Assembly;
 use crate::kin::{forward_kinematics, Data};
-use crate::linear::{linear_model, Layout};
+use crate::linear::{linear_model, Layout, LinearModel};
 use crate::model::Model;
 use crate::problem::SourceSet;
 use crate::Result;
@@ -183,11 +183,25 @@ pub fn margins(
     assemblies: &[Option<Assembly>],
     threads: usize,
 ) -> Result<Vec<(Vec<f64>, Option<f64>)>> {
+    let settings = PoseSettings::new(SourceSet::All);
+    at_assembled_poses(model, assemblies, threads, |layout, lin| {
+        assembly_margin(model, layout, lin, &settings).map(|m| m.value)
+    })
+}
+
+/// `figure` at every pose of the grid whose nominal assembly converged (None elsewhere),
+/// in grid order with the pose's coordinates, on `threads` workers: the per-pose driver of
+/// the study's single-draw and worst-case figures.
+pub(crate) fn at_assembled_poses<T: Send>(
+    model: &Model,
+    assemblies: &[Option<Assembly>],
+    threads: usize,
+    figure: impl Fn(&Layout, &LinearModel) -> Result<T> + Sync,
+) -> Result<Vec<(Vec<f64>, Option<T>)>> {
     let grid = Grid::new(model)?;
     let layout = Layout::new(model);
-    let settings = PoseSettings::new(SourceSet::All);
     let pool = super::run::worker_pool(threads)?;
-    let values: Vec<Result<Option<f64>>> = pool.install(|| {
+    let values: Vec<Result<Option<T>>> = pool.install(|| {
         assemblies
             .par_iter()
             .map_init(
@@ -195,8 +209,7 @@ pub fn margins(
                 |data, a| match a {
                     Some(a) if a.converged => {
                         forward_kinematics(model, data, &a.q);
-                        let lin = linear_model(model, data, &layout);
-                        assembly_margin(model, &layout, &lin, &settings).map(|m| Some(m.value))
+                        figure(&layout, &linear_model(model, data, &layout)).map(Some)
                     }
                     _ => Ok(None),
                 },

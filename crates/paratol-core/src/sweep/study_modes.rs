@@ -7,13 +7,12 @@
 //! geometric scales up to 1 / max UB (a proof), and above 1 / max LB some robot of the box
 //! does not (the vertex of the LB is that robot).
 
-use rayon::prelude::*;
 use serde::Serialize;
 
 use super::study::{Basis, Geometric, MarginFigure};
-use super::{Grid, PoseSettings};
-use crate::kin::{forward_kinematics, Assembly, Data};
-use crate::linear::{linear_model, Layout};
+use super::PoseSettings;
+use crate::kin::Assembly;
+use crate::linear::Layout;
 use crate::model::Model;
 use crate::pose::worst::{worst_margin, EveryRobot, WorstMargin, WORST_MAX_FACES};
 use crate::problem::worst::{assembly_gauge, GeometricBox};
@@ -36,34 +35,17 @@ pub fn worst_margins(
     assemblies: &[Option<Assembly>],
     threads: usize,
 ) -> Result<Vec<(Vec<f64>, Option<WorstMargin>)>> {
-    let grid = Grid::new(model)?;
     let layout = Layout::new(model);
     let settings = PoseSettings::new(SourceSet::All);
     let gbox = GeometricBox::of(model, &layout);
     let cap = settings.solve.max_socps.min(WORST_MAX_FACES);
-    let pool = super::run::worker_pool(threads)?;
-    let values: Vec<Result<Option<WorstMargin>>> = pool.install(|| {
-        assemblies
-            .par_iter()
-            .map_init(
-                || Data::new(model),
-                |data, a| match a {
-                    Some(a) if a.converged => {
-                        forward_kinematics(model, data, &a.q);
-                        let lin = linear_model(model, data, &layout);
-                        let g = assembly_gauge(model, &layout, &lin, &gbox);
-                        worst_margin(&g, &settings.solve, cap).map(Some)
-                    }
-                    _ => Ok(None),
-                },
-            )
-            .collect()
-    });
-    grid.poses
-        .iter()
-        .zip(values)
-        .map(|(p, v)| Ok((p.coords.clone(), v?)))
-        .collect()
+    super::study::at_assembled_poses(model, assemblies, threads, |layout, lin| {
+        worst_margin(
+            &assembly_gauge(model, layout, lin, &gbox),
+            &settings.solve,
+            cap,
+        )
+    })
 }
 
 /// The worst case's figure: max UB of t*_max over the grid, its max LB beside it.
