@@ -138,6 +138,19 @@ pub fn run_design(cx: &Context<'_>, input: &DesignInput, hash: &str) -> Result<D
         Err(message) => (error_row(input, message.clone(), hash), 0),
         Ok((robot, done)) => write_studies(cx, &set, input, robot, done, hash, &mut notes)?,
     };
+    finish(set, input, row, socps, clock, notes)
+}
+
+/// The design's row files written into its staged folder, the folder committed, and the
+/// design's timing.
+fn finish(
+    set: Staged,
+    input: &DesignInput,
+    row: DesignRow,
+    socps: usize,
+    clock: Instant,
+    notes: Vec<String>,
+) -> Result<Done> {
     write_design_files(set.root(), &row).map_err(|e| set.explain(e))?;
     set.commit()?;
     let timing = Timing {
@@ -166,19 +179,7 @@ fn run_population(
         Err(message) => (error_row(input, message.clone(), hash), 0),
         Ok(done) => super::population_run::write(cx, &set, input, done, hash)?,
     };
-    write_design_files(set.root(), &row).map_err(|e| set.explain(e))?;
-    set.commit()?;
-    let timing = Timing {
-        design: input.name.clone(),
-        elapsed_s: clock.elapsed().as_secs_f64(),
-        socps,
-        computed: true,
-    };
-    Ok(Done {
-        row,
-        timing,
-        notes: Vec::new(),
-    })
+    finish(set, input, row, socps, clock, Vec::new())
 }
 
 /// The tables, pictures and contributors of a design's studies into the set being
